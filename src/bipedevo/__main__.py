@@ -1,0 +1,5 @@
+import sys
+
+from bipedevo.cli import main
+
+sys.exit(main())

@@ -1,0 +1,269 @@
+"""The `bipedevo` command: thin sub-commands that parse into a config and call the library."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from bipedevo import config as config_mod
+from bipedevo.config import PRESETS, Config, ConfigError
+
+
+class UsageError(Exception):
+    """A command-line problem the user can fix; printed without a traceback."""
+
+
+def _known_errors() -> tuple[type[BaseException], ...]:
+    from bipedevo.genome import GenomeError
+    from bipedevo.morphology import MorphologyError
+    from bipedevo.store import StoreError
+
+    return (ConfigError, GenomeError, MorphologyError, StoreError, UsageError, FileNotFoundError)
+
+
+def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for assignment in getattr(args, "set", None) or []:
+        out = config_mod.merge(out, config_mod.parse_override(assignment))
+    if getattr(args, "seed", None) is not None:
+        out["seed"] = args.seed
+    evaluator: dict[str, Any] = {}
+    if getattr(args, "workers", None) is not None:
+        evaluator["workers"] = args.workers
+    if getattr(args, "evaluator", None) is not None:
+        evaluator["kind"] = args.evaluator
+    if getattr(args, "ray_address", None) is not None:
+        evaluator["ray_address"] = args.ray_address
+        evaluator.setdefault("kind", "ray")
+    if evaluator:
+        out = config_mod.merge(out, {"evaluator": evaluator})
+    return out
+
+
+def _config(args: argparse.Namespace, default_preset: str | None = None) -> Config:
+    preset = args.preset
+    if args.config is None and preset is None:
+        preset = default_preset
+    if args.config is None and preset is None:
+        raise UsageError("give a config file or --preset NAME (presets: " + ", ".join(PRESETS) + ")")
+    return config_mod.load(args.config, preset=preset, overrides=_overrides(args))
+
+
+def _progress_mode(args: argparse.Namespace) -> str:
+    return "quiet" if args.quiet else ("plain" if args.plain else "auto")
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from bipedevo.progress import Progress
+    from bipedevo.runner import run
+
+    cfg = _config(args)
+    name = args.preset or (Path(args.config).stem if args.config else "run")
+    out = Path(args.out) if args.out else Path("runs") / f"{name}-seed{cfg.seed}"
+    summary = run(cfg, out, force=args.force, progress=Progress(_progress_mode(args), every=args.every))
+    _print_outcome(out, summary, args.quiet)
+    return 0
+
+
+def cmd_resume(args: argparse.Namespace) -> int:
+    from bipedevo.progress import Progress
+    from bipedevo.runner import resume
+
+    summary = resume(
+        args.dir, progress=Progress(_progress_mode(args), every=args.every), workers=args.workers
+    )
+    _print_outcome(Path(args.dir), summary, args.quiet)
+    return 0
+
+
+def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
+    if quiet:
+        return
+    pref = summary.get("preferred")
+    best = summary.get("phase1_best")
+    lines = [f"run directory: {out}"]
+    if best:
+        lines.append(
+            f"phase 1 best: distance {best['distance']:.3f} m, {best['n_steps']} steps, "
+            f"shank {best['shank_length']:.3f} m ({best['status']})"
+        )
+    if pref:
+        lines.append(
+            f"preferred: f_efficiency {pref['efficiency']:.3f}, f_movability {pref['movability']:.4f}, "
+            f"{pref['n_steps']} steps, distance {pref['distance']:.3f} m, shank {pref['shank_length']:.3f} m"
+        )
+        lines.append(
+            f"final front: {len(summary.get('front', []))} distinct robots; see {out / 'summary.json'}"
+        )
+    print("\n".join(lines))
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    from bipedevo.phenotype import Blueprint
+
+    cfg = _config(args, default_preset="paper-nn")
+    layout = Blueprint(cfg).layout.describe()
+    if args.json:
+        print(json.dumps(layout, indent=2))
+        return 0
+    print(f"body model {cfg.body.model}, controller {cfg.controller.kind}, {layout['encoding']} code")
+    print(f"{'field':<22}{'count':>6}{'bits':>6}{'total':>7}  {'low':>9} {'high':>9}  meaning")
+    for f in layout["fields"]:
+        print(
+            f"{f['name']:<22}{f['count']:>6}{f['bits']:>6}{f['total_bits']:>7}  {f['low']:>9.4g} "
+            f"{f['high']:>9.4g}  {f['doc']}"
+        )
+    print(f"total: {layout['total_bits']} bits")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from bipedevo.bench import bench
+
+    if args.evaluator == "ray":
+        from bipedevo.ray_evaluator import bench_evaluators
+
+        result = bench_evaluators(
+            args.controller,
+            args.nsim,
+            args.seconds,
+            args.threads,
+            args.repeats,
+            args.ray_address or "",
+        )
+    else:
+        result = bench(args.controller, args.nsim, args.seconds, args.threads, args.repeats)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        for k, v in result.items():
+            print(f"{k:>24}: {v}")
+    return 0
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from bipedevo.report import write_report
+
+    path = write_report(args.dir, gif=not args.no_gif)
+    print(f"report: {path}")
+    return 0
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from bipedevo.export import export
+
+    folder = export(args.dir, args.out, individual=args.individual)
+    print(f"exported to {folder}: robot.xml, controller.json")
+    return 0
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    from bipedevo.export import replay
+
+    result = replay(args.folder)
+    if args.json:
+        print(json.dumps(result, indent=2, sort_keys=True))
+    else:
+        for k in ("status", "distance", "efficiency", "movability", "n_steps", "sim_time"):
+            print(f"{k:>12}: {result[k]}")
+    return 0
+
+
+def _config_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("config", nargs="?", help="a TOML config file (laid over --preset if both are given)")
+    p.add_argument("--preset", choices=PRESETS, help="a built-in config")
+    p.add_argument("--seed", type=int, help="the one seed every random stream derives from")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override one setting, e.g. --set phase1.generations=50 (repeatable)",
+    )
+
+
+def _progress_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quiet", action="store_true", help="print nothing while running")
+    p.add_argument("--plain", action="store_true", help="plain lines even on a terminal")
+    p.add_argument("--every", type=int, default=1, help="plain output: one line every N generations")
+    p.add_argument("--workers", type=int, help="simulation threads (0: every core)")
+
+
+def parser() -> argparse.ArgumentParser:
+    top = argparse.ArgumentParser(
+        prog="bipedevo",
+        description="Co-evolve the body and the walking "
+        "controller of a planar biped (Endo, Yamasaki, Maeno, Kitano).",
+    )
+    sub = top.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("run", help="run the two-phase evolution into a run directory")
+    _config_args(p)
+    _progress_args(p)
+    p.add_argument("--out", help="run directory (default runs/<preset>-seed<N>)")
+    p.add_argument("--force", action="store_true", help="overwrite a run already in --out")
+    p.add_argument("--evaluator", choices=("local", "ray"), help="where generations are simulated")
+    p.add_argument("--ray-address", help="Ray cluster to join ('auto' or host:port); implies --evaluator ray")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("resume", help="continue an interrupted run from its last complete generation")
+    p.add_argument("dir")
+    _progress_args(p)
+    p.set_defaults(func=cmd_resume)
+
+    p = sub.add_parser("info", help="print the chromosome layout of a config")
+    _config_args(p)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_info)
+
+    p = sub.add_parser("bench", help="rollout throughput against the engine alone, measured together")
+    p.add_argument("--controller", choices=("sinusoid", "network", "oscillator"), default="network")
+    p.add_argument("--nsim", type=int, default=200)
+    p.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per measurement")
+    p.add_argument("--threads", type=int, default=0)
+    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--evaluator", choices=("local", "ray"), default="local")
+    p.add_argument("--ray-address")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_bench)
+
+    p = sub.add_parser("report", help="figures, animation and an HTML page into DIR/report/")
+    p.add_argument("dir")
+    p.add_argument("--no-gif", action="store_true", help="skip the animation")
+    p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("export", help="write a robot as MJCF plus its controller as JSON")
+    p.add_argument("dir")
+    which = p.add_mutually_exclusive_group()
+    which.add_argument("--preferred", action="store_true", help="the preferred solution (default)")
+    which.add_argument("--individual", help="PHASE:GENERATION:IDX of a row of the individuals table")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=cmd_export)
+
+    p = sub.add_parser("replay", help="re-simulate an exported robot from its two files alone")
+    p.add_argument("folder")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_replay)
+    return top
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except _known_errors() as exc:
+        print(f"bipedevo: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(
+            "bipedevo: interrupted; `bipedevo resume DIR` continues from the last complete generation",
+            file=sys.stderr,
+        )
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,405 @@
+"""Every setting of a run, as frozen dataclasses, with TOML load and dump.
+
+A setting the paper gives carries its value; one it does not give carries a
+default a robotics engineer would defend, and docs/paper.md says which is
+which. Validation happens once, at load: an unknown key, a wrong type or an
+out-of-range value is a ConfigError naming the key, the value and what is
+allowed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import tomllib
+import types
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Literal, TypeVar, get_args, get_origin
+
+import tomli_w
+
+PRESETS = ("paper-nn", "paper-oscillator", "quick", "quick-oscillator")
+
+
+class ConfigError(ValueError):
+    """A configuration value that does not exist, has the wrong type or is out of range."""
+
+
+def _range(lo: float | None = None, hi: float | None = None, *, open_lo: bool = False) -> Any:
+    """Field metadata: the closed interval [lo, hi] a number must lie in (lo open if asked)."""
+    return {"range": (lo, hi, open_lo)}
+
+
+@dataclass(frozen=True)
+class BodyConfig:
+    """The robot's body (paper Sec. II-A for model A, Sec. IV for model B)."""
+
+    model: Literal["A", "B"] = "A"
+    leg_length: float = field(default=0.28, metadata=_range(0.0, 2.0, open_lo=True))
+    link_density: float = field(default=0.314, metadata=_range(0.0, 100.0, open_lo=True))
+    upper_body_length: float = field(default=0.3, metadata=_range(0.0, 2.0, open_lo=True))
+    upper_body_mass: float = field(default=1.0, metadata=_range(0.0, 100.0, open_lo=True))
+    # None: the paper's value for the model, 1.0 N·m (A) or 2.0 N·m (B)
+    torque_limit: float | None = field(default=None, metadata=_range(0.0, 100.0, open_lo=True))
+    # the shank's share of the leg is evolved inside [shank_min, shank_max] (fractions of the leg)
+    shank_min: float = field(default=0.1, metadata=_range(0.0, 1.0, open_lo=True))
+    shank_max: float = field(default=0.9, metadata=_range(0.0, 1.0, open_lo=True))
+
+    @property
+    def max_torque(self) -> float:
+        if self.torque_limit is not None:
+            return self.torque_limit
+        return 1.0 if self.model == "A" else 2.0
+
+    def _check(self) -> None:
+        if self.shank_min >= self.shank_max:
+            raise ConfigError(
+                f"body.shank_min ({self.shank_min}) must be below body.shank_max ({self.shank_max})"
+            )
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Physics and episode settings the paper does not state (see docs/paper.md)."""
+
+    timestep: float = field(default=0.001, metadata=_range(1e-5, 0.02))
+    control_dt: float = field(default=0.005, metadata=_range(1e-5, 0.1))
+    integrator: Literal["implicitfast", "euler", "rk4", "implicit"] = "implicitfast"
+    episode_seconds: float = field(default=5.0, metadata=_range(0.0, 600.0, open_lo=True))
+    gravity: float = field(default=9.81, metadata=_range(0.0, 100.0))
+    friction: float = field(default=1.0, metadata=_range(0.0, 10.0))
+    link_radius: float = field(default=0.01, metadata=_range(0.0, 0.1, open_lo=True))
+    foot_radius: float = field(default=0.012, metadata=_range(0.0, 0.1, open_lo=True))
+    joint_damping: float = field(default=0.002, metadata=_range(0.0, 10.0))
+    armature: float = field(default=1e-5, metadata=_range(0.0, 1.0))
+    # time constant of the joint-limit constraint: MuJoCo's default (0.02 s) lets a 1 N·m
+    # torque push a 40 g shank a whole radian past its stop; 2 ms (two steps) holds it
+    joint_limit_timeconst: float = field(default=0.002, metadata=_range(0.0, 1.0, open_lo=True))
+    # both feet must stay off the ground this long before the robot counts as airborne:
+    # contacts chatter for a few milliseconds at every impact
+    flight_tolerance: float = field(default=0.01, metadata=_range(0.0, 1.0))
+    # a foot must have been off the floor this long for its landing to be a touchdown
+    # (shorter: a bounce of the same contact)
+    min_swing_time: float = field(default=0.03, metadata=_range(0.0, 10.0))
+    # a joint or base speed beyond this is a numerical divergence, not a gait
+    max_speed: float = field(default=1000.0, metadata=_range(0.0, 1e9, open_lo=True))
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step."""
+        return round(self.control_dt / self.timestep)
+
+    @property
+    def control_steps(self) -> int:
+        """Control steps in one episode."""
+        return math.ceil(round(self.episode_seconds / self.control_dt, 9))
+
+    def _check(self) -> None:
+        ratio = self.control_dt / self.timestep
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ConfigError(
+                f"sim.control_dt ({self.control_dt}) must be a whole multiple of "
+                f"sim.timestep ({self.timestep})"
+            )
+        if self.joint_limit_timeconst < 2 * self.timestep - 1e-12:
+            raise ConfigError(
+                f"sim.joint_limit_timeconst ({self.joint_limit_timeconst}) must be at least twice "
+                f"sim.timestep ({self.timestep}): MuJoCo cannot resolve a stiffer constraint"
+            )
+        if self.foot_radius < self.link_radius:
+            raise ConfigError(
+                f"sim.foot_radius ({self.foot_radius}) must be at least sim.link_radius "
+                f"({self.link_radius}): the foot sphere must reach the floor before the shank"
+            )
+
+
+@dataclass(frozen=True)
+class NetworkConfig:
+    """The mirrored layered network (paper Sec. II-B)."""
+
+    hidden: int = field(default=10, metadata=_range(1, 256))
+    weight_bits: int = field(default=10, metadata=_range(1, 32))
+    weight_range: float = field(default=4.0, metadata=_range(0.0, 1000.0, open_lo=True))
+    # hidden -> output weights span +-output_range: a smaller span makes gentle torques,
+    # which a robot of 0.18 kg with 1 N·m joints needs, as likely as saturated ones
+    output_range: float = field(default=1.0, metadata=_range(0.0, 1000.0, open_lo=True))
+
+
+@dataclass(frozen=True)
+class OscillatorConfig:
+    """The Matsuoka–Taga oscillator (paper Sec. IV); ranges of the evolved constants."""
+
+    param_bits: int = field(default=7, metadata=_range(1, 32))
+    state_bits: int = field(default=5, metadata=_range(1, 32))
+    tau_range: tuple[float, float] = (0.02, 0.3)
+    tau_adapt_range: tuple[float, float] = (0.1, 1.5)
+    beta_range: tuple[float, float] = (0.5, 5.0)
+    tonic_range: tuple[float, float] = (0.0, 5.0)
+    inhibition_range: tuple[float, float] = (0.5, 4.0)
+    coupling_range: tuple[float, float] = (-2.0, 2.0)
+    feedback_range: tuple[float, float] = (-3.0, 3.0)
+    gain_range: tuple[float, float] = (0.0, 2.0)
+    initial_u_range: tuple[float, float] = (0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    kind: Literal["network", "oscillator"] = "network"
+    network: NetworkConfig = NetworkConfig()
+    oscillator: OscillatorConfig = OscillatorConfig()
+
+
+@dataclass(frozen=True)
+class GenomeConfig:
+    """How the initial state and the body are encoded (paper Sec. II-C)."""
+
+    encoding: Literal["gray", "binary"] = "gray"
+    state_bits: int = field(default=6, metadata=_range(1, 32))
+    shank_bits: int = field(default=8, metadata=_range(1, 32))
+    # ranges of the initial state: the root link's pitch, joint rates, forward speed
+    pitch_range: float = field(default=0.4, metadata=_range(0.0, math.pi))
+    joint_rate_range: float = field(default=2.0, metadata=_range(0.0, 100.0))
+    pitch_rate_range: float = field(default=2.0, metadata=_range(0.0, 100.0))
+    forward_speed_range: tuple[float, float] = (-0.5, 0.5)
+
+
+@dataclass(frozen=True)
+class Phase1Config:
+    """Phase 1: walking distance (paper Sec. II-C, Table I, eq. 4)."""
+
+    population: int = field(default=200, metadata=_range(2, 100000))
+    generations: int = field(default=600, metadata=_range(1, 1000000))
+    crossover: Literal["one_point", "two_point", "uniform"] = "one_point"
+    crossover_rate: float = field(default=0.6, metadata=_range(0.0, 1.0))
+    mutation_rate: float = field(default=0.01, metadata=_range(0.0, 1.0))
+    elites: int = field(default=2, metadata=_range(0, 100000))
+
+    def _check(self) -> None:
+        if self.elites >= self.population:
+            raise ConfigError(
+                f"phase1.elites ({self.elites}) must be below phase1.population ({self.population})"
+            )
+
+
+@dataclass(frozen=True)
+class Phase2Config:
+    """Phase 2: efficiency and regularity, Pareto-based (paper Sec. II-C, Table I, eq. 5-6)."""
+
+    population: int = field(default=200, metadata=_range(2, 100000))
+    generations: int = field(default=300, metadata=_range(0, 1000000))
+    mutation_rate: float = field(default=0.01, metadata=_range(0.0, 1.0))
+    seeds_from_phase1: int = field(default=20, metadata=_range(0, 100000))
+
+    def _check(self) -> None:
+        if self.seeds_from_phase1 > self.population:
+            raise ConfigError(
+                f"phase2.seeds_from_phase1 ({self.seeds_from_phase1}) must not exceed "
+                f"phase2.population ({self.population})"
+            )
+
+
+@dataclass(frozen=True)
+class EvaluatorConfig:
+    """Where a generation is simulated."""
+
+    kind: Literal["local", "ray"] = "local"
+    workers: int = field(default=0, metadata=_range(0, 4096))  # 0: all cores
+    ray_address: str = ""  # "" starts Ray locally; "auto" or host:port joins a cluster
+    chunk_size: int = field(default=50, metadata=_range(1, 1000000))
+    max_retries: int = field(default=3, metadata=_range(0, 100))
+
+
+@dataclass(frozen=True)
+class Config:
+    seed: int = field(default=0, metadata=_range(0, 2**63 - 1))
+    body: BodyConfig = BodyConfig()
+    sim: SimConfig = SimConfig()
+    controller: ControllerConfig = ControllerConfig()
+    genome: GenomeConfig = GenomeConfig()
+    phase1: Phase1Config = Phase1Config()
+    phase2: Phase2Config = Phase2Config()
+    evaluator: EvaluatorConfig = EvaluatorConfig()
+
+
+T = TypeVar("T")
+
+
+def _did_you_mean(name: str, options: list[str]) -> str:
+    close = difflib.get_close_matches(name, options, n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _coerce(path: str, value: Any, hint: Any) -> Any:
+    """value checked against the type hint; ints are accepted where floats are."""
+    origin = get_origin(hint)
+    if origin is Literal:
+        allowed = get_args(hint)
+        if value not in allowed:
+            raise ConfigError(
+                f"{path} = {value!r} is not allowed; choose one of {', '.join(map(repr, allowed))}"
+            )
+        return value
+    if origin in (types.UnionType, typing.Union):
+        members = [a for a in get_args(hint) if a is not type(None)]
+        return _coerce(path, value, members[0])
+    if origin is tuple:
+        args = get_args(hint)
+        if not isinstance(value, list | tuple) or len(value) != len(args):
+            raise ConfigError(f"{path} = {value!r} must be a list of {len(args)} numbers")
+        items = tuple(
+            _coerce(f"{path}[{i}]", v, a) for i, (v, a) in enumerate(zip(value, args, strict=False))
+        )
+        if len(items) == 2 and items[0] >= items[1]:
+            raise ConfigError(f"{path} = {list(items)} must be [low, high] with low < high")
+        return items
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{path} = {value!r} must be true or false")
+        return value
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{path} = {value!r} must be an integer")
+        return value
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(f"{path} = {value!r} must be a number")
+        if not math.isfinite(value):
+            raise ConfigError(f"{path} = {value!r} must be finite")
+        return float(value)
+    if hint is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{path} = {value!r} must be a string")
+        return value
+    raise TypeError(f"unsupported config type {hint} at {path}")  # a bug, not user input
+
+
+def _check_range(path: str, value: Any, meta: Mapping[str, Any]) -> None:
+    if "range" not in meta or value is None:
+        return
+    lo, hi, open_lo = meta["range"]
+    below = lo is not None and (value <= lo if open_lo else value < lo)
+    above = hi is not None and value > hi
+    if below or above:
+        left = "(" if open_lo else "["
+        raise ConfigError(f"{path} = {value!r} is out of range; allowed: {left}{lo}, {hi}]")
+
+
+def from_dict(cls: type[T], data: Mapping[str, Any], path: str = "") -> T:
+    """Build the dataclass cls from a nested mapping, validating every key and value."""
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{path or 'config'} must be a table, got {data!r}")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+    unknown = [k for k in data if k not in fields]
+    if unknown:
+        key = unknown[0]
+        where = f"{path}.{key}" if path else key
+        raise ConfigError(
+            f"unknown config key '{where}'{_did_you_mean(key, list(fields))}; "
+            f"known keys here: {', '.join(fields)}"
+        )
+    kwargs: dict[str, Any] = {}
+    for name, value in data.items():
+        hint = hints[name]
+        where = f"{path}.{name}" if path else name
+        if dataclasses.is_dataclass(hint):
+            kwargs[name] = from_dict(hint, value, where)  # type: ignore[arg-type]
+        else:
+            kwargs[name] = _coerce(where, value, hint)
+            _check_range(where, kwargs[name], fields[name].metadata)
+    obj = cls(**kwargs)
+    check = getattr(obj, "_check", None)
+    if check is not None:
+        check()
+    return obj
+
+
+def to_dict(obj: Any) -> dict[str, Any]:
+    """A nested plain dict of a config dataclass; None values are left out (TOML has no null)."""
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if value is None:
+            continue
+        if dataclasses.is_dataclass(value):
+            out[f.name] = to_dict(value)
+        elif isinstance(value, tuple):
+            out[f.name] = list(value)
+        else:
+            out[f.name] = value
+    return out
+
+
+def merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    """base with override's keys laid over it, table by table."""
+    out = dict(base)
+    for key, value in override.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def preset_dict(name: str) -> dict[str, Any]:
+    if name not in PRESETS:
+        raise ConfigError(
+            f"unknown preset '{name}'{_did_you_mean(name, list(PRESETS))}; presets: {', '.join(PRESETS)}"
+        )
+    text = resources.files("bipedevo").joinpath(f"presets/{name}.toml").read_text("utf-8")
+    return tomllib.loads(text)
+
+
+def load(
+    path: str | Path | None = None,
+    preset: str | None = None,
+    overrides: Mapping[str, Any] | None = None,
+) -> Config:
+    """The config of a file, or of a preset, with overrides laid over it, validated."""
+    data: dict[str, Any] = {}
+    if preset is not None:
+        data = preset_dict(preset)
+    if path is not None:
+        try:
+            text = Path(path).read_text("utf-8")
+        except OSError as exc:
+            raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from exc
+        try:
+            data = merge(data, tomllib.loads(text))
+        except tomllib.TOMLDecodeError as exc:
+            raise ConfigError(f"{path} is not valid TOML: {exc}") from exc
+    if overrides:
+        data = merge(data, overrides)
+    return from_dict(Config, data)
+
+
+def dumps(config: Config) -> str:
+    return tomli_w.dumps(to_dict(config))
+
+
+def loads(text: str) -> Config:
+    try:
+        return from_dict(Config, tomllib.loads(text))
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"config is not valid TOML: {exc}") from exc
+
+
+def parse_override(assignment: str) -> dict[str, Any]:
+    """'phase1.generations=10' as the nested {'phase1': {'generations': 10}} (value in TOML)."""
+    if "=" not in assignment:
+        raise ConfigError(f"--set {assignment!r} must look like key.path=value")
+    key, raw = assignment.split("=", 1)
+    try:
+        value = tomllib.loads(f"v = {raw.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw.strip()  # a bare word such as B or oscillator
+    parts = key.strip().split(".")
+    nested: dict[str, Any] = {parts[-1]: value}
+    for part in reversed(parts[:-1]):
+        nested = {part: nested}
+    return nested

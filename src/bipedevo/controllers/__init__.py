@@ -1,0 +1,27 @@
+"""The paper's two controllers behind one small interface."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from bipedevo.config import ControllerConfig
+from bipedevo.controllers.base import Controller, mirror_maps
+from bipedevo.controllers.network import MirroredNetwork, NetworkParams
+from bipedevo.controllers.oscillator import MatsuokaOscillator, OscillatorParams
+from bipedevo.morphology import Morphology
+
+__all__ = [
+    "Controller",
+    "MatsuokaOscillator",
+    "MirroredNetwork",
+    "NetworkParams",
+    "OscillatorParams",
+    "make_controller",
+    "mirror_maps",
+]
+
+
+def make_controller(cfg: ControllerConfig, morph: Morphology) -> Controller[Any]:
+    if cfg.kind == "network":
+        return MirroredNetwork(cfg.network, morph)
+    return MatsuokaOscillator(cfg.oscillator, morph)

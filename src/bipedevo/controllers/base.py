@@ -1,0 +1,75 @@
+"""What every controller offers: genome fields, parameters, and a pure vectorised step.
+
+A controller is a pure function of (params, observation, state): act() returns
+(torque, new state) and never keeps anything between calls, so a rollout is
+reproducible and its state checkpointable. All arrays are batch-first, and
+every operation is row-wise, so a robot's torques do not depend on the other
+rows of its batch.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol, TypeVar
+
+import numpy as np
+
+from bipedevo.genome import GenomeField
+from bipedevo.morphology import Morphology
+
+P = TypeVar("P")
+
+
+class Controller(Protocol[P]):
+    kind: str
+
+    def genome_fields(self) -> list[GenomeField]:
+        """The chromosome fields of this controller's parameters."""
+        ...
+
+    def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> P:
+        """Batch parameters from decoded genes (n rows) and each robot's torque limit."""
+        ...
+
+    def init_state(self, params: P, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
+        """(n, k) state at t = 0 (k may be 0)."""
+        ...
+
+    def act(
+        self, params: P, obs: np.ndarray, state: np.ndarray, dt: float
+    ) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def to_json(self, params: P, i: int) -> dict[str, Any]:
+        """Robot i's parameters as named plain numbers (controller.json)."""
+        ...
+
+    def from_json(self, data: dict[str, Any]) -> P:
+        """Parameters of one robot (a batch of 1) from to_json's output."""
+        ...
+
+
+def mirror_maps(morph: Morphology) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Index and sign maps that exchange the legs: (obs perm, obs sign, torque perm, torque sign).
+
+    Joints are in chain order (left foot to right foot), so exchanging the legs
+    reverses them; the feet's forces swap; the root's pitch stays. Model A's
+    hip is the right thigh relative to the left one, so its angle and torque
+    change sign.
+    """
+    nj = len(morph.actuated_joints)
+    joint_perm = np.arange(nj)[::-1]
+    joint_sign = morph.joint_mirror_sign
+    obs_perm = np.concatenate([joint_perm, [nj + 1, nj, nj + 2]])
+    obs_sign = np.concatenate([joint_sign, [1.0, 1.0, 1.0]])
+    return obs_perm, obs_sign, joint_perm.copy(), joint_sign.copy()
+
+
+def matvec(weights: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """out[n, ..., o] = sum_i weights[n, i, o] * x[n, ..., i], one small product per robot.
+
+    A stacked matmul computes each robot's product on its own, with the same
+    routine for every row, so a robot's result does not depend on its batch
+    (tests/controllers check this bit for bit).
+    """
+    if x.ndim == 2:
+        return np.matmul(x[:, None, :], weights)[:, 0, :]
+    return np.matmul(x, weights)

@@ -1,0 +1,144 @@
+"""The paper-specific GA parts as small pymoo components, and the pymoo plumbing they share.
+
+pymoo supplies crossover, bit-flip mutation, non-dominated sorting, crowding,
+binary tournaments and the hypervolume; what the paper adds is
+fitness-proportionate (roulette-wheel) selection for phase 1. Every operator
+draws from the numpy Generator it is handed: there is no global random state.
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+from pymoo.algorithms.moo.nsga2 import binary_tournament
+from pymoo.core.population import Population
+from pymoo.core.problem import Problem
+from pymoo.core.selection import Selection
+from pymoo.indicators.hv import HV
+from pymoo.operators.crossover.pntx import SinglePointCrossover, TwoPointCrossover
+from pymoo.operators.crossover.ux import UniformCrossover
+from pymoo.operators.mutation.bitflip import BitflipMutation
+from pymoo.operators.selection.tournament import TournamentSelection
+from pymoo.operators.survival.rank_and_crowding import RankAndCrowding
+from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+CROSSOVERS = {
+    "one_point": SinglePointCrossover,
+    "two_point": TwoPointCrossover,
+    "uniform": UniformCrossover,
+}
+
+
+class BitProblem(Problem):  # type: ignore[misc]
+    """Only the shape of the search space: evaluation happens outside pymoo, in batches."""
+
+    def __init__(self, n_var: int, n_obj: int):
+        super().__init__(n_var=n_var, n_obj=n_obj, xl=0, xu=1, vtype=bool)
+
+
+class RouletteWheelSelection(Selection):  # type: ignore[misc]
+    """Fitness-proportionate selection (paper Sec. II-C): P(i) = f_i / sum f.
+
+    Reads the (non-negative) fitness from F = -fitness (pymoo minimises). With
+    every fitness zero, the choice is uniform.
+    """
+
+    def _do(
+        self,
+        problem: Any,
+        pop: Any,
+        n_select: int,
+        n_parents: int,
+        *args: Any,
+        random_state: np.random.Generator,
+        **kwargs: Any,
+    ) -> np.ndarray:
+        fitness = np.maximum(-pop.get("F")[:, 0], 0.0)
+        total = fitness.sum()
+        p = fitness / total if total > 0 else np.full(len(pop), 1.0 / len(pop))
+        return random_state.choice(len(pop), size=(n_select, n_parents), p=p)
+
+
+def population(bits: np.ndarray, objectives: np.ndarray | None = None) -> Population:
+    """A pymoo population of chromosomes; objectives are maximised, so F = -objectives."""
+    pop = Population.new(X=bits.astype(bool))
+    if objectives is not None:
+        pop.set("F", -np.asarray(objectives, float).reshape(len(bits), -1))
+    return pop
+
+
+def offspring_phase1(
+    bits: np.ndarray,
+    fitness: np.ndarray,
+    n: int,
+    crossover: str,
+    crossover_rate: float,
+    mutation_rate: float,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """n children: roulette-wheel parents, crossover with probability crossover_rate, bit flips."""
+    problem = BitProblem(bits.shape[1], 1)
+    pop = population(bits, fitness)
+    matings = (n + 1) // 2
+    parents = RouletteWheelSelection().do(problem, pop, matings, 2, to_pop=False, random_state=rng)
+    children = CROSSOVERS[crossover](prob=crossover_rate).do(problem, pop, parents, random_state=rng)
+    children = BitflipMutation(prob=1.0, prob_var=mutation_rate).do(problem, children, random_state=rng)
+    return np.asarray(children.get("X"), np.uint8)[:n]
+
+
+def rank_and_crowding(objectives: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """NSGA-II's non-dominated rank and crowding distance of each member (maximised objectives)."""
+    pop = population(np.zeros((len(objectives), 1), np.uint8), objectives)
+    # keeping everyone splits no front, so survival draws nothing; a fixed generator
+    # makes sure no hidden unseeded one is made
+    RankAndCrowding().do(
+        BitProblem(1, objectives.shape[1]),
+        pop,
+        n_survive=len(pop),
+        random_state=np.random.default_rng(0),
+    )
+    return np.asarray(pop.get("rank"), int), np.asarray(pop.get("crowding"), float)
+
+
+def offspring_phase2(
+    bits: np.ndarray, objectives: np.ndarray, n: int, mutation_rate: float, rng: np.random.Generator
+) -> np.ndarray:
+    """n children: binary tournaments on (domination, crowding), then bit flips only (Table I)."""
+    problem = BitProblem(bits.shape[1], objectives.shape[1])
+    pop = population(bits, objectives)
+    rank, crowd = rank_and_crowding(objectives)
+    pop.set("rank", rank)
+    pop.set("crowding", crowd)
+    algorithm = SimpleNamespace(tournament_type="comp_by_dom_and_crowding", random_state=rng)
+    parents = TournamentSelection(func_comp=binary_tournament).do(
+        problem, pop, n, 1, to_pop=False, random_state=rng, algorithm=algorithm
+    )
+    children = Population.new(X=np.asarray(pop.get("X"))[parents[:, 0]].copy())
+    children = BitflipMutation(prob=1.0, prob_var=mutation_rate).do(problem, children, random_state=rng)
+    return np.asarray(children.get("X"), np.uint8)
+
+
+def survive_phase2(objectives: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
+    """Indices of the n survivors of NSGA-II's rank-and-crowding survival."""
+    pop = population(np.zeros((len(objectives), 1), np.uint8), objectives)
+    survivors = RankAndCrowding().do(
+        BitProblem(1, objectives.shape[1]), pop, n_survive=n, random_state=rng, return_indices=True
+    )
+    return np.asarray(survivors, int)
+
+
+def non_dominated(objectives: np.ndarray) -> np.ndarray:
+    """Indices of the members no other member dominates (maximised objectives)."""
+    return np.asarray(NonDominatedSorting().do(-np.asarray(objectives, float), only_non_dominated_front=True))
+
+
+def hypervolume(objectives: np.ndarray, reference: np.ndarray) -> float:
+    """Area dominated by the set and dominating the reference point (maximised objectives)."""
+    F = -np.asarray(objectives, float)
+    ref = -np.asarray(reference, float)
+    keep = (ref > F).all(axis=1)
+    if not keep.any():
+        return 0.0
+    return float(HV(ref_point=ref)(F[keep]))

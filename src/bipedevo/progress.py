@@ -1,0 +1,102 @@
+"""Progress of a run: a live rich display on a terminal, one plain line per generation elsewhere."""
+
+from __future__ import annotations
+
+import sys
+from typing import Any, TextIO
+
+from rich.console import Console
+from rich.live import Live
+from rich.table import Table
+
+from bipedevo.evolution import GenerationReport
+
+
+def _fmt(value: Any, digits: int = 3) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def _eta(report: GenerationReport, seconds_per_generation: float) -> str:
+    seconds = int(report.remaining_generations * seconds_per_generation)
+    return f"{seconds // 3600:d}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+
+
+class Progress:
+    """Callable per generation. mode: 'auto' (live on a terminal), 'live', 'plain' or 'quiet'."""
+
+    def __init__(self, mode: str = "auto", stream: TextIO | None = None, every: int = 1):
+        self.stream = stream or sys.stderr
+        if mode == "auto":
+            mode = "live" if self.stream.isatty() else "plain"
+        self.mode = mode
+        self.every = max(1, every)
+        self.live: Live | None = None
+        self.recent: list[float] = []
+
+    def __enter__(self) -> Progress:
+        if self.mode == "live":
+            self.live = Live(Table(), console=Console(file=self.stream), refresh_per_second=4)
+            self.live.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.live is not None:
+            self.live.__exit__(None, None, None)
+            self.live = None
+
+    def line(self, r: GenerationReport, per_gen: float) -> str:
+        s = r.stats
+        head = f"phase {r.phase} gen {r.generation + 1}/{r.generations}"
+        if r.phase == 1:
+            body = f"distance best {_fmt(s['best_distance'])} mean {_fmt(s['mean_distance'])}"
+        else:
+            body = (
+                f"efficiency best {_fmt(s['best_efficiency'])} mean {_fmt(s['mean_efficiency'])} | "
+                f"movability best {_fmt(s['best_movability'])} | front {s['front_size']} "
+                f"| hv {_fmt(s['hypervolume'], 4)}"
+            )
+        rate = r.extra.get("new", 0) / r.wall_seconds if r.wall_seconds > 0 else 0.0
+        return (
+            f"{head} | {body} | failed {s['failed']} | {rate:.0f} eval/s | "
+            f"elapsed {r.elapsed:.0f}s | eta {_eta(r, per_gen)}"
+        )
+
+    def __call__(self, r: GenerationReport) -> None:
+        if self.mode == "quiet":
+            return
+        self.recent = ([*self.recent, r.wall_seconds])[-20:]
+        per_gen = sum(self.recent) / len(self.recent)
+        if self.mode == "plain":
+            last = r.generation + 1 == r.generations
+            if r.generation % self.every == 0 or last:
+                print(self.line(r, per_gen), file=self.stream, flush=True)
+            return
+        table = Table(title="bipedevo", show_header=False)
+        s = r.stats
+        rows = [
+            ("phase", f"{r.phase} ({'distance' if r.phase == 1 else 'efficiency x movability'})"),
+            ("generation", f"{r.generation + 1} / {r.generations}"),
+            ("best / mean distance", f"{_fmt(s['best_distance'])} / {_fmt(s['mean_distance'])} m"),
+        ]
+        if r.phase == 2:
+            rows += [
+                (
+                    "best / mean f_efficiency",
+                    f"{_fmt(s['best_efficiency'])} / {_fmt(s['mean_efficiency'])}",
+                ),
+                (
+                    "best / mean f_movability",
+                    f"{_fmt(s['best_movability'])} / {_fmt(s['mean_movability'])}",
+                ),
+                ("front size, hypervolume", f"{s['front_size']}, {_fmt(s['hypervolume'], 4)}"),
+            ]
+        rate = r.extra.get("new", 0) / r.wall_seconds if r.wall_seconds > 0 else 0.0
+        rows += [
+            ("failed simulations", str(s["failed"])),
+            ("evaluations", f"{r.evaluations} ({rate:.0f}/s)"),
+            ("elapsed / eta", f"{r.elapsed:.0f} s / {_eta(r, per_gen)}"),
+        ]
+        for k, v in rows:
+            table.add_row(k, v)
+        assert self.live is not None
+        self.live.update(table)

@@ -1,0 +1,135 @@
+"""Physics read-outs of a batch: observations, contacts, centre of mass, divergence.
+
+Kept apart from the objectives and the termination rules (dm_control's
+Physics/Task split): this module only says what the simulation shows.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import mujoco
+import numpy as np
+from mujoco import batch as mjbatch
+
+from bipedevo.config import SimConfig
+from bipedevo.morphology import FOOT_GEOMS, SENSOR_LAYOUT, Morphology, root_body
+from bipedevo.results import InitialState
+
+_BAD_WARNINGS = np.array(
+    [
+        int(mujoco.mjtWarning.mjWARN_BADQPOS),
+        int(mujoco.mjtWarning.mjWARN_BADQVEL),
+        int(mujoco.mjtWarning.mjWARN_BADQACC),
+        int(mujoco.mjtWarning.mjWARN_BADCTRL),
+    ]
+)
+_LEFT, _RIGHT, _ANY = (SENSOR_LAYOUT[k].start for k in ("left_foot", "right_foot", "any_contact"))
+_FOUND = np.array([_LEFT, _RIGHT])  # contact counts of the feet
+_FORCE_Z = _FOUND + 3  # normal (z) component of each foot's net contact force
+
+
+class Readout:
+    """Live views of one batch's fields, and what the loop reads from them.
+
+    Derived fields (sensors, positions) are those of the last substep's
+    forward pass, as with mj_step; they are bound before any call fills them.
+    """
+
+    def __init__(self, b: mjbatch.Batch, morphologies: Sequence[Morphology], sim: SimConfig):
+        model = b.model
+        proto = morphologies[0]
+        self.b, self.sim = b, sim
+        joint_ids = [model.joint(j).id for j in proto.actuated_joints]
+        self.qadr = np.array([model.jnt_qposadr[j] for j in joint_ids])
+        self.vadr = np.array([model.jnt_dofadr[j] for j in joint_ids])
+        self.root_id = model.body(root_body(proto)).id
+        self.foot_ids = [model.geom(g).id for g in FOOT_GEOMS]
+        mass = np.array([m.total_mass for m in morphologies])
+        # foot forces are observed in body weights, so that controllers see O(1) numbers
+        self.weight = mass * sim.gravity if sim.gravity > 0 else mass
+        self.qpos, self.qvel, self.ctrl = b.bind("qpos"), b.bind("qvel"), b.bind("ctrl")
+        self.sensordata = b.bind("sensordata")
+        self.subtree_com = b.bind("subtree_com")
+        self.geom_xpos = b.bind("geom_xpos")
+        self._warning_counts = b.warning[:, :, 1]  # (n, warnings): how often each was raised
+        self._warnings_seen = int(self._warning_counts.sum())
+
+    def place(self, init: InitialState) -> np.ndarray:
+        """Set each robot's initial state with its lowest foot on the floor (penetration 0).
+
+        Returns the supporting foot of each robot: 0 left, 1 right, -1 both (level
+        within a millimetre).
+        """
+        qpos, qvel, feet = self.qpos, self.qvel, self.foot_ids
+        qpos[:] = 0.0
+        qvel[:] = 0.0
+        qpos[:, 2] = init.root_pitch
+        qpos[:, self.qadr] = init.joint_angles
+        self.b.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
+        left_z = self.geom_xpos[:, feet[0], 2].copy()
+        right_z = self.geom_xpos[:, feet[1], 2].copy()
+        # the root frame starts at the standing height: shift it down to the floor
+        qpos[:, 1] = -(np.minimum(left_z, right_z) - self.sim.foot_radius)
+        qvel[:, 0] = init.forward_speed
+        qvel[:, 2] = init.pitch_rate
+        qvel[:, self.vadr] = init.joint_rates
+        self.b.forward()
+        return np.where(left_z + 1e-3 < right_z, 0, np.where(right_z + 1e-3 < left_z, 1, -1))
+
+    def observation(self, foot_force: np.ndarray) -> np.ndarray:
+        """Joint angles (rad) in chain order; ext1, ext2: each foot's floor force in body weights;
+        then the root link's pitch (rad), which only the oscillator of model B reads (trunk angle)."""
+        return np.concatenate([self.qpos[:, self.qadr], foot_force, self.qpos[:, 2:3]], axis=1)
+
+    def joint_angles(self) -> np.ndarray:
+        return self.qpos[:, self.qadr]
+
+    def joint_rates(self) -> np.ndarray:
+        return self.qvel[:, self.vadr]
+
+    def foot_force(self) -> np.ndarray:
+        """(n, 2) normal force of the floor on each foot, in body weights."""
+        return np.abs(self.sensordata[:, _FORCE_Z]) / self.weight[:, None]
+
+    def foot_contact(self) -> np.ndarray:
+        """(n, 2) whether each foot touches the floor."""
+        return self.sensordata[:, _FOUND] > 0
+
+    def non_foot_contact(self) -> np.ndarray:
+        """(n,) whether any part other than a foot touches the floor."""
+        sd = self.sensordata
+        return sd[:, _ANY] > sd[:, _LEFT] + sd[:, _RIGHT] + 0.5
+
+    def foot_x(self) -> np.ndarray:
+        """(n, 2) forward position of each foot's centre."""
+        return self.geom_xpos[:, self.foot_ids, 0]
+
+    def com_x(self) -> np.ndarray:
+        """(n,) forward position of the whole robot's centre of mass."""
+        return self.subtree_com[:, self.root_id, 0]
+
+    def diverged(self, rows: np.ndarray) -> np.ndarray:
+        """Which of rows diverged numerically: a MuJoCo warning, a non-finite state, a runaway speed."""
+        # NaN fails every comparison, so one test catches non-finite and runaway speeds
+        speed_ok = np.abs(self.qvel).max(axis=1) <= self.sim.max_speed
+        bad = ~speed_ok
+        if not np.isfinite(self.qpos.sum()):
+            bad |= ~np.isfinite(self.qpos).all(axis=1)
+        total = int(self._warning_counts.sum())
+        if total != self._warnings_seen:  # the counters only grow: look closer only when they do
+            self._warnings_seen = total
+            bad |= self._warning_counts[:, _BAD_WARNINGS].any(axis=1)
+        return rows & bad
+
+    def divergence_reasons(self, rows: np.ndarray) -> list[str]:
+        reasons = []
+        for i in np.flatnonzero(rows):
+            if not (np.isfinite(self.qpos[i]).all() and np.isfinite(self.qvel[i]).all()):
+                reasons.append("non-finite state")
+            elif self._warning_counts[i, _BAD_WARNINGS].any():
+                names = [mujoco.mjtWarning(int(w)).name for w in _BAD_WARNINGS if self._warning_counts[i, w]]
+                reasons.append(f"MuJoCo instability warning ({', '.join(names)})")
+            else:
+                reasons.append(f"speed above sim.max_speed = {self.sim.max_speed}")
+        return reasons

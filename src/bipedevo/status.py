@@ -1,0 +1,26 @@
+"""How an episode ended. A failure is a status with a reason, never a magic number."""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+
+class Status(IntEnum):
+    RUNNING = 0
+    TIME_LIMIT = 1  # ran the whole episode: the only clean ending
+    AIRBORNE = 2  # both feet off the floor (paper Sec. II-C)
+    FELL = 3  # a part other than a foot touched the floor (paper Sec. II-C)
+    UNSTABLE = 4  # numerical failure: MuJoCo warning, non-finite state, error, runaway speed
+
+    @property
+    def label(self) -> str:
+        return self.name.lower()
+
+    @property
+    def failed(self) -> bool:
+        """A numerical failure: its objectives are not measurements of a gait."""
+        return self is Status.UNSTABLE
+
+    @classmethod
+    def from_label(cls, label: str) -> Status:
+        return cls[label.upper()]

@@ -1,0 +1,302 @@
+"""The run directory: resolved config, SQLite history, atomic checkpoint, summary.
+
+    DIR/config.toml     the resolved config (every default written out)
+    DIR/run.sqlite      tables individuals, population, generations, meta (docs/run-store.md)
+    DIR/checkpoint.npz  the evolution state after the last complete generation
+    DIR/summary.json    the preferred solution and the final front, at the end
+    DIR/timing.json     wall-clock figures (kept out of the deterministic files)
+
+Order of writes per generation: the generation's rows in one transaction, then
+the checkpoint (written to a temporary file, fsynced, renamed). A kill between
+the two leaves rows newer than the checkpoint; resume deletes exactly those.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+import sqlite3
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bipedevo import config as config_mod
+from bipedevo.config import Config
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS individuals (
+    run TEXT NOT NULL, phase INTEGER NOT NULL, generation INTEGER NOT NULL, idx INTEGER NOT NULL,
+    genome TEXT NOT NULL, shank_length REAL NOT NULL, thigh_length REAL NOT NULL,
+    distance REAL NOT NULL, efficiency REAL NOT NULL, movability REAL NOT NULL,
+    torque_integral REAL NOT NULL, abs_work REAL NOT NULL, cost_of_transport REAL,
+    n_steps INTEGER NOT NULL, step_lengths TEXT NOT NULL, n_touchdowns INTEGER NOT NULL,
+    sim_time REAL NOT NULL, status TEXT NOT NULL, reason TEXT NOT NULL,
+    PRIMARY KEY (run, phase, generation, idx)
+);
+CREATE TABLE IF NOT EXISTS population (
+    run TEXT NOT NULL, phase INTEGER NOT NULL, generation INTEGER NOT NULL, slot INTEGER NOT NULL,
+    src_generation INTEGER NOT NULL, src_idx INTEGER NOT NULL, rank INTEGER,
+    PRIMARY KEY (run, phase, generation, slot)
+);
+CREATE TABLE IF NOT EXISTS generations (
+    run TEXT NOT NULL, phase INTEGER NOT NULL, generation INTEGER NOT NULL,
+    best_distance REAL, mean_distance REAL, best_efficiency REAL, mean_efficiency REAL,
+    best_movability REAL, mean_movability REAL, front_size INTEGER, hypervolume REAL,
+    evaluations INTEGER NOT NULL, failed INTEGER NOT NULL,
+    wall_seconds REAL, evals_per_second REAL,
+    PRIMARY KEY (run, phase, generation)
+);
+"""
+# columns that hold wall-clock figures: everything else is a pure function of config and seed
+WALL_CLOCK_COLUMNS = {"generations": ("wall_seconds", "evals_per_second")}
+INDIVIDUAL_COLUMNS = (
+    "run",
+    "phase",
+    "generation",
+    "idx",
+    "genome",
+    "shank_length",
+    "thigh_length",
+    "distance",
+    "efficiency",
+    "movability",
+    "torque_integral",
+    "abs_work",
+    "cost_of_transport",
+    "n_steps",
+    "step_lengths",
+    "n_touchdowns",
+    "sim_time",
+    "status",
+    "reason",
+)
+GENERATION_COLUMNS = (
+    "run",
+    "phase",
+    "generation",
+    "best_distance",
+    "mean_distance",
+    "best_efficiency",
+    "mean_efficiency",
+    "best_movability",
+    "mean_movability",
+    "front_size",
+    "hypervolume",
+    "evaluations",
+    "failed",
+    "wall_seconds",
+    "evals_per_second",
+)
+
+
+class StoreError(RuntimeError):
+    """A run directory that cannot be used as asked: it exists, it is incomplete, or it is corrupt."""
+
+
+def run_id(config: Config) -> str:
+    """A name for the run derived from its config alone, so that reruns match row for row."""
+    return hashlib.sha256(config_mod.dumps(config).encode()).hexdigest()[:12]
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    with open(tmp, "wb") as fh:
+        fh.write(data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+    try:  # make the rename itself durable
+        fd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+    except OSError:
+        pass
+
+
+class RunStore:
+    CONFIG, DB, CHECKPOINT, SUMMARY, TIMING = (
+        "config.toml",
+        "run.sqlite",
+        "checkpoint.npz",
+        "summary.json",
+        "timing.json",
+    )
+
+    def __init__(self, directory: str | Path):
+        self.dir = Path(directory)
+        self._db: sqlite3.Connection | None = None
+
+    # -- creation and opening -------------------------------------------------
+    def exists(self) -> bool:
+        return any((self.dir / name).exists() for name in (self.CONFIG, self.DB, self.CHECKPOINT))
+
+    def create(self, config: Config, force: bool = False) -> None:
+        """Start a new run here; refuse a directory holding one unless force."""
+        if self.exists():
+            if not force:
+                raise StoreError(
+                    f"{self.dir} already holds a run; use `bipedevo resume {self.dir}` to continue it, "
+                    f"or --force to start over (this deletes its files)"
+                )
+            for name in (
+                self.CONFIG,
+                self.DB,
+                self.CHECKPOINT,
+                self.SUMMARY,
+                self.TIMING,
+                self.DB + "-journal",
+                self.DB + "-wal",
+            ):
+                (self.dir / name).unlink(missing_ok=True)
+        self.dir.mkdir(parents=True, exist_ok=True)
+        _atomic_write(self.dir / self.CONFIG, config_mod.dumps(config).encode())
+        db = self.db()
+        with db:
+            db.executemany(
+                "INSERT OR REPLACE INTO meta VALUES (?, ?)",
+                [("run", run_id(config)), ("config", config_mod.dumps(config)), ("schema", "1")],
+            )
+
+    def load_config(self) -> Config:
+        path = self.dir / self.CONFIG
+        if not path.exists():
+            raise StoreError(f"{self.dir} holds no run: {self.CONFIG} is missing")
+        return config_mod.loads(path.read_text("utf-8"))
+
+    def db(self) -> sqlite3.Connection:
+        if self._db is None:
+            self.dir.mkdir(parents=True, exist_ok=True)
+            self._db = sqlite3.connect(self.dir / self.DB)
+            self._db.executescript(SCHEMA)
+        return self._db
+
+    def close(self) -> None:
+        if self._db is not None:
+            self._db.close()
+            self._db = None
+
+    # -- per generation ---------------------------------------------------------
+    def write_generation(
+        self,
+        individuals: Sequence[dict[str, Any]],
+        population: Sequence[dict[str, Any]],
+        generation: dict[str, Any],
+    ) -> None:
+        """One generation's rows, all or nothing."""
+        db = self.db()
+        cols = ", ".join(INDIVIDUAL_COLUMNS)
+        marks = ", ".join("?" * len(INDIVIDUAL_COLUMNS))
+        pop_cols = ("run", "phase", "generation", "slot", "src_generation", "src_idx", "rank")
+        with db:
+            db.executemany(
+                f"INSERT INTO individuals ({cols}) VALUES ({marks})",
+                [tuple(r[c] for c in INDIVIDUAL_COLUMNS) for r in individuals],
+            )
+            db.executemany(
+                f"INSERT INTO population ({', '.join(pop_cols)}) VALUES ({', '.join('?' * 7)})",
+                [tuple(r[c] for c in pop_cols) for r in population],
+            )
+            db.execute(
+                f"INSERT INTO generations ({', '.join(GENERATION_COLUMNS)}) "
+                f"VALUES ({', '.join('?' * len(GENERATION_COLUMNS))})",
+                tuple(generation[c] for c in GENERATION_COLUMNS),
+            )
+
+    def truncate_after(self, phase: int, generation: int) -> int:
+        """Delete rows newer than (phase, generation); returns how many individuals went."""
+        db = self.db()
+        newer = "phase > ? OR (phase = ? AND generation > ?)"
+        with db:
+            removed = db.execute(
+                f"DELETE FROM individuals WHERE {newer}", (phase, phase, generation)
+            ).rowcount
+            db.execute(f"DELETE FROM population WHERE {newer}", (phase, phase, generation))
+            db.execute(f"DELETE FROM generations WHERE {newer}", (phase, phase, generation))
+        return int(removed)
+
+    # -- checkpoint ------------------------------------------------------------
+    def save_checkpoint(self, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None:
+        buf = io.BytesIO()
+        body = json.dumps(meta, sort_keys=True)
+        digest = hashlib.sha256(body.encode())
+        for key in sorted(arrays):
+            digest.update(key.encode())
+            digest.update(np.ascontiguousarray(arrays[key]).tobytes())
+        payload: dict[str, Any] = {"meta": np.array(body), "sha256": np.array(digest.hexdigest()), **arrays}
+        np.savez(buf, **payload)
+        _atomic_write(self.dir / self.CHECKPOINT, buf.getvalue())
+
+    def load_checkpoint(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        path = self.dir / self.CHECKPOINT
+        if not path.exists():
+            raise StoreError(
+                f"{path} is missing: the run stopped before its first generation was complete; "
+                f"start it again with `bipedevo run ... --out {self.dir} --force`"
+            )
+        try:
+            with np.load(path, allow_pickle=False) as npz:
+                data = {k: npz[k] for k in npz.files}
+            body = str(data.pop("meta"))
+            stored = str(data.pop("sha256"))
+            meta = json.loads(body)
+        except Exception as exc:  # truncated zip, bad JSON, missing key: all one problem
+            raise StoreError(
+                f"{path} is corrupt and cannot be read ({type(exc).__name__}: {exc}); "
+                f"nothing in {self.dir} was changed"
+            ) from exc
+        digest = hashlib.sha256(body.encode())
+        for key in sorted(data):
+            digest.update(key.encode())
+            digest.update(np.ascontiguousarray(data[key]).tobytes())
+        if digest.hexdigest() != stored:
+            raise StoreError(
+                f"{path} is corrupt: its checksum does not match its content; "
+                f"nothing in {self.dir} was changed"
+            )
+        return data, meta
+
+    # -- results -----------------------------------------------------------------
+    def write_summary(self, summary: dict[str, Any]) -> None:
+        _atomic_write(
+            self.dir / self.SUMMARY, (json.dumps(summary, indent=2, sort_keys=True) + "\n").encode()
+        )
+
+    def write_timing(self, timing: dict[str, Any]) -> None:
+        _atomic_write(self.dir / self.TIMING, (json.dumps(timing, indent=2, sort_keys=True) + "\n").encode())
+
+    def read_summary(self) -> dict[str, Any] | None:
+        path = self.dir / self.SUMMARY
+        return json.loads(path.read_text("utf-8")) if path.exists() else None
+
+    def query(self, sql: str, params: Iterable[Any] = ()) -> list[sqlite3.Row]:
+        db = self.db()
+        db.row_factory = sqlite3.Row
+        try:
+            return list(db.execute(sql, tuple(params)))
+        finally:
+            db.row_factory = None
+
+
+def deterministic_dump(directory: str | Path) -> dict[str, list[tuple[Any, ...]]]:
+    """Every table of a run's database, rows sorted, wall-clock columns left out.
+
+    Two runs of one config and seed give equal dumps, whatever the number of
+    workers, the evaluator, or interruptions and resumes along the way.
+    """
+    db = sqlite3.connect(Path(directory) / RunStore.DB)
+    try:
+        out: dict[str, list[tuple[Any, ...]]] = {}
+        for (table,) in db.execute("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name"):
+            cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
+            keep = [c for c in cols if c not in WALL_CLOCK_COLUMNS.get(table, ())]
+            out[table] = sorted(db.execute(f"SELECT {', '.join(keep)} FROM {table}"), key=repr)
+        return out
+    finally:
+        db.close()

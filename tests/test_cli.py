@@ -1,0 +1,40 @@
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from bipedevo import config
+from bipedevo.cli import main
+from bipedevo.phenotype import Blueprint
+
+
+def test_info_json_lists_every_field_and_the_total(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["info", "--preset", "paper-nn", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["total_bits"] == sum(f["bits"] * f["count"] for f in out["fields"])
+    assert out["total_bits"] == Blueprint(config.load(preset="paper-nn")).layout.total_bits
+    assert {"name", "bits", "low", "high"} <= set(out["fields"][0])
+    names = [f["name"] for f in out["fields"]]
+    assert names[0] == "shank_length" and "w_hidden" in names and "init_angle_hip" in names
+
+
+def test_info_oscillator_is_near_300_bits(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["info", "--preset", "paper-oscillator", "--json"]) == 0
+    assert 250 <= json.loads(capsys.readouterr().out)["total_bits"] <= 350
+
+
+def test_config_errors_name_the_key_and_the_allowed_values(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["info", "--preset", "quick", "--set", "phase1.mutaton_rate=0.1"]) == 2
+    err = capsys.readouterr().err
+    assert "phase1.mutaton_rate" in err and "mutation_rate" in err
+    assert main(["info", "--preset", "quick", "--set", "phase1.crossover_rate=1.5"]) == 2
+    err = capsys.readouterr().err
+    assert "phase1.crossover_rate = 1.5" in err and "[0.0, 1.0]" in err
+
+
+def test_oscillator_on_model_a_is_refused_clearly(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["info", "--preset", "quick", "--set", "controller.kind=oscillator"]) == 2
+    assert "model B" in capsys.readouterr().err

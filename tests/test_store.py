@@ -1,0 +1,182 @@
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from bipedevo import config
+from bipedevo.cli import main
+from bipedevo.evaluators import LocalEvaluator
+from bipedevo.evolution import Evolution
+from bipedevo.runner import resume, run
+from bipedevo.store import RunStore, StoreError, deterministic_dump
+from tests.helpers import tiny
+
+
+def _files(directory: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(directory.iterdir()) if p.is_file()}
+
+
+def test_run_directory_holds_config_database_checkpoint_and_summary(tmp_path: Path) -> None:
+    cfg = tiny()
+    run(cfg, tmp_path / "r")
+    names = {p.name for p in (tmp_path / "r").iterdir()}
+    assert {"config.toml", "run.sqlite", "checkpoint.npz", "summary.json", "timing.json"} <= names
+    assert config.loads((tmp_path / "r" / "config.toml").read_text()) == cfg
+    db = sqlite3.connect(tmp_path / "r" / "run.sqlite")
+    n = db.execute("SELECT COUNT(*) FROM generations").fetchone()[0]
+    assert n == cfg.phase1.generations + cfg.phase2.generations
+    cols = {r[1] for r in db.execute("PRAGMA table_info(individuals)")}
+    assert {
+        "run",
+        "phase",
+        "generation",
+        "idx",
+        "genome",
+        "shank_length",
+        "thigh_length",
+        "distance",
+        "efficiency",
+        "movability",
+        "status",
+        "reason",
+        "sim_time",
+    } <= cols
+
+
+def test_a_directory_holding_a_run_is_refused_without_force(tmp_path: Path, capsys) -> None:
+    cfg = tiny()
+    run(cfg, tmp_path / "r")
+    before = _files(tmp_path / "r")
+    with pytest.raises(StoreError, match="already holds a run"):
+        run(cfg, tmp_path / "r")
+    assert _files(tmp_path / "r") == before
+    assert main(["run", "--preset", "quick", "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert "resume" in capsys.readouterr().err
+    run(cfg, tmp_path / "r", force=True)
+
+
+def test_resume_after_rows_newer_than_the_checkpoint_matches_an_uninterrupted_run(tmp_path: Path) -> None:
+    cfg = tiny()
+    run(cfg, tmp_path / "whole")
+    # a run killed after writing generation k's rows but before its checkpoint
+    store = RunStore(tmp_path / "cut")
+    store.create(cfg)
+    evo = Evolution(cfg, LocalEvaluator(cfg), store)
+    state = evo.start()
+    for _ in range(4):  # into phase 2
+        state = evo.step(state)
+    saved = (tmp_path / "cut" / "checkpoint.npz").read_bytes()
+    evo.step(state)
+    (tmp_path / "cut" / "checkpoint.npz").write_bytes(saved)
+    store.close()
+    summary = resume(tmp_path / "cut")
+    assert summary == RunStore(tmp_path / "whole").read_summary()
+    assert deterministic_dump(tmp_path / "cut") == deterministic_dump(tmp_path / "whole")
+
+
+def test_a_corrupt_or_missing_checkpoint_is_a_clear_error_and_destroys_nothing(
+    tmp_path: Path, capsys
+) -> None:
+    cfg = tiny()
+    run(cfg, tmp_path / "r")
+    path = tmp_path / "r" / "checkpoint.npz"
+    path.write_bytes(path.read_bytes()[:200])  # truncated mid-write
+    before = _files(tmp_path / "r")
+    with pytest.raises(StoreError, match="corrupt"):
+        resume(tmp_path / "r")
+    assert _files(tmp_path / "r") == before
+    assert main(["resume", str(tmp_path / "r"), "--quiet"]) == 2
+    assert "corrupt" in capsys.readouterr().err
+    path.unlink()
+    with pytest.raises(StoreError, match="missing"):
+        resume(tmp_path / "r")
+    with pytest.raises(StoreError, match="holds no run"):
+        resume(tmp_path / "nothing")
+
+
+def test_a_checkpoint_with_flipped_bytes_fails_its_checksum(tmp_path: Path) -> None:
+    run(tiny(), tmp_path / "r")
+    store = RunStore(tmp_path / "r")
+    arrays, meta = store.load_checkpoint()
+    arrays["bits"][0, 0] ^= 1
+    # rewrite the file with the old digest: what a disk error could do
+    import io
+
+    import numpy as np
+
+    with np.load(tmp_path / "r" / "checkpoint.npz") as npz:
+        digest = str(npz["sha256"])
+    buf = io.BytesIO()
+    np.savez(
+        buf, meta=np.array(__import__("json").dumps(meta, sort_keys=True)), sha256=np.array(digest), **arrays
+    )
+    (tmp_path / "r" / "checkpoint.npz").write_bytes(buf.getvalue())
+    with pytest.raises(StoreError, match="checksum"):
+        store.load_checkpoint()
+
+
+def _generations(db: Path) -> int:
+    try:
+        con = sqlite3.connect(db, timeout=0.1)
+        try:
+            return int(con.execute("SELECT COUNT(*) FROM generations").fetchone()[0])
+        finally:
+            con.close()
+    except sqlite3.Error:
+        return 0
+
+
+@pytest.mark.parametrize("kill_after", [2, 7])
+def test_kill_a_real_run_and_resume_it_to_the_uninterrupted_result(tmp_path: Path, kill_after: int) -> None:
+    overrides = [
+        "--set",
+        "phase1.population=24",
+        "--set",
+        "phase1.generations=6",
+        "--set",
+        "phase2.population=24",
+        "--set",
+        "phase2.generations=4",
+        "--set",
+        "sim.episode_seconds=2.0",
+        "--seed",
+        "3",
+    ]
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    assert main(["run", "--preset", "quick", "--out", str(whole), "--quiet", *overrides]) == 0
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "bipedevo",
+            "run",
+            "--preset",
+            "quick",
+            "--out",
+            str(cut),
+            "--quiet",
+            *overrides,
+        ],
+        env=env,
+    )
+    deadline = time.monotonic() + 120
+    while (
+        _generations(cut / "run.sqlite") < kill_after and proc.poll() is None and time.monotonic() < deadline
+    ):
+        time.sleep(0.005)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not (cut / "summary.json").exists(), "the run finished before it could be killed"
+    assert main(["resume", str(cut), "--quiet"]) == 0
+    assert deterministic_dump(cut) == deterministic_dump(whole)
+    assert (cut / "summary.json").read_text() == (whole / "summary.json").read_text()
+    shutil.rmtree(cut)
