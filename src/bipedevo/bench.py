@@ -74,7 +74,7 @@ def _raw(
     models = [compile_model(m, sim) for m in morphs]
     b = mjbatch.Batch(models[0], len(morphs), threads)
     b.set_models(models)
-    Readout(b, morphs, sim).place(initial)
+    Readout(b, models, sim).place(initial)
     per_substep = np.repeat(controls, sim.substeps, axis=1)
     start = time.perf_counter()
     b.rollout(per_substep.shape[1], control=per_substep, record=())

@@ -86,6 +86,9 @@ class SimConfig:
     # a foot must have been off the floor this long for its landing to be a touchdown
     # (shorter: a bounce of the same contact)
     min_swing_time: float = field(default=0.03, metadata=_range(0.0, 10.0))
+    # false runs every robot for the whole episode whatever it does (benchmarks, studies of
+    # failures); the paper terminates on a fall or when both feet leave the floor
+    terminate: bool = True
     # a joint or base speed beyond this is a numerical divergence, not a gait
     max_speed: float = field(default=1000.0, metadata=_range(0.0, 1e9, open_lo=True))
 
@@ -178,6 +181,10 @@ class Phase1Config:
     crossover_rate: float = field(default=0.6, metadata=_range(0.0, 1.0))
     mutation_rate: float = field(default=0.01, metadata=_range(0.0, 1.0))
     elites: int = field(default=2, metadata=_range(0, 100000))
+    # roulette on the raw distance ("none") barely tells 0.30 m from 0.35 m; "window"
+    # subtracts the population's worst first (GENESIS's scaling window), "linear" is
+    # Goldberg's linear scaling to twice the mean for the best
+    fitness_scaling: Literal["none", "window", "linear"] = "window"
 
     def _check(self) -> None:
         if self.elites >= self.population:

@@ -54,6 +54,7 @@ def simulate(config: Config, bits: np.ndarray, threads: int, trace: bool = False
         config.sim,
         threads=threads,
         trace=trace,
+        terminate=config.sim.terminate,
     )
 
 

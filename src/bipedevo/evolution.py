@@ -159,6 +159,7 @@ class Evolution:
             p1.crossover_rate,
             p1.mutation_rate,
             rng,
+            p1.fitness_scaling,
         )
         carried = (state.bits[elites], state.objectives[elites], state.src[elites])
         return self._record(1, state.generation + 1, children, carried, rng, state.evaluations)

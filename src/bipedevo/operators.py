@@ -38,11 +38,25 @@ class BitProblem(Problem):  # type: ignore[misc]
         super().__init__(n_var=n_var, n_obj=n_obj, xl=0, xu=1, vtype=bool)
 
 
+def scale_fitness(fitness: np.ndarray, scaling: str) -> np.ndarray:
+    """Non-negative selection weights from raw fitness (Goldberg 1989, ch. 3; Grefenstette's GENESIS)."""
+    f = np.maximum(np.asarray(fitness, float), 0.0)
+    if scaling == "window":
+        return f - f.min()
+    if scaling == "linear":  # f' = a f + b with mean' = mean and max' = 2 mean, kept >= 0
+        mean, top = f.mean(), f.max()
+        if top <= mean:
+            return np.ones_like(f)
+        a = mean / (top - mean)
+        return np.maximum(a * (f - mean) + mean, 0.0)
+    return f
+
+
 class RouletteWheelSelection(Selection):  # type: ignore[misc]
     """Fitness-proportionate selection (paper Sec. II-C): P(i) = f_i / sum f.
 
-    Reads the (non-negative) fitness from F = -fitness (pymoo minimises). With
-    every fitness zero, the choice is uniform.
+    Reads the (non-negative) selection weights from F = -weights (pymoo
+    minimises). With every weight zero, the choice is uniform.
     """
 
     def _do(
@@ -77,10 +91,11 @@ def offspring_phase1(
     crossover_rate: float,
     mutation_rate: float,
     rng: np.random.Generator,
+    scaling: str = "none",
 ) -> np.ndarray:
-    """n children: roulette-wheel parents, crossover with probability crossover_rate, bit flips."""
+    """n children: roulette-wheel parents (on scaled fitness), crossover, bit flips."""
     problem = BitProblem(bits.shape[1], 1)
-    pop = population(bits, fitness)
+    pop = population(bits, scale_fitness(fitness, scaling))
     matings = (n + 1) // 2
     parents = RouletteWheelSelection().do(problem, pop, matings, 2, to_pop=False, random_state=rng)
     children = CROSSOVERS[crossover](prob=crossover_rate).do(problem, pop, parents, random_state=rng)

@@ -13,7 +13,7 @@ import numpy as np
 from mujoco import batch as mjbatch
 
 from bipedevo.config import SimConfig
-from bipedevo.morphology import FOOT_GEOMS, SENSOR_LAYOUT, Morphology, root_body
+from bipedevo.morphology import FOOT_GEOMS, SENSOR_LAYOUT
 from bipedevo.results import InitialState
 
 _BAD_WARNINGS = np.array(
@@ -24,6 +24,14 @@ _BAD_WARNINGS = np.array(
         int(mujoco.mjtWarning.mjWARN_BADCTRL),
     ]
 )
+ROOT_BODY_ID = 1  # the robot's root body is the world's only child
+
+
+def actuated_joint_ids(model: mujoco.MjModel) -> list[int]:
+    """The joints the actuators drive, in actuator order (the observation and torque order)."""
+    return [int(model.actuator_trnid[a, 0]) for a in range(model.nu)]
+
+
 _LEFT, _RIGHT, _ANY = (SENSOR_LAYOUT[k].start for k in ("left_foot", "right_foot", "any_contact"))
 _FOUND = np.array([_LEFT, _RIGHT])  # contact counts of the feet
 _FORCE_Z = _FOUND + 3  # normal (z) component of each foot's net contact force
@@ -36,16 +44,16 @@ class Readout:
     forward pass, as with mj_step; they are bound before any call fills them.
     """
 
-    def __init__(self, b: mjbatch.Batch, morphologies: Sequence[Morphology], sim: SimConfig):
+    def __init__(self, b: mjbatch.Batch, models: Sequence[mujoco.MjModel], sim: SimConfig):
         model = b.model
-        proto = morphologies[0]
         self.b, self.sim = b, sim
-        joint_ids = [model.joint(j).id for j in proto.actuated_joints]
+        # everything is read off the models, so that a robot loaded from MJCF runs as it did
+        joint_ids = actuated_joint_ids(model)
         self.qadr = np.array([model.jnt_qposadr[j] for j in joint_ids])
         self.vadr = np.array([model.jnt_dofadr[j] for j in joint_ids])
-        self.root_id = model.body(root_body(proto)).id
+        self.root_id = ROOT_BODY_ID
         self.foot_ids = [model.geom(g).id for g in FOOT_GEOMS]
-        mass = np.array([m.total_mass for m in morphologies])
+        mass = np.array([float(m.body_mass.sum()) for m in models])
         # foot forces are observed in body weights, so that controllers see O(1) numbers
         self.weight = mass * sim.gravity if sim.gravity > 0 else mass
         self.qpos, self.qvel, self.ctrl = b.bind("qpos"), b.bind("qvel"), b.bind("ctrl")

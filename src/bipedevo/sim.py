@@ -12,20 +12,21 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
+import mujoco
 import numpy as np
 from mujoco import batch as mjbatch
 
 from bipedevo import gait
 from bipedevo.config import SimConfig
 from bipedevo.morphology import Morphology, compile_model
-from bipedevo.readout import Readout
+from bipedevo.readout import Readout, actuated_joint_ids
 from bipedevo.results import InitialState, RolloutResult, Trace, row_sum
 from bipedevo.status import Status
 
 # act(observation, controller state) -> (torque, controller state), all batch-first
 Act = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
-__all__ = ["Act", "InitialState", "RolloutResult", "Trace", "rollout"]
+__all__ = ["Act", "InitialState", "RolloutResult", "Trace", "rollout", "rollout_models"]
 
 
 class _Episode:
@@ -66,12 +67,27 @@ def rollout(
     if len({m.model for m in morphologies}) != 1:
         raise ValueError("one rollout runs one body model (A or B), not a mix")
     models = [compile_model(m, sim) for m in morphologies]
+    return rollout_models(models, initial, act, controller_state, sim, threads, trace, terminate)
+
+
+def rollout_models(
+    models: Sequence[mujoco.MjModel],
+    initial: InitialState,
+    act: Act,
+    controller_state: np.ndarray,
+    sim: SimConfig,
+    threads: int = 0,
+    trace: bool = False,
+    terminate: bool = True,
+) -> RolloutResult:
+    """rollout() on compiled models (one per robot, all of one layout), e.g. loaded from MJCF."""
+    n = len(models)
     b = mjbatch.Batch(models[0], n, threads)
-    b.set_models(models)
-    out = Readout(b, morphologies, sim)
+    b.set_models(list(models))
+    out = Readout(b, models, sim)
     support = out.place(initial)
     episode = _Episode(n)
-    limit = np.array([m.torque_limit for m in morphologies])[:, None]
+    limit = np.array([m.actuator_ctrlrange[:, 1].min() for m in models])[:, None]
     nsteps, dt = sim.control_steps, sim.control_dt
     times = dt * np.arange(1, nsteps + 1)
     contacts = np.zeros((nsteps, n, 2), bool)
@@ -160,10 +176,10 @@ def rollout(
         torque_integral=row_sum(joint_torque),
         joint_torque_integral=joint_torque,
         abs_work=abs_work,
-        mass=np.array([m.total_mass for m in morphologies]),
+        mass=out.weight / sim.gravity if sim.gravity > 0 else out.weight,
         touchdowns=events,
         step_lengths=step_lengths,
         final_qpos=out.qpos.copy(),
         trace=result_trace,
-        joints=morphologies[0].actuated_joints,
+        joints=tuple(models[0].joint(j).name for j in actuated_joint_ids(models[0])),
     )

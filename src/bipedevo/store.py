@@ -99,8 +99,11 @@ class StoreError(RuntimeError):
 
 
 def run_id(config: Config) -> str:
-    """A name for the run derived from its config alone, so that reruns match row for row."""
-    return hashlib.sha256(config_mod.dumps(config).encode()).hexdigest()[:12]
+    """A name for the run derived from what decides its results: the config less the evaluator
+    section (where and on how many workers it runs changes nothing), so reruns match row for row."""
+    content = config_mod.to_dict(config)
+    content.pop("evaluator", None)
+    return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
 
 
 def _atomic_write(path: Path, data: bytes) -> None:
@@ -288,7 +291,8 @@ def deterministic_dump(directory: str | Path) -> dict[str, list[tuple[Any, ...]]
     """Every table of a run's database, rows sorted, wall-clock columns left out.
 
     Two runs of one config and seed give equal dumps, whatever the number of
-    workers, the evaluator, or interruptions and resumes along the way.
+    workers, the evaluator, or interruptions and resumes along the way. Left
+    out too: meta's copy of the config text, which names the evaluator.
     """
     db = sqlite3.connect(Path(directory) / RunStore.DB)
     try:
@@ -296,7 +300,10 @@ def deterministic_dump(directory: str | Path) -> dict[str, list[tuple[Any, ...]]
         for (table,) in db.execute("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name"):
             cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
             keep = [c for c in cols if c not in WALL_CLOCK_COLUMNS.get(table, ())]
-            out[table] = sorted(db.execute(f"SELECT {', '.join(keep)} FROM {table}"), key=repr)
+            rows = list(db.execute(f"SELECT {', '.join(keep)} FROM {table}"))
+            if table == "meta":  # the config text also names the evaluator, which changes no result
+                rows = [r for r in rows if r[0] != "config"]
+            out[table] = sorted(rows, key=repr)
         return out
     finally:
         db.close()

@@ -1,0 +1,159 @@
+"""Take a robot out of a run: robot.xml (MJCF) and controller.json, and replay from those alone.
+
+robot.xml is the very MJCF text the run simulated (morphology.compile_model),
+so `python -m mujoco.viewer --mjcf robot.xml` shows the robot that was scored.
+controller.json holds everything else needed to re-simulate it: the
+controller's parameters by name, the initial state, the control period and
+the episode rules; docs/export.md describes the schema. replay() reads only
+these two files and reproduces the stored quantities and objectives bit for bit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from bipedevo import config as config_mod
+from bipedevo import genome, objectives
+from bipedevo.config import Config, SimConfig
+from bipedevo.controllers import make_controller
+from bipedevo.morphology import Morphology, to_mjcf
+from bipedevo.phenotype import Blueprint
+from bipedevo.results import InitialState, RolloutResult
+from bipedevo.sim import rollout_models
+from bipedevo.status import Status
+from bipedevo.store import RunStore, StoreError
+
+SCHEMA = "bipedevo.controller/1"
+
+
+def find_individual(store: RunStore, individual: str | None) -> dict[str, Any]:
+    """The individuals row of 'PHASE:GENERATION:IDX', or of the preferred solution when None."""
+    if individual is None:
+        summary = store.read_summary()
+        if summary is None:
+            raise StoreError(
+                f"{store.dir} has no summary.json yet (the run is not finished); "
+                "name an individual with --individual PHASE:GENERATION:IDX"
+            )
+        chosen = summary.get("preferred") or summary.get("phase1_best")
+        if chosen is None:
+            raise StoreError(f"{store.dir}/summary.json names no preferred solution")
+        key = (chosen["phase"], chosen["generation"], chosen["idx"])
+    else:
+        try:
+            phase, gen, idx = (int(p) for p in individual.split(":"))
+        except ValueError as exc:
+            raise StoreError(
+                f"--individual {individual!r} must be PHASE:GENERATION:IDX, e.g. 2:299:17"
+            ) from exc
+        key = (phase, gen, idx)
+    rows = store.query("SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?", key)
+    if not rows:
+        raise StoreError(f"no individual {key[0]}:{key[1]}:{key[2]} in {store.dir}/run.sqlite")
+    return {k: rows[0][k] for k in rows[0].keys()}  # noqa: SIM118 (a Row iterates values)
+
+
+def controller_document(
+    config: Config, bits: np.ndarray, row: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """controller.json's content for one chromosome."""
+    bp = Blueprint(config)
+    ph = bp.decode(bits[None, :])
+    morph = ph.morphologies[0]
+    doc: dict[str, Any] = {
+        "schema": SCHEMA,
+        "controller": bp.controller.to_json(ph.params, 0),
+        "initial_state": ph.initial.to_dict(0),
+        "controller_state": ph.controller_state[0].tolist(),
+        "body": dataclasses.asdict(morph),
+        "joints": list(morph.actuated_joints),
+        "torque_limit": morph.torque_limit,
+        "control_dt": config.sim.control_dt,
+        "timestep": config.sim.timestep,
+        "simulation": dataclasses.asdict(config.sim),
+        "observation": {
+            "order": [
+                *(f"theta_{j}" for j in morph.actuated_joints),
+                "ext1_left_foot",
+                "ext2_right_foot",
+                "root_pitch",
+            ],
+            "units": "angles in rad; foot forces: the floor's normal force on each foot / (total mass x g)",
+        },
+        "genome": genome.to_hex(bits),
+        "config": config_mod.to_dict(config),
+    }
+    if row is not None:
+        doc["source"] = {k: row[k] for k in ("run", "phase", "generation", "idx")}
+        doc["expected"] = {k: v for k, v in row.items() if k not in ("run", "genome")}
+    return doc
+
+
+def export(run_dir: str | Path, out: str | Path, individual: str | None = None) -> Path:
+    store = RunStore(run_dir)
+    config = store.load_config()
+    row = find_individual(store, individual)
+    bits = genome.from_hex(row["genome"], Blueprint(config).layout.total_bits)
+    doc = controller_document(config, bits, row)
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    morph = Morphology(**doc["body"])
+    (folder / "robot.xml").write_text(to_mjcf(morph, config.sim), encoding="utf-8")
+    (folder / "controller.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    store.close()
+    return folder
+
+
+def _quantities(result: RolloutResult, sim: SimConfig) -> dict[str, Any]:
+    values = objectives.evaluate(result)
+    cot = objectives.cost_of_transport(result.abs_work, result.mass, result.distance, sim.gravity)
+    return {
+        "status": Status(int(result.status[0])).label,
+        "reason": result.reason[0],
+        "distance": float(values["distance"][0]),
+        "efficiency": float(values["efficiency"][0]),
+        "movability": float(values["movability"][0]),
+        "torque_integral": float(result.torque_integral[0]),
+        "abs_work": float(result.abs_work[0]),
+        "cost_of_transport": float(cot[0]) if np.isfinite(cot[0]) else None,
+        "n_steps": len(result.step_lengths[0]),
+        "step_lengths": result.step_lengths[0].tolist(),
+        "n_touchdowns": len(result.touchdowns[0]),
+        "sim_time": float(result.end_time[0]),
+    }
+
+
+def replay(folder: str | Path, trace: bool = False) -> dict[str, Any]:
+    """Re-simulate an exported robot from robot.xml and controller.json alone."""
+    folder = Path(folder)
+    try:
+        doc = json.loads((folder / "controller.json").read_text("utf-8"))
+        model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
+    except (OSError, ValueError) as exc:
+        raise StoreError(f"cannot load an exported robot from {folder}: {exc}") from exc
+    if doc.get("schema") != SCHEMA:
+        raise StoreError(f"{folder}/controller.json has schema {doc.get('schema')!r}, expected {SCHEMA!r}")
+    sim = config_mod.from_dict(SimConfig, doc["simulation"], "simulation")
+    morph = Morphology(**doc["body"])
+    cfg = config_mod.from_dict(Config, doc["config"])
+    controller = make_controller(cfg.controller, morph)
+    params = controller.from_json(doc["controller"])
+    state = np.array([doc["controller_state"]], float)
+    initial = InitialState.from_dicts([doc["initial_state"]])
+
+    def act(obs: np.ndarray, st: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return controller.act(params, obs, st, sim.control_dt)
+
+    result = rollout_models(
+        [model], initial, act, state, sim, threads=1, trace=trace, terminate=sim.terminate
+    )
+    out = _quantities(result, sim)
+    if trace:
+        out["trace"] = result.trace
+    return out

@@ -1,0 +1,37 @@
+"""`bipedevo report DIR`: the paper's figures, an animation and one HTML page into DIR/report/."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from bipedevo.report import animation, figures
+from bipedevo.report.data import load
+from bipedevo.report.html import page
+
+
+def write_report(directory: str | Path, gif: bool = True) -> Path:
+    run = load(directory)
+    out = Path(directory) / "report"
+    out.mkdir(exist_ok=True)
+    images: dict[str, Path | None] = {}
+    notes: list[str] = []
+    if run.has_phase2:
+        images["pareto"] = figures.pareto(run, out / "pareto.png")
+    else:
+        notes.append(
+            "Phase 2 has not started: the Pareto figure is skipped, and the gait shown is the best "
+            "robot of phase 1 so far."
+        )
+    if run.robot is not None:
+        images["gait"] = figures.gait(run.robot, out / "gait.png")
+        images["joints"] = figures.joints(run.robot, out / "joints.png")
+        if gif:
+            images["gif"] = animation.gif(run.robot, out / "gait.gif")
+    images["morphology"] = figures.morphology(run, out / "morphology.png")
+    images["progress"] = figures.progress(run, out / "progress.png")
+    path = out / "report.html"
+    path.write_text(page(run, images, notes), encoding="utf-8")
+    return path
+
+
+__all__ = ["write_report"]

@@ -1,0 +1,211 @@
+"""The paper's figures from a run: Pareto front (Fig. 6), gait (Fig. 7, 11), joint angles
+(Fig. 8, 12), link length against performance, and the progress of both phases."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from bipedevo.report.data import Robot, RunData
+
+DPI = 110
+
+
+def _save(fig: Figure, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+def pareto(run: RunData, path: Path) -> Path:
+    """f_efficiency against f_movability at the last generation; front and preferred marked."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for i, (g, objs) in enumerate(sorted(run.phase2_history.items())):
+        ax.scatter(objs[:, 0], objs[:, 1], s=8, color="0.6", alpha=0.15 + 0.15 * i, label=f"generation {g}")
+    rows = run.final_phase2
+    eff = np.array([r["efficiency"] for r in rows])
+    mov = np.array([r["movability"] for r in rows])
+    front = np.array([r["rank"] == 0 for r in rows])
+    ax.scatter(eff[~front], mov[~front], s=14, color="tab:blue", label="final population")
+    order = np.argsort(eff[front])
+    ax.plot(eff[front][order], mov[front][order], "o-", color="tab:red", ms=5, label="Pareto front")
+    pref = (run.summary or {}).get("preferred")
+    if pref:
+        ax.scatter(
+            [pref["efficiency"]],
+            [pref["movability"]],
+            marker="*",
+            s=260,
+            color="gold",
+            edgecolor="k",
+            zorder=5,
+            label="preferred (best $f_{movability}$)",
+        )
+    ax.set_xlabel("$f_{efficiency}$ (eq. 5)")
+    ax.set_ylabel("$f_{movability}$ (eq. 6)")
+    last = max(r["generation"] for r in run.generations if r["phase"] == 2)
+    ax.set_title(f"Phase 2, generation {last}: Pareto optimal solutions")
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def _draw_stick(ax: Axes, pts: np.ndarray, color: object, lw: float = 1.6, alpha: float = 1.0) -> None:
+    left, right = pts[[0, 1, 2]], pts[[2, 3, 4]]
+    ax.plot(left[:, 0], left[:, 1], "-", color=color, lw=lw, alpha=alpha)
+    ax.plot(right[:, 0], right[:, 1], "--", color=color, lw=lw, alpha=alpha)
+    if len(pts) > 5:  # model B's upper body
+        ax.plot(pts[[2, 5], 0], pts[[2, 5], 1], "-", color=color, lw=lw + 1, alpha=alpha)
+
+
+def gait(robot: Robot, path: Path, frames: int = 14) -> Path:
+    """A stick-figure strip of the walk: postures at even time intervals, where they were."""
+    fig, ax = plt.subplots(figsize=(10, 3.2))
+    pts = robot.points
+    picks = np.unique(np.linspace(0, len(pts) - 1, frames).round().astype(int))
+    cmap = plt.get_cmap("viridis")
+    for j, k in enumerate(picks):
+        _draw_stick(ax, pts[k], cmap(j / max(1, len(picks) - 1)))
+    td = robot.result.touchdowns[0]
+    for foot, marker in ((0, "^"), (1, "v")):
+        sel = td[:, 1] == foot
+        ax.scatter(
+            td[sel, 2],
+            np.zeros(sel.sum()),
+            marker=marker,
+            s=25,
+            color="k",
+            label=("left" if foot == 0 else "right") + " touchdown",
+        )
+    ax.axhline(0, color="0.4", lw=1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("z (m)")
+    r = robot.row
+    ax.set_title(
+        f"{robot.label}: {r['n_steps']} steps, {r['distance']:.3f} m in {r['sim_time']:.2f} s "
+        f"(shank {r['shank_length']:.3f} m); solid = left leg, colour = time"
+    )
+    ax.legend(fontsize=7, loc="upper left")
+    return _save(fig, path)
+
+
+def joints(robot: Robot, path: Path) -> Path:
+    """Each joint angle over time, with each foot's floor contact beneath."""
+    tr = robot.result.trace
+    assert tr is not None
+    steps = len(robot.points)
+    t = tr.time[:steps]
+    model_joints = robot.result.joints
+    qadr = np.arange(3, 3 + len(model_joints))
+    fig, (ax, cx) = plt.subplots(2, 1, figsize=(8, 4.5), sharex=True, gridspec_kw={"height_ratios": [4, 1]})
+    for j, name in enumerate(model_joints):
+        ax.plot(t, np.degrees(tr.qpos[0, :steps, qadr[j]]), label=name)
+    ax.set_ylabel("angle (deg)")
+    ax.legend(fontsize=7, ncol=len(model_joints))
+    ax.grid(alpha=0.3)
+    ax.set_title(f"{robot.label}: joint angles")
+    contact = tr.foot_contact[0, :steps]
+    for foot, name in enumerate(("left", "right")):
+        cx.fill_between(t, foot, foot + 0.8 * contact[:, foot], step="post", color=f"C{foot + 5}")
+        cx.text(t[0], foot + 0.3, f" {name} foot", fontsize=7, va="center")
+    cx.set_yticks([])
+    cx.set_xlabel("time (s)")
+    return _save(fig, path)
+
+
+def morphology(run: RunData, path: Path) -> Path:
+    """Link length against performance over every evaluated individual; the front highlighted."""
+    ind = run.individuals
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for phase, color in ((1, "tab:blue"), (2, "tab:orange")):
+        sel = ind["phase"] == phase
+        axes[0].scatter(
+            ind["shank_length"][sel],
+            ind["distance"][sel],
+            s=3,
+            alpha=0.25,
+            color=color,
+            rasterized=True,
+            label=f"phase {phase}",
+        )
+    p2 = ind["phase"] == 2
+    axes[1].scatter(
+        ind["shank_length"][p2],
+        ind["efficiency"][p2],
+        s=3,
+        alpha=0.25,
+        color="tab:orange",
+        rasterized=True,
+        label="phase 2",
+    )
+    front = [r for r in run.final_phase2 if r["rank"] == 0]
+    if front:
+        s = [r["shank_length"] for r in front]
+        axes[0].scatter(
+            s, [r["distance"] for r in front], s=30, color="tab:red", edgecolor="k", label="final front"
+        )
+        axes[1].scatter(
+            s, [r["efficiency"] for r in front], s=30, color="tab:red", edgecolor="k", label="final front"
+        )
+    pref = (run.summary or {}).get("preferred")
+    if pref:
+        for ax, key in ((axes[0], "distance"), (axes[1], "efficiency")):
+            ax.scatter(
+                [pref["shank_length"]],
+                [pref[key]],
+                marker="*",
+                s=220,
+                color="gold",
+                edgecolor="k",
+                zorder=5,
+                label="preferred",
+            )
+    leg = run.config.body.leg_length
+    for ax, ylabel in ((axes[0], "distance $l_g$ (m)"), (axes[1], "$f_{efficiency}$")):
+        ax.set_xlabel(f"shank (lower limb) length (m); thigh = {leg} m − shank")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_title("link length and walking distance")
+    axes[1].set_title("link length and energy efficiency (phase 2)")
+    return _save(fig, path)
+
+
+def progress(run: RunData, path: Path) -> Path:
+    """Best and mean objectives per generation for both phases, and phase 2's hypervolume."""
+    g1 = [r for r in run.generations if r["phase"] == 1]
+    g2 = [r for r in run.generations if r["phase"] == 2]
+    panels = 1 + (2 if g2 else 0)
+    fig, axes = plt.subplots(1, panels, figsize=(4.2 * panels, 3.6), squeeze=False)
+    ax = axes[0, 0]
+    x = [r["generation"] for r in g1]
+    ax.plot(x, [r["best_distance"] for r in g1], label="best")
+    ax.plot(x, [r["mean_distance"] for r in g1], label="mean")
+    ax.set_title("phase 1: $f_{distance}$")
+    ax.set_xlabel("generation")
+    ax.legend(fontsize=7)
+    if g2:
+        x2 = [r["generation"] for r in g2]
+        ax = axes[0, 1]
+        for key, label in (("efficiency", "$f_{efficiency}$"), ("movability", "$f_{movability}$")):
+            (line,) = ax.plot(x2, [r[f"best_{key}"] for r in g2], label=f"best {label}")
+            ax.plot(x2, [r[f"mean_{key}"] for r in g2], "--", color=line.get_color(), label=f"mean {label}")
+        ax.set_title("phase 2: objectives")
+        ax.set_xlabel("generation")
+        ax.legend(fontsize=7)
+        ax = axes[0, 2]
+        ax.plot(x2, [r["hypervolume"] for r in g2], color="tab:green")
+        ax.set_title("phase 2: hypervolume, reference (0, 0)")
+        ax.set_xlabel("generation")
+    for a in axes[0]:
+        a.grid(alpha=0.3)
+    return _save(fig, path)

@@ -1,0 +1,151 @@
+"""report.html: one self-contained page (every image embedded, no script, no network)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+from typing import Any
+
+from bipedevo import config as config_mod
+from bipedevo.phenotype import Blueprint
+from bipedevo.report.data import RunData
+
+STYLE = """
+body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }
+h1 { font-size: 1.5em; } h2 { font-size: 1.15em; margin-top: 2em; border-bottom: 1px solid #ccc; }
+table { border-collapse: collapse; font-size: 0.85em; }
+td, th { padding: 2px 8px; border-bottom: 1px solid #eee; }
+th { text-align: left; background: #f4f4f0; } td.n { text-align: right; font-variant-numeric: tabular-nums; }
+img { max-width: 100%; border: 1px solid #ddd; } pre { background: #f7f7f3; padding: 1em; font-size: 0.8em; }
+.note { color: #855; font-style: italic; }
+"""
+
+
+def _embed(path: Path) -> str:
+    mime = "image/gif" if path.suffix == ".gif" else "image/png"
+    data = base64.b64encode(path.read_bytes()).decode()
+    return f'<img src="data:{mime};base64,{data}" alt="{html.escape(path.stem)}">'
+
+
+def _num(v: Any, digits: int = 4) -> str:
+    if v is None:
+        return "–"
+    if isinstance(v, float):
+        return f"{v:.{digits}f}"
+    return html.escape(str(v))
+
+
+def _front_table(run: RunData) -> str:
+    front = (run.summary or {}).get("front") or []
+    if not front:
+        return '<p class="note">No phase-2 front yet.</p>'
+    head = (
+        "phase:gen:idx",
+        "shank (m)",
+        "thigh (m)",
+        "f_efficiency",
+        "f_movability",
+        "steps",
+        "distance (m)",
+        "cost of transport",
+        "status",
+    )
+    rows = []
+    pref = (run.summary or {}).get("preferred") or {}
+    for m in front:
+        cot = m.get("cost_of_transport")  # None: the robot went nowhere
+        mark = " ★" if m["genome"] == pref.get("genome") else ""
+        cells = [
+            f"{m['phase']}:{m['generation']}:{m['idx']}{mark}",
+            _num(m["shank_length"]),
+            _num(m["thigh_length"]),
+            _num(m["efficiency"]),
+            _num(m["movability"]),
+            _num(m["n_steps"]),
+            _num(m["distance"]),
+            _num(cot),
+            html.escape(m["status"]),
+        ]
+        rows.append("<tr>" + "".join(f'<td class="n">{c}</td>' for c in cells) + "</tr>")
+    return (
+        "<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>" + "".join(rows) + "</table>"
+        "<p>★ the preferred solution: the front's best f_movability (paper Sec. III).</p>"
+    )
+
+
+def _layout_table(run: RunData) -> str:
+    layout = Blueprint(run.config).layout.describe()
+    rows = "".join(
+        "<tr>"
+        + f"<td>{html.escape(f['name'])}</td>"
+        + "".join(f"<td class='n'>{v}</td>" for v in (f["count"], f["bits"], f["total_bits"]))
+        + f"<td class='n'>{f['low']:.4g}</td><td class='n'>{f['high']:.4g}</td>"
+        + f"<td>{html.escape(f['doc'])}</td></tr>"
+        for f in layout["fields"]
+    )
+    head = "".join(f"<th>{h}</th>" for h in ("field", "count", "bits", "total", "low", "high", "meaning"))
+    return (
+        f"<p>{layout['total_bits']} bits, {layout['encoding']} code.</p><table><tr>{head}</tr>{rows}</table>"
+    )
+
+
+def page(run: RunData, images: dict[str, Path | None], notes: list[str]) -> str:
+    cfg = run.config
+    s = run.summary or {}
+    title = f"bipedevo run {html.escape(run.directory.name)}"
+    parts = [
+        f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{title}</title>"
+        f"<style>{STYLE}</style></head><body><h1>{title}</h1>"
+    ]
+    parts.append(
+        f"<p>Body model {cfg.body.model}, {cfg.controller.kind} controller, seed {cfg.seed}; "
+        f"phase 1: {cfg.phase1.population} × {cfg.phase1.generations} generations, phase 2: "
+        f"{cfg.phase2.population} × {cfg.phase2.generations}. Evaluations so far: "
+        f"{s.get('evaluations', sum(1 for _ in ()) or _evaluations(run))}.</p>"
+    )
+    for note in notes:
+        parts.append(f'<p class="note">{html.escape(note)}</p>')
+    sections = [
+        ("Pareto front (paper Fig. 6)", "pareto"),
+        ("Gait (paper Fig. 7, 11)", "gait"),
+        ("Animation", "gif"),
+        ("Joint angles (paper Fig. 8, 12)", "joints"),
+        ("Link length and performance", "morphology"),
+        ("Progress of both phases", "progress"),
+    ]
+    for heading, key in sections:
+        path = images.get(key)
+        if path is not None:
+            parts.append(f"<h2>{heading}</h2>{_embed(path)}")
+    parts.append(f"<h2>Final front</h2>{_front_table(run)}")
+    if s.get("phase1_best"):
+        b = s["phase1_best"]
+        parts.append(
+            f"<h2>Best of phase 1</h2><p>distance {b['distance']:.4f} m, {b['n_steps']} steps, shank "
+            f"{b['shank_length']:.4f} m, status {html.escape(b['status'])}.</p>"
+        )
+    parts.append(f"<h2>Chromosome layout</h2>{_layout_table(run)}")
+    parts.append(f"<h2>Configuration</h2><pre>{html.escape(config_mod.dumps(cfg))}</pre>")
+    parts.append(f"<h2>summary.json</h2><pre>{html.escape(json.dumps(_short(s), indent=1))}</pre>")
+    parts.append("</body></html>")
+    return "\n".join(parts)
+
+
+def _evaluations(run: RunData) -> int:
+    return int(max((g["evaluations"] for g in run.generations), default=0))
+
+
+def _short(summary: dict[str, Any]) -> dict[str, Any]:
+    """summary.json without the long genomes, for reading."""
+
+    def strip(m: dict[str, Any] | None) -> dict[str, Any] | None:
+        return None if m is None else {k: v for k, v in m.items() if k not in ("genome", "step_lengths")}
+
+    return {
+        "preferred": strip(summary.get("preferred")),
+        "phase1_best": strip(summary.get("phase1_best")),
+        "front_size": len(summary.get("front") or []),
+        "evaluations": summary.get("evaluations"),
+    }

@@ -1,0 +1,109 @@
+from __future__ import annotations
+
+import base64
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from bipedevo.report import write_report
+from bipedevo.runner import run
+from tests.helpers import tiny
+
+PNGS = ("pareto.png", "gait.png", "joints.png", "morphology.png", "progress.png")
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("run") / "r"
+    cfg = tiny(
+        phase1={"population": 16, "generations": 6},
+        phase2={"population": 16, "generations": 4},
+        sim={"episode_seconds": 2.0},
+    )
+    run(cfg, out)
+    write_report(out)
+    return out
+
+
+def _not_blank(path: Path) -> None:
+    img = np.asarray(Image.open(path).convert("L"), float)
+    assert img.shape[0] > 100 and img.shape[1] > 100
+    assert img.std() > 5  # not a blank canvas
+    assert (img < 128).mean() > 0.002  # some ink
+
+
+def test_every_figure_is_written_and_not_blank(finished: Path) -> None:
+    for name in PNGS:
+        _not_blank(finished / "report" / name)
+
+
+def test_the_animation_has_a_frame_every_40_ms(tmp_path: Path) -> None:
+    from bipedevo.config import SimConfig
+    from bipedevo.morphology import Morphology
+    from bipedevo.report import animation
+    from bipedevo.report.data import Robot, stick_points
+    from bipedevo.results import InitialState
+    from bipedevo.sim import rollout
+
+    cfg = tiny(sim={"episode_seconds": 2.0})
+    morph = Morphology("A", 0.14)
+    result = rollout(
+        [morph],
+        InitialState.standing(1, 3),
+        lambda o, s: (np.zeros((1, 3)), s),
+        np.zeros((1, 0)),
+        cfg.sim,
+        trace=True,
+    )
+    assert result.end_time[0] == 2.0  # it stands the whole episode
+    points, names = stick_points(morph, cfg, result.trace.qpos[0])
+    robot = Robot("standing", {}, morph, result, points, names, SimConfig().control_dt)
+    gif = Image.open(animation.gif(robot, tmp_path / "g.gif"))
+    assert gif.n_frames == 50  # 2 s at 25 frames per second
+    gif.seek(25)
+    frame = np.asarray(gif.convert("L"), float)
+    assert frame.std() > 5  # the robot and the floor are drawn
+
+
+def test_the_report_animation_follows_the_robot_s_episode(finished: Path) -> None:
+    from bipedevo.report.data import load
+
+    robot = load(finished).robot
+    assert robot is not None
+    gif = Image.open(finished / "report" / "gait.gif")
+    expected = len(range(0, len(robot.points), max(1, round(1 / (25 * robot.result_dt)))))
+    assert gif.n_frames == expected  # one frame per 40 ms of the episode, however short
+
+
+def test_report_html_embeds_everything(finished: Path) -> None:
+    html = (finished / "report" / "report.html").read_text()
+    sources = re.findall(r'src="([^"]+)"', html)
+    assert len(sources) == 6  # five figures and the animation
+    for src in sources:
+        assert src.startswith(("data:image/png;base64,", "data:image/gif;base64,"))
+        base64.b64decode(src.split(",", 1)[1], validate=True)
+    assert not re.search(r'(href|src)="(https?:|//|file:)', html)
+    assert "<script" not in html
+    assert "Final front" in html and "Chromosome layout" in html and "[phase1]" in html
+
+
+def test_a_run_still_in_phase1_gets_a_report_without_the_phase2_figures(tmp_path: Path) -> None:
+    from bipedevo.evaluators import LocalEvaluator
+    from bipedevo.evolution import Evolution
+    from bipedevo.store import RunStore
+
+    cfg = tiny()
+    store = RunStore(tmp_path / "r")
+    store.create(cfg)
+    evo = Evolution(cfg, LocalEvaluator(cfg), store)
+    evo.step(evo.start())
+    store.close()
+    path = write_report(tmp_path / "r")
+    report = tmp_path / "r" / "report"
+    assert not (report / "pareto.png").exists()
+    for name in ("gait.png", "joints.png", "morphology.png", "progress.png", "gait.gif"):
+        assert (report / name).exists()
+    assert "Phase 2 has not started" in path.read_text()

@@ -1,0 +1,111 @@
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from bipedevo.cli import main
+from bipedevo.export import export, replay
+from bipedevo.runner import run
+from bipedevo.store import RunStore, StoreError
+from tests.helpers import tiny
+
+COMPARED = (
+    "status",
+    "reason",
+    "distance",
+    "efficiency",
+    "movability",
+    "torque_integral",
+    "abs_work",
+    "cost_of_transport",
+    "n_steps",
+    "n_touchdowns",
+    "sim_time",
+)
+
+
+@pytest.fixture(scope="module", params=["network", "oscillator"])
+def finished(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp(request.param) / "r"
+    if request.param == "network":
+        cfg = tiny(sim={"episode_seconds": 2.0})
+    else:
+        cfg = tiny(
+            body={"model": "B", "torque_limit": 2.0},
+            controller={"kind": "oscillator"},
+            sim={"episode_seconds": 2.0},
+        )
+    run(cfg, out)
+    return out
+
+
+def _check(folder: Path, expected: dict) -> None:
+    got = replay(folder)
+    for key in COMPARED:
+        assert got[key] == expected[key], key  # bit for bit
+    assert got["step_lengths"] == json.loads(expected["step_lengths"])
+
+
+def test_export_then_replay_reproduces_the_preferred_solution(finished: Path, tmp_path: Path) -> None:
+    folder = export(finished, tmp_path / "pref")
+    summary = RunStore(finished).read_summary()
+    row = RunStore(finished).query(
+        "SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?",
+        (summary["preferred"]["phase"], summary["preferred"]["generation"], summary["preferred"]["idx"]),
+    )[0]
+    _check(folder, dict(row))
+
+
+def test_export_then_replay_reproduces_a_random_individual(finished: Path, tmp_path: Path) -> None:
+    store = RunStore(finished)
+    rows = store.query("SELECT * FROM individuals ORDER BY phase, generation, idx")
+    # the longest-lived of a random handful, so that the replay has something to reproduce
+    picks = [rows[i] for i in np.random.default_rng(5).choice(len(rows), 8, replace=False)]
+    row = max(picks, key=lambda r: r["sim_time"])
+    folder = tmp_path / "one"
+    assert (
+        main(
+            [
+                "export",
+                str(finished),
+                "--individual",
+                f"{row['phase']}:{row['generation']}:{row['idx']}",
+                "--out",
+                str(folder),
+            ]
+        )
+        == 0
+    )
+    _check(folder, dict(row))
+
+
+def test_the_exported_mjcf_compiles_unchanged(finished: Path, tmp_path: Path) -> None:
+    folder = export(finished, tmp_path / "x")
+    model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
+    doc = json.loads((folder / "controller.json").read_text())
+    assert model.nu == len(doc["joints"])
+    assert [model.actuator(i).name for i in range(model.nu)] == doc["joints"]
+    assert model.opt.timestep == doc["timestep"]
+    assert doc["schema"] == "bipedevo.controller/1"
+    assert doc["controller"]["kind"] in ("network", "oscillator")
+
+
+def test_replay_json_cli(finished: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    folder = export(finished, tmp_path / "c")
+    capsys.readouterr()
+    assert main(["replay", str(folder), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(COMPARED) <= set(out)
+
+
+def test_bad_exports_are_clear_errors(finished: Path, tmp_path: Path) -> None:
+    with pytest.raises(StoreError, match="PHASE:GENERATION:IDX"):
+        export(finished, tmp_path / "e", individual="nope")
+    with pytest.raises(StoreError, match="no individual"):
+        export(finished, tmp_path / "e", individual="1:999:0")
+    with pytest.raises(StoreError, match="cannot load"):
+        replay(tmp_path / "missing")
