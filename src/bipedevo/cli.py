@@ -173,6 +173,18 @@ def cmd_replay(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_summary(args: argparse.Namespace) -> int:
+    from bipedevo.analysis import summarize_run
+
+    result = summarize_run(args.dir)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        for key, value in result.items():
+            print(f"{key:>24}: {value}")
+    return 0
+
+
 def _config_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("config", nargs="?", help="a TOML config file (laid over --preset if both are given)")
     p.add_argument("--preset", choices=PRESETS, help="a built-in config")
@@ -234,6 +246,11 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("dir")
     p.add_argument("--no-gif", action="store_true", help="skip the animation")
     p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("summary", help="a finished run's figures, set against the paper's claims")
+    p.add_argument("dir")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_summary)
 
     p = sub.add_parser("export", help="write a robot as MJCF plus its controller as JSON")
     p.add_argument("dir")
