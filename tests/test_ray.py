@@ -59,11 +59,12 @@ def _generations(db: Path) -> int:
 
 
 class _Killer(threading.Thread):
-    """Kills the first Ray worker it finds running a chunk, once, after `after` generations."""
+    """Kills Ray workers running a chunk once `after` generations are done: the first it finds,
+    or (repeat) every one it finds until stopped."""
 
-    def __init__(self, db: Path, after: int = 2) -> None:
+    def __init__(self, db: Path, after: int = 2, repeat: bool = False) -> None:
         super().__init__(daemon=True)
-        self.db, self.after = db, after
+        self.db, self.after, self.repeat = db, after, repeat
         self.killed = 0
         self.stop = False
 
@@ -72,7 +73,7 @@ class _Killer(threading.Thread):
 
         while not self.stop and _generations(self.db) < self.after:
             time.sleep(0.002)
-        while not self.stop and not self.killed:
+        while not self.stop and (self.repeat or not self.killed):
             for proc in psutil.process_iter(["pid", "cmdline"]):
                 cmd = " ".join(proc.info["cmdline"] or [])
                 if "_chunk_task" in cmd:
@@ -102,7 +103,8 @@ def test_a_chunk_that_keeps_failing_stops_the_run_resumably(ray_local, tmp_path:
     from bipedevo.ray_evaluator import EvaluationError
 
     cfg = _cfg(max_retries=0)
-    killer = _Killer(tmp_path / "ray" / "run.sqlite")
+    # a process title can lag behind a finished task: keep killing until a chunk in flight dies
+    killer = _Killer(tmp_path / "ray" / "run.sqlite", repeat=True)
     killer.start()
     with pytest.raises(EvaluationError, match="resume"):
         run(cfg, tmp_path / "ray")

@@ -15,7 +15,17 @@ import numpy as np
 from bipedevo.phenotype import Blueprint
 from bipedevo.store import RunStore
 
-WALKING_STEPS = 4  # "walks": at least four alternating steps (left, right, left, right)
+# "steps": at least four alternating steps (left, right, left, right) before the episode ends;
+# "walks": that, for at least a second, and at least 10 cm of forward progress
+WALKING_STEPS, WALKING_SECONDS, WALKING_DISTANCE = 4, 1.0, 0.1
+
+
+def _walks(row: Any) -> bool:
+    return bool(
+        row["n_steps"] >= WALKING_STEPS
+        and row["sim_time"] >= WALKING_SECONDS
+        and row["distance"] >= WALKING_DISTANCE
+    )
 
 
 def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:
@@ -56,7 +66,9 @@ def summarize_run(directory: str | Path) -> dict[str, Any]:
             )
         }
         p1 = store.query("SELECT n_steps, distance, sim_time FROM individuals WHERE phase = 1")
-        out["phase1_walkers"] = sum(r["n_steps"] >= WALKING_STEPS for r in p1)
+        out["phase1_stepping"] = sum(r["n_steps"] >= WALKING_STEPS for r in p1)
+        out["phase1_walkers"] = sum(_walks(r) for r in p1)
+        out["phase1_best_walker_distance"] = max((r["distance"] for r in p1 if _walks(r)), default=None)
         out["phase1_evaluated"] = len(p1)
         out["phase1_full_episode"] = sum(r["sim_time"] >= config.sim.episode_seconds - 1e-9 for r in p1)
     pref = summary.get("preferred")
@@ -81,24 +93,33 @@ def summarize_run(directory: str | Path) -> dict[str, Any]:
         out["preferred"]["speed"] = pref["distance"] / pref["sim_time"] if pref["sim_time"] > 0 else None
     front = summary.get("front") or []
     if front:
-        walkers = [m for m in front if m["n_steps"] >= WALKING_STEPS]
+        stepping = [m for m in front if m["n_steps"] >= WALKING_STEPS]
+        walkers = [m for m in front if _walks(m)]
         out["front"] = {
             "size": len(front),
+            "stepping": len(stepping),
             "walkers": len(walkers),
+            "max_efficiency_of_stepping": max((m["efficiency"] for m in stepping), default=None),
             "max_efficiency_of_walkers": max((m["efficiency"] for m in walkers), default=None),
-            "min_efficiency_of_non_walkers": min(
+            "min_efficiency_of_non_stepping": min(
                 (m["efficiency"] for m in front if m["n_steps"] < WALKING_STEPS), default=None
             ),
-            "shank_lengths": [m["shank_length"] for m in front],
+            "shank_length_range": [
+                min(m["shank_length"] for m in front),
+                max(m["shank_length"] for m in front),
+            ],
         }
-    rows = store.query("SELECT shank_length, distance, efficiency, n_steps FROM individuals WHERE phase = 2")
-    walking = [r for r in rows if r["n_steps"] >= WALKING_STEPS]
-    if walking:
-        s = np.array([r["shank_length"] for r in walking])
-        out["phase2_walkers"] = {
-            "count": len(walking),
-            "spearman_shank_distance": _spearman(s, np.array([r["distance"] for r in walking])),
-            "spearman_shank_efficiency": _spearman(s, np.array([r["efficiency"] for r in walking])),
+    rows = store.query(
+        "SELECT shank_length, distance, efficiency, n_steps, sim_time FROM individuals WHERE phase = 2"
+    )
+    stepping_rows = [r for r in rows if r["n_steps"] >= WALKING_STEPS]
+    if stepping_rows:
+        s = np.array([r["shank_length"] for r in stepping_rows])
+        out["phase2_stepping"] = {
+            "count": len(stepping_rows),
+            "walkers": sum(_walks(r) for r in stepping_rows),
+            "spearman_shank_distance": _spearman(s, np.array([r["distance"] for r in stepping_rows])),
+            "spearman_shank_efficiency": _spearman(s, np.array([r["efficiency"] for r in stepping_rows])),
             "shank_quartiles": np.percentile(s, [25, 50, 75]).tolist(),
         }
     store.close()

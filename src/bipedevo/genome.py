@@ -38,10 +38,6 @@ class GenomeField:
     def total_bits(self) -> int:
         return self.bits * self.size
 
-    @property
-    def resolution(self) -> float:
-        return float((self.high - self.low) / (2**self.bits - 1))
-
 
 class GenomeLayout:
     """An ordered list of fields; the chromosome is their bits, end to end."""

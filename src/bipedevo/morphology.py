@@ -74,11 +74,6 @@ class Morphology:
         return np.ones(4)
 
     @property
-    def joint_ranges(self) -> np.ndarray:
-        knee, hip = (0.0, math.pi / 2), (-math.pi / 2, math.pi / 2)
-        return np.array([knee if "knee" in j else hip for j in self.actuated_joints])
-
-    @property
     def total_mass(self) -> float:
         legs = 2 * self.leg_length * self.link_density
         return legs + (self.upper_body_mass if self.model == "B" else 0.0)
@@ -272,7 +267,3 @@ def compile_model(morph: Morphology, sim: SimConfig) -> mujoco.MjModel:
     exported robot.xml the very robot that was simulated, bit for bit.
     """
     return mujoco.MjModel.from_xml_string(to_mjcf(morph, sim))
-
-
-def root_body(morph: Morphology) -> str:
-    return "left_thigh" if morph.model == "A" else "upper_body"

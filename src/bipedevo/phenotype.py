@@ -31,10 +31,6 @@ class Phenotypes:
     controller_state: np.ndarray
     genes: dict[str, np.ndarray]
 
-    @property
-    def shank_length(self) -> np.ndarray:
-        return self.genes["shank_length"]
-
 
 def _initial_angle_range(joint: str) -> tuple[float, float]:
     # half of each joint's range: a start near the middle of a joint's travel

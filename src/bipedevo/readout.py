@@ -90,9 +90,6 @@ class Readout:
         then the root link's pitch (rad), which only the oscillator of model B reads (trunk angle)."""
         return np.concatenate([self.qpos[:, self.qadr], foot_force, self.qpos[:, 2:3]], axis=1)
 
-    def joint_angles(self) -> np.ndarray:
-        return self.qpos[:, self.qadr]
-
     def joint_rates(self) -> np.ndarray:
         return self.qvel[:, self.vadr]
 

@@ -4,14 +4,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from bipedevo.status import Status
-
-if TYPE_CHECKING:
-    from bipedevo.readout import Readout
 
 
 def row_sum(a: np.ndarray) -> np.ndarray:
@@ -79,45 +76,6 @@ class Trace:
     foot_force: np.ndarray  # (n, steps, 2) in body weights
     com_x: np.ndarray  # (n, steps)
 
-    def take(self, i: int, end_time: float) -> Trace:
-        """Robot i's trace up to the end of its episode."""
-        keep = self.time <= end_time + 1e-12
-        return Trace(
-            self.time[keep],
-            self.qpos[i : i + 1, keep],
-            self.torque[i : i + 1, keep],
-            self.foot_contact[i : i + 1, keep],
-            self.foot_force[i : i + 1, keep],
-            self.com_x[i : i + 1, keep],
-        )
-
-
-class TraceRecorder:
-    def __init__(self) -> None:
-        self.times: list[float] = []
-        self.rows: dict[str, list[np.ndarray]] = {
-            k: [] for k in ("qpos", "torque", "contact", "force", "com")
-        }
-
-    def record(self, t: float, out: Readout, torque: np.ndarray, contact: np.ndarray) -> None:
-        self.times.append(t)
-        self.rows["qpos"].append(out.qpos.copy())
-        self.rows["torque"].append(torque.copy())
-        self.rows["contact"].append(contact.copy())
-        self.rows["force"].append(out.foot_force())
-        self.rows["com"].append(out.com_x().copy())
-
-    def finish(self) -> Trace:
-        r = self.rows
-        return Trace(
-            time=np.array(self.times),
-            qpos=np.stack(r["qpos"], axis=1),
-            torque=np.stack(r["torque"], axis=1),
-            foot_contact=np.stack(r["contact"], axis=1),
-            foot_force=np.stack(r["force"], axis=1),
-            com_x=np.stack(r["com"], axis=1),
-        )
-
 
 @dataclass
 class RolloutResult:
@@ -142,10 +100,6 @@ class RolloutResult:
     def distance(self) -> np.ndarray:
         """l_g of eq. 4: how far the centre of mass moved along the floor, m."""
         return np.abs(self.com_end - self.com_start)
-
-    @property
-    def n(self) -> int:
-        return len(self.status)
 
     def row(self, i: int) -> dict[str, Any]:
         """Robot i's quantities as plain values (JSON-ready)."""

@@ -20,7 +20,3 @@ class Status(IntEnum):
     def failed(self) -> bool:
         """A numerical failure: its objectives are not measurements of a gait."""
         return self is Status.UNSTABLE
-
-    @classmethod
-    def from_label(cls, label: str) -> Status:
-        return cls[label.upper()]
