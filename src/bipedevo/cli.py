@@ -148,7 +148,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
 def cmd_report(args: argparse.Namespace) -> int:
     from bipedevo.report import write_report
 
-    path = write_report(args.dir, gif=not args.no_gif)
+    path = write_report(args.dir, gif=not args.no_gif, individual=args.robot, out=args.out)
     print(f"report: {path}")
     return 0
 
@@ -245,6 +245,12 @@ def parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="figures, animation and an HTML page into DIR/report/")
     p.add_argument("dir")
     p.add_argument("--no-gif", action="store_true", help="skip the animation")
+    p.add_argument(
+        "--robot",
+        metavar="PHASE:GENERATION:IDX",
+        help="show this individual's gait instead of the preferred solution's",
+    )
+    p.add_argument("--out", help="write into this folder instead of DIR/report/")
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("summary", help="a finished run's figures, set against the paper's claims")

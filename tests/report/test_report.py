@@ -107,3 +107,15 @@ def test_a_run_still_in_phase1_gets_a_report_without_the_phase2_figures(tmp_path
     for name in ("gait.png", "joints.png", "morphology.png", "progress.png", "gait.gif"):
         assert (report / name).exists()
     assert "Phase 2 has not started" in path.read_text()
+
+
+def test_the_report_can_show_any_individual(finished: Path, tmp_path: Path) -> None:
+    from bipedevo.store import RunStore
+
+    row = RunStore(finished).query(
+        "SELECT phase, generation, idx FROM individuals ORDER BY sim_time DESC LIMIT 1"
+    )[0]
+    name = f"{row['phase']}:{row['generation']}:{row['idx']}"
+    path = write_report(finished, gif=False, individual=name, out=tmp_path / "other")
+    assert f"robot {name}" in path.read_text()
+    assert (tmp_path / "other" / "gait.png").exists() and not (tmp_path / "other" / "gait.gif").exists()

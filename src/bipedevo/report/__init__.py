@@ -9,10 +9,14 @@ from bipedevo.report.data import load
 from bipedevo.report.html import page
 
 
-def write_report(directory: str | Path, gif: bool = True) -> Path:
-    run = load(directory)
-    out = Path(directory) / "report"
-    out.mkdir(exist_ok=True)
+def write_report(
+    directory: str | Path, gif: bool = True, individual: str | None = None, out: str | Path | None = None
+) -> Path:
+    """Figures and report.html into out (default DIR/report/); the robot shown is the preferred
+    solution unless individual ('PHASE:GENERATION:IDX') names another."""
+    run = load(directory, individual)
+    out = Path(out) if out is not None else Path(directory) / "report"
+    out.mkdir(parents=True, exist_ok=True)
     images: dict[str, Path | None] = {}
     notes: list[str] = []
     if run.has_phase2:

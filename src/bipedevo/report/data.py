@@ -78,7 +78,8 @@ def _rows(store: RunStore, sql: str, params: tuple[Any, ...] = ()) -> list[dict[
     return [{k: r[k] for k in r.keys()} for r in store.query(sql, params)]  # noqa: SIM118
 
 
-def load(directory: str | Path) -> RunData:
+def load(directory: str | Path, individual: str | None = None) -> RunData:
+    """The run's data; the robot shown is the preferred solution, or individual 'PHASE:GEN:IDX'."""
     store = RunStore(directory)
     config = store.load_config()
     summary = store.read_summary()
@@ -98,15 +99,24 @@ def load(directory: str | Path) -> RunData:
         for g in sorted({0, last2 // 4, last2 // 2, (3 * last2) // 4} - {last2}):
             rows = _rows(store, join, (g,))
             history[g] = np.array([[r["efficiency"], r["movability"]] for r in rows])
-    robot = _robot(store, config, summary)
+    robot = _robot(store, config, summary, individual)
     store.close()
     return RunData(Path(directory), config, summary, generations, individuals, final_phase2, history, robot)
 
 
-def _robot(store: RunStore, config: Config, summary: dict[str, Any] | None) -> Robot | None:
-    """The preferred solution; in a run without phase 2 yet, the best robot of phase 1 so far."""
+def _robot(
+    store: RunStore, config: Config, summary: dict[str, Any] | None, individual: str | None = None
+) -> Robot | None:
+    """The preferred solution (or the named individual); in a run without phase 2 yet, the best
+    robot of phase 1 so far."""
     label = "preferred solution"
     row = (summary or {}).get("preferred")
+    if individual is not None:
+        from bipedevo.export import find_individual
+
+        row = find_individual(store, individual)
+        row["step_lengths"] = json.loads(row["step_lengths"])
+        label = f"robot {individual}"
     if row is None:
         label = "best robot of phase 1"
         best = _rows(

@@ -107,6 +107,12 @@ def page(run: RunData, images: dict[str, Path | None], notes: list[str]) -> str:
     )
     for note in notes:
         parts.append(f'<p class="note">{html.escape(note)}</p>')
+    if run.robot is not None:
+        r = run.robot.row
+        parts.append(
+            f"<p>Gait, joint angles and animation: the {html.escape(run.robot.label)} "
+            f"(individual {r.get('phase')}:{r.get('generation')}:{r.get('idx')}).</p>"
+        )
     sections = [
         ("Pareto front (paper Fig. 6)", "pareto"),
         ("Gait (paper Fig. 7, 11)", "gait"),
