@@ -83,9 +83,9 @@ class SimConfig:
     # both feet must stay off the ground this long before the robot counts as airborne:
     # contacts chatter for a few milliseconds at every impact
     flight_tolerance: float = field(default=0.01, metadata=_range(0.0, 1.0))
-    # a foot must have been off the floor this long for its landing to be a touchdown
-    # (shorter: a bounce of the same contact)
-    min_swing_time: float = field(default=0.03, metadata=_range(0.0, 10.0))
+    # a foot must have been off the floor this long for its landing to be a touchdown: a
+    # shorter lift is a bounce or a tap, not a swing (a 0.28 m leg swings in ~0.3-0.5 s)
+    min_swing_time: float = field(default=0.1, metadata=_range(0.0, 10.0))
     # false runs every robot for the whole episode whatever it does (benchmarks, studies of
     # failures); the paper terminates on a fall or when both feet leave the floor
     terminate: bool = True
