@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sqlite3
+from pathlib import Path
 from typing import Any
 
 from bipedevo import config
@@ -16,3 +18,15 @@ def tiny(**overrides: Any) -> Config:
         "phase2": {"population": 12, "generations": 3, "seeds_from_phase1": 4},
     }
     return config.load(preset="quick", overrides=config.merge(base, overrides))
+
+
+def generations_written(db: Path) -> int:
+    """How many generations a (possibly running) run has written; 0 before its database exists."""
+    try:
+        con = sqlite3.connect(db, timeout=0.1)
+        try:
+            return int(con.execute("SELECT COUNT(*) FROM generations").fetchone()[0])
+        finally:
+            con.close()
+    except sqlite3.Error:
+        return 0

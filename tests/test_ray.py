@@ -13,7 +13,7 @@ from bipedevo import config
 from bipedevo.cli import main
 from bipedevo.runner import resume, run
 from bipedevo.store import deterministic_dump
-from tests.helpers import tiny
+from tests.helpers import generations_written, tiny
 
 pytestmark = pytest.mark.ray
 
@@ -45,19 +45,6 @@ def test_ray_run_is_identical_to_a_local_run(ray_local, tmp_path: Path) -> None:
     ).read_text()
 
 
-def _generations(db: Path) -> int:
-    import sqlite3
-
-    try:
-        con = sqlite3.connect(db, timeout=0.1)
-        try:
-            return int(con.execute("SELECT COUNT(*) FROM generations").fetchone()[0])
-        finally:
-            con.close()
-    except sqlite3.Error:
-        return 0
-
-
 class _Killer(threading.Thread):
     """Kills Ray workers running a chunk once `after` generations are done: the first it finds,
     or (repeat) every one it finds until stopped."""
@@ -71,7 +58,7 @@ class _Killer(threading.Thread):
     def run(self) -> None:
         import psutil
 
-        while not self.stop and _generations(self.db) < self.after:
+        while not self.stop and generations_written(self.db) < self.after:
             time.sleep(0.002)
         while not self.stop and (self.repeat or not self.killed):
             for proc in psutil.process_iter(["pid", "cmdline"]):

@@ -17,7 +17,7 @@ from bipedevo.evaluators import LocalEvaluator
 from bipedevo.evolution import Evolution
 from bipedevo.runner import resume, run
 from bipedevo.store import RunStore, StoreError, deterministic_dump
-from tests.helpers import tiny
+from tests.helpers import generations_written, tiny
 
 
 def _files(directory: Path) -> dict[str, bytes]:
@@ -123,17 +123,6 @@ def test_a_checkpoint_with_flipped_bytes_fails_its_checksum(tmp_path: Path) -> N
         store.load_checkpoint()
 
 
-def _generations(db: Path) -> int:
-    try:
-        con = sqlite3.connect(db, timeout=0.1)
-        try:
-            return int(con.execute("SELECT COUNT(*) FROM generations").fetchone()[0])
-        finally:
-            con.close()
-    except sqlite3.Error:
-        return 0
-
-
 @pytest.mark.parametrize("kill_after", [2, 7])
 def test_kill_a_real_run_and_resume_it_to_the_uninterrupted_result(tmp_path: Path, kill_after: int) -> None:
     overrides = [
@@ -170,7 +159,9 @@ def test_kill_a_real_run_and_resume_it_to_the_uninterrupted_result(tmp_path: Pat
     )
     deadline = time.monotonic() + 120
     while (
-        _generations(cut / "run.sqlite") < kill_after and proc.poll() is None and time.monotonic() < deadline
+        generations_written(cut / "run.sqlite") < kill_after
+        and proc.poll() is None
+        and time.monotonic() < deadline
     ):
         time.sleep(0.005)
     proc.send_signal(signal.SIGKILL)

@@ -53,7 +53,7 @@ def pareto(run: RunData, path: Path) -> Path:
     ax.set_ylabel("$f_{movability}$ (eq. 6)")
     last = max(r["generation"] for r in run.generations if r["phase"] == 2)
     ax.set_title(f"Phase 2, generation {last}: Pareto optimal solutions")
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=7, loc="upper right")
     ax.grid(alpha=0.3)
     return _save(fig, path)
 
