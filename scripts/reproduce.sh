@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate every number and figure of docs/results.md (about 1.5 hours on 2 cores).
+# Regenerate every number and figure of docs/results.md (about 25 minutes on a quiet 2-core machine).
 #   bash scripts/reproduce.sh [RUNS_DIR]
 set -euo pipefail
 runs=${1:-runs}
