@@ -38,3 +38,21 @@ def test_config_errors_name_the_key_and_the_allowed_values(
 def test_oscillator_on_model_a_is_refused_clearly(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["info", "--preset", "quick", "--set", "controller.kind=oscillator"]) == 2
     assert "model B" in capsys.readouterr().err
+
+
+def test_the_outcome_says_how_each_robot_s_episode_ended(capsys: pytest.CaptureFixture[str]) -> None:
+    from pathlib import Path
+
+    from bipedevo.cli import _print_outcome
+
+    member = {"distance": 0.07, "n_steps": 2, "shank_length": 0.105, "efficiency": 9.93, "movability": 0.17}
+    summary = {
+        "phase1_best": {**member, "status": "fell", "sim_time": 0.7},
+        "preferred": {**member, "status": "time_limit", "sim_time": 5.0},
+        "front": [member],
+    }
+    _print_outcome(Path("r"), summary, quiet=False)
+    out = capsys.readouterr().out.splitlines()
+    assert out[1].endswith("(fell at 0.70 s)")
+    assert out[2].endswith("(ran the whole 5.00 s)")
+    assert out[3].startswith("final front: 1 distinct robots")

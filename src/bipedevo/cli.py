@@ -80,6 +80,13 @@ def cmd_resume(args: argparse.Namespace) -> int:
     return 0
 
 
+def _ending(member: dict[str, Any]) -> str:
+    """How a robot's episode ended, e.g. 'fell at 0.70 s': a preferred robot that falls at once
+    is what phase 2 makes of a phase 1 that found no walker, and the user should see it."""
+    how = {"time_limit": "ran the whole", "fell": "fell at", "airborne": "left the floor at"}
+    return f"{how.get(member['status'], member['status'] + ' at')} {member['sim_time']:.2f} s"
+
+
 def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
     if quiet:
         return
@@ -89,12 +96,13 @@ def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
     if best:
         lines.append(
             f"phase 1 best: distance {best['distance']:.3f} m, {best['n_steps']} steps, "
-            f"shank {best['shank_length']:.3f} m ({best['status']})"
+            f"shank {best['shank_length']:.3f} m ({_ending(best)})"
         )
     if pref:
         lines.append(
             f"preferred: f_efficiency {pref['efficiency']:.3f}, f_movability {pref['movability']:.4f}, "
-            f"{pref['n_steps']} steps, distance {pref['distance']:.3f} m, shank {pref['shank_length']:.3f} m"
+            f"{pref['n_steps']} steps, distance {pref['distance']:.3f} m, shank {pref['shank_length']:.3f} m "
+            f"({_ending(pref)})"
         )
         lines.append(
             f"final front: {len(summary.get('front', []))} distinct robots; see {out / 'summary.json'}"
