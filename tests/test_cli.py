@@ -1,11 +1,12 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
 from bipedevo import config
-from bipedevo.cli import main
+from bipedevo.cli import _print_outcome, main
 from bipedevo.phenotype import Blueprint
 
 
@@ -41,10 +42,6 @@ def test_oscillator_on_model_a_is_refused_clearly(capsys: pytest.CaptureFixture[
 
 
 def test_the_outcome_says_how_each_robot_s_episode_ended(capsys: pytest.CaptureFixture[str]) -> None:
-    from pathlib import Path
-
-    from bipedevo.cli import _print_outcome
-
     member = {"distance": 0.07, "n_steps": 2, "shank_length": 0.105, "efficiency": 9.93, "movability": 0.17}
     summary = {
         "phase1_best": {**member, "status": "fell", "sim_time": 0.7},

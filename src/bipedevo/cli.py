@@ -11,6 +11,7 @@ from typing import Any
 
 from bipedevo import config as config_mod
 from bipedevo.config import PRESETS, Config, ConfigError
+from bipedevo.status import Status
 
 
 class UsageError(Exception):
@@ -83,8 +84,7 @@ def cmd_resume(args: argparse.Namespace) -> int:
 def _ending(member: dict[str, Any]) -> str:
     """How a robot's episode ended, e.g. 'fell at 0.70 s': a preferred robot that falls at once
     is what phase 2 makes of a phase 1 that found no walker, and the user should see it."""
-    how = {"time_limit": "ran the whole", "fell": "fell at", "airborne": "left the floor at"}
-    return f"{how.get(member['status'], member['status'] + ' at')} {member['sim_time']:.2f} s"
+    return f"{Status[member['status'].upper()].ending} {member['sim_time']:.2f} s"
 
 
 def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:

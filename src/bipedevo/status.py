@@ -17,6 +17,14 @@ class Status(IntEnum):
         return self.name.lower()
 
     @property
+    def ending(self) -> str:
+        """How the episode ended, in words to put before its time: 'fell at' (0.70 s)."""
+        return _ENDINGS.get(self, f"{self.label} at")
+
+    @property
     def failed(self) -> bool:
         """A numerical failure: its objectives are not measurements of a gait."""
         return self is Status.UNSTABLE
+
+
+_ENDINGS = {Status.TIME_LIMIT: "ran the whole", Status.FELL: "fell at", Status.AIRBORNE: "left the floor at"}
