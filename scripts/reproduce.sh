@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
-# Regenerate every number and figure of docs/results.md (about 25 minutes on a quiet 2-core machine).
+# Regenerate every number and figure of docs/results.md (about 1.5 hours on a quiet 2-core machine).
 #   bash scripts/reproduce.sh [RUNS_DIR]
 set -euo pipefail
 runs=${1:-runs}
 mkdir -p "$runs"
 
 # the paper's budget: population 200, 600 + 300 generations, seed 1, both experiments side by side
-bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1" --workers 1 --quiet &
-bipedevo run --preset paper-oscillator --seed 1 --out "$runs/paper-oscillator-seed1" --workers 1 --quiet &
+old=(--set sim.joint_damping=0.002)  # the runs of docs/results.md's tables: the first damping default
+bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1" --workers 1 --quiet "${old[@]}" &
+bipedevo run --preset paper-oscillator --seed 1 --out "$runs/paper-oscillator-seed1" --workers 1 --quiet "${old[@]}" &
 wait
 
 # a reduced budget for more seeds: population 100, 200 + 100 generations
 reduced=(--set phase1.population=100 --set phase1.generations=200 --set phase2.population=100
-         --set phase2.generations=100 --workers 1 --quiet)
+         --set phase2.generations=100 --workers 1 --quiet "${old[@]}")
 for seed in 1 2 3 4 5; do
   bipedevo run --preset paper-nn --seed "$seed" --out "$runs/reduced-paper-nn-seed$seed" "${reduced[@]}" &
   bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/reduced-paper-oscillator-seed$seed" \
@@ -20,9 +21,16 @@ for seed in 1 2 3 4 5; do
   wait
 done
 
-for dir in "$runs"/paper-*-seed1 "$runs"/reduced-*; do
+# with the current defaults (joint damping 0.02): the quick preset's five seeds, and the paper-nn budget
+for seed in 0 1 2 3 4; do
+  bipedevo run --preset quick --seed "$seed" --out "$runs/quick-seed$seed" --quiet
+done
+bipedevo run --preset paper-nn --seed 1 --out "$runs/current-paper-nn-seed1" --quiet
+
+for dir in "$runs"/paper-*-seed1 "$runs"/reduced-* "$runs"/quick-seed* "$runs"/current-*; do
   bipedevo summary "$dir" --json > "$dir.summary.json"
 done
 bipedevo report "$runs/paper-nn-seed1"
 bipedevo report "$runs/paper-oscillator-seed1"
+bipedevo report "$runs/current-paper-nn-seed1"
 python scripts/results_table.py "$runs"

@@ -75,7 +75,10 @@ class SimConfig:
     friction: float = field(default=1.0, metadata=_range(0.0, 10.0))
     link_radius: float = field(default=0.01, metadata=_range(0.0, 0.1, open_lo=True))
     foot_radius: float = field(default=0.012, metadata=_range(0.0, 0.1, open_lo=True))
-    joint_damping: float = field(default=0.002, metadata=_range(0.0, 10.0))
+    # viscous friction of a geared servo (0.1 N·m at 5 rad/s, a tenth of model A's torque):
+    # with a near-frictionless 0.002 the GA's phase 1 found walking in 1 of 5 quick runs,
+    # with 0.02 in 4 of 5 (docs/paper.md)
+    joint_damping: float = field(default=0.02, metadata=_range(0.0, 10.0))
     armature: float = field(default=1e-5, metadata=_range(0.0, 1.0))
     # time constant of the joint-limit constraint: MuJoCo's default (0.02 s) lets a 1 N·m
     # torque push a 40 g shank a whole radian past its stop; 2 ms (two steps) holds it
