@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate every number and figure of docs/results.md (about 1.5 hours on a quiet 2-core machine).
+# Regenerate every number and figure of docs/results.md (about an hour on a quiet 2-core machine).
 #   bash scripts/reproduce.sh [RUNS_DIR]
 set -euo pipefail
 runs=${1:-runs}
@@ -26,6 +26,7 @@ for seed in 0 1 2 3 4; do
   bipedevo run --preset quick --seed "$seed" --out "$runs/quick-seed$seed" --quiet
 done
 bipedevo run --preset paper-nn --seed 1 --out "$runs/current-paper-nn-seed1" --quiet
+bipedevo run --preset paper-oscillator --seed 1 --out "$runs/current-paper-oscillator-seed1" --quiet
 
 for dir in "$runs"/paper-*-seed1 "$runs"/reduced-* "$runs"/quick-seed* "$runs"/current-*; do
   bipedevo summary "$dir" --json > "$dir.summary.json"
