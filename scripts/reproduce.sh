@@ -21,7 +21,8 @@ for seed in 1 2 3 4 5; do
   wait
 done
 
-# with the current defaults (joint damping 0.02): the quick preset's five seeds, and the paper-nn budget
+# with the current defaults (joint damping 0.02): the quick preset's five seeds, and both experiments
+# at the paper's budget
 for seed in 0 1 2 3 4; do
   bipedevo run --preset quick --seed "$seed" --out "$runs/quick-seed$seed" --quiet
 done
@@ -34,4 +35,5 @@ done
 bipedevo report "$runs/paper-nn-seed1"
 bipedevo report "$runs/paper-oscillator-seed1"
 bipedevo report "$runs/current-paper-nn-seed1"
+bipedevo report "$runs/quick-seed0"  # docs/results/quick-*.png
 python scripts/results_table.py "$runs"
