@@ -151,6 +151,32 @@ class OscillatorConfig:
     feedback_range: tuple[float, float] = (-3.0, 3.0)
     gain_range: tuple[float, float] = (0.0, 2.0)
     initial_u_range: tuple[float, float] = (0.0, 1.0)
+    # what the oscillator's output y_flexor - y_extensor drives: "torque" (the paper's eq. 7-9
+    # read as torques; bipedevo's first version) or "servo" (a target angle for a PD servo per
+    # joint, as PINO's hobby servos take; docs/controllers.md)
+    drive: Literal["torque", "servo"] = "torque"
+    # the hip angle fed back (and servoed): "relative" to the trunk, or the thigh's "absolute"
+    # angle from the vertical (Taga, Yamaguchi & Shimizu 1991)
+    thigh_angle: Literal["relative", "absolute"] = "relative"
+    # the stance hip holds the trunk upright from its pitch and pitch rate (Taga 1995's
+    # posture controller); +3 genes
+    posture: bool = False
+    # at each touchdown (a foot landing after phase_reset_swing s in the air) the neurons are
+    # set back to their evolved initial state, mirrored when the right foot lands (Aoi &
+    # Tsuchiya's phase resetting): every step then starts from the same phase
+    phase_reset: bool = False
+    phase_reset_swing: float = field(default=0.1, metadata=_range(0.0, 10.0))
+    # servo drive: target = bias + amplitude * (y_flexor - y_extensor), per joint type
+    amplitude_range: tuple[float, float] = (0.0, 1.5)
+    hip_bias_range: tuple[float, float] = (-0.5, 0.5)
+    knee_bias_range: tuple[float, float] = (0.0, 1.0)
+    servo_kp_range: tuple[float, float] = (0.5, 8.0)
+    hip_kd_range: tuple[float, float] = (0.0, 0.3)
+    # a knee servo damping above ~0.05 N·m·s/rad is unstable under the 5 ms hold on a 40 g shank
+    knee_kd_range: tuple[float, float] = (0.0, 0.04)
+    posture_kp_range: tuple[float, float] = (0.0, 20.0)
+    posture_kd_range: tuple[float, float] = (0.0, 1.0)
+    posture_pitch_range: tuple[float, float] = (-0.2, 0.3)
 
 
 @dataclass(frozen=True)

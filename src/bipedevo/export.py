@@ -24,6 +24,7 @@ from bipedevo.config import Config, SimConfig
 from bipedevo.controllers import make_controller
 from bipedevo.morphology import Morphology, to_mjcf
 from bipedevo.phenotype import Blueprint
+from bipedevo.readout import observation_names
 from bipedevo.results import InitialState, RolloutResult
 from bipedevo.sim import rollout_models
 from bipedevo.status import Status
@@ -78,13 +79,11 @@ def controller_document(
         "timestep": config.sim.timestep,
         "simulation": dataclasses.asdict(config.sim),
         "observation": {
-            "order": [
-                *(f"theta_{j}" for j in morph.actuated_joints),
-                "ext1_left_foot",
-                "ext2_right_foot",
-                "root_pitch",
-            ],
-            "units": "angles in rad; foot forces: the floor's normal force on each foot / (total mass x g)",
+            "order": observation_names(morph.actuated_joints),
+            "units": (
+                "angles in rad, rates in rad/s, speed in m/s, foot positions in m (forward of the hip); "
+                "foot forces: the floor's normal force on each foot / (total mass x g)"
+            ),
         },
         "genome": genome.to_hex(bits),
         "config": config_mod.to_dict(config),

@@ -27,6 +27,21 @@ _BAD_WARNINGS = np.array(
 ROOT_BODY_ID = 1  # the robot's root body is the world's only child
 
 
+def observation_names(joints: Sequence[str]) -> list[str]:
+    """The observation's columns, in order, for a body whose actuated joints are joints."""
+    return [
+        *(f"theta_{j}" for j in joints),
+        "ext1_left_foot",
+        "ext2_right_foot",
+        "root_pitch",
+        "root_pitch_rate",
+        *(f"rate_{j}" for j in joints),
+        "root_forward_speed",
+        "left_foot_x_from_hip",
+        "right_foot_x_from_hip",
+    ]
+
+
 def actuated_joint_ids(model: mujoco.MjModel) -> list[int]:
     """The joints the actuators drive, in actuator order (the observation and torque order)."""
     return [int(model.actuator_trnid[a, 0]) for a in range(model.nu)]
@@ -86,9 +101,27 @@ class Readout:
         return np.where(left_z + 1e-3 < right_z, 0, np.where(right_z + 1e-3 < left_z, 1, -1))
 
     def observation(self, foot_force: np.ndarray) -> np.ndarray:
-        """Joint angles (rad) in chain order; ext1, ext2: each foot's floor force in body weights;
-        then the root link's pitch (rad), which only the oscillator of model B reads (trunk angle)."""
-        return np.concatenate([self.qpos[:, self.qadr], foot_force, self.qpos[:, 2:3]], axis=1)
+        """The columns observation_names() lists, batch-first.
+
+        The paper's inputs come first (joint angles, ext1, ext2), then the root
+        link's pitch (the trunk angle of model B); the rates and positions after
+        them are read only by the servo and posture paths of the oscillator
+        (docs/controllers.md) and by the reference feedback walker: a servo
+        senses its own joint's speed, a gyro the trunk's pitch rate.
+        """
+        hip_x = self.qpos[:, 0:1]
+        return np.concatenate(
+            [
+                self.qpos[:, self.qadr],
+                foot_force,
+                self.qpos[:, 2:3],
+                self.qvel[:, 2:3],
+                self.qvel[:, self.vadr],
+                self.qvel[:, 0:1],
+                self.geom_xpos[:, self.foot_ids, 0] - hip_x,
+            ],
+            axis=1,
+        )
 
     def joint_rates(self) -> np.ndarray:
         return self.qvel[:, self.vadr]

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo.config import OscillatorConfig
+from bipedevo.controllers import servo
 from bipedevo.genome import GenomeField
 from bipedevo.morphology import Morphology
 
@@ -52,6 +53,9 @@ _OWN_HIP, _OWN_KNEE, _OTHER_HIP = (
 )
 _OWN_FOOT, _OTHER_FOOT = np.array([4, 4, 5, 5]), np.array([5, 5, 4, 4])
 NEURONS = 2 * len(JOINTS)
+# u and v columns with the legs exchanged: joint j <-> 3 - j, flexor and extensor kept
+_NEURON_MIRROR = np.array([2 * (len(JOINTS) - 1 - j) + r for j in range(len(JOINTS)) for r in (0, 1)])
+_MIRROR = np.concatenate([_NEURON_MIRROR, NEURONS + _NEURON_MIRROR])
 
 
 @dataclass(frozen=True)
@@ -67,9 +71,16 @@ class OscillatorParams:
     gain: np.ndarray  # (n, 4)
     torque_limit: np.ndarray  # (n, 1)
     initial_u: np.ndarray  # (n, 8)
+    # drive = "servo": target = bias + amplitude * output, servo kp, kd; all (n, 4) per joint
+    amplitude: np.ndarray | None = None
+    bias: np.ndarray | None = None
+    kp: np.ndarray | None = None
+    kd: np.ndarray | None = None
+    posture: np.ndarray | None = None  # (n, 3): k_p, k_d, phi0 of the posture reflex
 
     def take(self, rows: np.ndarray) -> OscillatorParams:
-        return OscillatorParams(*(getattr(self, f)[rows] for f in self.__dataclass_fields__))
+        values = {f: getattr(self, f) for f in self.__dataclass_fields__}
+        return OscillatorParams(**{f: None if v is None else v[rows] for f, v in values.items()})  # type: ignore[arg-type]
 
     @property
     def system(self) -> np.ndarray:
@@ -152,13 +163,8 @@ class MatsuokaOscillator:
                 "feedback gains per type from: own hip, own knee, other hip angle, own, other foot "
                 "force, trunk pitch",
             ),
-            GenomeField(
-                "gain",
-                b,
-                *c.gain_range,
-                t,
-                "torque per unit of (y_flexor - y_extensor), per type, N·m",
-            ),
+            *(self._servo_fields() if c.drive == "servo" else [self._gain_field()]),
+            *(self._posture_fields() if c.posture else []),
             GenomeField(
                 "initial_u",
                 c.state_bits,
@@ -168,9 +174,55 @@ class MatsuokaOscillator:
             ),
         ]
 
+    def _gain_field(self) -> GenomeField:
+        c = self.cfg
+        return GenomeField(
+            "gain",
+            c.param_bits,
+            *c.gain_range,
+            (len(TYPES),),
+            "torque per unit of (y_flexor - y_extensor), per type, N·m",
+        )
+
+    def _servo_fields(self) -> list[GenomeField]:
+        c, b, t = self.cfg, self.cfg.param_bits, (len(TYPES),)
+        frame = "thigh from the vertical" if c.thigh_angle == "absolute" else "hip angle"
+        return [
+            GenomeField("amplitude", b, *c.amplitude_range, t, "target rad per unit of y_flex - y_ext"),
+            GenomeField("hip_bias", b, *c.hip_bias_range, (), f"hip target at zero output ({frame}), rad"),
+            GenomeField("knee_bias", b, *c.knee_bias_range, (), "knee servo target at zero output, rad"),
+            GenomeField("servo_kp", b, *c.servo_kp_range, t, "servo stiffness per type, N·m/rad"),
+            GenomeField("hip_kd", b, *c.hip_kd_range, (), "hip servo damping, N·m·s/rad"),
+            GenomeField("knee_kd", b, *c.knee_kd_range, (), "knee servo damping, N·m·s/rad"),
+        ]
+
+    def _posture_fields(self) -> list[GenomeField]:
+        c, b = self.cfg, self.cfg.param_bits
+        return [
+            GenomeField("posture_kp", b, *c.posture_kp_range, (), "trunk posture stiffness, N·m/rad"),
+            GenomeField("posture_kd", b, *c.posture_kd_range, (), "trunk posture damping, N·m·s/rad"),
+            GenomeField("posture_pitch", b, *c.posture_pitch_range, (), "trunk pitch held, rad (forward +)"),
+        ]
+
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> OscillatorParams:
         per_neuron = np.repeat(_TYPE_OF, 2)
-        per_type = {k: np.asarray(genes[k], float) for k in ("tau_u", "tau_v", "beta", "tonic", "gain")}
+        per_type = {k: np.asarray(genes[k], float) for k in ("tau_u", "tau_v", "beta", "tonic")}
+        n = per_type["tau_u"].shape[0]
+        servo_params: dict[str, np.ndarray | None] = {"amplitude": None, "bias": None, "kp": None, "kd": None}
+        if self.cfg.drive == "servo":
+            gain = np.zeros((n, len(TYPES)))
+            by_type = lambda hip, knee: np.stack([hip, knee], axis=1)[:, _TYPE_OF]  # noqa: E731
+            servo_params = {
+                "amplitude": np.asarray(genes["amplitude"], float)[:, _TYPE_OF],
+                "bias": by_type(genes["hip_bias"], genes["knee_bias"]),
+                "kp": np.asarray(genes["servo_kp"], float)[:, _TYPE_OF],
+                "kd": by_type(genes["hip_kd"], genes["knee_kd"]),
+            }
+        else:
+            gain = np.asarray(genes["gain"], float)
+        posture = None
+        if self.cfg.posture:
+            posture = np.stack([genes["posture_kp"], genes["posture_kd"], genes["posture_pitch"]], axis=1)
         w = connection_matrix(
             genes["w_pair"],
             genes["c_hips"],
@@ -185,14 +237,35 @@ class MatsuokaOscillator:
             tonic=per_type["tonic"][:, per_neuron],
             w=np.ascontiguousarray(np.swapaxes(w, 1, 2)),  # stored sending-first for matvec
             feedback=np.asarray(genes["feedback"], float)[:, _TYPE_OF],
-            gain=per_type["gain"][:, _TYPE_OF],
+            gain=gain[:, _TYPE_OF],
             torque_limit=np.asarray(torque_limit, float).reshape(-1, 1),
             initial_u=np.asarray(genes["initial_u"], float),
+            posture=None if posture is None else np.asarray(posture, float),
+            **servo_params,
         )
 
     def init_state(self, params: OscillatorParams, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
-        """State columns: u of the 8 neurons, then v of the 8 neurons."""
-        return np.concatenate([params.initial_u, np.zeros_like(params.initial_u)], axis=1)
+        """State columns: u of the 8 neurons, then v of the 8 neurons; with phase_reset also
+        each foot's time in the air (left, right), s."""
+        z = [params.initial_u, np.zeros_like(params.initial_u)]
+        if self.cfg.phase_reset:
+            z.append(np.zeros((params.initial_u.shape[0], 2)))
+        return np.concatenate(z, axis=1)
+
+    def _reset_at_touchdown(self, params: OscillatorParams, obs: np.ndarray, state: np.ndarray) -> np.ndarray:
+        """The state with the neurons reset where a foot has just landed after a swing."""
+        air = state[:, 2 * NEURONS :]
+        contact = obs[:, [servo.LEFT_FORCE, servo.RIGHT_FORCE]] > 0.0
+        landed = contact & (air >= self.cfg.phase_reset_swing - 1e-12)
+        out = state.copy()
+        out[:, 2 * NEURONS :] = np.where(contact, 0.0, air)
+        if landed.any():
+            start = np.concatenate([params.initial_u, np.zeros_like(params.initial_u)], axis=1)
+            mirrored = start[:, _MIRROR]
+            out[landed[:, 0], : 2 * NEURONS] = start[landed[:, 0]]
+            right_only = landed[:, 1] & ~landed[:, 0]
+            out[right_only, : 2 * NEURONS] = mirrored[right_only]
+        return out
 
     @staticmethod
     def feedback_input(params: OscillatorParams, obs: np.ndarray) -> np.ndarray:
@@ -218,9 +291,16 @@ class MatsuokaOscillator:
         self, params: OscillatorParams, obs: np.ndarray, state: np.ndarray, dt: float
     ) -> tuple[np.ndarray, np.ndarray]:
         system = self._system(params)
+        if self.cfg.phase_reset:
+            state = self._reset_at_touchdown(params, obs, state)
+            air, state = state[:, 2 * NEURONS :] + dt, state[:, : 2 * NEURONS]
+        sensed = obs
+        if self.cfg.thigh_angle == "absolute":
+            sensed = obs.copy()
+            sensed[:, [servo.LEFT_HIP, servo.RIGHT_HIP]] = servo.absolute_thigh_angles(obs)
         drive = np.concatenate(
             [
-                (params.tonic + self.feedback_input(params, obs)) / params.tau_u,
+                (params.tonic + self.feedback_input(params, sensed)) / params.tau_u,
                 np.zeros_like(params.tau_u),
             ],
             axis=1,
@@ -232,7 +312,17 @@ class MatsuokaOscillator:
         k4 = self.derivative(system, z + dt * k3, drive)
         z = z + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         y = np.maximum(z[:, :NEURONS], 0.0)
-        torque = params.gain * (y[:, 0::2] - y[:, 1::2])
+        output = y[:, 0::2] - y[:, 1::2]
+        if self.cfg.drive == "servo":
+            target = params.bias + params.amplitude * output
+            absolute = self.cfg.thigh_angle == "absolute"
+            torque = servo.servo_torque(target, obs, params.kp, params.kd, absolute)  # type: ignore[arg-type]
+        else:
+            torque = params.gain * output
+        if params.posture is not None:
+            torque = servo.with_posture(torque, obs, params.posture)
+        if self.cfg.phase_reset:
+            z = np.concatenate([z, air], axis=1)
         return np.clip(torque, -params.torque_limit, params.torque_limit), z
 
     def _system(self, params: OscillatorParams) -> np.ndarray:
@@ -265,6 +355,13 @@ class MatsuokaOscillator:
             "initial_v": [0.0] * NEURONS,
             "torque_limit": float(params.torque_limit[i, 0]),
             "integration": "RK4 over each control step, feedback held for the step",
+            "drive": self.cfg.drive,
+            "thigh_angle": self.cfg.thigh_angle,
+            **{
+                k: getattr(params, k)[i].tolist()
+                for k in ("amplitude", "bias", "kp", "kd", "posture")
+                if getattr(params, k) is not None
+            },
         }
 
     def from_json(self, data: dict[str, Any]) -> OscillatorParams:
@@ -279,4 +376,9 @@ class MatsuokaOscillator:
             gain=np.array([data["gain"]], float),
             torque_limit=np.array([[data["torque_limit"]]], float),
             initial_u=np.array([data["initial_u"]], float),
+            **{
+                k: np.array([data[k]], float)
+                for k in ("amplitude", "bias", "kp", "kd", "posture")
+                if k in data
+            },
         )

@@ -1,0 +1,66 @@
+"""Joint servos and the stance-gated trunk posture reflex of model B's oscillator controller.
+
+Two mechanisms the paper does not describe and the literature it cites uses
+(docs/paper.md, docs/controllers.md):
+
+- **A servo per joint.** PINO's joints are hobby servos: position-controlled
+  actuators that take a target angle, not a torque. With `drive = "servo"` the
+  oscillator's output sets a target angle, and a digital PD servo, updated once
+  per control period and limited to the torque limit, turns it into torque. The
+  servo's damping reads its own joint's speed, as a real servo does; the
+  oscillator itself still sees no velocity (paper Sec. IV).
+- **A posture reflex** (Taga 1995's posture controller beside the rhythm
+  generator): the stance hip holds the trunk at a pitch phi0 with
+  tau_trunk = -(k_p (phi - phi0) + k_d phi_dot), from a trunk angle sensor and
+  a gyro. As in SIMBICON, the stance hip applies tau_trunk minus the swing hip's
+  torque, so that the trunk receives tau_trunk from the two hips together; the
+  stance weight of each hip is its foot's share of the floor force, so double
+  support blends and a robot in flight has no posture torque at all.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+# observation columns (bipedevo.readout.observation_names) of model B
+PITCH, PITCH_RATE = 6, 7
+RATES = slice(8, 12)
+LEFT_FORCE, RIGHT_FORCE = 4, 5
+LEFT_HIP, RIGHT_HIP = 1, 2
+
+
+def absolute_thigh_angles(obs: np.ndarray) -> np.ndarray:
+    """(n, 2) each thigh's angle from the vertical, forward positive (hip angle - trunk pitch)."""
+    return obs[:, [LEFT_HIP, RIGHT_HIP]] - obs[:, PITCH : PITCH + 1]
+
+
+def servo_torque(
+    target: np.ndarray, obs: np.ndarray, kp: np.ndarray, kd: np.ndarray, absolute_hips: bool
+) -> np.ndarray:
+    """(n, 4) PD torque toward target angles; hips in the thigh's absolute frame if asked."""
+    angle = obs[:, :4].copy()
+    rate = obs[:, RATES].copy()
+    if absolute_hips:
+        angle[:, [LEFT_HIP, RIGHT_HIP]] -= obs[:, PITCH : PITCH + 1]
+        rate[:, [LEFT_HIP, RIGHT_HIP]] -= obs[:, PITCH_RATE : PITCH_RATE + 1]
+    return kp * (target - angle) - kd * rate
+
+
+def stance_shares(obs: np.ndarray) -> np.ndarray:
+    """(n, 2) each foot's share of the floor's normal force; (0, 0) in flight."""
+    force = obs[:, [LEFT_FORCE, RIGHT_FORCE]]
+    total = force.sum(axis=1, keepdims=True)
+    return np.divide(force, total, out=np.zeros_like(force), where=total > 1e-9)
+
+
+def with_posture(torque: np.ndarray, obs: np.ndarray, posture: np.ndarray) -> np.ndarray:
+    """torque with the hips' share of holding the trunk; posture rows are (k_p, k_d, phi0)."""
+    kp, kd, phi0 = posture[:, 0], posture[:, 1], posture[:, 2]
+    trunk = -(kp * (obs[:, PITCH] - phi0) + kd * obs[:, PITCH_RATE])
+    share = stance_shares(obs)
+    left, right = torque[:, LEFT_HIP], torque[:, RIGHT_HIP]
+    out = torque.copy()
+    # a hip in stance gives the trunk what it needs, less what the other hip already gives it
+    out[:, LEFT_HIP] = (1 - share[:, 0]) * left + share[:, 0] * (trunk - (1 - share[:, 1]) * right)
+    out[:, RIGHT_HIP] = (1 - share[:, 1]) * right + share[:, 1] * (trunk - (1 - share[:, 0]) * left)
+    return out
