@@ -42,7 +42,8 @@ def test_servo_drive_is_a_pd_toward_the_bias_when_the_oscillator_is_silent(rng: 
     hip_rate_abs = obs[:, [9, 10]] - obs[:, [7]]
     kp, kd = genes["servo_kp"], np.stack([genes["hip_kd"], genes["knee_kd"]], 1)
     expected_hips = kp[:, [0]] * (genes["hip_bias"][:, None] - hip_abs) - kd[:, [0]] * hip_rate_abs
-    expected_knees = kp[:, [1]] * (genes["knee_bias"][:, None] - obs[:, [0, 3]]) - kd[:, [1]] * obs[:, [8, 11]]
+    knee_error = genes["knee_bias"][:, None] - obs[:, [0, 3]]
+    expected_knees = kp[:, [1]] * knee_error - kd[:, [1]] * obs[:, [8, 11]]
     np.testing.assert_allclose(torque[:, [1, 2]], expected_hips, rtol=1e-12)
     np.testing.assert_allclose(torque[:, [0, 3]], expected_knees, rtol=1e-12)
 
