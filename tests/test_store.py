@@ -98,7 +98,7 @@ def test_a_corrupt_or_missing_checkpoint_is_a_clear_error_and_destroys_nothing(
     path.unlink()
     with pytest.raises(StoreError, match="missing"):
         resume(tmp_path / "r")
-    with pytest.raises(StoreError, match="holds no run"):
+    with pytest.raises(StoreError, match="there is no run directory"):
         resume(tmp_path / "nothing")
 
 

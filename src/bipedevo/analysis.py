@@ -36,7 +36,7 @@ def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:
 
 
 def summarize_run(directory: str | Path) -> dict[str, Any]:
-    store = RunStore(directory)
+    store = RunStore(directory, readonly=True)
     config = store.load_config()
     summary = store.read_summary() or {}
     timing_path = Path(directory) / RunStore.TIMING

@@ -165,6 +165,19 @@ class OscillatorConfig:
     # set back to their evolved initial state, mirrored when the right foot lands (Aoi &
     # Tsuchiya's phase resetting): every step then starts from the same phase
     phase_reset: bool = False
+    # servo drive: the hip targets move with the hip's distance d ahead of the stance foot and
+    # its forward speed v, target += c_d d + c_v v (SIMBICON's foot placement); +2 genes
+    placement: bool = False
+    placement_d_range: tuple[float, float] = (-3.0, 3.0)
+    placement_v_range: tuple[float, float] = (-1.5, 1.5)
+
+    def _check(self) -> None:
+        if self.placement and self.drive != "servo":
+            raise ConfigError(
+                "controller.oscillator.placement = true moves servo targets: it needs "
+                "controller.oscillator.drive = 'servo'"
+            )
+
     phase_reset_swing: float = field(default=0.1, metadata=_range(0.0, 10.0))
     # servo drive: target = bias + amplitude * (y_flexor - y_extensor), per joint type
     amplitude_range: tuple[float, float] = (0.0, 1.5)

@@ -24,7 +24,7 @@ from bipedevo.evaluators import Evaluation, Evaluator
 from bipedevo.objectives import cost_of_transport
 from bipedevo.phenotype import Blueprint
 from bipedevo.status import Status
-from bipedevo.store import RunStore, StoreError, run_id
+from bipedevo.store import RunStore, StoreError, integrity, run_id
 
 PHASE2_OBJECTIVES = ("efficiency", "movability")
 HV_REFERENCE = np.zeros(2)  # (efficiency, movability): a robot must beat both to count
@@ -123,10 +123,17 @@ class Evolution:
         return self._record(1, 0, bits, None, rng, evaluations=0)
 
     def resume(self) -> EvolutionState:
+        """The state of the last checkpoint, after checking that the run directory is whole and
+        this run's (store/integrity.py); a finished run only gets a missing summary.json back."""
         arrays, meta = self.store.load_checkpoint()
         state = EvolutionState.from_checkpoint(arrays, meta)
         if state.bits.shape[1] != self.blueprint.layout.total_bits:
             raise StoreError("checkpoint does not match the run's config (chromosome length differs)")
+        integrity.verify_resumable(self.store, self.config, state.phase, state.generation, meta)
+        if state.done:
+            if self.store.read_summary() is None:
+                self.store.write_summary(summarize(self.store, state))
+            return state
         self.store.truncate_after(state.phase, state.generation)
         return state
 

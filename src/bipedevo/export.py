@@ -95,7 +95,7 @@ def controller_document(
 
 
 def export(run_dir: str | Path, out: str | Path, individual: str | None = None) -> Path:
-    store = RunStore(run_dir)
+    store = RunStore(run_dir, readonly=True)
     config = store.load_config()
     row = find_individual(store, individual)
     bits = genome.from_hex(row["genome"], Blueprint(config).layout.total_bits)

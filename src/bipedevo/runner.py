@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 from typing import Any
 
@@ -10,33 +9,42 @@ from bipedevo.config import Config
 from bipedevo.evaluators import make_evaluator
 from bipedevo.evolution import Evolution, EvolutionState, GenerationReport
 from bipedevo.progress import Progress
-from bipedevo.store import RunStore
+from bipedevo.store import RunLock, RunStore, StoreError
 
 
 def _drive(
     config: Config, store: RunStore, progress: Progress, resume: bool, workers: int | None
 ) -> dict[str, Any]:
     evaluator = make_evaluator(config, workers)
-    start = time.perf_counter()
     try:
         with progress:
             evo = Evolution(config, evaluator, store, progress)
             state: EvolutionState = evo.resume() if resume else evo.start()
+            finished_before = state.done
             state = evo.run_to_end(state)
     finally:
         evaluator.close()
-    wall = time.perf_counter() - start
     summary = store.read_summary() or {}
-    store.write_timing(
-        {
-            "wall_seconds": wall,
-            "evaluations": state.evaluations,
-            "evaluations_per_second": state.evaluations / wall if wall > 0 else None,
-            "resumed": resume,
-        }
-    )
+    if not finished_before:  # a finished run resumes as a no-op: its figures stay as they are
+        store.write_timing(_timing(store, state.evaluations, resume))
     store.close()
     return summary
+
+
+def _timing(store: RunStore, evaluations: int, resumed: bool) -> dict[str, Any]:
+    """True figures over every session of the run: the generations' own wall times add up the
+    work of sessions that were killed too."""
+    seconds = sum(
+        float(r["wall_seconds"] or 0.0) for r in store.query("SELECT wall_seconds FROM generations")
+    )
+    sessions = int(store.read_timing().get("sessions", 1 if resumed else 0)) + 1
+    return {
+        "wall_seconds": seconds,
+        "evaluations": evaluations,
+        "evaluations_per_second": evaluations / seconds if seconds > 0 else None,
+        "sessions": sessions,
+        "resumed": resumed,
+    }
 
 
 def run(
@@ -46,17 +54,21 @@ def run(
     progress: Progress | None = None,
     workers: int | None = None,
 ) -> dict[str, Any]:
-    """A new run into out; returns summary.json's content."""
-    store = RunStore(out)
-    store.create(config, force=force)
-    return _drive(config, store, progress or Progress("quiet"), resume=False, workers=workers)
+    """A new run into out; returns summary.json's content. Holds out's lock throughout."""
+    with RunLock(out):
+        store = RunStore(out)
+        store.create(config, force=force)
+        return _drive(config, store, progress or Progress("quiet"), resume=False, workers=workers)
 
 
 def resume(out: str | Path, progress: Progress | None = None, workers: int | None = None) -> dict[str, Any]:
-    """Continue the run in out from its last complete generation."""
-    store = RunStore(out)
-    config = store.load_config()
-    return _drive(config, store, progress or Progress("quiet"), resume=True, workers=workers)
+    """Continue the run in out from its last complete generation, after checking it is whole."""
+    if not Path(out).is_dir():
+        raise StoreError(f"there is no run directory at {out}")
+    with RunLock(out):
+        store = RunStore(out)
+        config = store.load_config()
+        return _drive(config, store, progress or Progress("quiet"), resume=True, workers=workers)
 
 
 __all__ = ["GenerationReport", "resume", "run"]

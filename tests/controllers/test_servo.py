@@ -54,7 +54,7 @@ def test_posture_gives_the_trunk_exactly_its_torque_in_single_stance(rng: np.ran
     obs[:2, 4:6] = [1.0, 0.0]  # left stance
     obs[2:, 4:6] = [0.0, 0.7]  # right stance
     posture = rng.uniform(0.0, 5.0, (4, 3))
-    out = servo.with_posture(torque, obs, posture)
+    out = servo.with_posture(torque, obs, posture, servo.stance_shares(obs))
     trunk = -(posture[:, 0] * (obs[:, 6] - posture[:, 2]) + posture[:, 1] * obs[:, 7])
     # the hips' reactions on the trunk add up to the posture torque
     np.testing.assert_allclose(out[:, 1] + out[:, 2], trunk, rtol=1e-12, atol=1e-12)
@@ -68,7 +68,8 @@ def test_posture_is_off_in_flight(rng: np.random.Generator) -> None:
     torque = rng.normal(0.0, 1.0, (2, 4))
     obs = _obs(rng, 2)
     obs[:, 4:6] = 0.0
-    np.testing.assert_array_equal(servo.with_posture(torque, obs, np.ones((2, 3))), torque)
+    share = servo.stance_shares(obs)
+    np.testing.assert_array_equal(servo.with_posture(torque, obs, np.ones((2, 3)), share), torque)
 
 
 def test_every_mechanism_keeps_the_controller_mirror_symmetric(rng: np.random.Generator) -> None:
@@ -77,8 +78,11 @@ def test_every_mechanism_keeps_the_controller_mirror_symmetric(rng: np.random.Ge
     genes = _random_genes(osc, 5, rng)
     params = osc.params(genes, np.full(5, 2.0))
     obs = _obs(rng, 5)
-    state = np.concatenate([rng.normal(0, 1, (5, 2 * NEURONS)), rng.uniform(0, 0.05, (5, 2))], axis=1)
-    mirrored_state = np.concatenate([state[:, _MIRROR], state[:, [2 * NEURONS + 1, 2 * NEURONS]]], 1)
+    air = rng.uniform(0, 0.05, (5, 2))
+    stance = np.array([[-1.0], [0.0], [1.0], [0.0], [1.0]])
+    state = np.concatenate([rng.normal(0, 1, (5, 2 * NEURONS)), air, stance], axis=1)
+    mirrored_stance = np.where(stance < 0, stance, 1 - stance)
+    mirrored_state = np.concatenate([state[:, _MIRROR], air[:, ::-1], mirrored_stance], axis=1)
     torque, new = osc.act(params, obs, state, 0.005)
     torque_m, new_m = osc.act(params, obs[:, OBS_MIRROR], mirrored_state, 0.005)
     np.testing.assert_allclose(torque_m, torque[:, ::-1], rtol=1e-9, atol=1e-12)
@@ -93,15 +97,16 @@ def test_phase_reset_restarts_the_neurons_mirrored_when_the_right_foot_lands(
     params = osc.params(genes, np.full(3, 2.0))
     obs = _obs(rng, 3)
     obs[:, 4:6] = [[1.0, 0.5], [1.0, 0.5], [1.0, 0.0]]  # the right foot lands in rows 0 and 1
-    state = np.concatenate([rng.normal(0, 1, (3, 2 * NEURONS)), np.zeros((3, 2))], axis=1)
-    state[0, -1] = 0.2  # row 0: the right foot was in the air long enough
-    state[1, -1] = 0.05  # row 1: a tap, not a swing
+    state = np.concatenate([rng.normal(0, 1, (3, 2 * NEURONS)), np.zeros((3, 2)), np.zeros((3, 1))], 1)
+    state[0, -2] = 0.2  # row 0: the right foot was in the air long enough
+    state[1, -2] = 0.05  # row 1: a tap, not a swing
     reset = osc._reset_at_touchdown(params, obs, state)
     start = np.concatenate([params.initial_u, np.zeros_like(params.initial_u)], axis=1)
     np.testing.assert_array_equal(reset[0, : 2 * NEURONS], start[0, _MIRROR])
     np.testing.assert_array_equal(reset[1, : 2 * NEURONS], state[1, : 2 * NEURONS])
     np.testing.assert_array_equal(reset[2, : 2 * NEURONS], state[2, : 2 * NEURONS])
-    np.testing.assert_array_equal(reset[:, -2:], np.zeros((3, 2)))  # both feet touch: air time 0
+    np.testing.assert_array_equal(reset[:, -3:-1], np.zeros((3, 2)))  # both feet touch: air time 0
+    np.testing.assert_array_equal(reset[:, -1], [1.0, 0.0, 0.0])  # only row 0's stance changed
 
 
 def test_the_torque_drive_ignores_the_new_observation_columns(rng: np.random.Generator) -> None:

@@ -53,6 +53,8 @@ _OWN_HIP, _OWN_KNEE, _OTHER_HIP = (
 )
 _OWN_FOOT, _OTHER_FOOT = np.array([4, 4, 5, 5]), np.array([5, 5, 4, 4])
 NEURONS = 2 * len(JOINTS)
+_AIR, _STANCE = slice(2 * NEURONS, 2 * NEURONS + 2), 2 * NEURONS + 2  # phase-reset state columns
+_HIP_MASK = np.array([0.0, 1.0, 1.0, 0.0])  # joints in chain order: the hips
 # u and v columns with the legs exchanged: joint j <-> 3 - j, flexor and extensor kept
 _NEURON_MIRROR = np.array([2 * (len(JOINTS) - 1 - j) + r for j in range(len(JOINTS)) for r in (0, 1)])
 _MIRROR = np.concatenate([_NEURON_MIRROR, NEURONS + _NEURON_MIRROR])
@@ -77,6 +79,7 @@ class OscillatorParams:
     kp: np.ndarray | None = None
     kd: np.ndarray | None = None
     posture: np.ndarray | None = None  # (n, 3): k_p, k_d, phi0 of the posture reflex
+    placement: np.ndarray | None = None  # (n, 2): c_d, c_v of the foot placement
 
     def take(self, rows: np.ndarray) -> OscillatorParams:
         values = {f: getattr(self, f) for f in self.__dataclass_fields__}
@@ -165,6 +168,7 @@ class MatsuokaOscillator:
             ),
             *(self._servo_fields() if c.drive == "servo" else [self._gain_field()]),
             *(self._posture_fields() if c.posture else []),
+            *(self._placement_fields() if c.placement else []),
             GenomeField(
                 "initial_u",
                 c.state_bits,
@@ -196,6 +200,15 @@ class MatsuokaOscillator:
             GenomeField("knee_kd", b, *c.knee_kd_range, (), "knee servo damping, N·m·s/rad"),
         ]
 
+    def _placement_fields(self) -> list[GenomeField]:
+        c, b = self.cfg, self.cfg.param_bits
+        return [
+            GenomeField(
+                "placement_d", b, *c.placement_d_range, (), "hip target per m of hip ahead of the feet"
+            ),
+            GenomeField("placement_v", b, *c.placement_v_range, (), "hip target per m/s of forward speed"),
+        ]
+
     def _posture_fields(self) -> list[GenomeField]:
         c, b = self.cfg, self.cfg.param_bits
         return [
@@ -220,6 +233,9 @@ class MatsuokaOscillator:
             }
         else:
             gain = np.asarray(genes["gain"], float)
+        placement = None
+        if self.cfg.placement:
+            placement = np.stack([genes["placement_d"], genes["placement_v"]], axis=1).astype(float)
         posture = None
         if self.cfg.posture:
             posture = np.stack([genes["posture_kp"], genes["posture_kd"], genes["posture_pitch"]], axis=1)
@@ -241,24 +257,31 @@ class MatsuokaOscillator:
             torque_limit=np.asarray(torque_limit, float).reshape(-1, 1),
             initial_u=np.asarray(genes["initial_u"], float),
             posture=None if posture is None else np.asarray(posture, float),
+            placement=placement,
             **servo_params,
         )
 
     def init_state(self, params: OscillatorParams, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
         """State columns: u of the 8 neurons, then v of the 8 neurons; with phase_reset also
-        each foot's time in the air (left, right), s."""
+        each foot's time in the air (left, right), s, and the stance foot the last touchdown
+        chose (0 left, 1 right). The evolved u(0) is the state for a left stance, so the first
+        stance is the left foot's, and u is mirrored whenever the right foot lands."""
         z = [params.initial_u, np.zeros_like(params.initial_u)]
         if self.cfg.phase_reset:
-            z.append(np.zeros((params.initial_u.shape[0], 2)))
+            n = params.initial_u.shape[0]
+            z += [np.zeros((n, 2)), np.zeros((n, 1))]
         return np.concatenate(z, axis=1)
 
     def _reset_at_touchdown(self, params: OscillatorParams, obs: np.ndarray, state: np.ndarray) -> np.ndarray:
         """The state with the neurons reset where a foot has just landed after a swing."""
-        air = state[:, 2 * NEURONS :]
+        air, stance = state[:, _AIR], state[:, _STANCE]
         contact = obs[:, [servo.LEFT_FORCE, servo.RIGHT_FORCE]] > 0.0
         landed = contact & (air >= self.cfg.phase_reset_swing - 1e-12)
         out = state.copy()
-        out[:, 2 * NEURONS :] = np.where(contact, 0.0, air)
+        out[:, _AIR] = np.where(contact, 0.0, air)
+        # a touchdown chooses the next stance foot (the left one if both land at once)
+        stance = np.where(landed[:, 1], 1.0, stance)
+        out[:, _STANCE] = np.where(landed[:, 0], 0.0, stance)
         if landed.any():
             start = np.concatenate([params.initial_u, np.zeros_like(params.initial_u)], axis=1)
             mirrored = start[:, _MIRROR]
@@ -293,7 +316,11 @@ class MatsuokaOscillator:
         system = self._system(params)
         if self.cfg.phase_reset:
             state = self._reset_at_touchdown(params, obs, state)
-            air, state = state[:, 2 * NEURONS :] + dt, state[:, : 2 * NEURONS]
+            gait, state = state[:, 2 * NEURONS :].copy(), state[:, : 2 * NEURONS]
+            gait[:, :2] += dt  # each foot's time in the air, counted to the next step
+            share = servo.latched_shares(gait[:, 2], obs)
+        else:
+            share = servo.stance_shares(obs)
         sensed = obs
         if self.cfg.thigh_angle == "absolute":
             sensed = obs.copy()
@@ -315,14 +342,16 @@ class MatsuokaOscillator:
         output = y[:, 0::2] - y[:, 1::2]
         if self.cfg.drive == "servo":
             target = params.bias + params.amplitude * output
+            if params.placement is not None:
+                target = target + servo.placement_offset(obs, params.placement, share) * _HIP_MASK
             absolute = self.cfg.thigh_angle == "absolute"
             torque = servo.servo_torque(target, obs, params.kp, params.kd, absolute)  # type: ignore[arg-type]
         else:
             torque = params.gain * output
         if params.posture is not None:
-            torque = servo.with_posture(torque, obs, params.posture)
+            torque = servo.with_posture(torque, obs, params.posture, share)
         if self.cfg.phase_reset:
-            z = np.concatenate([z, air], axis=1)
+            z = np.concatenate([z, gait], axis=1)
         return np.clip(torque, -params.torque_limit, params.torque_limit), z
 
     def _system(self, params: OscillatorParams) -> np.ndarray:
@@ -359,7 +388,7 @@ class MatsuokaOscillator:
             "thigh_angle": self.cfg.thigh_angle,
             **{
                 k: getattr(params, k)[i].tolist()
-                for k in ("amplitude", "bias", "kp", "kd", "posture")
+                for k in ("amplitude", "bias", "kp", "kd", "posture", "placement")
                 if getattr(params, k) is not None
             },
         }
@@ -378,7 +407,7 @@ class MatsuokaOscillator:
             initial_u=np.array([data["initial_u"]], float),
             **{
                 k: np.array([data[k]], float)
-                for k in ("amplitude", "bias", "kp", "kd", "posture")
+                for k in ("amplitude", "bias", "kp", "kd", "posture", "placement")
                 if k in data
             },
         )

@@ -9,6 +9,9 @@ Two mechanisms the paper does not describe and the literature it cites uses
   per control period and limited to the torque limit, turns it into torque. The
   servo's damping reads its own joint's speed, as a real servo does; the
   oscillator itself still sees no velocity (paper Sec. IV).
+- **Foot placement** (SIMBICON's balance feedback): the hip targets move
+  with the hip's distance ahead of the stance foot and its forward speed, so
+  that a robot falling forward reaches further with its swing leg.
 - **A posture reflex** (Taga 1995's posture controller beside the rhythm
   generator): the stance hip holds the trunk at a pitch phi0 with
   tau_trunk = -(k_p (phi - phi0) + k_d phi_dot), from a trunk angle sensor and
@@ -27,6 +30,7 @@ PITCH, PITCH_RATE = 6, 7
 RATES = slice(8, 12)
 LEFT_FORCE, RIGHT_FORCE = 4, 5
 LEFT_HIP, RIGHT_HIP = 1, 2
+SPEED, LEFT_FOOT_X, RIGHT_FOOT_X = 12, 13, 14
 
 
 def absolute_thigh_angles(obs: np.ndarray) -> np.ndarray:
@@ -53,14 +57,29 @@ def stance_shares(obs: np.ndarray) -> np.ndarray:
     return np.divide(force, total, out=np.zeros_like(force), where=total > 1e-9)
 
 
-def with_posture(torque: np.ndarray, obs: np.ndarray, posture: np.ndarray) -> np.ndarray:
-    """torque with the hips' share of holding the trunk; posture rows are (k_p, k_d, phi0)."""
+def latched_shares(stance: np.ndarray, obs: np.ndarray) -> np.ndarray:
+    """(n, 2) one-hot of the stance foot a touchdown last chose (0 left, 1 right); the floor
+    force shares while no touchdown has chosen one (stance -1). Contacts chatter for a few
+    milliseconds at an impact: a latched stance does not flip the hips' roles with them."""
+    onehot = np.stack([stance == 0, stance == 1], axis=1).astype(float)
+    return np.where((stance >= 0)[:, None], onehot, stance_shares(obs))
+
+
+def with_posture(torque: np.ndarray, obs: np.ndarray, posture: np.ndarray, share: np.ndarray) -> np.ndarray:
+    """torque with the hips' share of holding the trunk; posture rows are (k_p, k_d, phi0),
+    share the (n, 2) stance weight of each foot."""
     kp, kd, phi0 = posture[:, 0], posture[:, 1], posture[:, 2]
     trunk = -(kp * (obs[:, PITCH] - phi0) + kd * obs[:, PITCH_RATE])
-    share = stance_shares(obs)
     left, right = torque[:, LEFT_HIP], torque[:, RIGHT_HIP]
     out = torque.copy()
     # a hip in stance gives the trunk what it needs, less what the other hip already gives it
     out[:, LEFT_HIP] = (1 - share[:, 0]) * left + share[:, 0] * (trunk - (1 - share[:, 1]) * right)
     out[:, RIGHT_HIP] = (1 - share[:, 1]) * right + share[:, 1] * (trunk - (1 - share[:, 0]) * left)
     return out
+
+
+def placement_offset(obs: np.ndarray, placement: np.ndarray, share: np.ndarray) -> np.ndarray:
+    """(n, 1) c_d d + c_v v: d the hip's distance ahead of the stance feet (weighted by their
+    stance shares), v the hip's forward speed; rows are (c_d, c_v)."""
+    d = -(share[:, 0] * obs[:, LEFT_FOOT_X] + share[:, 1] * obs[:, RIGHT_FOOT_X])
+    return (placement[:, 0] * d + placement[:, 1] * obs[:, SPEED])[:, None]

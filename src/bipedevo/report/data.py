@@ -80,7 +80,7 @@ def _rows(store: RunStore, sql: str, params: tuple[Any, ...] = ()) -> list[dict[
 
 def load(directory: str | Path, individual: str | None = None) -> RunData:
     """The run's data; the robot shown is the preferred solution, or individual 'PHASE:GEN:IDX'."""
-    store = RunStore(directory)
+    store = RunStore(directory, readonly=True)
     config = store.load_config()
     summary = store.read_summary()
     generations = _rows(store, "SELECT * FROM generations ORDER BY phase, generation")

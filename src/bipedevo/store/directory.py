@@ -26,6 +26,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config
+from bipedevo.store.errors import StoreError
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -94,10 +95,6 @@ GENERATION_COLUMNS = (
 )
 
 
-class StoreError(RuntimeError):
-    """A run directory that cannot be used as asked: it exists, it is incomplete, or it is corrupt."""
-
-
 def run_id(config: Config) -> str:
     """A name for the run derived from what decides its results: the config less the evaluator
     section (where and on how many workers it runs changes nothing), so reruns match row for row."""
@@ -107,12 +104,17 @@ def run_id(config: Config) -> str:
 
 
 def _atomic_write(path: Path, data: bytes) -> None:
+    """Write a whole file or nothing: a full disk or a read-only directory leaves the old file."""
     tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "wb") as fh:
-        fh.write(data)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise StoreError(f"cannot write {path}: {exc.strerror or exc}") from exc
     try:  # make the rename itself durable
         fd = os.open(path.parent, os.O_RDONLY)
         try:
@@ -132,9 +134,12 @@ class RunStore:
         "timing.json",
     )
 
-    def __init__(self, directory: str | Path):
+    def __init__(self, directory: str | Path, readonly: bool = False):
+        """readonly: for readers (report, export, summary), which never write into a run."""
         self.dir = Path(directory)
+        self.readonly = readonly
         self._db: sqlite3.Connection | None = None
+        self._history = ""  # the digest chain of the generations written (integrity.py)
 
     # -- creation and opening -------------------------------------------------
     def exists(self) -> bool:
@@ -158,27 +163,64 @@ class RunStore:
                 self.DB + "-wal",
             ):
                 (self.dir / name).unlink(missing_ok=True)
-        self.dir.mkdir(parents=True, exist_ok=True)
+        try:
+            self.dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise StoreError(f"cannot create {self.dir}: {exc.strerror or exc}") from exc
         _atomic_write(self.dir / self.CONFIG, config_mod.dumps(config).encode())
         db = self.db()
-        with db:
-            db.executemany(
-                "INSERT OR REPLACE INTO meta VALUES (?, ?)",
-                [("run", run_id(config)), ("config", config_mod.dumps(config)), ("schema", "1")],
-            )
+        try:
+            with db:
+                db.executemany(
+                    "INSERT OR REPLACE INTO meta VALUES (?, ?)",
+                    [("run", run_id(config)), ("config", config_mod.dumps(config)), ("schema", "1")],
+                )
+        except sqlite3.Error as exc:
+            raise self.database_error(exc) from exc
 
     def load_config(self) -> Config:
         path = self.dir / self.CONFIG
+        if not self.dir.is_dir():
+            raise StoreError(f"there is no run directory at {self.dir}")
         if not path.exists():
             raise StoreError(f"{self.dir} holds no run: {self.CONFIG} is missing")
-        return config_mod.loads(path.read_text("utf-8"))
+        try:
+            text = path.read_text("utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise StoreError(f"cannot read {path}: {exc}") from exc
+        return config_mod.loads(text)
 
     def db(self) -> sqlite3.Connection:
         if self._db is None:
-            self.dir.mkdir(parents=True, exist_ok=True)
-            self._db = sqlite3.connect(self.dir / self.DB)
-            self._db.executescript(SCHEMA)
+            path = self.dir / self.DB
+            try:
+                if self.readonly:
+                    if not path.exists() or path.stat().st_size == 0:
+                        raise StoreError(f"{path} is missing or empty: {self.dir} holds no run history")
+                    self._db = sqlite3.connect(path.resolve().as_uri() + "?mode=ro", uri=True)
+                    self._db.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()
+                else:
+                    self.dir.mkdir(parents=True, exist_ok=True)
+                    self._db = sqlite3.connect(path)
+                    self._db.executescript(SCHEMA)
+            except sqlite3.Error as exc:
+                self.close()
+                raise self.database_error(exc) from exc
+            except OSError as exc:
+                raise StoreError(f"cannot open {path}: {exc.strerror or exc}") from exc
         return self._db
+
+    def database_error(self, exc: sqlite3.Error) -> StoreError:
+        """The one-line error for an SQLite failure, by what the user can do about it."""
+        path = self.dir / self.DB
+        text = str(exc)
+        if isinstance(exc, sqlite3.OperationalError) and ("readonly" in text or "read-only" in text):
+            return StoreError(f"cannot write {path}: the run directory is read-only ({text})")
+        if isinstance(exc, sqlite3.OperationalError) and "full" in text:
+            return StoreError(f"cannot write {path}: the disk is full ({text}); free space, then resume")
+        if isinstance(exc, sqlite3.OperationalError) and "locked" in text:
+            return StoreError(f"{path} is locked by another process ({text})")
+        return StoreError(f"{path} is damaged or not a run database ({text})")
 
     def close(self) -> None:
         if self._db is not None:
@@ -197,6 +239,31 @@ class RunStore:
         cols = ", ".join(INDIVIDUAL_COLUMNS)
         marks = ", ".join("?" * len(INDIVIDUAL_COLUMNS))
         pop_cols = ("run", "phase", "generation", "slot", "src_generation", "src_idx", "rank")
+        try:
+            self._insert(db, individuals, population, generation, cols, marks, pop_cols)
+        except sqlite3.Error as exc:
+            raise self.database_error(exc) from exc
+        key = (int(generation["phase"]), int(generation["generation"]))
+        self._history = chain_digest(self._history, generation_digest(db, *key))
+
+    @property
+    def history(self) -> str:
+        """The digest chain of every generation written or verified so far (integrity.py)."""
+        return self._history
+
+    def set_history(self, digest: str) -> None:
+        self._history = digest
+
+    @staticmethod
+    def _insert(
+        db: sqlite3.Connection,
+        individuals: Sequence[dict[str, Any]],
+        population: Sequence[dict[str, Any]],
+        generation: dict[str, Any],
+        cols: str,
+        marks: str,
+        pop_cols: tuple[str, ...],
+    ) -> None:
         with db:
             db.executemany(
                 f"INSERT INTO individuals ({cols}) VALUES ({marks})",
@@ -216,16 +283,22 @@ class RunStore:
         """Delete rows newer than (phase, generation); returns how many individuals went."""
         db = self.db()
         newer = "phase > ? OR (phase = ? AND generation > ?)"
-        with db:
-            removed = db.execute(
-                f"DELETE FROM individuals WHERE {newer}", (phase, phase, generation)
-            ).rowcount
-            db.execute(f"DELETE FROM population WHERE {newer}", (phase, phase, generation))
-            db.execute(f"DELETE FROM generations WHERE {newer}", (phase, phase, generation))
+        try:
+            with db:
+                removed = db.execute(
+                    f"DELETE FROM individuals WHERE {newer}", (phase, phase, generation)
+                ).rowcount
+                db.execute(f"DELETE FROM population WHERE {newer}", (phase, phase, generation))
+                db.execute(f"DELETE FROM generations WHERE {newer}", (phase, phase, generation))
+        except sqlite3.Error as exc:
+            raise self.database_error(exc) from exc
         return int(removed)
 
     # -- checkpoint ------------------------------------------------------------
     def save_checkpoint(self, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None:
+        """The evolution state, with the run id and the history's digest chain, so that resume
+        can tell a checkpoint of another run or a database changed behind its back."""
+        meta = {**meta, "run": self.stored_run_id(), "history_sha256": self._history}
         buf = io.BytesIO()
         body = json.dumps(meta, sort_keys=True)
         digest = hashlib.sha256(body.encode())
@@ -276,13 +349,37 @@ class RunStore:
 
     def read_summary(self) -> dict[str, Any] | None:
         path = self.dir / self.SUMMARY
-        return json.loads(path.read_text("utf-8")) if path.exists() else None
+        if not path.exists():
+            return None
+        try:
+            summary = json.loads(path.read_text("utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise StoreError(
+                f"{path} is damaged ({exc}); `bipedevo resume {self.dir}` writes it again from the history"
+            ) from exc
+        if not isinstance(summary, dict):
+            raise StoreError(f"{path} is damaged: it does not hold a JSON object")
+        return summary
+
+    def read_timing(self) -> dict[str, Any]:
+        """timing.json's figures, or none when it is missing or unreadable (it holds no result)."""
+        try:
+            timing = json.loads((self.dir / self.TIMING).read_text("utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+            return {}
+        return timing if isinstance(timing, dict) else {}
+
+    def stored_run_id(self) -> str | None:
+        rows = self.query("SELECT value FROM meta WHERE key = 'run'")
+        return str(rows[0]["value"]) if rows else None
 
     def query(self, sql: str, params: Iterable[Any] = ()) -> list[sqlite3.Row]:
         db = self.db()
         db.row_factory = sqlite3.Row
         try:
             return list(db.execute(sql, tuple(params)))
+        except sqlite3.Error as exc:
+            raise self.database_error(exc) from exc
         finally:
             db.row_factory = None
 
@@ -307,3 +404,22 @@ def deterministic_dump(directory: str | Path) -> dict[str, list[tuple[Any, ...]]
         return out
     finally:
         db.close()
+
+
+def generation_digest(db: sqlite3.Connection, phase: int, generation: int) -> str:
+    """sha256 of one generation's rows as the database holds them (wall-clock columns left out)."""
+    h = hashlib.sha256()
+    for table, order in (("individuals", "idx"), ("population", "slot"), ("generations", "generation")):
+        cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
+        keep = ", ".join(c for c in cols if c not in WALL_CLOCK_COLUMNS.get(table, ()))
+        rows = db.execute(
+            f"SELECT {keep} FROM {table} WHERE phase = ? AND generation = ? ORDER BY {order}",
+            (phase, generation),
+        )
+        for row in rows:
+            h.update(repr(row).encode())
+    return h.hexdigest()
+
+
+def chain_digest(previous: str, generation: str) -> str:
+    return hashlib.sha256(f"{previous}:{generation}".encode()).hexdigest()

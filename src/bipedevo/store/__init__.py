@@ -1,0 +1,30 @@
+"""The run store: one run directory, its SQLite history, checkpoint and lock (docs/run-store.md).
+
+- directory.py: the run directory, its files and the database (RunStore);
+- lock.py: one writer per run directory (RunLock);
+- integrity.py: what resume checks before it writes anything.
+"""
+
+from bipedevo.store.directory import (
+    GENERATION_COLUMNS,
+    INDIVIDUAL_COLUMNS,
+    SCHEMA,
+    WALL_CLOCK_COLUMNS,
+    RunStore,
+    deterministic_dump,
+    run_id,
+)
+from bipedevo.store.errors import StoreError
+from bipedevo.store.lock import RunLock
+
+__all__ = [
+    "GENERATION_COLUMNS",
+    "INDIVIDUAL_COLUMNS",
+    "SCHEMA",
+    "WALL_CLOCK_COLUMNS",
+    "RunLock",
+    "RunStore",
+    "StoreError",
+    "deterministic_dump",
+    "run_id",
+]
