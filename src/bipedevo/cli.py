@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import sqlite3
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -19,11 +21,32 @@ class UsageError(Exception):
 
 
 def _known_errors() -> tuple[type[BaseException], ...]:
+    """Errors a user can cause (bad input, damaged or missing files, a full disk, a lost
+    cluster): one line each, no traceback."""
+    from bipedevo.export_schema import ExportError
     from bipedevo.genome import GenomeError
     from bipedevo.morphology import MorphologyError
+    from bipedevo.ray_evaluator import EvaluationError
     from bipedevo.store import StoreError
 
-    return (ConfigError, GenomeError, MorphologyError, StoreError, UsageError, FileNotFoundError)
+    return (
+        ConfigError,
+        GenomeError,
+        MorphologyError,
+        StoreError,
+        ExportError,
+        EvaluationError,
+        UsageError,
+        OSError,
+        sqlite3.Error,
+    )
+
+
+def _one_line(exc: BaseException) -> str:
+    if isinstance(exc, OSError) and exc.strerror:
+        where = f" {exc.filename}" if exc.filename else ""
+        return f"{exc.strerror}:{where}" if where else exc.strerror
+    return " ".join(str(exc).split()) or type(exc).__name__
 
 
 def _overrides(args: argparse.Namespace) -> dict[str, Any]:
@@ -65,6 +88,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     cfg = _config(args)
     name = args.preset or (Path(args.config).stem if args.config else "run")
     out = Path(args.out) if args.out else Path("runs") / f"{name}-seed{cfg.seed}"
+    args.run_dir = out  # for the interruption hint
     summary = run(cfg, out, force=args.force, progress=Progress(_progress_mode(args), every=args.every))
     _print_outcome(out, summary, args.quiet)
     return 0
@@ -218,6 +242,7 @@ def parser() -> argparse.ArgumentParser:
         description="Co-evolve the body and the walking "
         "controller of a planar biped (Endo, Yamasaki, Maeno, Kitano).",
     )
+    top.add_argument("--debug", action="store_true", help="show the traceback of an error")
     sub = top.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("run", help="run the two-phase evolution into a run directory")
@@ -284,13 +309,23 @@ def parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
-        return int(args.func(args))
+        code = int(args.func(args))
+        sys.stdout.flush()  # a closed pipe shows here, inside the handler, not at exit
+        return code
+    except BrokenPipeError:
+        # the reader went away (`bipedevo summary --json | head`): say so once, print no more
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        print("bipedevo: error: output pipe closed before the output was complete", file=sys.stderr)
+        return 1
     except _known_errors() as exc:
-        print(f"bipedevo: error: {exc}", file=sys.stderr)
+        if args.debug:
+            raise
+        print(f"bipedevo: error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
+        where = getattr(args, "run_dir", None) or getattr(args, "dir", None) or "DIR"
         print(
-            "bipedevo: interrupted; `bipedevo resume DIR` continues from the last complete generation",
+            f"bipedevo: interrupted; `bipedevo resume {where}` continues from the last complete generation",
             file=sys.stderr,
         )
         return 130

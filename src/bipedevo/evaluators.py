@@ -1,4 +1,5 @@
-"""Where a generation is simulated: on this machine's cores, or on a Ray cluster (ray_evaluator.py).
+"""Where a generation is simulated: on this machine's cores (here), or on a Ray cluster
+(ray_evaluator.py, which builds on this module; runner.py chooses between them).
 
 An evaluator takes chromosomes and returns the named per-robot quantities of
 their rollouts and the objectives computed from them. Results are identical
@@ -80,12 +81,3 @@ class LocalEvaluator:
 
     def close(self) -> None:
         pass
-
-
-def make_evaluator(config: Config, workers: int | None = None) -> Evaluator:
-    if config.evaluator.kind == "ray":
-        from bipedevo.ray_evaluator import RayEvaluator
-
-        evaluator: Evaluator = RayEvaluator(config, workers)
-        return evaluator
-    return LocalEvaluator(config, workers)

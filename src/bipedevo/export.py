@@ -22,6 +22,7 @@ from bipedevo import config as config_mod
 from bipedevo import genome, objectives
 from bipedevo.config import Config, SimConfig
 from bipedevo.controllers import make_controller
+from bipedevo.export_schema import SCHEMA, ExportError, check_document
 from bipedevo.morphology import Morphology, to_mjcf
 from bipedevo.phenotype import Blueprint
 from bipedevo.readout import observation_names
@@ -29,8 +30,6 @@ from bipedevo.results import InitialState, RolloutResult
 from bipedevo.sim import rollout_models
 from bipedevo.status import Status
 from bipedevo.store import RunStore, StoreError
-
-SCHEMA = "bipedevo.controller/1"
 
 
 def find_individual(store: RunStore, individual: str | None) -> dict[str, Any]:
@@ -136,11 +135,12 @@ def replay(folder: str | Path, trace: bool = False) -> dict[str, Any]:
         model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
     except (OSError, ValueError) as exc:
         raise StoreError(f"cannot load an exported robot from {folder}: {exc}") from exc
-    if doc.get("schema") != SCHEMA:
-        raise StoreError(f"{folder}/controller.json has schema {doc.get('schema')!r}, expected {SCHEMA!r}")
+    try:
+        cfg = check_document(doc)
+    except ExportError as exc:
+        raise ExportError(f"{folder / 'controller.json'}: {exc}") from exc
     sim = config_mod.from_dict(SimConfig, doc["simulation"], "simulation")
     morph = Morphology(**doc["body"])
-    cfg = config_mod.from_dict(Config, doc["config"])
     controller = make_controller(cfg.controller, morph)
     params = controller.from_json(doc["controller"])
     state = np.array([doc["controller_state"]], float)

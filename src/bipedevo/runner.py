@@ -6,10 +6,19 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo.config import Config
-from bipedevo.evaluators import make_evaluator
+from bipedevo.evaluators import Evaluator, LocalEvaluator
 from bipedevo.evolution import Evolution, EvolutionState, GenerationReport
 from bipedevo.progress import Progress
 from bipedevo.store import RunLock, RunStore, StoreError
+
+
+def make_evaluator(config: Config, workers: int | None = None) -> Evaluator:
+    """The evaluator config.evaluator names; Ray is imported only when asked for."""
+    if config.evaluator.kind == "ray":
+        from bipedevo.ray_evaluator import RayEvaluator
+
+        return RayEvaluator(config, workers)
+    return LocalEvaluator(config, workers)
 
 
 def _drive(

@@ -1,0 +1,89 @@
+"""The check of a controller.json before replay: every key, shape and number (docs/export.md).
+
+The expected structure is not written out by hand: it is what export writes for
+the document's own config (a robot decoded from an all-zero chromosome), so the
+check can never drift from the exporter. A missing key, an array of the wrong
+shape, a value that is not a finite number, or an unknown controller kind is
+an ExportError that names the key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+
+from bipedevo import config as config_mod
+from bipedevo.config import Config, ConfigError
+
+SCHEMA = "bipedevo.controller/1"
+REQUIRED = ("schema", "controller", "initial_state", "controller_state", "body", "simulation", "config")
+KINDS = ("network", "oscillator")
+
+
+class ExportError(ValueError):
+    """An exported robot that cannot be replayed as it stands."""
+
+
+def _compare(path: str, expected: Any, actual: Any) -> None:
+    if isinstance(expected, dict):
+        if not isinstance(actual, dict):
+            raise ExportError(f"{path} must be an object")
+        for key, value in expected.items():
+            if key not in actual:
+                raise ExportError(f"{path}.{key} is missing")
+            _compare(f"{path}.{key}", value, actual[key])
+    elif isinstance(expected, list):
+        if not isinstance(actual, list) or len(actual) != len(expected):
+            shape = np.shape(expected) if expected and not isinstance(expected[0], str) else (len(expected),)
+            raise ExportError(f"{path} must be a list of shape {list(shape)}")
+        for i, (e, a) in enumerate(zip(expected, actual, strict=True)):
+            _compare(f"{path}[{i}]", e, a)
+    elif isinstance(expected, bool):
+        if not isinstance(actual, bool):
+            raise ExportError(f"{path} must be true or false, got {actual!r}")
+    elif isinstance(expected, int | float):
+        ok = isinstance(actual, int | float) and not isinstance(actual, bool) and math.isfinite(actual)
+        if not ok:
+            raise ExportError(f"{path} must be a finite number, got {actual!r}")
+    elif isinstance(expected, str) and not isinstance(actual, str):
+        raise ExportError(f"{path} must be a string, got {actual!r}")
+
+
+def check_document(doc: Any) -> Config:
+    """The document's config, once the whole document has been checked against it."""
+    from bipedevo.phenotype import Blueprint  # the exporter's own decoder gives the reference
+
+    if not isinstance(doc, dict):
+        raise ExportError("controller.json must hold a JSON object")
+    for key in REQUIRED:
+        if key not in doc:
+            raise ExportError(f"controller.json lacks '{key}'")
+    if doc["schema"] != SCHEMA:
+        raise ExportError(f"controller.json has schema {doc['schema']!r}, expected {SCHEMA!r}")
+    controller = doc["controller"]
+    kind = controller.get("kind") if isinstance(controller, dict) else None
+    if kind not in KINDS:
+        raise ExportError(
+            f"controller.kind = {kind!r} is not a bipedevo controller; known: {', '.join(KINDS)}"
+        )
+    try:
+        cfg = config_mod.from_dict(Config, doc["config"], "config")
+        config_mod.from_dict(type(cfg.sim), doc["simulation"], "simulation")
+    except ConfigError as exc:
+        raise ExportError(f"controller.json: {exc}") from exc
+    if cfg.controller.kind != kind:
+        raise ExportError(f"controller.kind = {kind!r} but config.controller.kind = {cfg.controller.kind!r}")
+    bp = Blueprint(cfg)
+    ph = bp.decode(np.zeros((1, bp.layout.total_bits), np.uint8))
+    reference = bp.controller.to_json(ph.params, 0)
+    _compare("controller", reference, controller)
+    _compare("initial_state", ph.initial.to_dict(0), doc["initial_state"])
+    _compare("controller_state", ph.controller_state[0].tolist(), doc["controller_state"])
+    _compare("body", dataclasses.asdict(ph.morphologies[0]), doc["body"])
+    extra = sorted(set(doc["body"]) - {f.name for f in dataclasses.fields(ph.morphologies[0])})
+    if extra:
+        raise ExportError(f"body.{extra[0]} is not a body setting")
+    return cfg

@@ -1,0 +1,214 @@
+"""Fault injection: real run directories, damaged on purpose; every case is one line and no loss.
+
+Each case damages a copy of one finished (or interrupted) run, calls the command a
+user would, and checks three things: a non-zero exit, one line starting
+`bipedevo: error:` and no traceback, and every file of the directory as it was.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sqlite3
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bipedevo import config
+from bipedevo.cli import main
+from bipedevo.export import export
+from bipedevo.runner import run
+from bipedevo.store import RunStore, StoreError
+from tests.helpers import tiny
+
+COMMANDS = ("resume", "report", "export", "summary")
+
+
+def _files(directory: Path) -> dict[str, bytes]:
+    """Every file of a run directory but its lock (which holds the last writer's pid)."""
+    return {p.name: p.read_bytes() for p in sorted(directory.iterdir()) if p.is_file() and p.name != ".lock"}
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("faults") / "finished"
+    run(tiny(), out)
+    return out
+
+
+@pytest.fixture
+def copy(finished: Path, tmp_path: Path) -> Path:
+    target = tmp_path / "run"
+    shutil.copytree(finished, target)
+    return target
+
+
+def _command(name: str, run_dir: Path, tmp: Path) -> list[str]:
+    return {
+        "resume": ["resume", str(run_dir), "--quiet"],
+        "report": ["report", str(run_dir), "--no-gif", "--out", str(tmp / "report")],
+        "export": ["export", str(run_dir), "--out", str(tmp / "export")],
+        "summary": ["summary", str(run_dir), "--json"],
+    }[name]
+
+
+def _refused(capsys: pytest.CaptureFixture[str], argv: list[str], *words: str) -> str:
+    assert main(argv) != 0
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("bipedevo: error:"), err
+    assert "\n" not in err and "Traceback" not in err
+    for word in words:
+        assert word in err, err
+    return err
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+@pytest.mark.parametrize("damage", ["truncate", "flip-header", "zero-bytes"])
+def test_a_damaged_database_is_one_line_for_every_command(
+    copy: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], command: str, damage: str
+) -> None:
+    db = copy / "run.sqlite"
+    data = bytearray(db.read_bytes())
+    if damage == "truncate":
+        data = data[: len(data) // 3]
+    elif damage == "flip-header":
+        data[:16] = b"\xff" * 16
+    else:
+        data = bytearray()
+    db.write_bytes(bytes(data))
+    before = _files(copy)
+    _refused(capsys, _command(command, copy, tmp_path), "run.sqlite")
+    assert _files(copy) == before  # no schema written into an empty file, no row deleted
+
+
+def test_a_deleted_database_under_a_checkpoint_is_refused_not_recreated(
+    copy: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (copy / "run.sqlite").unlink()
+    before = _files(copy)
+    _refused(capsys, ["resume", str(copy), "--quiet"], "missing", "history")
+    assert _files(copy) == before
+    assert not (copy / "run.sqlite").exists()
+
+
+@pytest.mark.parametrize("command", ["summary", "export"])
+def test_a_truncated_summary_is_one_line(
+    copy: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], command: str
+) -> None:
+    path = copy / "summary.json"
+    path.write_text(path.read_text()[:40])
+    before = _files(copy)
+    _refused(capsys, _command(command, copy, tmp_path), "summary.json", "resume")
+    assert _files(copy) == before
+
+
+@pytest.mark.parametrize(("key", "value"), [("seed", 8), ("phase1.mutation_rate", 0.02)])
+def test_an_edited_config_is_refused_on_resume_naming_the_key(
+    copy: Path, capsys: pytest.CaptureFixture[str], key: str, value: object
+) -> None:
+    path = copy / "config.toml"
+    edited = config.load(path, overrides=config.parse_override(f"{key}={value}"))
+    path.write_text(config.dumps(edited))
+    before = _files(copy)
+    _refused(capsys, ["resume", str(copy), "--quiet"], "edited", key)
+    assert _files(copy) == before
+
+
+def test_a_changed_row_is_caught_by_the_history_digest(
+    copy: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    db = sqlite3.connect(copy / "run.sqlite")
+    with db:  # a bit flip in a data page, as far as SQLite's own checks can tell: valid, but wrong
+        db.execute("UPDATE individuals SET distance = distance + 1e-9 WHERE phase = 1 AND idx = 3")
+    db.close()
+    before = _files(copy)
+    _refused(capsys, ["resume", str(copy), "--quiet"], "changed")
+    assert _files(copy) == before
+
+
+def test_resuming_a_finished_run_changes_nothing(copy: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    before = _files(copy)
+    assert main(["resume", str(copy), "--quiet"]) == 0
+    assert _files(copy) == before  # timing.json too: no 0.01 s, 10^6 evaluations/s
+
+
+def test_resuming_a_finished_run_writes_back_a_deleted_summary(copy: Path) -> None:
+    original = (copy / "summary.json").read_text()
+    (copy / "summary.json").unlink()
+    assert main(["resume", str(copy), "--quiet"]) == 0
+    assert (copy / "summary.json").read_text() == original
+    export(copy, copy.parent / "exported")  # a finished run again, as far as export can tell
+
+
+def test_timing_adds_up_every_session(copy: Path) -> None:
+    timing = json.loads((copy / "timing.json").read_text())
+    db = sqlite3.connect(copy / "run.sqlite")
+    seconds = db.execute("SELECT SUM(wall_seconds) FROM generations").fetchone()[0]
+    evaluations = db.execute("SELECT MAX(evaluations) FROM generations").fetchone()[0]
+    assert timing["wall_seconds"] == pytest.approx(seconds)
+    assert timing["evaluations"] == evaluations
+    assert timing["evaluations_per_second"] == pytest.approx(evaluations / seconds)
+
+
+def test_a_path_that_does_not_exist_is_named(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    _refused(capsys, ["resume", str(tmp_path / "nowhere")], "no run directory")
+    assert not (tmp_path / "nowhere").exists()
+
+
+def test_readers_never_write_into_a_run_directory(copy: Path, tmp_path: Path) -> None:
+    before = _files(copy)
+    for command in ("report", "export", "summary"):
+        assert main(_command(command, copy, tmp_path)) == 0
+    assert _files(copy) == before
+    assert not (copy / ".lock").exists() or (copy / ".lock").read_text().strip().isdigit()
+
+
+def test_sqlite_write_failures_say_what_the_user_can_do(tmp_path: Path) -> None:
+    store = RunStore(tmp_path)
+    readonly = store.database_error(sqlite3.OperationalError("attempt to write a readonly database"))
+    full = store.database_error(sqlite3.OperationalError("database or disk is full"))
+    assert "read-only" in str(readonly)
+    assert "disk is full" in str(full)
+    assert isinstance(readonly, StoreError)
+
+
+def test_a_closed_pipe_is_one_line(finished: Path) -> None:
+    proc = subprocess.run(
+        f"{sys.executable} -m bipedevo summary {finished} --json | head -c 10",
+        shell=True,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert len(proc.stdout) == 10
+    assert "Traceback" not in proc.stderr
+    assert proc.stderr.strip() in ("", "bipedevo: error: output pipe closed before the output was complete")
+
+
+@pytest.fixture(scope="module")
+def exported(finished: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return export(finished, tmp_path_factory.mktemp("exported") / "robot")
+
+
+@pytest.mark.parametrize(
+    ("edit", "named"),
+    [
+        (lambda d: d["controller"].pop("w_out"), "controller.w_out is missing"),
+        (lambda d: d["controller"]["w_hidden"].pop(), "controller.w_hidden must be a list"),
+        (lambda d: d["controller"]["w_out"][0].__setitem__(0, "x"), "must be a finite number"),
+        (lambda d: d["controller"].__setitem__("kind", "transformer"), "transformer"),
+        (lambda d: d.pop("initial_state"), "initial_state"),
+        (lambda d: d["body"].__setitem__("wings", 2), "body.wings"),
+    ],
+)
+def test_a_hand_edited_controller_json_is_refused_naming_the_key(
+    exported: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], edit, named: str
+) -> None:
+    folder = tmp_path / "robot"
+    shutil.copytree(exported, folder)
+    doc = json.loads((folder / "controller.json").read_text())
+    edit(doc)
+    (folder / "controller.json").write_text(json.dumps(doc))
+    _refused(capsys, ["replay", str(folder)], named)
