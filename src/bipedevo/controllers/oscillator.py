@@ -137,6 +137,7 @@ class MatsuokaOscillator:
                 "(paper Sec. IV); use controller.kind = 'network' for model A"
             )
         self.cfg = cfg
+        self.leg_length = morph.leg_length
         self._cached: tuple[OscillatorParams, np.ndarray] | None = None
 
     def genome_fields(self) -> list[GenomeField]:
@@ -264,13 +265,31 @@ class MatsuokaOscillator:
     def init_state(self, params: OscillatorParams, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
         """State columns: u of the 8 neurons, then v of the 8 neurons; with phase_reset also
         each foot's time in the air (left, right), s, and the stance foot the last touchdown
-        chose (0 left, 1 right). The evolved u(0) is the state for a left stance, so the first
-        stance is the left foot's, and u is mirrored whenever the right foot lands."""
-        z = [params.initial_u, np.zeros_like(params.initial_u)]
-        if self.cfg.phase_reset:
-            n = params.initial_u.shape[0]
-            z += [np.zeros((n, 2)), np.zeros((n, 1))]
-        return np.concatenate(z, axis=1)
+        chose (0 left, 1 right). With phase_reset the evolved u(0) is the state of a left
+        stance: a robot that starts on its right foot (the lower one at t = 0, from the
+        initial pose in genes) starts from its mirror image, as after a right touchdown."""
+        z = np.concatenate([params.initial_u, np.zeros_like(params.initial_u)], axis=1)
+        if not self.cfg.phase_reset:
+            return z
+        n = z.shape[0]
+        right = self._starts_on_right_foot(genes) if genes is not None else np.zeros(n, bool)
+        z[right] = z[right][:, _MIRROR]
+        return np.concatenate([z, np.zeros((n, 2)), right[:, None].astype(float)], axis=1)
+
+    def _starts_on_right_foot(self, genes: dict[str, np.ndarray]) -> np.ndarray:
+        """Whether the right foot is the lower at t = 0 (level within 1 mm: the left, as the
+        rollout's tie rule has it)."""
+        shank = np.asarray(genes["shank_length"], float)
+        thigh = self.leg_length - shank
+        pitch = np.asarray(genes["init_root_pitch"], float)
+
+        def depth(hip: np.ndarray, knee: np.ndarray) -> np.ndarray:
+            a = hip - pitch  # the thigh from the vertical; the shank folds back by the knee angle
+            return thigh * np.cos(a) + shank * np.cos(a - knee)
+
+        left = depth(genes["init_angle_left_hip"], genes["init_angle_left_knee"])
+        right = depth(genes["init_angle_right_hip"], genes["init_angle_right_knee"])
+        return np.asarray(right > left + 1e-3)
 
     def _reset_at_touchdown(self, params: OscillatorParams, obs: np.ndarray, state: np.ndarray) -> np.ndarray:
         """The state with the neurons reset where a foot has just landed after a swing."""
