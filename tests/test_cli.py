@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import json
+import sqlite3
 from pathlib import Path
 
 import pytest
@@ -8,6 +9,7 @@ import pytest
 from bipedevo import config
 from bipedevo.cli import _print_outcome, main
 from bipedevo.phenotype import Blueprint
+from bipedevo.ray_evaluator import EvaluationError
 
 
 def test_info_json_lists_every_field_and_the_total(capsys: pytest.CaptureFixture[str]) -> None:
@@ -53,3 +55,47 @@ def test_the_outcome_says_how_each_robot_s_episode_ended(capsys: pytest.CaptureF
     assert out[1].endswith("(fell at 0.70 s)")
     assert out[2].endswith("(ran the whole 5.00 s)")
     assert out[3].startswith("final front: 1 distinct robots")
+
+
+def _raising(exc: BaseException):  # a sub-command that fails as the library would
+    def command(args: object) -> int:
+        raise exc
+
+    return command
+
+
+@pytest.mark.parametrize(
+    ("exc", "words"),
+    [
+        (
+            EvaluationError("chunk 3 failed after 3 retries"),
+            "retries",
+        ),
+        (OSError(28, "No space left on device", "runs/x/run.sqlite"), "No space left"),
+        (sqlite3.OperationalError("database is locked"), "locked"),
+    ],
+)
+def test_errors_a_user_can_cause_are_one_line_and_debug_shows_the_traceback(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], exc: BaseException, words: str
+) -> None:
+    import bipedevo.cli as cli
+
+    monkeypatch.setattr(cli, "cmd_summary", _raising(exc))
+    assert main(["summary", "runs/x"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("bipedevo: error:") and words in err and err.count("\n") == 1
+    with pytest.raises(type(exc)):
+        main(["--debug", "summary", "runs/x"])
+
+
+def test_an_interrupted_run_names_its_directory_in_the_hint(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    import bipedevo.runner as runner
+
+    def interrupted(*args: object, **kwargs: object) -> dict[str, object]:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(runner, "run", interrupted)
+    assert main(["run", "--preset", "quick", "--out", str(tmp_path / "r"), "--quiet"]) == 130
+    assert f"bipedevo resume {tmp_path / 'r'}" in capsys.readouterr().err
