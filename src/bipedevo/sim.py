@@ -26,7 +26,7 @@ from bipedevo.status import Status
 # act(observation, controller state) -> (torque, controller state), all batch-first
 Act = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
-__all__ = ["Act", "InitialState", "RolloutResult", "Trace", "rollout", "rollout_models"]
+__all__ = ["Act", "EpisodeStepper", "InitialState", "RolloutResult", "Trace", "rollout", "rollout_models"]
 
 
 class _Episode:
@@ -81,105 +81,159 @@ def rollout_models(
     terminate: bool = True,
 ) -> RolloutResult:
     """rollout() on compiled models (one per robot, all of one layout), e.g. loaded from MJCF."""
-    n = len(models)
-    b = mjbatch.Batch(models[0], n, threads)
-    b.set_models(list(models))
-    out = Readout(b, models, sim)
-    support = out.place(initial)
-    episode = _Episode(n)
-    limit = np.array([m.actuator_ctrlrange[:, 1].min() for m in models])[:, None]
-    nsteps, dt = sim.control_steps, sim.control_dt
-    times = dt * np.arange(1, nsteps + 1)
-    contacts = np.zeros((nsteps, n, 2), bool)
-    foot_x = np.zeros((nsteps, n, 2))
-    qpos_trace = np.zeros((nsteps, n, b.model.nq)) if trace else None
-    torque_trace = np.zeros((nsteps, n, len(out.qadr))) if trace else None
-    force_trace = np.zeros((nsteps, n, 2)) if trace else None
-    com_trace = np.zeros((nsteps, n)) if trace else None
-    joint_torque = np.zeros((n, len(out.qadr)))
-    abs_work = np.zeros(n)
-    airborne = np.zeros(n)
-    com_start = out.com_x().copy()
-    com_end = com_start.copy()
-    running = np.ones(n)  # 1.0 for the robots stepped this step: masks the integrals exactly
-    state, ids, force = controller_state, None, out.foot_force()
-
+    episode = EpisodeStepper(models, initial, sim, threads, trace, terminate)
+    state = controller_state
     with np.errstate(all="ignore"):  # a diverging robot is caught by its status, not by warnings
-        for k in range(nsteps):
-            torque, state = act(out.observation(force), state)
+        for _ in range(sim.control_steps):
+            torque, state = act(episode.observation(), state)
+            if not episode.step(torque):
+                break
+    return episode.result()
+
+
+class EpisodeStepper:
+    """A batch of robots one control step at a time: the loop of rollout(), and of anything that
+    must step exactly as it does (the Gymnasium environment).
+
+    step() applies one torque per robot for one control period, accumulates the
+    integrals, records contacts and applies the paper's termination rules, in
+    that order; result() gives the named per-robot quantities.
+    """
+
+    def __init__(
+        self,
+        models: Sequence[mujoco.MjModel],
+        initial: InitialState,
+        sim: SimConfig,
+        threads: int = 0,
+        trace: bool = False,
+        terminate: bool = True,
+    ):
+        n = len(models)
+        self.models, self.sim, self.n, self.trace, self.terminate = list(models), sim, n, trace, terminate
+        self.b = b = mjbatch.Batch(models[0], n, threads)
+        b.set_models(list(models))
+        self.out = out = Readout(b, models, sim)
+        self.support = out.place(initial)
+        self.episode = _Episode(n)
+        self.limit = np.array([m.actuator_ctrlrange[:, 1].min() for m in models])[:, None]
+        nsteps = sim.control_steps
+        self.k = 0  # control steps taken
+        self.times = sim.control_dt * np.arange(1, nsteps + 1)
+        self.contacts = np.zeros((nsteps, n, 2), bool)
+        self.foot_x = np.zeros((nsteps, n, 2))
+        self.qpos_trace = np.zeros((nsteps, n, b.model.nq)) if trace else None
+        self.torque_trace = np.zeros((nsteps, n, len(out.qadr))) if trace else None
+        self.force_trace = np.zeros((nsteps, n, 2)) if trace else None
+        self.com_trace = np.zeros((nsteps, n)) if trace else None
+        self.joint_torque = np.zeros((n, len(out.qadr)))
+        self.abs_work = np.zeros(n)
+        self.airborne = np.zeros(n)
+        self.com_start = out.com_x().copy()
+        self.com_end = self.com_start.copy()
+        self.running = np.ones(n)  # 1.0 for the robots stepped this step: masks the integrals exactly
+        self.ids: np.ndarray | None = None
+        self.force = out.foot_force()
+
+    @property
+    def active(self) -> np.ndarray:
+        """(n,) the robots whose episode goes on."""
+        return self.episode.active
+
+    def observation(self) -> np.ndarray:
+        return self.out.observation(self.force)
+
+    def step(self, torque: np.ndarray) -> bool:
+        """One control period; False once no robot is left to step (nothing was stepped)."""
+        episode, out, sim, k = self.episode, self.out, self.sim, self.k
+        if k >= sim.control_steps:
+            return False
+        dt = sim.control_dt
+        with np.errstate(all="ignore"):
             if not np.isfinite(torque.sum()):
                 bad = episode.active & ~np.isfinite(torque).all(axis=1)
                 episode.stop(bad, Status.UNSTABLE, "controller output is not finite")
                 torque = np.where(np.isfinite(torque), torque, 0.0)
-            np.clip(torque, -limit, limit, out=out.ctrl)
-            if ids is not None or not episode.active.all():
-                ids = np.flatnonzero(episode.active).astype(np.int32)
-                running = episode.active.astype(float)
-                if ids.size == 0:
-                    break
+            np.clip(torque, -self.limit, self.limit, out=out.ctrl)
+            if self.ids is not None or not episode.active.all():
+                self.ids = np.flatnonzero(episode.active).astype(np.int32)
+                self.running = episode.active.astype(float)
+                if self.ids.size == 0:
+                    return False
             try:
-                b.step(ids, nstep=sim.substeps)
+                self.b.step(self.ids, nstep=sim.substeps)
             except mjbatch.SimulationError as exc:  # those kept their state; the others ran
-                rows = np.isin(np.arange(n), exc.ids)
-                episode.stop(rows, Status.UNSTABLE, [f"MuJoCo error: {b.error(int(i))}" for i in exc.ids])
-                running = episode.active.astype(float)
+                rows = np.isin(np.arange(self.n), exc.ids)
+                reasons = [f"MuJoCo error: {self.b.error(int(i))}" for i in exc.ids]
+                episode.stop(rows, Status.UNSTABLE, reasons)
+                self.running = episode.active.astype(float)
+            running = self.running
             episode.steps += running.astype(np.int64)
             applied = np.abs(out.ctrl) * (dt * running[:, None])
-            joint_torque += applied
-            abs_work += row_sum(applied * np.abs(out.joint_rates()))
+            self.joint_torque += applied
+            self.abs_work += row_sum(applied * np.abs(out.joint_rates()))
 
             # numerical failure first: nothing read from a diverged state means anything
             diverged = out.diverged(episode.active)
             if diverged.any():
                 episode.stop(diverged, Status.UNSTABLE, out.divergence_reasons(diverged))
-            np.copyto(com_end, out.com_x(), where=episode.active)
+            np.copyto(self.com_end, out.com_x(), where=episode.active)
             contact = out.foot_contact()
-            force = out.foot_force()
-            contacts[k] = contact
-            foot_x[k] = out.foot_x()
-            if trace:
-                qpos_trace[k], torque_trace[k], force_trace[k] = out.qpos, out.ctrl, force  # type: ignore[index]
-                com_trace[k] = out.com_x()  # type: ignore[index]
-            if terminate:
+            self.force = out.foot_force()
+            self.contacts[k] = contact
+            self.foot_x[k] = out.foot_x()
+            if self.trace:
+                self.qpos_trace[k], self.torque_trace[k] = out.qpos, out.ctrl  # type: ignore[index]
+                self.force_trace[k] = self.force  # type: ignore[index]
+                self.com_trace[k] = out.com_x()  # type: ignore[index]
+            if self.terminate:
                 fell = episode.active & out.non_foot_contact()
                 if fell.any():
                     episode.stop(fell, Status.FELL, "a part other than a foot touched the floor")
-                airborne = np.where(contact[:, 0] | contact[:, 1], 0.0, airborne + dt)
-                flying = episode.active & (airborne > sim.flight_tolerance + 1e-12)
+                self.airborne = np.where(contact[:, 0] | contact[:, 1], 0.0, self.airborne + dt)
+                flying = episode.active & (self.airborne > sim.flight_tolerance + 1e-12)
                 if flying.any():
                     episode.stop(flying, Status.AIRBORNE, "both feet off the floor")
-    episode.stop(episode.active.copy(), Status.TIME_LIMIT, "episode time limit")
+        self.k = k + 1
+        return True
 
-    end_time = episode.steps * dt
-    events, step_lengths = [], []
-    for i in range(n):
-        m = int(episode.steps[i])
-        ev = gait.touchdowns(contacts[:m, i], foot_x[:m, i], times[:m], int(support[i]), sim.min_swing_time)
-        events.append(ev)
-        step_lengths.append(gait.steps(ev, foot_x[:m, i], times[:m], int(support[i])))
-    result_trace = None
-    if trace:
-        result_trace = Trace(
-            time=times,
-            qpos=np.swapaxes(qpos_trace, 0, 1),  # type: ignore[arg-type]
-            torque=np.swapaxes(torque_trace, 0, 1),  # type: ignore[arg-type]
-            foot_contact=np.swapaxes(contacts, 0, 1),
-            foot_force=np.swapaxes(force_trace, 0, 1),  # type: ignore[arg-type]
-            com_x=np.swapaxes(com_trace, 0, 1),  # type: ignore[arg-type]
+    def result(self) -> RolloutResult:
+        """The named per-robot quantities; robots still running end at the time limit."""
+        episode, sim, n = self.episode, self.sim, self.n
+        episode.stop(episode.active.copy(), Status.TIME_LIMIT, "episode time limit")
+        end_time = episode.steps * sim.control_dt
+        events, step_lengths = [], []
+        times, contacts, foot_x = self.times, self.contacts, self.foot_x
+        for i in range(n):
+            m = int(episode.steps[i])
+            support = int(self.support[i])
+            ev = gait.touchdowns(contacts[:m, i], foot_x[:m, i], times[:m], support, sim.min_swing_time)
+            events.append(ev)
+            step_lengths.append(gait.steps(ev, foot_x[:m, i], times[:m], support))
+        result_trace = None
+        if self.trace:
+            result_trace = Trace(
+                time=times,
+                qpos=np.swapaxes(self.qpos_trace, 0, 1),  # type: ignore[arg-type]
+                torque=np.swapaxes(self.torque_trace, 0, 1),  # type: ignore[arg-type]
+                foot_contact=np.swapaxes(contacts, 0, 1),
+                foot_force=np.swapaxes(self.force_trace, 0, 1),  # type: ignore[arg-type]
+                com_x=np.swapaxes(self.com_trace, 0, 1),  # type: ignore[arg-type]
+            )
+        out = self.out
+        return RolloutResult(
+            status=episode.status,
+            reason=episode.reason,
+            end_time=end_time,
+            com_start=self.com_start,
+            com_end=self.com_end,
+            torque_integral=row_sum(self.joint_torque),
+            joint_torque_integral=self.joint_torque,
+            abs_work=self.abs_work,
+            mass=out.weight / sim.gravity if sim.gravity > 0 else out.weight,
+            touchdowns=events,
+            step_lengths=step_lengths,
+            final_qpos=out.qpos.copy(),
+            trace=result_trace,
+            joints=tuple(self.models[0].joint(j).name for j in actuated_joint_ids(self.models[0])),
         )
-    return RolloutResult(
-        status=episode.status,
-        reason=episode.reason,
-        end_time=end_time,
-        com_start=com_start,
-        com_end=com_end,
-        torque_integral=row_sum(joint_torque),
-        joint_torque_integral=joint_torque,
-        abs_work=abs_work,
-        mass=out.weight / sim.gravity if sim.gravity > 0 else out.weight,
-        touchdowns=events,
-        step_lengths=step_lengths,
-        final_qpos=out.qpos.copy(),
-        trace=result_trace,
-        joints=tuple(models[0].joint(j).name for j in actuated_joint_ids(models[0])),
-    )
