@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from bipedevo import config
-from bipedevo.export import export, replay
+from bipedevo.interop.export import export, replay
 from bipedevo.report import write_report
 from bipedevo.runner import run
 

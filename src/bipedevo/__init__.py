@@ -4,6 +4,14 @@ An implementation of Endo, Yamasaki, Maeno and Kitano, "A Method for
 Co-Evolving Morphology and Walking Pattern of Biped Humanoid Robot".
 """
 
+import os as _os
+
+# MuJoCo picks its GL backend once, when it is first imported. Where there is no display and
+# the user chose none, only EGL can render (GLFW needs a display): choose it before anything of
+# bipedevo imports mujoco, so that `bipedevo render` and rgb_array rendering work headless.
+if not _os.environ.get("DISPLAY") and not _os.environ.get("WAYLAND_DISPLAY"):
+    _os.environ.setdefault("MUJOCO_GL", "egl")
+
 from bipedevo.config import Config, ConfigError, load
 from bipedevo.morphology import Morphology
 from bipedevo.sim import InitialState, RolloutResult, rollout

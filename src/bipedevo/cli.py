@@ -23,8 +23,10 @@ class UsageError(Exception):
 def _known_errors() -> tuple[type[BaseException], ...]:
     """Errors a user can cause (bad input, damaged or missing files, a full disk, a lost
     cluster): one line each, no traceback."""
-    from bipedevo.export_schema import ExportError
     from bipedevo.genome import GenomeError
+    from bipedevo.interop.render import RenderError
+    from bipedevo.interop.schema import ExportError
+    from bipedevo.interop.viewer import ViewerError
     from bipedevo.morphology import MorphologyError
     from bipedevo.ray_evaluator import EvaluationError
     from bipedevo.store import StoreError
@@ -35,6 +37,8 @@ def _known_errors() -> tuple[type[BaseException], ...]:
         MorphologyError,
         StoreError,
         ExportError,
+        RenderError,
+        ViewerError,
         EvaluationError,
         UsageError,
         OSError,
@@ -180,13 +184,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
 def cmd_report(args: argparse.Namespace) -> int:
     from bipedevo.report import write_report
 
-    path = write_report(args.dir, gif=not args.no_gif, individual=args.robot, out=args.out)
+    path = write_report(args.dir, gif=not args.no_gif, individual=args.robot, out=args.out, video=args.video)
     print(f"report: {path}")
     return 0
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    from bipedevo.export import export
+    from bipedevo.interop.export import export
 
     folder = export(args.dir, args.out, individual=args.individual)
     print(f"exported to {folder}: robot.xml, controller.json")
@@ -194,7 +198,7 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
-    from bipedevo.export import replay
+    from bipedevo.interop.export import replay
 
     result = replay(args.folder)
     if args.json:
@@ -202,6 +206,23 @@ def cmd_replay(args: argparse.Namespace) -> int:
     else:
         for k in ("status", "distance", "efficiency", "movability", "n_steps", "sim_time"):
             print(f"{k:>12}: {result[k]}")
+    return 0
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from bipedevo.interop.render import render_video
+    from bipedevo.interop.robot import load_robot
+
+    path = render_video(load_robot(args.target, args.robot), args.out, args.fps, args.width, args.height)
+    print(f"video: {path}")
+    return 0
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    from bipedevo.interop.robot import load_robot
+    from bipedevo.interop.viewer import view
+
+    view(load_robot(args.target, args.robot), speed=args.speed)
     return 0
 
 
@@ -284,7 +305,24 @@ def parser() -> argparse.ArgumentParser:
         help="show this individual's gait instead of the preferred solution's",
     )
     p.add_argument("--out", help="write into this folder instead of DIR/report/")
+    p.add_argument("--video", action="store_true", help="add an MP4 drawn by MuJoCo's renderer")
     p.set_defaults(func=cmd_report)
+
+    robot_help = "PHASE:GENERATION:IDX of a run's individual (default: the preferred robot)"
+    p = sub.add_parser("render", help="an MP4 of a robot's episode (a run or an export folder)")
+    p.add_argument("target", help="a run directory or an export folder")
+    p.add_argument("--robot", metavar="PHASE:GENERATION:IDX", help=robot_help)
+    p.add_argument("--out", required=True, help="the .mp4 file to write")
+    p.add_argument("--fps", type=float, default=50.0, help="frames per simulated second")
+    p.add_argument("--width", type=int, default=640)
+    p.add_argument("--height", type=int, default=480)
+    p.set_defaults(func=cmd_render)
+
+    p = sub.add_parser("view", help="a robot live in MuJoCo's viewer (Backspace restarts)")
+    p.add_argument("target", help="a run directory or an export folder")
+    p.add_argument("--robot", metavar="PHASE:GENERATION:IDX", help=robot_help)
+    p.add_argument("--speed", type=float, default=1.0, help="1.0 is real time")
+    p.set_defaults(func=cmd_view)
 
     p = sub.add_parser("summary", help="a finished run's figures, set against the paper's claims")
     p.add_argument("dir")

@@ -18,7 +18,7 @@ import pytest
 
 from bipedevo import config
 from bipedevo.cli import main
-from bipedevo.export import export
+from bipedevo.interop.export import export
 from bipedevo.runner import run
 from bipedevo.store import RunStore, StoreError
 from tests.helpers import tiny

@@ -10,10 +10,15 @@ from bipedevo.report.html import page
 
 
 def write_report(
-    directory: str | Path, gif: bool = True, individual: str | None = None, out: str | Path | None = None
+    directory: str | Path,
+    gif: bool = True,
+    individual: str | None = None,
+    out: str | Path | None = None,
+    video: bool = False,
 ) -> Path:
     """Figures and report.html into out (default DIR/report/); the robot shown is the preferred
-    solution unless individual ('PHASE:GENERATION:IDX') names another."""
+    solution unless individual ('PHASE:GENERATION:IDX') names another; video adds an MP4 drawn
+    by MuJoCo's renderer (interop/render.py)."""
     run = load(directory, individual)
     out = Path(out) if out is not None else Path(directory) / "report"
     out.mkdir(parents=True, exist_ok=True)
@@ -31,6 +36,11 @@ def write_report(
         images["joints"] = figures.joints(run.robot, out / "joints.png")
         if gif:
             images["gif"] = animation.gif(run.robot, out / "gait.gif")
+        if video:
+            from bipedevo.interop.render import render_video
+            from bipedevo.interop.robot import load_robot
+
+            images["video"] = render_video(load_robot(directory, individual), out / "gait.mp4")
     images["morphology"] = figures.morphology(run, out / "morphology.png")
     images["progress"] = figures.progress(run, out / "progress.png")
     path = out / "report.html"

@@ -24,6 +24,11 @@ img { max-width: 100%; border: 1px solid #ddd; } pre { background: #f7f7f3; padd
 
 
 def _embed(path: Path) -> str:
+    if path.suffix == ".mp4":  # a video stays a file beside the page: too large to inline
+        name = html.escape(path.name)
+        return (
+            f'<video src="{name}" controls loop muted width="640"></video><p><a href="{name}">{name}</a></p>'
+        )
     mime = "image/gif" if path.suffix == ".gif" else "image/png"
     data = base64.b64encode(path.read_bytes()).decode()
     return f'<img src="data:{mime};base64,{data}" alt="{html.escape(path.stem)}">'
@@ -117,6 +122,7 @@ def page(run: RunData, images: dict[str, Path | None], notes: list[str]) -> str:
         ("Pareto front (paper Fig. 6)", "pareto"),
         ("Gait (paper Fig. 7, 11)", "gait"),
         ("Animation", "gif"),
+        ("Video (MuJoCo's renderer)", "video"),
         ("Joint angles (paper Fig. 8, 12)", "joints"),
         ("Link length and performance", "morphology"),
         ("Progress of both phases", "progress"),

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from bipedevo.cli import main
-from bipedevo.export import export, replay
+from bipedevo.interop.export import export, replay
 from bipedevo.runner import run
 from bipedevo.store import RunStore, StoreError
 from tests.helpers import tiny

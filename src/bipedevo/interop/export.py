@@ -15,19 +15,17 @@ import json
 from pathlib import Path
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo import genome, objectives
 from bipedevo.config import Config, SimConfig
-from bipedevo.controllers import make_controller
-from bipedevo.export_schema import SCHEMA, ExportError, check_document
+from bipedevo.interop.robot import EvolvedRobot, from_export, robot_xml
+from bipedevo.interop.schema import SCHEMA
 from bipedevo.morphology import Morphology, to_mjcf
 from bipedevo.phenotype import Blueprint
 from bipedevo.readout import observation_names
-from bipedevo.results import InitialState, RolloutResult
-from bipedevo.sim import rollout_models
+from bipedevo.results import RolloutResult
 from bipedevo.status import Status
 from bipedevo.store import RunStore, StoreError
 
@@ -99,12 +97,17 @@ def export(run_dir: str | Path, out: str | Path, individual: str | None = None) 
     row = find_individual(store, individual)
     bits = genome.from_hex(row["genome"], Blueprint(config).layout.total_bits)
     doc = controller_document(config, bits, row)
-    folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
-    morph = Morphology(**doc["body"])
-    (folder / "robot.xml").write_text(to_mjcf(morph, config.sim), encoding="utf-8")
-    (folder / "controller.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
     store.close()
+    morph = Morphology(**doc["body"])
+    robot = EvolvedRobot.from_document(doc, to_mjcf(morph, config.sim), "export")
+    qpos, qvel = robot.initial_pose()
+    folder = Path(out)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / "robot.xml").write_text(robot_xml(morph, config.sim, qpos, qvel), encoding="utf-8")
+        (folder / "controller.json").write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
+    except OSError as exc:
+        raise StoreError(f"cannot write the export into {folder}: {exc.strerror or exc}") from exc
     return folder
 
 
@@ -129,28 +132,9 @@ def _quantities(result: RolloutResult, sim: SimConfig) -> dict[str, Any]:
 
 def replay(folder: str | Path, trace: bool = False) -> dict[str, Any]:
     """Re-simulate an exported robot from robot.xml and controller.json alone."""
-    folder = Path(folder)
-    try:
-        doc = json.loads((folder / "controller.json").read_text("utf-8"))
-        model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
-    except (OSError, ValueError) as exc:
-        raise StoreError(f"cannot load an exported robot from {folder}: {exc}") from exc
-    try:
-        cfg = check_document(doc)
-    except ExportError as exc:
-        raise ExportError(f"{folder / 'controller.json'}: {exc}") from exc
-    sim = config_mod.from_dict(SimConfig, doc["simulation"], "simulation")
-    morph = Morphology(**doc["body"])
-    controller = make_controller(cfg.controller, morph)
-    params = controller.from_json(doc["controller"])
-    state = np.array([doc["controller_state"]], float)
-    initial = InitialState.from_dicts([doc["initial_state"]])
-
-    def act(obs: np.ndarray, st: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return controller.act(params, obs, st, sim.control_dt)
-
-    result = rollout_models(
-        [model], initial, act, state, sim, threads=1, trace=trace, terminate=sim.terminate
+    result = from_export(folder).rollout(trace=trace)
+    sim = config_mod.from_dict(
+        SimConfig, json.loads((Path(folder) / "controller.json").read_text())["simulation"]
     )
     out = _quantities(result, sim)
     if trace:

@@ -1,0 +1,190 @@
+"""A Gymnasium environment of an evolved robot: its body, its start, the paper's episode rules.
+
+`import bipedevo.gym` registers `bipedevo/Biped-v0`, so that
+`gymnasium.make("bipedevo/Biped-v0", robot=EXPORT_DIR)` works (or, without the
+import, `gymnasium.make("bipedevo.gym:bipedevo/Biped-v0", robot=...)`); or
+`bipedevo.gym.BipedEnv(robot=...)` with a run directory, an export folder or an
+EvolvedRobot. Gymnasium is the optional extra `bipedevo[gym]`.
+
+- Observation (float64, bounded Box; `observation_names`): the joint angles,
+  the joint rates, each foot's floor force in body weights, the trunk's pitch
+  and pitch rate, the centre of mass's forward velocity (its change over the
+  last control period / the period; 0 at reset).
+- Action: one value per joint in [-1, 1], times the robot's torque limit.
+- One step is one control period of the run (5 ms by default), simulated
+  exactly as the run simulated it (sim.EpisodeStepper): stepping this
+  environment with the evolved controller as the policy (`info["controller_observation"]`
+  is what that controller reads) reproduces `bipedevo replay`'s distance and
+  steps bit for bit (tests/interop/test_gym_env.py).
+- Reward, with its named terms in `info` as Gymnasium's MuJoCo environments do:
+  `forward` = forward_weight * (centre-of-mass velocity), `torque` =
+  -torque_weight * sum |tau| (eq. 5's integrand), `alive` = alive_bonus.
+- Terminated by the paper's rules (a part other than a foot touches the
+  floor, both feet in the air); truncated at the episode length of the run.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from bipedevo.interop.robot import EvolvedRobot, load_robot
+from bipedevo.results import InitialState
+from bipedevo.sim import EpisodeStepper
+from bipedevo.status import Status
+
+ENV_ID = "bipedevo/Biped-v0"
+
+
+def register_envs() -> None:
+    """Make ENV_ID known to gymnasium.make (bipedevo.gym calls it on import)."""
+    if ENV_ID not in gym.registry:
+        gym.register(id=ENV_ID, entry_point="bipedevo.interop.gym_env:BipedEnv")
+
+
+class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}  # noqa: RUF012 (Gymnasium's convention)
+
+    def __init__(
+        self,
+        robot: str | Path | EvolvedRobot,
+        individual: str | None = None,
+        render_mode: str | None = None,
+        forward_weight: float = 1.0,
+        torque_weight: float = 0.1,
+        alive_bonus: float = 1.0,
+        reset_noise_scale: float = 0.0,
+        width: int = 480,
+        height: int = 360,
+    ):
+        self.robot = robot if isinstance(robot, EvolvedRobot) else load_robot(robot, individual)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode {render_mode!r} is not one of {self.metadata['render_modes']}")
+        self.render_mode = render_mode
+        self.weights = (forward_weight, torque_weight, alive_bonus)
+        self.reset_noise_scale = reset_noise_scale
+        self.size = (width, height)
+        self.dt = self.robot.sim.control_dt
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.dt)}
+        joints = self.robot.morph.actuated_joints
+        nj = len(joints)
+        self.observation_names = [
+            *(f"theta_{j}" for j in joints),
+            *(f"rate_{j}" for j in joints),
+            "left_foot_force",
+            "right_foot_force",
+            "trunk_pitch",
+            "trunk_pitch_rate",
+            "com_forward_velocity",
+        ]
+        speed = self.robot.sim.max_speed
+        low = np.concatenate([np.full(nj, -np.pi), np.full(nj, -speed), [0.0, 0.0, -np.pi, -speed, -speed]])
+        high = np.concatenate([np.full(nj, np.pi), np.full(nj, speed), [1e3, 1e3, np.pi, speed, speed]])
+        self.box = spaces.Box(low, high, dtype=np.float64)
+        self.observation_space = self.box
+        self.action_space = spaces.Box(-1.0, 1.0, (nj,), dtype=np.float64)
+        self.torque_limit = float(self.robot.morph.torque_limit)
+        self._stepper: EpisodeStepper | None = None
+        self._renderer: Any = None
+
+    # -- the Gymnasium API --------------------------------------------------------------------
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        initial = self.robot.initial
+        if self.reset_noise_scale > 0:
+            noise = self.np_random.uniform(-1, 1, initial.joint_angles.shape) * self.reset_noise_scale
+            initial = InitialState(
+                initial.root_pitch,
+                initial.joint_angles + noise,
+                initial.forward_speed,
+                initial.pitch_rate,
+                initial.joint_rates,
+            )
+        self._stepper = EpisodeStepper([self.robot.model()], initial, self.robot.sim, 1, False, True)
+        self._com = float(self._stepper.out.com_x()[0])
+        self._velocity = 0.0
+        return self._observation(), self._info()
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
+        stepper = self._stepper
+        if stepper is None:
+            raise RuntimeError("call reset() before step()")
+        action = np.asarray(action, float).reshape(1, -1)
+        torque = np.clip(action, -1.0, 1.0) * self.torque_limit
+        with np.errstate(all="ignore"):
+            stepped = stepper.step(torque)
+        applied = np.abs(stepper.out.ctrl[0]).sum() if stepped else 0.0
+        com = float(stepper.out.com_x()[0])
+        self._velocity = (com - self._com) / self.dt if stepped else 0.0
+        self._com = com
+        forward_weight, torque_weight, alive_bonus = self.weights
+        terms = {
+            "forward": forward_weight * self._velocity,
+            "torque": -torque_weight * float(applied),
+            "alive": alive_bonus if stepped else 0.0,
+        }
+        status = Status(int(stepper.episode.status[0]))
+        terminated = not bool(stepper.active[0]) and status != Status.TIME_LIMIT
+        truncated = not terminated and stepper.k >= self.robot.sim.control_steps
+        info = self._info()
+        info.update({f"reward_{k}": v for k, v in terms.items()})
+        if terminated or truncated:
+            result = stepper.result()
+            info["episode_result"] = {
+                "status": Status(int(result.status[0])).label,
+                "distance": float(result.distance[0]),
+                "n_steps": len(result.step_lengths[0]),
+                "sim_time": float(result.end_time[0]),
+            }
+        return self._observation(), float(sum(terms.values())), terminated, truncated, info
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array" or self._stepper is None:
+            return None
+        import mujoco
+
+        if self._renderer is None:
+            from bipedevo.interop.render import scene_model
+
+            self._scene = scene_model(self.robot, -5.0, 5.0)
+            self._data = mujoco.MjData(self._scene)
+            self._renderer = mujoco.Renderer(self._scene, height=self.size[1], width=self.size[0])
+            self._camera = mujoco.MjvCamera()
+            self._camera.distance, self._camera.azimuth, self._camera.elevation = 1.4, 90.0, -18.0
+        self._data.qpos[:] = self._stepper.out.qpos[0]
+        mujoco.mj_forward(self._scene, self._data)
+        self._camera.lookat[:] = [self._com, 0.0, 0.25]
+        self._renderer.update_scene(self._data, self._camera)
+        return np.asarray(self._renderer.render())
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # -- helpers ------------------------------------------------------------------------------
+    def _observation(self) -> np.ndarray:
+        assert self._stepper is not None
+        out = self._stepper.out
+        obs = np.concatenate(
+            [
+                out.qpos[0, out.qadr],
+                out.qvel[0, out.vadr],
+                self._stepper.force[0],
+                [out.qpos[0, 2], out.qvel[0, 2], self._velocity],
+            ]
+        )
+        return np.clip(obs, self.box.low, self.box.high)
+
+    def _info(self) -> dict[str, Any]:
+        assert self._stepper is not None
+        return {
+            "x_position": self._com,
+            "controller_observation": self._stepper.observation()[0].copy(),
+        }

@@ -1,0 +1,136 @@
+"""An MP4 of an evolved robot's episode, drawn by MuJoCo's own renderer.
+
+The episode is simulated once (exactly as the run did), then each frame sets
+the recorded pose on a copy of the model that carries a distance scale on the
+floor (marks every 0.1 m, longer ones every 0.5 m: visual geoms that touch
+nothing) and is drawn by a camera that tracks the robot from the side. Time
+and distance are written on each frame; frames go to an H.264 MP4 through
+imageio-ffmpeg. Offscreen rendering needs a GL: on a machine without a display,
+MUJOCO_GL=egl, which importing bipedevo chooses when no display is there and
+the user chose nothing (bipedevo/__init__.py).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from bipedevo.interop.robot import EvolvedRobot
+from bipedevo.results import Trace
+
+
+class RenderError(RuntimeError):
+    """No video can be made here: no GL, no encoder, or an unwritable path."""
+
+
+def scene_model(robot: EvolvedRobot, lo: float, hi: float) -> mujoco.MjModel:
+    """The robot's model with a distance scale along the floor from lo to hi (m), for drawing only."""
+    spec = mujoco.MjSpec.from_string(robot.xml)
+    world = spec.worldbody
+    for k in range(math.floor(lo * 10) - 5, math.ceil(hi * 10) + 6):
+        major = k % 5 == 0
+        world.add_geom(
+            name=f"scale_{k}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            pos=[0.1 * k, 0.0, 0.002],
+            size=[0.006 if major else 0.003, 0.25 if major else 0.12, 0.002],
+            rgba=[0.05, 0.05, 0.05, 1.0] if major else [0.25, 0.25, 0.25, 1.0],
+            contype=0,
+            conaffinity=0,
+        )
+    return spec.compile()
+
+
+def _annotate(frame: np.ndarray, text: str) -> np.ndarray:
+    from PIL import Image, ImageDraw
+
+    image = Image.fromarray(frame)
+    draw = ImageDraw.Draw(image)
+    draw.rectangle([8, 8, 8 + 7 * len(text) + 8, 30], fill=(255, 255, 255))
+    draw.text((14, 12), text, fill=(0, 0, 0))
+    return np.asarray(image)
+
+
+def frames(
+    robot: EvolvedRobot, trace: Trace, com_start: float, fps: float, width: int, height: int
+) -> Iterator[np.ndarray]:
+    """RGB frames of the recorded episode, fps per simulated second."""
+    qpos = trace.qpos[0]
+    com = trace.com_x[0]
+    n = len(qpos)
+    every = max(1, round(1.0 / (fps * robot.sim.control_dt)))
+    model = scene_model(robot, float(com.min()), float(com.max()))
+    model.vis.global_.offwidth = max(width, model.vis.global_.offwidth)
+    model.vis.global_.offheight = max(height, model.vis.global_.offheight)
+    data = mujoco.MjData(model)
+    try:
+        renderer = mujoco.Renderer(model, height=height, width=width)
+    except Exception as exc:  # no GL context of any kind: say so in one line
+        raise RenderError(
+            f"cannot render here ({type(exc).__name__}: {' '.join(str(exc).split())}); "
+            "on a machine without a display set MUJOCO_GL=egl"
+        ) from exc
+    camera = mujoco.MjvCamera()
+    camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+    camera.distance, camera.azimuth, camera.elevation = 1.4, 90.0, -18.0
+    try:
+        for k in range(0, n, every):
+            data.qpos[:] = qpos[k]
+            mujoco.mj_forward(model, data)
+            camera.lookat[:] = [com[k], 0.0, 0.25]
+            renderer.update_scene(data, camera)
+            text = f"t = {trace.time[k]:.2f} s   distance = {com[k] - com_start:+.3f} m   {robot.name}"
+            yield _annotate(renderer.render(), text)
+    finally:
+        renderer.close()
+
+
+def render_video(
+    robot: EvolvedRobot, out: str | Path, fps: float = 50.0, width: int = 640, height: int = 480
+) -> Path:
+    """Write the robot's episode as an H.264 MP4 and return its path."""
+    if fps <= 0 or width < 16 or height < 16 or width % 2 or height % 2:
+        raise RenderError(
+            f"--fps must be positive and the size even and at least 16 x 16, got {fps}, {width} x {height}"
+        )
+    try:
+        import imageio_ffmpeg
+    except ImportError as exc:
+        raise RenderError("video needs imageio-ffmpeg: pip install imageio-ffmpeg") from exc
+    result = robot.rollout(trace=True)
+    trace = result.trace
+    assert trace is not None
+    steps = int(result.end_time[0] / robot.sim.control_dt + 0.5)
+    trace = Trace(
+        time=trace.time[:steps],
+        qpos=trace.qpos[:, :steps],
+        torque=trace.torque[:, :steps],
+        foot_contact=trace.foot_contact[:, :steps],
+        foot_force=trace.foot_force[:, :steps],
+        com_x=trace.com_x[:, :steps],
+    )
+    path = Path(out)
+    partial = path.with_name(f".{path.stem}.partial{path.suffix}")  # no half-written video at path
+    video = frames(robot, trace, float(result.com_start[0]), fps, width, height)
+    try:
+        first = next(video)  # fails here, before any file is made, where there is no GL
+        path.parent.mkdir(parents=True, exist_ok=True)
+        writer = imageio_ffmpeg.write_frames(
+            str(partial), (width, height), fps=fps, codec="libx264", macro_block_size=2
+        )
+        writer.send(None)
+        writer.send(np.ascontiguousarray(first))
+        for frame in video:
+            writer.send(np.ascontiguousarray(frame))
+        writer.close()
+        partial.replace(path)
+    except (OSError, RuntimeError) as exc:
+        partial.unlink(missing_ok=True)
+        if isinstance(exc, RenderError):
+            raise
+        raise RenderError(f"cannot write {path}: {' '.join(str(exc).split())}") from exc
+    return path

@@ -1,0 +1,69 @@
+"""The Gymnasium environment: Gymnasium's own checker, and exactly the run's episode under the
+evolved controller."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+gymnasium = pytest.importorskip("gymnasium", reason="the gym extra is not installed")
+
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+import bipedevo.gym  # noqa: E402, F401  (registers bipedevo/Biped-v0)
+from bipedevo.interop.export import replay  # noqa: E402
+
+
+def _episode(env, policy) -> dict:
+    obs, info = env.reset(seed=0)
+    total = 0.0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(policy(obs, info))
+        assert env.observation_space.contains(obs)
+        total += reward
+        if terminated or truncated:
+            return {**info["episode_result"], "return": total, "terminated": terminated}
+
+
+def test_the_environment_passes_gymnasiums_checker(exported: Path) -> None:
+    env = gymnasium.make("bipedevo/Biped-v0", robot=exported)
+    check_env(env.unwrapped, skip_render_check=True)
+
+
+def test_the_evolved_controller_as_a_policy_reproduces_replay_exactly(exported: Path) -> None:
+    env = gymnasium.make("bipedevo/Biped-v0", robot=exported).unwrapped
+    robot, state = env.robot, env.robot.controller_state
+
+    def evolved(obs: np.ndarray, info: dict) -> np.ndarray:
+        nonlocal state
+        torque, state = robot.act(info["controller_observation"][None, :], state)
+        return torque[0] / env.torque_limit  # exact: the torque limits (1, 2 N·m) are powers of two
+
+    got = _episode(env, evolved)
+    expected = replay(exported)
+    assert got["distance"] == expected["distance"]  # bit for bit
+    assert got["n_steps"] == expected["n_steps"]
+    assert got["status"] == expected["status"]
+    assert got["sim_time"] == expected["sim_time"]
+    assert got["terminated"] == (expected["status"] in ("fell", "airborne"))
+
+
+def test_reward_terms_are_named_and_add_up(exported: Path) -> None:
+    env = gymnasium.make("bipedevo/Biped-v0", robot=exported, torque_weight=0.5)
+    env.reset(seed=1)
+    _obs, reward, _term, _trunc, info = env.step(np.full(env.action_space.shape, 0.25))
+    terms = info["reward_forward"] + info["reward_torque"] + info["reward_alive"]
+    assert reward == pytest.approx(terms)
+    limit = env.unwrapped.torque_limit
+    assert info["reward_torque"] == pytest.approx(-0.5 * 0.25 * limit * env.action_space.shape[0])
+
+
+def test_reset_noise_draws_from_the_seed(exported: Path) -> None:
+    env = gymnasium.make("bipedevo/Biped-v0", robot=exported, reset_noise_scale=0.05)
+    a, _ = env.reset(seed=3)
+    b, _ = env.reset(seed=3)
+    c, _ = env.reset(seed=4)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c)
