@@ -1,0 +1,179 @@
+"""A replay written from docs/export.md alone (numpy and mujoco, no bipedevo), held against
+`bipedevo replay`: the docs say everything a re-implementation needs, bit for bit."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from bipedevo.interop.export import replay
+
+BAD_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL")
+
+
+def _network(c: dict):
+    w_hidden, w_out = np.array(c["w_hidden"]), np.array(c["w_out"])
+    scale = np.array(c["input_scale"][:-1])
+    m = c["mirror"]
+    perm, sign = np.array(m["input_permutation"]), np.array(m["input_sign"])
+    out_perm, out_sign = np.array(m["output_permutation"]), np.array(m["output_sign"])
+    limit = c["torque_limit"]
+
+    def sigmoid(a):
+        return 0.5 + 0.5 * np.tanh(0.5 * a)
+
+    def act(obs, state):
+        x = obs[: scale.size] * scale
+        both = np.stack([np.append(x, 1.0), np.append(x[perm] * sign, 1.0)])[None]
+        hidden = sigmoid(np.matmul(both, w_hidden[None]))
+        u = np.matmul(hidden, w_out[None])[0]
+        a = u[0] + u[1][out_perm] * out_sign
+        return limit * np.tanh(0.5 * a), state
+
+    return act
+
+
+def _oscillator(c: dict):
+    assert c.get("drive", "torque") == "torque", "this re-implementation covers the torque drive"
+    tau_u, tau_v, beta, tonic = (np.array(c[k]) for k in ("tau_u", "tau_v", "beta", "tonic"))
+    w, feedback, gain = np.array(c["w"]), np.array(c["feedback"]), np.array(c["gain"])
+    limit = c["torque_limit"]
+    legs = {0: (1, 0, 2, 4, 5), 1: (1, 0, 2, 4, 5), 2: (2, 3, 1, 5, 4), 3: (2, 3, 1, 5, 4)}
+
+    def derivative(z, drive):
+        u, v = z[:8], z[8:]
+        y = np.maximum(u, 0.0)
+        return np.concatenate([(-u - w @ y - beta * v + drive) / tau_u, (-v + y) / tau_v])
+
+    def act(obs, z):
+        fb = np.zeros(4)
+        for j, (own_hip, own_knee, other_hip, own_foot, other_foot) in legs.items():
+            sources = obs[[own_hip, own_knee, other_hip, own_foot, other_foot, 6]]
+            fb[j] = sum(feedback[j][s] * sources[s] for s in range(6))
+        drive = tonic + np.stack([fb, -fb], axis=1).reshape(8)
+        dt = 0.005
+        k1 = derivative(z, drive)
+        k2 = derivative(z + 0.5 * dt * k1, drive)
+        k3 = derivative(z + 0.5 * dt * k2, drive)
+        k4 = derivative(z + dt * k3, drive)
+        z = z + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        y = np.maximum(z[:8], 0.0)
+        return np.clip(gain * (y[0::2] - y[1::2]), -limit, limit), z
+
+    return act
+
+
+def replay_from_the_docs(folder: Path) -> dict:
+    doc = json.loads((folder / "controller.json").read_text())
+    model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
+    data = mujoco.MjData(model)
+    sim, init, c = doc["simulation"], doc["initial_state"], doc["controller"]
+    act = _network(c) if c["kind"] == "network" else _oscillator(c)
+    joints = doc["joints"]
+    qadr = [model.jnt_qposadr[model.joint(j).id] for j in joints]
+    vadr = [model.jnt_dofadr[model.joint(j).id] for j in joints]
+    feet = [model.geom(g).id for g in ("left_foot", "right_foot")]
+    # 1. placement
+    data.qpos[model.jnt_qposadr[model.joint("root_pitch").id]] = init["root_pitch"]
+    data.qpos[qadr] = init["joint_angles"]
+    mujoco.mj_forward(model, data)
+    z = data.geom_xpos[feet, 2].copy()
+    data.qpos[model.jnt_qposadr[model.joint("root_z").id]] = -(z.min() - sim["foot_radius"])
+    data.qvel[model.jnt_dofadr[model.joint("root_x").id]] = init["forward_speed"]
+    data.qvel[model.jnt_dofadr[model.joint("root_pitch").id]] = init["pitch_rate"]
+    data.qvel[vadr] = init["joint_rates"]
+    mujoco.mj_forward(model, data)
+    # 2. support at t = 0
+    support = {0} if z[0] + 1e-3 < z[1] else {1} if z[1] + 1e-3 < z[0] else {0, 1}
+    weight = model.body_mass.sum() * sim["gravity"]
+    root = 1
+
+    def sensor(name):
+        return data.sensor(name).data
+
+    def observation():
+        force = [abs(sensor(f)[3]) / weight for f in ("left_foot", "right_foot")]
+        hip_x = data.qpos[0]
+        return np.concatenate(
+            [
+                data.qpos[qadr],
+                force,
+                [data.qpos[2], data.qvel[2]],
+                data.qvel[vadr],
+                [data.qvel[0]],
+                data.geom_xpos[feet, 0] - hip_x,
+            ]
+        )
+
+    com_start = com = data.subtree_com[root, 0]
+    state = np.array(doc["controller_state"], float)
+    limit, dt = doc["torque_limit"], sim["control_dt"]
+    substeps = round(dt / sim["timestep"])
+    steps = math.ceil(round(sim["episode_seconds"] / dt, 9))
+    air, status, k_done = 0.0, "time_limit", steps
+    contacts, foot_x = [], []
+    for k in range(steps):
+        tau, state = act(observation(), state)
+        if not np.isfinite(tau).all():
+            status, k_done = "unstable", k
+            break
+        data.ctrl[:] = np.clip(tau, -limit, limit)
+        for _ in range(substeps):
+            mujoco.mj_step(model, data)
+        warned = any(data.warning[getattr(mujoco.mjtWarning, w)].number for w in BAD_WARNINGS)
+        fast = not np.abs(data.qvel).max() <= sim["max_speed"]
+        if warned or fast or not np.isfinite(data.qpos).all():
+            status, k_done = "unstable", k + 1
+            break
+        com = data.subtree_com[root, 0]
+        contact = [sensor(f)[0] > 0 for f in ("left_foot", "right_foot")]
+        contacts.append(contact)
+        foot_x.append(data.geom_xpos[feet, 0].copy())
+        if sensor("any_contact")[0] > sensor("left_foot")[0] + sensor("right_foot")[0] + 0.5:
+            status, k_done = "fell", k + 1
+            break
+        air = 0.0 if any(contact) else air + dt
+        if air > sim["flight_tolerance"] + 1e-12:
+            status, k_done = "airborne", k + 1
+            break
+    # 5. steps
+    times = dt * np.arange(1, len(contacts) + 1)
+    events = []
+    for foot in (0, 1):
+        on, lifted_at = foot in support, None
+        for k, c in enumerate(contacts):
+            if on and not c[foot]:
+                lifted_at = k
+            if c[foot] and not on:
+                swing = math.inf if lifted_at is None else times[k] - times[lifted_at]
+                if swing >= sim["min_swing_time"] - 1e-12:
+                    events.append((times[k], foot, k))
+            on = c[foot]
+    last = next(iter(support)) if len(support) == 1 else -1
+    lengths = []
+    for _t, foot, k in sorted(events):
+        if foot != last:
+            lengths.append(abs(foot_x[k][foot] - foot_x[k][1 - foot]))
+            last = foot
+    return {
+        "status": status,
+        "distance": abs(com - com_start),
+        "sim_time": k_done * dt,
+        "step_lengths": lengths,
+    }
+
+
+def test_a_replay_written_from_the_docs_matches_bipedevo_replay(exported: Path) -> None:
+    doc = json.loads((exported / "controller.json").read_text())
+    if doc["controller"].get("drive", "torque") != "torque":
+        pytest.skip("the docs' servo formulas are not re-implemented here")
+    ours, theirs = replay_from_the_docs(exported), replay(exported)
+    assert ours["status"] == theirs["status"]
+    assert ours["sim_time"] == theirs["sim_time"]
+    assert ours["distance"] == theirs["distance"]  # bit for bit
+    assert ours["step_lengths"] == theirs["step_lengths"]
