@@ -67,3 +67,15 @@ def test_reset_noise_draws_from_the_seed(exported: Path) -> None:
     c, _ = env.reset(seed=4)
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, c)
+
+
+def test_the_residual_policy_example_improves_on_or_keeps_the_evolved_return(
+    exported: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import runpy
+
+    example = Path(__file__).resolve().parents[2] / "examples" / "gym_residual.py"
+    results = runpy.run_path(str(example))["main"](str(exported), iterations=3)
+    assert results["residual"]["return"] >= results["evolved"]["return"]
+    assert results["evolved"]["distance"] == replay(exported)["distance"]
+    assert capsys.readouterr().out.count("return") == 2
