@@ -8,6 +8,7 @@ controller.json's content, the initial state and the episode rules.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,8 +21,10 @@ from bipedevo import config as config_mod
 from bipedevo import genome
 from bipedevo.config import Config, SimConfig
 from bipedevo.controllers import Controller, make_controller
-from bipedevo.interop.schema import ExportError, check_document
+from bipedevo.interop.schema import SCHEMA, ExportError, check_document
 from bipedevo.morphology import Morphology, to_mjcf
+from bipedevo.phenotype import Blueprint
+from bipedevo.readout import observation_names
 from bipedevo.results import InitialState, RolloutResult
 from bipedevo.sim import EpisodeStepper, rollout_models
 from bipedevo.store import RunStore, StoreError
@@ -99,6 +102,67 @@ def robot_xml(
     return str(spec.to_xml())
 
 
+def find_individual(store: RunStore, individual: str | None) -> dict[str, Any]:
+    """The individuals row of 'PHASE:GENERATION:IDX', or of the preferred solution when None."""
+    if individual is None:
+        summary = store.read_summary()
+        if summary is None:
+            raise StoreError(
+                f"{store.dir} has no summary.json yet (the run is not finished); "
+                "name an individual with --individual PHASE:GENERATION:IDX"
+            )
+        chosen = summary.get("preferred") or summary.get("phase1_best")
+        if chosen is None:
+            raise StoreError(f"{store.dir}/summary.json names no preferred solution")
+        key = (chosen["phase"], chosen["generation"], chosen["idx"])
+    else:
+        try:
+            phase, gen, idx = (int(p) for p in individual.split(":"))
+        except ValueError as exc:
+            raise StoreError(
+                f"--individual {individual!r} must be PHASE:GENERATION:IDX, e.g. 2:299:17"
+            ) from exc
+        key = (phase, gen, idx)
+    rows = store.query("SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?", key)
+    if not rows:
+        raise StoreError(f"no individual {key[0]}:{key[1]}:{key[2]} in {store.dir}/run.sqlite")
+    return {k: rows[0][k] for k in rows[0].keys()}  # noqa: SIM118 (a Row iterates values)
+
+
+def controller_document(
+    config: Config, bits: np.ndarray, row: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """controller.json's content for one chromosome."""
+    bp = Blueprint(config)
+    ph = bp.decode(bits[None, :])
+    morph = ph.morphologies[0]
+    doc: dict[str, Any] = {
+        "schema": SCHEMA,
+        "controller": bp.controller.to_json(ph.params, 0),
+        "initial_state": ph.initial.to_dict(0),
+        "controller_state": ph.controller_state[0].tolist(),
+        "body": dataclasses.asdict(morph),
+        "joints": list(morph.actuated_joints),
+        "torque_limit": morph.torque_limit,
+        "control_dt": config.sim.control_dt,
+        "timestep": config.sim.timestep,
+        "simulation": dataclasses.asdict(config.sim),
+        "observation": {
+            "order": observation_names(morph.actuated_joints),
+            "units": (
+                "angles in rad, rates in rad/s, speed in m/s, foot positions in m (forward of the hip); "
+                "foot forces: the floor's normal force on each foot / (total mass x g)"
+            ),
+        },
+        "genome": genome.to_hex(bits),
+        "config": config_mod.to_dict(config),
+    }
+    if row is not None:
+        doc["source"] = {k: row[k] for k in ("run", "phase", "generation", "idx")}
+        doc["expected"] = {k: v for k, v in row.items() if k not in ("run", "genome")}
+    return doc
+
+
 def from_export(folder: str | Path) -> EvolvedRobot:
     folder = Path(folder)
     try:
@@ -115,9 +179,6 @@ def from_export(folder: str | Path) -> EvolvedRobot:
 
 def from_run(run_dir: str | Path, individual: str | None = None) -> EvolvedRobot:
     """A run's preferred robot, or the individual 'PHASE:GENERATION:IDX'."""
-    from bipedevo.interop.export import controller_document, find_individual
-    from bipedevo.phenotype import Blueprint
-
     store = RunStore(run_dir, readonly=True)
     try:
         config = store.load_config()

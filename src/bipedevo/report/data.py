@@ -112,7 +112,7 @@ def _robot(
     label = "preferred solution"
     row = (summary or {}).get("preferred")
     if individual is not None:
-        from bipedevo.interop.export import find_individual
+        from bipedevo.interop.robot import find_individual
 
         row = find_individual(store, individual)
         row["step_lengths"] = json.loads(row["step_lengths"])
