@@ -119,3 +119,14 @@ def test_the_report_can_show_any_individual(finished: Path, tmp_path: Path) -> N
     path = write_report(finished, gif=False, individual=name, out=tmp_path / "other")
     assert f"robot {name}" in path.read_text()
     assert (tmp_path / "other" / "gait.png").exists() and not (tmp_path / "other" / "gait.gif").exists()
+
+
+def test_report_video_adds_an_mp4_beside_the_page(finished: Path, tmp_path: Path) -> None:
+    from bipedevo.interop.render import RenderError
+
+    try:
+        page = write_report(finished, gif=False, out=tmp_path / "rep", video=True)
+    except RenderError as exc:
+        pytest.skip(f"no offscreen GL here: {exc}")
+    assert (tmp_path / "rep" / "gait.mp4").stat().st_size > 1000
+    assert '<video src="gait.mp4"' in page.read_text()
