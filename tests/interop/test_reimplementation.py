@@ -177,3 +177,17 @@ def test_a_replay_written_from_the_docs_matches_bipedevo_replay(exported: Path) 
     assert ours["sim_time"] == theirs["sim_time"]
     assert ours["distance"] == theirs["distance"]  # bit for bit
     assert ours["step_lengths"] == theirs["step_lengths"]
+
+
+def test_the_docs_replay_the_shipped_walker_step_for_step() -> None:
+    """A real gait (23 alternating steps in 5 s): every step's length must agree to the last bit."""
+    from bipedevo.interop.robot import EXAMPLE_WALKER
+
+    ours, theirs = replay_from_the_docs(EXAMPLE_WALKER), replay(EXAMPLE_WALKER)
+    assert theirs["n_steps"] == 23 and theirs["status"] == "time_limit"
+    assert ours["step_lengths"] == theirs["step_lengths"]
+    assert (
+        ours["distance"]
+        == theirs["distance"]
+        == json.loads((EXAMPLE_WALKER / "controller.json").read_text())["expected"]["distance"]
+    )

@@ -16,7 +16,6 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo import config as config_mod
 from bipedevo import genome, objectives
 from bipedevo.config import SimConfig
 from bipedevo.interop.robot import EvolvedRobot, controller_document, find_individual, from_export, robot_xml
@@ -68,11 +67,9 @@ def _quantities(result: RolloutResult, sim: SimConfig) -> dict[str, Any]:
 
 def replay(folder: str | Path, trace: bool = False) -> dict[str, Any]:
     """Re-simulate an exported robot from robot.xml and controller.json alone."""
-    result = from_export(folder).rollout(trace=trace)
-    sim = config_mod.from_dict(
-        SimConfig, json.loads((Path(folder) / "controller.json").read_text())["simulation"]
-    )
-    out = _quantities(result, sim)
+    robot = from_export(folder)
+    result = robot.rollout(trace=trace)
+    out = _quantities(result, robot.sim)
     if trace:
         out["trace"] = result.trace
     return out

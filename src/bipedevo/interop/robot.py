@@ -30,6 +30,18 @@ from bipedevo.sim import EpisodeStepper, rollout_models
 from bipedevo.store import RunStore, StoreError
 
 CONTROLLER_FILE, ROBOT_FILE = "controller.json", "robot.xml"
+# a walker shipped with the package: the quick preset's seed-0 preferred robot (model A, the
+# network; 23 steps, 2.04 m in 5 s), so that a new user can watch one at once (`example`)
+EXAMPLE = "example"
+EXAMPLE_WALKER = Path(__file__).resolve().parents[1] / "examples_data" / "quick-seed0-walker"
+
+
+def resolve_target(target: str | Path) -> Path:
+    """target as a path; the word `example` names the shipped walker unless such a folder exists."""
+    path = Path(target)
+    if str(target) == EXAMPLE and not path.exists():
+        return EXAMPLE_WALKER
+    return path
 
 
 @dataclass
@@ -164,7 +176,7 @@ def controller_document(
 
 
 def from_export(folder: str | Path) -> EvolvedRobot:
-    folder = Path(folder)
+    folder = resolve_target(folder)
     try:
         doc = json.loads((folder / CONTROLLER_FILE).read_text("utf-8"))
         xml = (folder / ROBOT_FILE).read_text("utf-8")
@@ -193,8 +205,9 @@ def from_run(run_dir: str | Path, individual: str | None = None) -> EvolvedRobot
 
 
 def load_robot(target: str | Path, individual: str | None = None) -> EvolvedRobot:
-    """A robot from a run directory (its preferred robot, or `individual`) or an export folder."""
-    path = Path(target)
+    """A robot from a run directory (its preferred robot, or `individual`), an export folder, or
+    `example` (the shipped walker)."""
+    path = resolve_target(target)
     if (path / CONTROLLER_FILE).exists():
         if individual is not None:
             raise StoreError(f"{path} is an exported robot: --robot chooses a robot of a run directory")
