@@ -98,9 +98,47 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from bipedevo.sweep import parse_seeds, sweep
+
+    seeds = parse_seeds(args.seeds)
+    cfg = _config(args)
+    args.run_dir = args.out  # for the interruption hint
+    result = sweep(cfg, seeds, args.out, force=args.force, every=args.every, quiet=args.quiet)
+    if not args.quiet:
+        _print_sweep(result)
+    return 0
+
+
+def _print_sweep(result: dict[str, Any]) -> None:
+    print(f"sweep {result['sweep']}: seeds {', '.join(map(str, result['seeds']))}")
+    for row in result["table"]:
+        if row["distance"] is None:
+            print(f"  seed {row['seed']}: no preferred robot")
+            continue
+        print(
+            f"  seed {row['seed']}: preferred {row['n_steps']} steps, {row['distance']:.3f} m, "
+            f"f_eff {row['efficiency']:.3f}, f_mov {row['movability']:.3f}, "
+            f"shank {row['shank_length']:.3f} m "
+            f"({row['status']}); phase-1 walkers {row['phase1_walkers']}"
+        )
+    agg = result["aggregate"]
+    if agg.get("distance"):
+        d = agg["distance"]
+        print(f"  median distance {d['median']:.3f} m (range {d['min']:.3f}-{d['max']:.3f})")
+    print(f"  seeds whose preferred robot walks: {agg['seeds_walking']} of {len(result['seeds'])}")
+
+
 def cmd_resume(args: argparse.Namespace) -> int:
     from bipedevo.progress import Progress
     from bipedevo.runner import resume
+    from bipedevo.sweep import is_sweep, resume_sweep
+
+    if is_sweep(args.dir):
+        result = resume_sweep(args.dir, workers=args.workers, every=args.every, quiet=args.quiet)
+        if not args.quiet:
+            _print_sweep(result)
+        return 0
 
     summary = resume(
         args.dir, progress=Progress(_progress_mode(args), every=args.every), workers=args.workers
@@ -228,7 +266,15 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 def cmd_summary(args: argparse.Namespace) -> int:
     from bipedevo.analysis import summarize_run
+    from bipedevo.sweep import is_sweep, summarize_sweep
 
+    if is_sweep(args.dir):
+        result = summarize_sweep(args.dir)
+        if args.json:
+            print(json.dumps(result, indent=2))
+        else:
+            _print_sweep(result)
+        return 0
     result = summarize_run(args.dir)
     if args.json:
         print(json.dumps(result, indent=2))
@@ -275,7 +321,19 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--ray-address", help="Ray cluster to join ('auto' or host:port); implies --evaluator ray")
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser("resume", help="continue an interrupted run from its last complete generation")
+    p = sub.add_parser("sweep", help="one run per seed into DIR/seed-<s>/, all seeds in one batch")
+    _config_args(p)
+    _progress_args(p)
+    p.add_argument("--seeds", required=True, help="e.g. 0-4 or 0,2,7")
+    p.add_argument("--out", required=True, help="the sweep's directory")
+    p.add_argument("--force", action="store_true", help="overwrite a sweep already in --out")
+    p.add_argument("--evaluator", choices=("local", "ray"), help="where generations are simulated")
+    p.add_argument("--ray-address", help="Ray cluster to join ('auto' or host:port); implies --evaluator ray")
+    p.set_defaults(func=cmd_sweep, every=10)
+
+    p = sub.add_parser(
+        "resume", help="continue an interrupted run or sweep from its last complete generation"
+    )
     p.add_argument("dir")
     _progress_args(p)
     p.set_defaults(func=cmd_resume)

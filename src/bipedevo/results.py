@@ -118,6 +118,26 @@ class RolloutResult:
             "step_lengths": self.step_lengths[i].tolist(),
         }
 
+    def take(self, start: int, stop: int) -> RolloutResult:
+        """Robots start..stop-1 of this result (traces are not cut)."""
+        cut = slice(start, stop)
+        return RolloutResult(
+            status=self.status[cut],
+            reason=self.reason[cut],
+            end_time=self.end_time[cut],
+            com_start=self.com_start[cut],
+            com_end=self.com_end[cut],
+            torque_integral=self.torque_integral[cut],
+            joint_torque_integral=self.joint_torque_integral[cut],
+            abs_work=self.abs_work[cut],
+            mass=self.mass[cut],
+            touchdowns=self.touchdowns[cut],
+            step_lengths=self.step_lengths[cut],
+            final_qpos=None if self.final_qpos is None else self.final_qpos[cut],
+            trace=None,
+            joints=self.joints,
+        )
+
     @staticmethod
     def concatenate(parts: Sequence[RolloutResult]) -> RolloutResult:
         """Results of several batches as one, in order (traces are not joined)."""

@@ -21,10 +21,17 @@ def make_evaluator(config: Config, workers: int | None = None) -> Evaluator:
     return LocalEvaluator(config, workers)
 
 
-def _drive(
-    config: Config, store: RunStore, progress: Progress, resume: bool, workers: int | None
+def drive(
+    config: Config,
+    store: RunStore,
+    progress: Progress,
+    resume: bool,
+    workers: int | None,
+    evaluator: Evaluator | None = None,
 ) -> dict[str, Any]:
-    evaluator = make_evaluator(config, workers)
+    """Evolve the run in store to its end (from its checkpoint if resume); returns its summary.
+    evaluator: where generations are simulated (default: the one config.evaluator names)."""
+    evaluator = evaluator or make_evaluator(config, workers)
     try:
         with progress:
             evo = Evolution(config, evaluator, store, progress)
@@ -67,7 +74,7 @@ def run(
     with RunLock(out):
         store = RunStore(out)
         store.create(config, force=force)
-        return _drive(config, store, progress or Progress("quiet"), resume=False, workers=workers)
+        return drive(config, store, progress or Progress("quiet"), resume=False, workers=workers)
 
 
 def resume(out: str | Path, progress: Progress | None = None, workers: int | None = None) -> dict[str, Any]:
@@ -77,7 +84,7 @@ def resume(out: str | Path, progress: Progress | None = None, workers: int | Non
     with RunLock(out):
         store = RunStore(out)
         config = store.load_config()
-        return _drive(config, store, progress or Progress("quiet"), resume=True, workers=workers)
+        return drive(config, store, progress or Progress("quiet"), resume=True, workers=workers)
 
 
 __all__ = ["GenerationReport", "resume", "run"]

@@ -1,0 +1,103 @@
+"""Seed sweeps: every seed bit-identical to its own run, the seeds in one batch, resumable."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import pytest
+
+from bipedevo.cli import main
+from bipedevo.config import ConfigError
+from bipedevo.runner import run
+from bipedevo.store import deterministic_dump
+from bipedevo.sweep import parse_seeds, resume_sweep, seed_dir, sweep
+from tests.helpers import tiny
+
+
+def test_seeds_parse_as_ranges_and_lists() -> None:
+    assert parse_seeds("0-4") == [0, 1, 2, 3, 4]
+    assert parse_seeds("7,2,2,3-4") == [2, 3, 4, 7]
+    with pytest.raises(ConfigError, match="--seeds"):
+        parse_seeds("a-b")
+
+
+@pytest.fixture(scope="module")
+def swept(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    out = tmp_path_factory.mktemp("sweep") / "s"
+    return out, sweep(tiny(), [3, 4, 5], out)
+
+
+def test_every_seed_of_a_sweep_is_its_own_run_bit_for_bit(swept, tmp_path: Path) -> None:
+    out, _result = swept
+    for seed in (3, 5):
+        alone = tmp_path / f"alone-{seed}"
+        run(dataclasses.replace(tiny(), seed=seed), alone)
+        assert deterministic_dump(seed_dir(out, seed)) == deterministic_dump(alone)
+        assert (seed_dir(out, seed) / "summary.json").read_text() == (alone / "summary.json").read_text()
+
+
+def test_the_seeds_share_each_batch(swept) -> None:
+    _out, result = swept
+    cfg = tiny()
+    generations = cfg.phase1.generations + cfg.phase2.generations
+    assert result["lockstep"]["batches"] == generations  # not 3 x generations: one batch a generation
+    assert [r["seed"] for r in result["table"]] == [3, 4, 5]
+
+
+def test_sweep_json_and_summary_give_the_table_and_the_aggregate(
+    swept, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out, result = swept
+    doc = json.loads((out / "sweep.json").read_text())
+    assert doc["seeds"] == [3, 4, 5] and doc["table"] == result["table"]
+    distances = sorted(r["distance"] for r in result["table"])
+    assert result["aggregate"]["distance"]["median"] == distances[1]
+    assert main(["summary", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["table"] == result["table"]
+
+
+def test_a_sweep_resumes_as_a_whole(swept, tmp_path: Path) -> None:
+    out, result = swept
+    # a finished sweep resumes as a no-op; an interrupted seed continues where it stopped
+    assert resume_sweep(out)["table"] == result["table"]
+    cut = tmp_path / "cut"
+    sweep(tiny(), [3, 4], cut)
+    (seed_dir(cut, 4) / "summary.json").unlink()
+    assert main(["resume", str(cut), "--quiet"]) == 0
+    assert deterministic_dump(seed_dir(cut, 4)) == deterministic_dump(seed_dir(out, 4))
+
+
+def test_a_killed_sweep_resumes_to_the_runs_nobody_disturbed(tmp_path: Path) -> None:
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from tests.helpers import generations_written
+
+    sets = [
+        "phase1.population=16",
+        "phase1.generations=30",
+        "phase2.generations=0",
+        "sim.episode_seconds=1.0",
+    ]
+    args = ["--preset", "quick", *(a for s in sets for a in ("--set", s))]
+    out = tmp_path / "s"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bipedevo", "sweep", *args, "--seeds", "1-2", "--out", str(out), "--quiet"],
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    deadline = time.monotonic() + 120
+    while generations_written(seed_dir(out, 2) / "run.sqlite") < 3 and proc.poll() is None:
+        assert time.monotonic() < deadline
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert main(["resume", str(out), "--quiet"]) == 0
+    for seed in (1, 2):
+        alone = tmp_path / f"alone-{seed}"
+        assert main(["run", *args, "--seed", str(seed), "--out", str(alone), "--quiet"]) == 0
+        assert deterministic_dump(seed_dir(out, seed)) == deterministic_dump(alone)
