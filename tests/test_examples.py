@@ -34,3 +34,20 @@ def test_reference_feedback_walker_walks_the_default_model_b() -> None:
     pitch = result.trace.qpos[0][:, 2]
     assert abs(pitch).max() < 0.2  # the trunk stays upright (measured: within 0.07 rad)
     assert abs(result.trace.torque[0]).max() <= 2.0  # within model B's torque limit
+
+
+def test_the_api_tour_runs_and_its_figures_agree_with_the_run(tmp_path: Path) -> None:
+    import json
+
+    import bipedevo
+
+    namespace = runpy.run_path(str(EXAMPLES / "api_tour.py"))
+    out = namespace["tour"](tmp_path / "tour")
+    run = out["run"]
+    summary = json.loads((tmp_path / "tour" / "summary.json").read_text())
+    assert run.preferred.id == "{phase}:{generation}:{idx}".format(**summary["preferred"])
+    assert run.preferred.distance == summary["preferred"]["distance"]
+    assert len(out["history"]) == run.config.phase1.generations + run.config.phase2.generations
+    assert out["trace"].distance == run.preferred.distance  # replay agrees with the stored row
+    again = bipedevo.evaluate(run.config, out["bits"][None, :])
+    assert again.distance[0] == out["search_best"]  # the simulator is deterministic

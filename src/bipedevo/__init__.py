@@ -12,6 +12,18 @@ import os as _os
 if not _os.environ.get("DISPLAY") and not _os.environ.get("WAYLAND_DISPLAY"):
     _os.environ.setdefault("MUJOCO_GL", "egl")
 
+from bipedevo.api import (
+    Evaluation,
+    Replay,
+    Robot,
+    Run,
+    evaluate,
+    genome_length,
+    load_config,
+    open_run,
+    resume,
+    run,
+)
 from bipedevo.config import Config, ConfigError, load
 from bipedevo.morphology import Morphology
 from bipedevo.sim import InitialState, RolloutResult, rollout
@@ -21,10 +33,20 @@ __version__ = "0.1.0"
 __all__ = [
     "Config",
     "ConfigError",
+    "Evaluation",
     "InitialState",
     "Morphology",
+    "Replay",
+    "Robot",
     "RolloutResult",
+    "Run",
     "Status",
+    "evaluate",
+    "genome_length",
     "load",
+    "load_config",
+    "open_run",
+    "resume",
     "rollout",
+    "run",
 ]

@@ -198,7 +198,17 @@ def cmd_info(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     from bipedevo.bench import bench
 
-    if args.evaluator == "ray":
+    if args.sweep:
+        from bipedevo.bench_sweep import bench_sweep
+
+        result: dict[str, Any] = bench_sweep(
+            seeds=args.seeds,
+            phase1_generations=args.generations,
+            phase2_generations=max(1, args.generations // 2),
+            repeats=args.repeats,
+            workers=args.threads,
+        )
+    elif args.evaluator == "ray":
         from bipedevo.ray_evaluator import bench_evaluators
 
         result = bench_evaluators(
@@ -352,6 +362,11 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--evaluator", choices=("local", "ray"), default="local")
     p.add_argument("--ray-address")
     p.add_argument("--json", action="store_true")
+    p.add_argument(
+        "--sweep", action="store_true", help="a sweep of quick seeds against the same runs in turn"
+    )
+    p.add_argument("--seeds", type=int, default=5, help="--sweep: how many seeds")
+    p.add_argument("--generations", type=int, default=20, help="--sweep: phase-1 generations (phase 2: half)")
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("report", help="figures, animation and an HTML page into DIR/report/")
