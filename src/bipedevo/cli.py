@@ -289,8 +289,9 @@ def cmd_summary(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result, indent=2))
     else:
-        for key, value in result.items():
-            print(f"{key:>24}: {value}")
+        from bipedevo.summary_table import print_summary
+
+        print_summary(result)
     return 0
 
 

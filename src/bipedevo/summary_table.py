@@ -1,0 +1,82 @@
+"""`bipedevo summary DIR`, readable: the run's figures beside the paper's, as rich tables."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rich.console import Console
+from rich.table import Table
+
+
+def _f(value: Any, digits: int = 3, unit: str = "") -> str:
+    if value is None:
+        return "–"
+    if isinstance(value, float):
+        return f"{value:.{digits}f}{unit}"
+    return f"{value}{unit}"
+
+
+def claims_table(s: dict[str, Any]) -> Table:
+    """The paper's claims (docs/results.md's table) against this run."""
+    network = s.get("controller") == "network"
+    best, pref, front = s.get("phase1_best") or {}, s.get("preferred") or {}, s.get("front") or {}
+    table = Table(title=f"run {s.get('run')}: the paper's claims", show_lines=False)
+    for column in ("claim", "the paper", "this run"):
+        table.add_column(column)
+    table.add_row(
+        "1. phase 1 walks",
+        "alternating steps (lifts a leg, brings it forward, ...)",
+        f"best: {_f(best.get('n_steps'))} steps, {_f(best.get('distance'), unit=' m')}, "
+        f"{best.get('status', '–')}; {_f(s.get('phase1_walkers'))} of {_f(s.get('phase1_evaluated'))} "
+        "phase-1 robots walk",
+    )
+    table.add_row(
+        "2. walkers' f_efficiency",
+        "below about 5.0",
+        f"preferred {_f(pref.get('efficiency'))}; walkers on the front up to "
+        f"{_f(front.get('max_efficiency_of_walkers'))}",
+    )
+    table.add_row(
+        "3. preferred lower limb",
+        "0.15 m (network)" if network else "0.13 m (oscillator)",
+        _f(pref.get("shank_length"), unit=" m"),
+    )
+    table.add_row(
+        "4. chromosome",
+        "almost 1000 bits" if network else "about 300 bits",
+        f"{s.get('chromosome_bits')} bits",
+    )
+    rho = (s.get("phase2_stepping") or {}).get("spearman_shank_distance")
+    table.add_row("5. link length and performance", "related", f"Spearman ρ(shank, distance) {_f(rho, 2)}")
+    return table
+
+
+def run_table(s: dict[str, Any]) -> Table:
+    pref = s.get("preferred") or {}
+    table = Table(title="the run", show_header=False)
+    table.add_column("what")
+    table.add_column("value")
+    rows = [
+        (
+            "body, controller, seed",
+            f"model {s.get('preset_body')}, {s.get('controller')}, seed {s.get('seed')}",
+        ),
+        ("evaluations", _f(s.get("evaluations"))),
+        ("wall time", _f(s.get("wall_seconds"), 0, " s")),
+        ("evaluations per second", _f(s.get("evaluations_per_second"), 1)),
+        (
+            "preferred robot",
+            f"{_f(pref.get('n_steps'))} steps, {_f(pref.get('distance'), unit=' m')} in "
+            f"{_f(pref.get('sim_time'), 2, ' s')} ({pref.get('status', '–')}), "
+            f"f_mov {_f(pref.get('movability'))}, cost of transport {_f(pref.get('cost_of_transport'), 2)}",
+        ),
+    ]
+    for what, value in rows:
+        table.add_row(what, value)
+    return table
+
+
+def print_summary(s: dict[str, Any], console: Console | None = None) -> None:
+    console = console or Console()
+    console.print(run_table(s))
+    console.print(claims_table(s))
