@@ -23,15 +23,27 @@ done
 
 # with the current defaults (joint damping 0.02): the quick preset's five seeds, and both experiments
 # at the paper's budget
-for seed in 0 1 2 3 4; do
-  bipedevo run --preset quick --seed "$seed" --out "$runs/quick-seed$seed" --quiet
-done
+# (one sweep: each seed bit-identical to `bipedevo run --preset quick --seed S`)
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick" --quiet
+for seed in 0 1 2 3 4; do ln -sfn "quick/seed-$seed" "$runs/quick-seed$seed"; done
 bipedevo run --preset paper-nn --seed 1 --out "$runs/current-paper-nn-seed1" --quiet
 bipedevo run --preset paper-oscillator --seed 1 --out "$runs/current-paper-oscillator-seed1" --quiet
+
+# model B: the oscillator mechanisms, phase 1 of quick-oscillator on seeds 0-4 ("What we tried to
+# make model B walk"; the variants of that table, one sweep each)
+osc=controller.oscillator
+all5=(--set "$osc.drive=\"servo\"" --set "$osc.thigh_angle=\"absolute\"" --set "$osc.posture=true"
+      --set "$osc.phase_reset=true" --set "$osc.placement=true")
+p1=(--preset quick-oscillator --seeds 0-4 --set phase2.generations=0 --quiet)
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-first"
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-posture" --set "$osc.posture=true"
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5" "${all5[@]}"
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-pop200" "${all5[@]}" --set phase1.population=200
 
 for dir in "$runs"/paper-*-seed1 "$runs"/reduced-* "$runs"/quick-seed* "$runs"/current-*; do
   bipedevo summary "$dir" --json > "$dir.summary.json"
 done
+for sweep in "$runs"/modelb-*; do bipedevo summary "$sweep"; done
 bipedevo report "$runs/paper-nn-seed1"
 bipedevo report "$runs/paper-oscillator-seed1"
 bipedevo report "$runs/current-paper-nn-seed1"

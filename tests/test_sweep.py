@@ -101,3 +101,13 @@ def test_a_killed_sweep_resumes_to_the_runs_nobody_disturbed(tmp_path: Path) -> 
         alone = tmp_path / f"alone-{seed}"
         assert main(["run", *args, "--seed", str(seed), "--out", str(alone), "--quiet"]) == 0
         assert deterministic_dump(seed_dir(out, seed)) == deterministic_dump(alone)
+
+
+def test_the_report_of_a_sweep_shows_the_seeds_side_by_side(swept, tmp_path: Path) -> None:
+    out, result = swept
+    assert main(["report", str(out), "--out", str(tmp_path / "rep")]) == 0
+    page = (tmp_path / "rep" / "index.html").read_text()
+    for seed in result["seeds"]:
+        assert (tmp_path / "rep" / f"seed-{seed}" / "report.html").exists()
+        assert f"seed {seed}" in page
+    assert page.count("<img") >= 2 * len(result["seeds"])  # gait and joints of every seed at least

@@ -231,7 +231,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 def cmd_report(args: argparse.Namespace) -> int:
     from bipedevo.report import write_report
+    from bipedevo.sweep import is_sweep
 
+    if is_sweep(args.dir):
+        from bipedevo.report.sweep_page import write_sweep_report
+
+        print(f"report: {write_sweep_report(args.dir, out=args.out, video=args.video)}")
+        return 0
     path = write_report(args.dir, gif=not args.no_gif, individual=args.robot, out=args.out, video=args.video)
     print(f"report: {path}")
     return 0
