@@ -113,8 +113,15 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 def _print_sweep(result: dict[str, Any]) -> None:
     print(f"sweep {result['sweep']}: seeds {', '.join(map(str, result['seeds']))}")
     for row in result["table"]:
-        if row["distance"] is None:
-            print(f"  seed {row['seed']}: no preferred robot")
+        if row["phase1_best_steps"] is None:
+            print(f"  seed {row['seed']}: not finished")
+            continue
+        if row["distance"] is None:  # phase 1 only: its best robot
+            print(
+                f"  seed {row['seed']}: phase-1 best {row['phase1_best_steps']} steps, "
+                f"{row['phase1_best_distance']:.3f} m ({row['phase1_best_status']} at "
+                f"{row['phase1_best_time']:.2f} s); phase-1 walkers {row['phase1_walkers']}"
+            )
             continue
         print(
             f"  seed {row['seed']}: preferred {row['n_steps']} steps, {row['distance']:.3f} m, "
@@ -282,21 +289,16 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 def cmd_summary(args: argparse.Namespace) -> int:
     from bipedevo.analysis import summarize_run
+    from bipedevo.summary_table import print_summary
     from bipedevo.sweep import is_sweep, summarize_sweep
 
-    if is_sweep(args.dir):
-        result = summarize_sweep(args.dir)
-        if args.json:
-            print(json.dumps(result, indent=2))
-        else:
-            _print_sweep(result)
-        return 0
-    result = summarize_run(args.dir)
+    sweep = is_sweep(args.dir)
+    result = summarize_sweep(args.dir) if sweep else summarize_run(args.dir)
     if args.json:
         print(json.dumps(result, indent=2))
+    elif sweep:
+        _print_sweep(result)
     else:
-        from bipedevo.summary_table import print_summary
-
         print_summary(result)
     return 0
 

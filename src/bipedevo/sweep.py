@@ -204,6 +204,9 @@ def summarize_sweep(
                 "status": pref.get("status"),
                 "phase1_walkers": run.get("phase1_walkers"),
                 "phase1_best_steps": (run.get("phase1_best") or {}).get("n_steps"),
+                "phase1_best_distance": (run.get("phase1_best") or {}).get("distance"),
+                "phase1_best_status": (run.get("phase1_best") or {}).get("status"),
+                "phase1_best_time": (run.get("phase1_best") or {}).get("sim_time"),
             }
         )
     aggregate: dict[str, Any] = {
