@@ -125,7 +125,8 @@ def _run_all(
 
         threads = []
         for i in range(len(seeds)):
-            t = threading.Thread(target=one, args=(i,), name=f"seed-{seeds[i]}")
+            # daemon: Ctrl-C ends the sweep at once; every seed resumes from its last checkpoint
+            t = threading.Thread(target=one, args=(i,), name=f"seed-{seeds[i]}", daemon=True)
             threads.append(t)
             t.start()
         for t in threads:
