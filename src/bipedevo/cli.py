@@ -133,7 +133,9 @@ def _print_sweep(result: dict[str, Any]) -> None:
     if agg.get("distance"):
         d = agg["distance"]
         print(f"  median distance {d['median']:.3f} m (range {d['min']:.3f}-{d['max']:.3f})")
-    print(f"  seeds whose preferred robot walks: {agg['seeds_walking']} of {len(result['seeds'])}")
+    n = len(result["seeds"])
+    print(f"  seeds whose phase-1 best walks the whole episode: {agg['seeds_phase1_best_walking']} of {n}")
+    print(f"  seeds whose preferred robot walks the whole episode: {agg['seeds_walking']} of {n}")
 
 
 def cmd_resume(args: argparse.Namespace) -> int:
