@@ -214,7 +214,12 @@ def summarize_sweep(
         k: _median_range([float(r[k]) for r in rows if r[k] is not None])
         for k in (*AGGREGATED, "phase1_walkers")
     }
-    aggregate["seeds_walking"] = sum(
-        1 for r in rows if (r["n_steps"] or 0) >= 4 and r["status"] == "time_limit"
+
+    def walks(steps: int | None, status: str | None) -> bool:  # >= 4 steps, the whole episode
+        return (steps or 0) >= 4 and status == "time_limit"
+
+    aggregate["seeds_walking"] = sum(walks(r["n_steps"], r["status"]) for r in rows)
+    aggregate["seeds_phase1_best_walking"] = sum(
+        walks(r["phase1_best_steps"], r["phase1_best_status"]) for r in rows
     )
     return {"sweep": str(directory), "seeds": seeds, "table": rows, "aggregate": aggregate}
