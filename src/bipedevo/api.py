@@ -113,6 +113,12 @@ class Robot:
 
         return export(self.run_dir, folder, individual=self.id)
 
+    def report(self, folder: str | Path, video: bool = False) -> Path:
+        """The run's report with this robot's gait, joint angles and animation."""
+        from bipedevo.report import write_report
+
+        return write_report(self.run_dir, individual=self.id, out=folder, video=video)
+
 
 @dataclass(frozen=True)
 class Replay:
