@@ -24,7 +24,7 @@ ARGS = [
     "--set",
     "phase1.population=24",
     "--set",
-    "phase1.generations=40",
+    "phase1.generations=60",
     "--set",
     "phase2.generations=0",
     "--set",
@@ -53,13 +53,16 @@ def test_a_second_writer_is_refused_while_a_run_goes_on_and_the_run_is_unharmed(
 ) -> None:
     out = tmp_path / "r"
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    live = subprocess.Popen([sys.executable, "-m", "bipedevo", "run", "--out", str(out), *ARGS], env=env)
+    log = open(tmp_path / "live.log", "w")  # noqa: SIM115 (closed below; read on failure)
+    live = subprocess.Popen(
+        [sys.executable, "-m", "bipedevo", "run", "--out", str(out), *ARGS], env=env, stderr=log
+    )
     try:
         deadline = time.monotonic() + 120
         while generations_written(out / "run.sqlite") < 2 and live.poll() is None:
             assert time.monotonic() < deadline
             time.sleep(0.01)
-        assert live.poll() is None, "the run ended before the test could race it"
+        assert live.poll() is None, f"the run ended first: {(tmp_path / 'live.log').read_text()[-500:]}"
         for argv in (
             ["run", "--out", str(out), *ARGS],
             ["run", "--out", str(out), "--force", *ARGS],
@@ -73,6 +76,7 @@ def test_a_second_writer_is_refused_while_a_run_goes_on_and_the_run_is_unharmed(
     finally:
         if live.poll() is None:
             live.kill()
+        log.close()
     # the killed run resumes to exactly the run nobody disturbed
     assert main(["resume", str(out), "--quiet"]) == 0
     assert main(["run", "--out", str(tmp_path / "whole"), *ARGS]) == 0
