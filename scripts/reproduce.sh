@@ -38,7 +38,13 @@ p1=(--preset quick-oscillator --seeds 0-4 --set phase2.generations=0 --quiet)
 bipedevo sweep "${p1[@]}" --out "$runs/modelb-first"
 bipedevo sweep "${p1[@]}" --out "$runs/modelb-posture" --set "$osc.posture=true"
 bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5" "${all5[@]}"
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-calm" "${all5[@]}" --set genome.pitch_range=0.1 \
+    --set genome.pitch_rate_range=0.5 --set genome.joint_rate_range=0.5
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-fb1" "${all5[@]}" --set "$osc.feedback_range=[-1.0,1.0]"
 bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-pop200" "${all5[@]}" --set phase1.population=200
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-servo-ranges" "${all5[@]}" \
+    --set "$osc.amplitude_range=[0.0,0.6]" --set "$osc.servo_kp_range=[1.0,6.0]"
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-mut005" "${all5[@]}" --set phase1.mutation_rate=0.005
 
 for dir in "$runs"/paper-*-seed1 "$runs"/reduced-* "$runs"/quick-seed* "$runs"/current-*; do
   bipedevo summary "$dir" --json > "$dir.summary.json"
