@@ -24,7 +24,7 @@ from bipedevo.evolution import GenerationReport
 from bipedevo.lockstep import Lockstep
 from bipedevo.progress import Progress
 from bipedevo.runner import drive, make_evaluator
-from bipedevo.store import RunLock, RunStore, StoreError
+from bipedevo.store import RunLock, RunStore, StoreError, atomic_write
 
 SWEEP_FILE = "sweep.json"
 AGGREGATED = ("distance", "n_steps", "efficiency", "movability", "shank_length")
@@ -64,10 +64,8 @@ def _read(directory: Path) -> dict[str, Any]:
 
 
 def _write(directory: Path, base: Config, seeds: list[int], extra: dict[str, Any] | None = None) -> None:
-    from bipedevo.store.directory import _atomic_write
-
     doc = {"config": config_mod.dumps(base), "seeds": seeds, **(extra or {})}
-    _atomic_write(directory / SWEEP_FILE, (json.dumps(doc, indent=2) + "\n").encode())
+    atomic_write(directory / SWEEP_FILE, (json.dumps(doc, indent=2) + "\n").encode())
 
 
 class _Lines(Progress):

@@ -11,6 +11,7 @@ from bipedevo.store.directory import (
     SCHEMA,
     WALL_CLOCK_COLUMNS,
     RunStore,
+    atomic_write,
     deterministic_dump,
     run_id,
 )
@@ -25,6 +26,7 @@ __all__ = [
     "RunLock",
     "RunStore",
     "StoreError",
+    "atomic_write",
     "deterministic_dump",
     "run_id",
 ]

@@ -103,7 +103,7 @@ def run_id(config: Config) -> str:
     return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
 
 
-def _atomic_write(path: Path, data: bytes) -> None:
+def atomic_write(path: Path, data: bytes) -> None:
     """Write a whole file or nothing: a full disk or a read-only directory leaves the old file."""
     tmp = path.with_name(f".{path.name}.tmp")
     try:
@@ -167,7 +167,7 @@ class RunStore:
             self.dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise StoreError(f"cannot create {self.dir}: {exc.strerror or exc}") from exc
-        _atomic_write(self.dir / self.CONFIG, config_mod.dumps(config).encode())
+        atomic_write(self.dir / self.CONFIG, config_mod.dumps(config).encode())
         db = self.db()
         try:
             with db:
@@ -307,7 +307,7 @@ class RunStore:
             digest.update(np.ascontiguousarray(arrays[key]).tobytes())
         payload: dict[str, Any] = {"meta": np.array(body), "sha256": np.array(digest.hexdigest()), **arrays}
         np.savez(buf, **payload)
-        _atomic_write(self.dir / self.CHECKPOINT, buf.getvalue())
+        atomic_write(self.dir / self.CHECKPOINT, buf.getvalue())
 
     def load_checkpoint(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         path = self.dir / self.CHECKPOINT
@@ -340,12 +340,10 @@ class RunStore:
 
     # -- results -----------------------------------------------------------------
     def write_summary(self, summary: dict[str, Any]) -> None:
-        _atomic_write(
-            self.dir / self.SUMMARY, (json.dumps(summary, indent=2, sort_keys=True) + "\n").encode()
-        )
+        atomic_write(self.dir / self.SUMMARY, (json.dumps(summary, indent=2, sort_keys=True) + "\n").encode())
 
     def write_timing(self, timing: dict[str, Any]) -> None:
-        _atomic_write(self.dir / self.TIMING, (json.dumps(timing, indent=2, sort_keys=True) + "\n").encode())
+        atomic_write(self.dir / self.TIMING, (json.dumps(timing, indent=2, sort_keys=True) + "\n").encode())
 
     def read_summary(self) -> dict[str, Any] | None:
         path = self.dir / self.SUMMARY
