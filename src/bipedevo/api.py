@@ -94,14 +94,14 @@ class Robot:
         result = robot.rollout(trace=True)
         trace = result.trace
         assert trace is not None
-        steps = round(float(result.end_time[0]) / robot.sim.control_dt)
+        trace = trace.first(round(float(result.end_time[0]) / robot.sim.control_dt))
         return Replay(
-            time=trace.time[:steps],
-            qpos=trace.qpos[0, :steps],
-            torque=trace.torque[0, :steps],
-            foot_contact=trace.foot_contact[0, :steps],
-            foot_force=trace.foot_force[0, :steps],
-            com_x=trace.com_x[0, :steps],
+            time=trace.time,
+            qpos=trace.qpos[0],
+            torque=trace.torque[0],
+            foot_contact=trace.foot_contact[0],
+            foot_force=trace.foot_force[0],
+            com_x=trace.com_x[0],
             joints=result.joints,
             distance=float(result.distance[0]),
             n_steps=len(result.step_lengths[0]),

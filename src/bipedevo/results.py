@@ -76,6 +76,17 @@ class Trace:
     foot_force: np.ndarray  # (n, steps, 2) in body weights
     com_x: np.ndarray  # (n, steps)
 
+    def first(self, steps: int) -> Trace:
+        """The first `steps` control steps (an episode that ended early leaves zeros after)."""
+        return Trace(
+            time=self.time[:steps],
+            qpos=self.qpos[:, :steps],
+            torque=self.torque[:, :steps],
+            foot_contact=self.foot_contact[:, :steps],
+            foot_force=self.foot_force[:, :steps],
+            com_x=self.com_x[:, :steps],
+        )
+
 
 @dataclass
 class RolloutResult:

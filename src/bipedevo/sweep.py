@@ -101,7 +101,6 @@ def _run_all(
     configs = [dataclasses.replace(base, seed=s) for s in seeds]
     table = Lockstep(make_evaluator(base, workers), configs)
     failures: dict[int, BaseException] = {}
-    summaries: dict[int, dict[str, Any]] = {}
     locks = [RunLock(seed_dir(directory, s)) for s in seeds]
     for lock in locks:  # every seed's lock before any work: a sweep is one writer
         lock.acquire()
@@ -116,7 +115,7 @@ def _run_all(
                 if not again:
                     store.create(configs[i], force=force or resume)
                 progress = _Lines(seeds[i], every, quiet)
-                summaries[seeds[i]] = drive(configs[i], store, progress, again, workers, evaluator=seat)
+                drive(configs[i], store, progress, again, workers, evaluator=seat)
             except BaseException as exc:
                 failures[seeds[i]] = exc
                 seat.close()

@@ -239,7 +239,9 @@ class MatsuokaOscillator:
             placement = np.stack([genes["placement_d"], genes["placement_v"]], axis=1).astype(float)
         posture = None
         if self.cfg.posture:
-            posture = np.stack([genes["posture_kp"], genes["posture_kd"], genes["posture_pitch"]], axis=1)
+            posture = np.stack(
+                [genes["posture_kp"], genes["posture_kd"], genes["posture_pitch"]], axis=1
+            ).astype(float)
         w = connection_matrix(
             genes["w_pair"],
             genes["c_hips"],
@@ -257,7 +259,7 @@ class MatsuokaOscillator:
             gain=gain[:, _TYPE_OF],
             torque_limit=np.asarray(torque_limit, float).reshape(-1, 1),
             initial_u=np.asarray(genes["initial_u"], float),
-            posture=None if posture is None else np.asarray(posture, float),
+            posture=posture,
             placement=placement,
             **servo_params,
         )
@@ -337,9 +339,11 @@ class MatsuokaOscillator:
             state = self._reset_at_touchdown(params, obs, state)
             gait, state = state[:, 2 * NEURONS :].copy(), state[:, : 2 * NEURONS]
             gait[:, :2] += dt  # each foot's time in the air, counted to the next step
-            share = servo.latched_shares(gait[:, 2], obs)
-        else:
-            share = servo.stance_shares(obs)
+        share = None  # each foot's stance weight: only the posture and placement paths read it
+        if self.cfg.posture or self.cfg.placement:
+            share = (
+                servo.latched_shares(gait[:, 2], obs) if self.cfg.phase_reset else servo.stance_shares(obs)
+            )
         sensed = obs
         if self.cfg.thigh_angle == "absolute":
             sensed = obs.copy()
@@ -362,12 +366,14 @@ class MatsuokaOscillator:
         if self.cfg.drive == "servo":
             target = params.bias + params.amplitude * output
             if params.placement is not None:
+                assert share is not None  # computed above whenever placement is on
                 target = target + servo.placement_offset(obs, params.placement, share) * _HIP_MASK
             absolute = self.cfg.thigh_angle == "absolute"
             torque = servo.servo_torque(target, obs, params.kp, params.kd, absolute)  # type: ignore[arg-type]
         else:
             torque = params.gain * output
         if params.posture is not None:
+            assert share is not None  # computed above whenever posture is on
             torque = servo.with_posture(torque, obs, params.posture, share)
         if self.cfg.phase_reset:
             z = np.concatenate([z, gait], axis=1)

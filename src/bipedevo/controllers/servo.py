@@ -45,7 +45,7 @@ def servo_torque(
     angle = obs[:, :4].copy()
     rate = obs[:, RATES].copy()
     if absolute_hips:
-        angle[:, [LEFT_HIP, RIGHT_HIP]] -= obs[:, PITCH : PITCH + 1]
+        angle[:, [LEFT_HIP, RIGHT_HIP]] = absolute_thigh_angles(obs)
         rate[:, [LEFT_HIP, RIGHT_HIP]] -= obs[:, PITCH_RATE : PITCH_RATE + 1]
     return kp * (target - angle) - kd * rate
 

@@ -150,13 +150,12 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
         import mujoco
 
         if self._renderer is None:
-            from bipedevo.interop.render import scene_model
+            from bipedevo.interop.render import scene_model, side_camera
 
             self._scene = scene_model(self.robot, -5.0, 5.0)
             self._data = mujoco.MjData(self._scene)
             self._renderer = mujoco.Renderer(self._scene, height=self.size[1], width=self.size[0])
-            self._camera = mujoco.MjvCamera()
-            self._camera.distance, self._camera.azimuth, self._camera.elevation = 1.4, 90.0, -18.0
+            self._camera = side_camera()
         self._data.qpos[:] = self._stepper.out.qpos[0]
         mujoco.mj_forward(self._scene, self._data)
         self._camera.lookat[:] = [self._com, 0.0, 0.25]

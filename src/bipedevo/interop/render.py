@@ -45,6 +45,14 @@ def scene_model(robot: EvolvedRobot, lo: float, hi: float) -> mujoco.MjModel:
     return spec.compile()
 
 
+def side_camera() -> mujoco.MjvCamera:
+    """A camera beside the walking plane, a little above it; set its lookat to follow the robot."""
+    camera = mujoco.MjvCamera()
+    camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+    camera.distance, camera.azimuth, camera.elevation = 1.4, 90.0, -18.0
+    return camera
+
+
 def _annotate(frame: np.ndarray, text: str) -> np.ndarray:
     from PIL import Image, ImageDraw
 
@@ -74,9 +82,7 @@ def frames(
             f"cannot render here ({type(exc).__name__}: {' '.join(str(exc).split())}); "
             "on a machine without a display set MUJOCO_GL=egl"
         ) from exc
-    camera = mujoco.MjvCamera()
-    camera.type = mujoco.mjtCamera.mjCAMERA_FREE
-    camera.distance, camera.azimuth, camera.elevation = 1.4, 90.0, -18.0
+    camera = side_camera()
     try:
         for k in range(0, n, every):
             data.qpos[:] = qpos[k]
@@ -104,15 +110,7 @@ def render_video(
     result = robot.rollout(trace=True)
     trace = result.trace
     assert trace is not None
-    steps = int(result.end_time[0] / robot.sim.control_dt + 0.5)
-    trace = Trace(
-        time=trace.time[:steps],
-        qpos=trace.qpos[:, :steps],
-        torque=trace.torque[:, :steps],
-        foot_contact=trace.foot_contact[:, :steps],
-        foot_force=trace.foot_force[:, :steps],
-        com_x=trace.com_x[:, :steps],
-    )
+    trace = trace.first(round(float(result.end_time[0]) / robot.sim.control_dt))
     path = Path(out)
     partial = path.with_name(f".{path.stem}.partial{path.suffix}")  # no half-written video at path
     video = frames(robot, trace, float(result.com_start[0]), fps, width, height)
