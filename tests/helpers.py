@@ -23,7 +23,9 @@ def tiny(**overrides: Any) -> Config:
 def generations_written(db: Path) -> int:
     """How many generations a (possibly running) run has written; 0 before its database exists."""
     try:
-        con = sqlite3.connect(db, timeout=0.1)
+        # read-only: a plain connect would create an empty run.sqlite before the run does, and
+        # the run would then refuse its directory as one that already holds a run
+        con = sqlite3.connect(f"{Path(db).resolve().as_uri()}?mode=ro", uri=True, timeout=0.1)
         try:
             return int(con.execute("SELECT COUNT(*) FROM generations").fetchone()[0])
         finally:
