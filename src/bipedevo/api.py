@@ -19,7 +19,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, ConfigError
-from bipedevo.store import RunStore, StoreError
+from bipedevo.store import RunStore
 
 
 def load_config(
@@ -184,17 +184,9 @@ class Run:
 
     def robot(self, robot_id: str) -> Robot:
         """The individual 'PHASE:GENERATION:IDX'."""
-        try:
-            phase, generation, idx = (int(p) for p in robot_id.split(":"))
-        except ValueError as exc:
-            raise StoreError(f"a robot id is PHASE:GENERATION:IDX, e.g. 2:39:17; got {robot_id!r}") from exc
-        rows = self._store.query(
-            "SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?",
-            (phase, generation, idx),
-        )
-        if not rows:
-            raise StoreError(f"no robot {robot_id} in {self.path}")
-        return Robot.from_row(dict(rows[0]), self.path)
+        from bipedevo.interop.robot import find_individual
+
+        return Robot.from_row(find_individual(self._store, robot_id), self.path)
 
     def individuals(self, where: str = "", params: tuple[Any, ...] = ()) -> Any:
         """Every evaluated individual as a DataFrame (optionally an SQL `where` clause)."""

@@ -131,9 +131,7 @@ def find_individual(store: RunStore, individual: str | None) -> dict[str, Any]:
         try:
             phase, gen, idx = (int(p) for p in individual.split(":"))
         except ValueError as exc:
-            raise StoreError(
-                f"--individual {individual!r} must be PHASE:GENERATION:IDX, e.g. 2:299:17"
-            ) from exc
+            raise StoreError(f"robot id {individual!r} must be PHASE:GENERATION:IDX, e.g. 2:299:17") from exc
         key = (phase, gen, idx)
     rows = store.query("SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?", key)
     if not rows:

@@ -382,6 +382,12 @@ class RunStore:
             db.row_factory = None
 
 
+def deterministic_columns(db: sqlite3.Connection, table: str) -> str:
+    """A table's columns less its wall-clock ones, as a SELECT list: what reruns must match."""
+    cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
+    return ", ".join(c for c in cols if c not in WALL_CLOCK_COLUMNS.get(table, ()))
+
+
 def deterministic_dump(directory: str | Path) -> dict[str, list[tuple[Any, ...]]]:
     """Every table of a run's database, rows sorted, wall-clock columns left out.
 
@@ -393,9 +399,7 @@ def deterministic_dump(directory: str | Path) -> dict[str, list[tuple[Any, ...]]
     try:
         out: dict[str, list[tuple[Any, ...]]] = {}
         for (table,) in db.execute("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name"):
-            cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
-            keep = [c for c in cols if c not in WALL_CLOCK_COLUMNS.get(table, ())]
-            rows = list(db.execute(f"SELECT {', '.join(keep)} FROM {table}"))
+            rows = list(db.execute(f"SELECT {deterministic_columns(db, table)} FROM {table}"))
             if table == "meta":  # the config text also names the evaluator, which changes no result
                 rows = [r for r in rows if r[0] != "config"]
             out[table] = sorted(rows, key=repr)
@@ -408,11 +412,9 @@ def generation_digest(db: sqlite3.Connection, phase: int, generation: int) -> st
     """sha256 of one generation's rows as the database holds them (wall-clock columns left out)."""
     h = hashlib.sha256()
     for table, order in (("individuals", "idx"), ("population", "slot"), ("generations", "generation")):
-        cols = [r[1] for r in db.execute(f"PRAGMA table_info({table})")]
-        keep = ", ".join(c for c in cols if c not in WALL_CLOCK_COLUMNS.get(table, ()))
+        where = f"WHERE phase = ? AND generation = ? ORDER BY {order}"
         rows = db.execute(
-            f"SELECT {keep} FROM {table} WHERE phase = ? AND generation = ? ORDER BY {order}",
-            (phase, generation),
+            f"SELECT {deterministic_columns(db, table)} FROM {table} {where}", (phase, generation)
         )
         for row in rows:
             h.update(repr(row).encode())
