@@ -207,10 +207,16 @@ def cmd_info(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     from bipedevo.bench import bench
 
-    if args.sweep:
+    if args.loop:
+        from bipedevo.bench_loop import bench_loop
+
+        result: dict[str, Any] = bench_loop(
+            args.preset or "quick", args.nsim, args.walkers, args.seconds, args.threads, args.repeats
+        )
+    elif args.sweep:
         from bipedevo.bench_sweep import bench_sweep
 
-        result: dict[str, Any] = bench_sweep(
+        result = bench_sweep(
             seeds=args.seeds,
             phase1_generations=args.generations,
             phase2_generations=max(1, args.generations // 2),
@@ -378,6 +384,13 @@ def parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--seeds", type=int, default=5, help="--sweep: how many seeds")
     p.add_argument("--generations", type=int, default=20, help="--sweep: phase-1 generations (phase 2: half)")
+    p.add_argument(
+        "--loop",
+        action="store_true",
+        help="the compiled episode loop against the NumPy loop and the engine alone (--seconds 5 is usual)",
+    )
+    p.add_argument("--preset", help="--loop: the preset whose controller and body to run (default quick)")
+    p.add_argument("--walkers", type=int, default=8, help="--loop: copies of the shipped walker (model A)")
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("report", help="figures, animation and an HTML page into DIR/report/")

@@ -89,6 +89,14 @@ class SimConfig:
     # a foot must have been off the floor this long for its landing to be a touchdown: a
     # shorter lift is a bounce or a tap, not a swing (a 0.28 m leg swings in ~0.3-0.5 s)
     min_swing_time: float = field(default=0.1, metadata=_range(0.0, 10.0))
+    # "compiled": the controller and the per-step read-outs run in compiled code beside
+    # MuJoCo, a whole episode per call (bipedevo.engine, docs/engine.md); "python": the NumPy
+    # loop, the reference, one Python step per control step
+    loop: Literal["python", "compiled"] = "python"
+    # true: the root's vertical speed at t = 0 is the one that holds the supporting foot still
+    # vertically, so that the evolved initial velocities neither lift it off nor drive it into
+    # the floor; false (the first behaviour): the root starts with no vertical speed
+    planted_start: bool = False
     # false runs every robot for the whole episode whatever it does (benchmarks, studies of
     # failures); the paper terminates on a fall or when both feet leave the floor
     terminate: bool = True

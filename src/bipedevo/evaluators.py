@@ -14,11 +14,10 @@ from typing import Protocol
 
 import numpy as np
 
-from bipedevo import objectives
+from bipedevo import engine, objectives
 from bipedevo.config import Config
 from bipedevo.phenotype import Blueprint
 from bipedevo.results import RolloutResult
-from bipedevo.sim import rollout
 
 # the local evaluator runs at most this many robots in one batch (memory of the records)
 LOCAL_BATCH = 1024
@@ -41,16 +40,11 @@ def simulate(config: Config, bits: np.ndarray, threads: int, trace: bool = False
     """Decode chromosomes and simulate them: the work of one chunk, wherever it runs."""
     bp = Blueprint(config)
     ph = bp.decode(bits)
-    dt = config.sim.control_dt
-    controller, params = bp.controller, ph.params
-
-    def act(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return controller.act(params, obs, state, dt)
-
-    return rollout(
+    return engine.rollout(
         ph.morphologies,
         ph.initial,
-        act,
+        bp.controller,
+        ph.params,
         ph.controller_state,
         config.sim,
         threads=threads,

@@ -97,8 +97,26 @@ class Readout:
         qvel[:, 0] = init.forward_speed
         qvel[:, 2] = init.pitch_rate
         qvel[:, self.vadr] = init.joint_rates
+        support = np.where(left_z + 1e-3 < right_z, 0, np.where(right_z + 1e-3 < left_z, 1, -1))
+        if self.sim.planted_start:
+            self._plant(support)
         self.b.forward()
-        return np.where(left_z + 1e-3 < right_z, 0, np.where(right_z + 1e-3 < left_z, 1, -1))
+        return support
+
+    def _plant(self, support: np.ndarray) -> None:
+        """Give each robot the vertical root speed that holds its supporting foot's centre still
+        vertically at t = 0 (the left foot when both are level): velocities drawn freely
+        otherwise lift the foot off or drive it into the floor within the first step."""
+        foot = np.where(support == 1, self.foot_ids[1], self.foot_ids[0])
+        model = self.b.model
+        body = model.geom_bodyid[foot].astype(np.int32)
+        self.b.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
+        point = self.geom_xpos[np.arange(len(foot)), foot].copy()
+        jacp, _ = self.b.jac(body, point)
+        vertical = jacp[:, 2, :]  # (n, nv): the foot's vertical speed per unit of each dof
+        qvel = self.qvel
+        qvel[:, 1] = 0.0
+        qvel[:, 1] = -np.einsum("nv,nv->n", vertical, qvel) / vertical[:, 1]
 
     def observation(self, foot_force: np.ndarray) -> np.ndarray:
         """The columns observation_names() lists, batch-first.

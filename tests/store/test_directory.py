@@ -171,3 +171,22 @@ def test_kill_a_real_run_and_resume_it_to_the_uninterrupted_result(tmp_path: Pat
     assert deterministic_dump(cut) == deterministic_dump(whole)
     assert (cut / "summary.json").read_text() == (whole / "summary.json").read_text()
     shutil.rmtree(cut)
+
+
+def test_keys_added_later_leave_older_run_ids_unchanged():
+    """A config at a later key's neutral value hashes as the config of a version without it."""
+    import hashlib
+    import json
+
+    from bipedevo import config as config_mod
+    from bipedevo.store.directory import LATER_KEYS, run_id
+
+    cfg = config_mod.load(preset="quick", overrides={"sim": {"loop": "python", "planted_start": False}})
+    content = config_mod.to_dict(cfg)
+    content.pop("evaluator")
+    for section, key in LATER_KEYS:
+        del content[section][key]  # as a config written before these keys existed
+    older = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
+    assert run_id(cfg) == older
+    moved = config_mod.load(preset="quick", overrides={"sim": {"planted_start": True}})
+    assert run_id(moved) != older

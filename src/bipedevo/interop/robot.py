@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo import genome
+from bipedevo import engine, genome
 from bipedevo.config import Config, SimConfig
 from bipedevo.controllers import Controller, make_controller
 from bipedevo.interop.schema import SCHEMA, ExportError, check_document
@@ -26,7 +26,7 @@ from bipedevo.morphology import Morphology, to_mjcf
 from bipedevo.phenotype import Blueprint
 from bipedevo.readout import observation_names
 from bipedevo.results import InitialState, RolloutResult
-from bipedevo.sim import EpisodeStepper, rollout_models
+from bipedevo.sim import EpisodeStepper
 from bipedevo.store import RunStore, StoreError
 
 CONTROLLER_FILE, ROBOT_FILE = "controller.json", "robot.xml"
@@ -85,8 +85,16 @@ class EvolvedRobot:
     def rollout(self, trace: bool = False, sim: SimConfig | None = None) -> RolloutResult:
         """The whole episode, as the run simulated it (sim: other episode rules, e.g. longer)."""
         sim = sim or self.sim
-        return rollout_models(
-            [self.model()], self.initial, self.act, self.controller_state, sim, 1, trace, sim.terminate
+        return engine.rollout_models(
+            [self.model()],
+            self.initial,
+            self.controller,
+            self.params,
+            self.controller_state,
+            sim,
+            1,
+            trace,
+            sim.terminate,
         )
 
     def stepper(self, sim: SimConfig | None = None) -> EpisodeStepper:

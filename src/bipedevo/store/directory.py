@@ -95,11 +95,20 @@ GENERATION_COLUMNS = (
 )
 
 
+# Keys that came after runs existed, with the value that reproduces those runs: a config
+# holding that value hashes as if the key were absent, so a run made before the key came has
+# the same id under this version and still resumes.
+LATER_KEYS: dict[tuple[str, str], Any] = {("sim", "loop"): "python", ("sim", "planted_start"): False}
+
+
 def run_id(config: Config) -> str:
     """A name for the run derived from what decides its results: the config less the evaluator
     section (where and on how many workers it runs changes nothing), so reruns match row for row."""
     content = config_mod.to_dict(config)
     content.pop("evaluator", None)
+    for (section, key), neutral in LATER_KEYS.items():
+        if content.get(section, {}).get(key, neutral) == neutral:
+            content.get(section, {}).pop(key, None)
     return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
 
 

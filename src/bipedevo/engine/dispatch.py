@@ -1,0 +1,87 @@
+"""Which loop runs an episode: the compiled one where it can, the NumPy one otherwise.
+
+The NumPy loop (sim.py) is the reference and always available. The compiled
+loop runs when the config asks for it (`sim.loop = "compiled"`), the
+controller has a kernel, and the loop passed its self-check in this process
+(verify.py); otherwise a one-line warning says why and the NumPy loop runs,
+with the same results to the kernels' rounding (docs/engine.md).
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from bipedevo import sim as numpy_loop
+from bipedevo.config import SimConfig
+from bipedevo.morphology import Morphology, compile_model
+from bipedevo.results import InitialState, RolloutResult
+
+_warned: set[str] = set()
+
+
+def compiled_loop_problem(controller: Any) -> str | None:
+    """Why the compiled loop cannot run this controller here, or None when it can."""
+    try:
+        from bipedevo.engine import kernels, verify
+    except Exception as exc:  # numba missing or broken: the NumPy loop still works
+        return f"the compiled loop could not be loaded ({type(exc).__name__}: {exc})"
+    return verify.problem() or kernels.unsupported_reason(controller)
+
+
+def rollout(
+    morphologies: Sequence[Morphology],
+    initial: InitialState,
+    controller: Any,
+    params: Any,
+    controller_state: np.ndarray,
+    sim: SimConfig,
+    threads: int = 0,
+    trace: bool = False,
+    terminate: bool = True,
+) -> RolloutResult:
+    """Simulate every robot under its controller parameters, on the loop sim.loop asks for."""
+    if len(morphologies) == 0:
+        raise ValueError("rollout needs at least one robot")
+    if len({m.model for m in morphologies}) != 1:
+        raise ValueError("one rollout runs one body model (A or B), not a mix")
+    models = [compile_model(m, sim) for m in morphologies]
+    return rollout_models(
+        models, initial, controller, params, controller_state, sim, threads, trace, terminate
+    )
+
+
+def rollout_models(
+    models: Sequence[mujoco.MjModel],
+    initial: InitialState,
+    controller: Any,
+    params: Any,
+    controller_state: np.ndarray,
+    sim: SimConfig,
+    threads: int = 0,
+    trace: bool = False,
+    terminate: bool = True,
+) -> RolloutResult:
+    """rollout() on compiled models (one per robot, all of one layout)."""
+    if sim.loop == "compiled":
+        problem = compiled_loop_problem(controller)
+        if problem is None:
+            from bipedevo.engine import kernels, loop
+
+            kernel = kernels.pack(controller, params)
+            return loop.rollout_models(
+                models, initial, kernel, controller_state, sim, threads, trace, terminate
+            )
+        if problem not in _warned:
+            _warned.add(problem)
+            warnings.warn(f"sim.loop = 'compiled': {problem}; the NumPy loop runs instead", stacklevel=2)
+    dt = sim.control_dt
+
+    def act(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return controller.act(params, obs, state, dt)
+
+    return numpy_loop.rollout_models(models, initial, act, controller_state, sim, threads, trace, terminate)

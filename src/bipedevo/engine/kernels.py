@@ -1,0 +1,359 @@
+"""The controllers as compiled per-robot kernels, and their parameters packed for them.
+
+Each kernel computes one robot's torques for one control step from its
+observation, exactly the arithmetic of the NumPy controller (controllers/) in
+the same order, so that the two loops differ only where NumPy's vectorised
+tanh and matmul round differently from scalar code (an ulp; docs/engine.md).
+
+Every controller and option the presets can use has a kernel: the layered
+network, and the neural oscillator with each of its paths (torque or servo
+drive, absolute thigh angles, posture reflex, phase reset, foot placement).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numba
+import numpy as np
+
+from bipedevo.controllers.network import MirroredNetwork, NetworkParams
+from bipedevo.controllers.oscillator import (
+    _MIRROR,
+    _OTHER_FOOT,
+    _OTHER_HIP,
+    _OWN_FOOT,
+    _OWN_HIP,
+    _OWN_KNEE,
+    NEURONS,
+    MatsuokaOscillator,
+    OscillatorParams,
+)
+
+NETWORK, OSCILLATOR = 1, 2
+
+
+@dataclass(frozen=True)
+class Kernel:
+    """What the compiled loop needs of a controller: its kind and its arrays, every one
+    batch-first where it is per robot (empty arrays for the other kind's slots)."""
+
+    kind: int
+    arrays: tuple[np.ndarray, ...]  # the slots of KERNEL_SLOTS, in order
+    flags: np.ndarray  # int64 switches of the oscillator: absolute, servo, posture, phase reset, placement
+
+
+def _empty(ndim: int) -> np.ndarray:
+    return np.zeros((0,) * ndim)
+
+
+def unsupported_reason(controller: Any) -> str | None:
+    """Why a controller has no compiled kernel, or None when it has one."""
+    if isinstance(controller, (MirroredNetwork, MatsuokaOscillator)):
+        return None
+    return f"the {getattr(controller, 'kind', type(controller).__name__)} controller has no compiled kernel"
+
+
+def pack(controller: Any, params: Any) -> Kernel:
+    """The kernel of a supported controller (unsupported_reason() is None) with its parameters.
+
+    Slots 0-7 are the network's, 8-23 the oscillator's; the other kind's slots hold
+    empty arrays of the right types, so that one compiled loop serves both."""
+    if isinstance(controller, MirroredNetwork):
+        p: NetworkParams = params
+        network: tuple[np.ndarray, ...] = (
+            np.ascontiguousarray(p.w_hidden, float),
+            np.ascontiguousarray(p.w_out, float),
+            np.ascontiguousarray(p.torque_limit[:, 0], float),
+            np.ascontiguousarray(controller.obs_scale, float),
+            np.ascontiguousarray(controller.obs_perm, np.int64),
+            np.ascontiguousarray(controller.obs_sign, float),
+            np.ascontiguousarray(controller.tau_perm, np.int64),
+            np.ascontiguousarray(controller.tau_sign, float),
+        )
+        return Kernel(NETWORK, network + _NO_OSCILLATOR, np.zeros(5, np.int64))
+    q: OscillatorParams = params
+    c, n = controller.cfg, q.tau_u.shape[0]
+
+    def per_robot(value: np.ndarray | None, width: int) -> np.ndarray:
+        return np.ascontiguousarray(value if value is not None else np.zeros((n, width)), float)
+
+    oscillator = (
+        np.ascontiguousarray(q.system, float),
+        np.ascontiguousarray(q.tonic, float),
+        np.ascontiguousarray(q.tau_u, float),
+        np.ascontiguousarray(q.feedback, float),
+        np.ascontiguousarray(q.gain, float),
+        np.ascontiguousarray(q.torque_limit[:, 0], float),
+        _OSC_SOURCES,
+        per_robot(q.amplitude, 4),
+        per_robot(q.bias, 4),
+        per_robot(q.kp, 4),
+        per_robot(q.kd, 4),
+        per_robot(q.posture, 3),
+        per_robot(q.placement, 2),
+        np.ascontiguousarray(q.initial_u, float),
+        _OSC_MIRROR,
+        np.array([c.phase_reset_swing]),
+    )
+    switches = (c.thigh_angle == "absolute", c.drive == "servo", c.posture, c.phase_reset, c.placement)
+    return Kernel(OSCILLATOR, _NO_NETWORK + oscillator, np.array(switches, np.int64))
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _sigmoid(a: float) -> float:
+    return 0.5 + 0.5 * math.tanh(0.5 * a)
+
+
+@numba.njit(cache=True, nogil=True)
+def network_act(
+    i: int,
+    obs: np.ndarray,
+    torque: np.ndarray,
+    w_hidden: np.ndarray,
+    w_out: np.ndarray,
+    limit: np.ndarray,
+    scale: np.ndarray,
+    perm: np.ndarray,
+    sign: np.ndarray,
+    tau_perm: np.ndarray,
+    tau_sign: np.ndarray,
+) -> None:
+    """MirroredNetwork.act for robot i: the two hidden layers on the state and its mirror."""
+    n_in = scale.shape[0]
+    hidden = w_hidden.shape[2]
+    nj = w_out.shape[2]
+    x = np.empty(n_in + 1)
+    m = np.empty(n_in + 1)
+    for j in range(n_in):
+        x[j] = obs[j] * scale[j]
+    for j in range(n_in):
+        m[j] = x[perm[j]] * sign[j]
+    x[n_in] = 1.0
+    m[n_in] = 1.0
+    h1 = np.empty(hidden)
+    h2 = np.empty(hidden)
+    for h in range(hidden):
+        a1 = 0.0
+        a2 = 0.0
+        for j in range(n_in + 1):
+            a1 += x[j] * w_hidden[i, j, h]
+            a2 += m[j] * w_hidden[i, j, h]
+        h1[h] = _sigmoid(a1)
+        h2[h] = _sigmoid(a2)
+    u1 = np.empty(nj)
+    u2 = np.empty(nj)
+    for o in range(nj):
+        s1 = 0.0
+        s2 = 0.0
+        for h in range(hidden):
+            s1 += h1[h] * w_out[i, h, o]
+            s2 += h2[h] * w_out[i, h, o]
+        u1[o] = s1
+        u2[o] = s2
+    for o in range(nj):
+        a = u1[o] + u2[tau_perm[o]] * tau_sign[o]
+        torque[o] = limit[i] * math.tanh(0.5 * a)
+
+
+# (5 sources, 4 joints): the observation column each feedback source reads for each joint
+_OSC_SOURCES = np.stack([_OWN_HIP, _OWN_KNEE, _OTHER_HIP, _OWN_FOOT, _OTHER_FOOT]).astype(np.int64)
+_NO_SOURCES = np.zeros((0, 0), np.int64)
+_OSC_MIRROR = _MIRROR.astype(np.int64)
+_INDEX = np.zeros(0, np.int64)
+# the empty slots of the kind not running: the dtypes and dimensions of the real ones
+_NO_NETWORK = (_empty(3), _empty(3), _empty(1), _empty(1), _INDEX, _empty(1), _INDEX, _empty(1))
+_NO_OSCILLATOR: tuple[np.ndarray, ...] = (_empty(3), _empty(2), _empty(2), _empty(3), _empty(2), _empty(1))
+_NO_OSCILLATOR += (_NO_SOURCES, *(_empty(2),) * 6, _empty(2), _INDEX, _empty(1))
+# observation columns (readout.observation_names) of model B
+_PITCH, _PITCH_RATE, _RATES, _SPEED, _LEFT_FOOT_X, _RIGHT_FOOT_X = 6, 7, 8, 12, 13, 14
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _relu(x: float) -> float:
+    """max(x, 0) as np.maximum has it: NaN stays NaN, so a diverging state is caught."""
+    return x if (x > 0.0 or x != x) else 0.0
+
+
+@numba.njit(cache=True, nogil=True)
+def _derivative(system: np.ndarray, i: int, z: np.ndarray, drive: np.ndarray, out: np.ndarray) -> None:
+    """out = [z, max(u, 0)] @ S_i + drive (oscillator.MatsuokaOscillator.derivative)."""
+    nz = z.shape[0]
+    for c in range(nz):
+        s = 0.0
+        for r in range(nz):
+            s += z[r] * system[i, r, c]
+        for r in range(NEURONS):
+            s += _relu(z[r]) * system[i, nz + r, c]
+        out[c] = s + drive[c]
+
+
+@numba.njit(cache=True, nogil=True)
+def _rk4(system: np.ndarray, i: int, z: np.ndarray, drive: np.ndarray, dt: float) -> np.ndarray:
+    """One classical RK4 step of the neurons' ODE, in MatsuokaOscillator.act's order."""
+    nz = z.shape[0]
+    k1 = np.empty(nz)
+    k2 = np.empty(nz)
+    k3 = np.empty(nz)
+    k4 = np.empty(nz)
+    tmp = np.empty(nz)
+    _derivative(system, i, z, drive, k1)
+    for c in range(nz):
+        tmp[c] = z[c] + (0.5 * dt) * k1[c]
+    _derivative(system, i, tmp, drive, k2)
+    for c in range(nz):
+        tmp[c] = z[c] + (0.5 * dt) * k2[c]
+    _derivative(system, i, tmp, drive, k3)
+    for c in range(nz):
+        tmp[c] = z[c] + dt * k3[c]
+    _derivative(system, i, tmp, drive, k4)
+    out = np.empty(nz)
+    for c in range(nz):
+        out[c] = z[c] + (dt / 6.0) * (((k1[c] + 2.0 * k2[c]) + 2.0 * k3[c]) + k4[c])
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _reset_at_touchdown(
+    i: int, obs: np.ndarray, state: np.ndarray, initial_u: np.ndarray, mirror: np.ndarray, swing: float
+) -> None:
+    """MatsuokaOscillator._reset_at_touchdown for robot i, in place: the neurons restart from
+    u(0) (or its mirror image) where a foot lands after a swing of at least `swing` s."""
+    nz = 2 * NEURONS
+    contact_l = obs[4] > 0.0
+    contact_r = obs[5] > 0.0
+    landed_l = contact_l and state[nz] >= swing - 1e-12
+    landed_r = contact_r and state[nz + 1] >= swing - 1e-12
+    if contact_l:
+        state[nz] = 0.0
+    if contact_r:
+        state[nz + 1] = 0.0
+    if landed_r:
+        state[nz + 2] = 1.0
+    if landed_l:  # a touchdown chooses the next stance foot (the left one if both land at once)
+        state[nz + 2] = 0.0
+    if landed_l or landed_r:
+        start = np.zeros(nz)
+        for r in range(NEURONS):
+            start[r] = initial_u[i, r]
+        for c in range(nz):
+            state[c] = start[c] if landed_l else start[mirror[c]]
+
+
+@numba.njit(cache=True, nogil=True)
+def _shares(obs: np.ndarray, stance: float, latched: bool) -> tuple[float, float]:
+    """Each foot's stance weight (servo.latched_shares / servo.stance_shares)."""
+    if latched and stance >= 0.0:
+        return (1.0 if stance == 0.0 else 0.0), (1.0 if stance == 1.0 else 0.0)
+    total = obs[4] + obs[5]
+    if total > 1e-9:
+        return obs[4] / total, obs[5] / total
+    return 0.0, 0.0
+
+
+@numba.njit(cache=True, nogil=True)
+def oscillator_act(
+    i: int,
+    obs: np.ndarray,
+    state: np.ndarray,
+    torque: np.ndarray,
+    dt: float,
+    flags: np.ndarray,
+    system: np.ndarray,
+    tonic: np.ndarray,
+    tau_u: np.ndarray,
+    feedback: np.ndarray,
+    gain: np.ndarray,
+    limit: np.ndarray,
+    sources: np.ndarray,
+    amplitude: np.ndarray,
+    bias: np.ndarray,
+    kp: np.ndarray,
+    kd: np.ndarray,
+    posture: np.ndarray,
+    placement: np.ndarray,
+    initial_u: np.ndarray,
+    mirror: np.ndarray,
+    swing: np.ndarray,
+) -> None:
+    """MatsuokaOscillator.act for robot i: RK4 over one control step with the feedback held,
+    then torque or servo drive, foot placement and the posture reflex as configured; the
+    state (u, v, and with phase reset each foot's time in the air and the stance foot) is
+    updated in place."""
+    absolute, servo, with_posture = flags[0] != 0, flags[1] != 0, flags[2] != 0
+    phase_reset, with_placement = flags[3] != 0, flags[4] != 0
+    nz = 2 * NEURONS
+    if phase_reset:
+        _reset_at_touchdown(i, obs, state, initial_u, mirror, swing[0])
+        state[nz] += dt  # each foot's time in the air, counted to the next step
+        state[nz + 1] += dt
+    share_l, share_r = 0.0, 0.0
+    if with_posture or with_placement:
+        share_l, share_r = _shares(obs, state[nz + 2] if phase_reset else -1.0, phase_reset)
+    sensed = obs.copy()
+    if absolute:  # each thigh from the vertical (hip angle - trunk pitch)
+        sensed[1] = obs[1] - obs[_PITCH]
+        sensed[2] = obs[2] - obs[_PITCH]
+    drive = np.zeros(nz)
+    for j in range(4):
+        fb = feedback[i, j, 0] * sensed[sources[0, j]]
+        fb = fb + feedback[i, j, 1] * sensed[sources[1, j]]
+        fb = fb + feedback[i, j, 2] * sensed[sources[2, j]]
+        fb = fb + feedback[i, j, 3] * sensed[sources[3, j]]
+        fb = fb + feedback[i, j, 4] * sensed[sources[4, j]]
+        fb = fb + feedback[i, j, 5] * sensed[_PITCH]
+        drive[2 * j] = (tonic[i, 2 * j] + fb) / tau_u[i, 2 * j]
+        drive[2 * j + 1] = (tonic[i, 2 * j + 1] + -fb) / tau_u[i, 2 * j + 1]
+    z = _rk4(system, i, state[:nz].copy(), drive, dt)
+    for c in range(nz):
+        state[c] = z[c]
+    for j in range(4):
+        output = _relu(z[2 * j]) - _relu(z[2 * j + 1])
+        if servo:
+            target = bias[i, j] + amplitude[i, j] * output
+            if with_placement:
+                d = -(share_l * obs[_LEFT_FOOT_X] + share_r * obs[_RIGHT_FOOT_X])
+                offset = placement[i, 0] * d + placement[i, 1] * obs[_SPEED]
+                target = target + offset * (1.0 if j == 1 or j == 2 else 0.0)
+            angle, rate = obs[j], obs[_RATES + j]
+            if absolute and (j == 1 or j == 2):
+                angle = obs[j] - obs[_PITCH]
+                rate = rate - obs[_PITCH_RATE]
+            torque[j] = kp[i, j] * (target - angle) - kd[i, j] * rate
+        else:
+            torque[j] = gain[i, j] * output
+    if with_posture:
+        trunk = -(posture[i, 0] * (obs[_PITCH] - posture[i, 2]) + posture[i, 1] * obs[_PITCH_RATE])
+        left, right = torque[1], torque[2]
+        # a hip in stance gives the trunk what it needs, less what the other hip already gives it
+        torque[1] = (1 - share_l) * left + share_l * (trunk - (1 - share_r) * right)
+        torque[2] = (1 - share_r) * right + share_r * (trunk - (1 - share_l) * left)
+    for j in range(4):
+        t = torque[j]
+        torque[j] = t if t != t else min(max(t, -limit[i]), limit[i])
+
+
+@numba.njit(cache=True, nogil=True)
+def act(
+    kind: int,
+    i: int,
+    obs: np.ndarray,
+    state: np.ndarray,
+    torque: np.ndarray,
+    dt: float,
+    flags: np.ndarray,
+    slots: Any,
+) -> None:
+    """Dispatch to robot i's controller kernel."""
+    if kind == NETWORK:
+        network_act(
+            i, obs, torque, slots[0], slots[1], slots[2], slots[3], slots[4], slots[5], slots[6], slots[7]
+        )
+    else:
+        oscillator_act(
+            i, obs, state, torque, dt, flags, slots[8], slots[9], slots[10], slots[11], slots[12],
+            slots[13], slots[14], slots[15], slots[16], slots[17], slots[18], slots[19], slots[20],
+            slots[21], slots[22], slots[23],
+        )  # fmt: skip

@@ -1,0 +1,346 @@
+"""The episode loop compiled: whole episodes per call, no Python per control step.
+
+sim.EpisodeStepper is the reference: this loop sets up the same batch, places
+the robots with it, and fills the same arrays in the same order, so that
+EpisodeStepper.result() assembles the result as it does for the NumPy loop.
+Per robot, compiled code without the GIL runs
+
+    observe -> controller kernel -> clip -> mj_step x substeps -> integrals
+    -> divergence -> record contacts and feet -> termination rules
+
+on the robot's own MjData (a copy of its batch row after placement), calling
+MuJoCo's mj_step directly: the derived fields it reads after a control step are
+those of the last substep's forward pass, exactly what Batch.step leaves, so
+every read-out is the NumPy loop's by construction. A robot that stops simply
+leaves the loop. Robots are independent, so the result of each is the same at
+any thread count and in any batch; Python threads share the robots out in
+chunks.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import queue
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import mujoco
+import numba
+import numpy as np
+
+from bipedevo.config import SimConfig
+from bipedevo.engine import kernels, native
+from bipedevo.morphology import SENSOR_LAYOUT
+from bipedevo.readout import _BAD_WARNINGS
+from bipedevo.results import InitialState, RolloutResult
+from bipedevo.sim import EpisodeStepper
+from bipedevo.status import Status
+
+# why a robot stopped, as the loop reports it (Python turns codes into sentences)
+RUNNING, NOT_FINITE_TORQUE, NON_FINITE_STATE, SPEED, FELL, AIRBORNE = range(6)
+WARNING_BASE = 64  # + one bit per MuJoCo instability warning raised (readout._BAD_WARNINGS)
+
+_AIRBORNE, _FELL, _UNSTABLE = int(Status.AIRBORNE), int(Status.FELL), int(Status.UNSTABLE)
+_LEFT, _RIGHT, _ANY = (SENSOR_LAYOUT[k].start for k in ("left_foot", "right_foot", "any_contact"))
+_SENSORS = np.array([_LEFT, _RIGHT, _LEFT + 3, _RIGHT + 3, _ANY], np.int64)  # found L/R, force z L/R, any
+
+
+@numba.njit(cache=True, nogil=True)
+def _episodes(
+    lo: int,
+    hi: int,
+    models: np.ndarray,  # (n,) int64: each robot's mjModel
+    pointers: np.ndarray,  # int64 addresses in one MjData: itself, then the fields of _pointers()
+    initial_state: int,  # address of the (n, nstate) placed integration states
+    nstate: int,
+    layout: np.ndarray,  # int64: nq, nv, nu, root body, left foot geom, right foot geom, nwarning
+    qadr: np.ndarray,
+    vadr: np.ndarray,
+    sensors: np.ndarray,
+    bad_warnings: np.ndarray,
+    weight: np.ndarray,
+    limit: np.ndarray,
+    timing: np.ndarray,  # float64: control dt, flight tolerance, max speed
+    options: np.ndarray,  # int64: substeps, control steps, terminate, trace
+    kind: int,
+    flags: np.ndarray,
+    slots: Any,
+    state0: np.ndarray,
+    status: np.ndarray,
+    code: np.ndarray,
+    steps: np.ndarray,
+    contacts: np.ndarray,
+    foot_x: np.ndarray,
+    joint_torque: np.ndarray,
+    abs_work: np.ndarray,
+    com_end: np.ndarray,
+    final_qpos: np.ndarray,
+    final_qvel: np.ndarray,
+    qpos_trace: np.ndarray,
+    torque_trace: np.ndarray,
+    force_trace: np.ndarray,
+    com_trace: np.ndarray,
+) -> None:
+    nq, nv, nu, root, left_foot, right_foot, nwarn = (
+        layout[0],
+        layout[1],
+        layout[2],
+        layout[3],
+        layout[4],
+        layout[5],
+        layout[6],
+    )
+    dt, flight_tolerance, max_speed = timing[0], timing[1], timing[2]
+    substeps, nsteps, terminate, trace = options[0], options[1], options[2] != 0, options[3] != 0
+    obs = np.zeros(2 * nu + 7)  # readout.observation_names(): the columns Readout.observation() has
+    torque = np.zeros(nu)
+    data = pointers[0]
+    qpos = numba.carray(native.float_pointer(pointers[1]), (nq,))
+    qvel = numba.carray(native.float_pointer(pointers[2]), (nv,))
+    ctrl = numba.carray(native.float_pointer(pointers[3]), (nu,))
+    sensordata = numba.carray(native.float_pointer(pointers[4]), (sensors.max() + 1,))
+    geom_xpos = numba.carray(native.float_pointer(pointers[5]), (max(left_foot, right_foot) + 1, 3))
+    subtree_com = numba.carray(native.float_pointer(pointers[6]), (root + 1, 3))
+    warnings = numba.carray(native.int_pointer(pointers[7]), (2 * nwarn,))  # (lastinfo, number) pairs
+    for i in range(lo, hi):
+        # a fresh MjData in robot i's placed state, as a batch row is loaded for a call
+        model = models[i]
+        native.mj_resetData(model, data)
+        native.mj_setState(model, data, initial_state + 8 * nstate * i, native.STATE_INTEGRATION)
+        native.mj_forward(model, data)  # the derived fields of the placement
+        state = state0[i].copy()
+        airborne = 0.0
+        # the observation of t = 0 reads the forward pass of the placement
+        force_left = abs(sensordata[sensors[2]]) / weight[i]
+        force_right = abs(sensordata[sensors[3]]) / weight[i]
+        for k in range(nsteps):
+            for j in range(nu):
+                obs[j] = qpos[qadr[j]]
+            obs[nu] = force_left
+            obs[nu + 1] = force_right
+            obs[nu + 2] = qpos[2]
+            obs[nu + 3] = qvel[2]
+            for j in range(nu):
+                obs[nu + 4 + j] = qvel[vadr[j]]
+            obs[2 * nu + 4] = qvel[0]
+            obs[2 * nu + 5] = geom_xpos[left_foot, 0] - qpos[0]
+            obs[2 * nu + 6] = geom_xpos[right_foot, 0] - qpos[0]
+            kernels.act(kind, i, obs, state, torque, dt, flags, slots)
+            finite = True
+            for j in range(nu):
+                if not math.isfinite(torque[j]):
+                    finite = False
+            if not finite:
+                status[i] = _UNSTABLE
+                code[i] = NOT_FINITE_TORQUE
+                break
+            for j in range(nu):
+                ctrl[j] = min(max(torque[j], -limit[i]), limit[i])
+            for _ in range(substeps):
+                native.mj_step(model, data)
+            steps[i] += 1
+            work = 0.0
+            for j in range(nu):
+                applied = abs(ctrl[j]) * (dt * 1.0)
+                joint_torque[i, j] += applied
+                if j == 0:
+                    work = applied * abs(qvel[vadr[j]])
+                else:
+                    work += applied * abs(qvel[vadr[j]])
+            abs_work[i] += work
+
+            # numerical failure first: nothing read from a diverged state means anything
+            why = RUNNING
+            for j in range(nq):
+                if not math.isfinite(qpos[j]):
+                    why = NON_FINITE_STATE
+            for j in range(nv):
+                if not math.isfinite(qvel[j]):
+                    why = NON_FINITE_STATE
+            if why == RUNNING:
+                raised = 0
+                for b in range(bad_warnings.shape[0]):
+                    if warnings[2 * bad_warnings[b] + 1] > 0:
+                        raised |= 1 << b
+                if raised:
+                    why = WARNING_BASE + raised
+            if why == RUNNING:
+                for j in range(nv):
+                    if not abs(qvel[j]) <= max_speed:
+                        why = SPEED
+            if why == RUNNING:
+                com_end[i] = subtree_com[root, 0]
+            force_left = abs(sensordata[sensors[2]]) / weight[i]
+            force_right = abs(sensordata[sensors[3]]) / weight[i]
+            left_contact = sensordata[sensors[0]] > 0
+            right_contact = sensordata[sensors[1]] > 0
+            contacts[k, i, 0] = left_contact
+            contacts[k, i, 1] = right_contact
+            foot_x[k, i, 0] = geom_xpos[left_foot, 0]
+            foot_x[k, i, 1] = geom_xpos[right_foot, 0]
+            if trace:
+                for j in range(nq):
+                    qpos_trace[k, i, j] = qpos[j]
+                for j in range(nu):
+                    torque_trace[k, i, j] = ctrl[j]
+                force_trace[k, i, 0] = force_left
+                force_trace[k, i, 1] = force_right
+                com_trace[k, i] = subtree_com[root, 0]
+            if why != RUNNING:
+                status[i] = _UNSTABLE
+                code[i] = why
+                break
+            if terminate:
+                found = sensordata[sensors[0]] + sensordata[sensors[1]]
+                if sensordata[sensors[4]] > found + 0.5:
+                    status[i] = _FELL
+                    code[i] = FELL
+                    break
+                airborne = 0.0 if (left_contact or right_contact) else airborne + dt
+                if airborne > flight_tolerance + 1e-12:
+                    status[i] = _AIRBORNE
+                    code[i] = AIRBORNE
+                    break
+        for j in range(nq):
+            final_qpos[i, j] = qpos[j]
+        for j in range(nv):
+            final_qvel[i, j] = qvel[j]
+
+
+def _threads(threads: int) -> int:
+    return (os.cpu_count() or 1) if threads <= 0 else threads
+
+
+def rollout_models(
+    models: Sequence[mujoco.MjModel],
+    initial: InitialState,
+    kernel: kernels.Kernel,
+    controller_state: np.ndarray,
+    sim: SimConfig,
+    threads: int = 0,
+    trace: bool = False,
+    terminate: bool = True,
+) -> RolloutResult:
+    """sim.rollout_models() with the controller compiled: the same result, to the kernels' ulps."""
+    stepper = EpisodeStepper(models, initial, sim, 1, trace, terminate)
+    n, out = stepper.n, stepper.out
+    placed = np.ascontiguousarray(stepper.b.state, float)  # (n, nstate) integration states
+    m0 = models[0]
+    layout = np.array(
+        [m0.nq, m0.nv, m0.nu, out.root_id, out.foot_ids[0], out.foot_ids[1], len(mujoco.MjData(m0).warning)],
+        np.int64,
+    )
+    status = np.zeros(n, np.int8)
+    code = np.zeros(n, np.int64)
+    steps = np.zeros(n, np.int64)
+    dummy2, dummy3 = np.zeros((0, 0)), np.zeros((0, 0, 0))
+    traces = (
+        (stepper.qpos_trace, stepper.torque_trace, stepper.force_trace, stepper.com_trace)
+        if trace
+        else (dummy3, dummy3, dummy3, dummy2)
+    )
+    final_qpos, final_qvel = np.zeros((n, m0.nq)), np.zeros((n, m0.nv))
+    args = (
+        layout,
+        out.qadr.astype(np.int64),
+        out.vadr.astype(np.int64),
+        _SENSORS,
+        _BAD_WARNINGS.astype(np.int64),
+        np.ascontiguousarray(out.weight, float),
+        np.ascontiguousarray(stepper.limit[:, 0], float),
+        np.array([sim.control_dt, sim.flight_tolerance, sim.max_speed]),
+        np.array([sim.substeps, sim.control_steps, int(terminate), int(trace)], np.int64),
+        kernel.kind,
+        kernel.flags,
+        kernel.arrays,
+        np.ascontiguousarray(controller_state, float).reshape(n, -1),
+        status,
+        code,
+        steps,
+        stepper.contacts,
+        stepper.foot_x,
+        stepper.joint_torque,
+        stepper.abs_work,
+        stepper.com_end,
+        final_qpos,
+        final_qvel,
+        *traces,
+    )
+    model_addresses = np.array([m._address for m in models], np.int64)
+    workers = min(_threads(threads), n)
+    spare: queue.SimpleQueue[mujoco.MjData] = queue.SimpleQueue()
+    for _ in range(workers):
+        spare.put(mujoco.MjData(m0))  # one per thread: a robot's state is loaded into it in turn
+
+    def run(lo: int, hi: int) -> None:
+        data = spare.get()
+        try:
+            pointers = _pointers(data)
+            _episodes(lo, hi, model_addresses, pointers, native.address(placed), placed.shape[1], *args)
+        finally:
+            spare.put(data)
+
+    if workers <= 1:
+        run(0, n)
+    else:
+        chunk = max(1, math.ceil(n / (4 * workers)))
+        with ThreadPoolExecutor(workers) as pool:
+            for job in [pool.submit(run, lo, min(n, lo + chunk)) for lo in range(0, n, chunk)]:
+                job.result()
+    _finish(stepper, final_qpos, final_qvel, status, code, steps)
+    return stepper.result()
+
+
+def _pointers(data: mujoco.MjData) -> np.ndarray:
+    """The addresses the loop reads and writes of one MjData, from the bindings' own views."""
+    return np.array(
+        [
+            data._address,
+            native.address(data.qpos),
+            native.address(data.qvel),
+            native.address(data.ctrl),
+            native.address(data.sensordata),
+            native.address(data.geom_xpos),
+            native.address(data.subtree_com),
+            native.address(native.warning_counts(data)) - 4,  # the struct array: lastinfo first
+        ],
+        np.int64,
+    )
+
+
+def _finish(
+    stepper: EpisodeStepper,
+    final_qpos: np.ndarray,
+    final_qvel: np.ndarray,
+    status: np.ndarray,
+    code: np.ndarray,
+    steps: np.ndarray,
+) -> None:
+    """Hand the loop's endings and final states to the stepper, as its own loop would leave them."""
+    episode, out = stepper.episode, stepper.out
+    episode.steps[:] = steps
+    out.qpos[:] = final_qpos
+    out.qvel[:] = final_qvel
+    for i in np.flatnonzero(code != RUNNING):
+        episode.status[i] = status[i]
+        episode.active[i] = False
+        episode.reason[i] = _reason(int(code[i]), stepper.sim)
+
+
+def _reason(code: int, sim: SimConfig) -> str:
+    if code == NOT_FINITE_TORQUE:
+        return "controller output is not finite"
+    if code == NON_FINITE_STATE:
+        return "non-finite state"
+    if code >= WARNING_BASE:  # the bad warnings raised, one bit each
+        names = [mujoco.mjtWarning(int(w)).name for b, w in enumerate(_BAD_WARNINGS) if code >> b & 1]
+        return f"MuJoCo instability warning ({', '.join(names)})"
+    if code == SPEED:
+        return f"speed above sim.max_speed = {sim.max_speed}"
+    if code == FELL:
+        return "a part other than a foot touched the floor"
+    if code == AIRBORNE:
+        return "both feet off the floor"
+    raise AssertionError(f"unknown stop code {code}")

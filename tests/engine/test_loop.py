@@ -1,0 +1,164 @@
+"""The compiled episode loop against the NumPy loop (the reference), robot for robot.
+
+Tolerances (docs/engine.md): the kernels round differently from NumPy's vectorised
+tanh and BLAS products by an ulp, so trajectories agree to ~1e-12 over 1 s; over a
+whole 5 s episode a chaotic gait can amplify that (the shipped network walker's
+final pose moves by up to 4 cm), while its step count stays the same.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+
+import numpy as np
+import pytest
+
+from bipedevo import config as config_mod
+from bipedevo import engine, objectives
+from bipedevo.engine import kernels, verify
+from bipedevo.evaluators import simulate
+from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
+from bipedevo.phenotype import Blueprint
+
+SERVO_ALL = {
+    "drive": "servo",
+    "thigh_angle": "absolute",
+    "posture": True,
+    "phase_reset": True,
+    "placement": True,
+}
+VARIANTS = {
+    "network (model A)": ("quick", {}),
+    "torque oscillator (model B)": ("quick-oscillator", {}),
+    "oscillator, absolute thighs": (
+        "quick-oscillator",
+        {"controller": {"oscillator": {"thigh_angle": "absolute"}}},
+    ),
+    "oscillator, posture and reset": (
+        "quick-oscillator",
+        {"controller": {"oscillator": {"posture": True, "phase_reset": True}}},
+    ),
+    "oscillator, every path": (
+        "quick-oscillator",
+        {"controller": {"oscillator": SERVO_ALL}, "sim": {"planted_start": True}},
+    ),
+}
+
+
+def _config(preset: str, overrides: dict, loop: str, seconds: float = 1.0) -> config_mod.Config:
+    merged = {**overrides, "sim": {**overrides.get("sim", {}), "loop": loop, "episode_seconds": seconds}}
+    return config_mod.load(preset=preset, overrides=merged)
+
+
+def _both(preset: str, overrides: dict, n: int = 120, seed: int = 3, seconds: float = 1.0, threads: int = 2):
+    out = []
+    for loop in ("python", "compiled"):
+        cfg = _config(preset, overrides, loop, seconds)
+        bits = Blueprint(cfg).layout.random(n, np.random.default_rng(seed))
+        out.append(simulate(cfg, bits, threads))
+    return out
+
+
+def test_the_self_check_passes_here():
+    assert verify.problem() is None
+
+
+@pytest.mark.parametrize("name", list(VARIANTS))
+def test_random_robots_end_alike_and_objectives_agree(name):
+    preset, overrides = VARIANTS[name]
+    reference, compiled = _both(preset, overrides)
+    assert np.array_equal(reference.status, compiled.status)
+    assert reference.reason == compiled.reason
+    assert np.array_equal(reference.end_time, compiled.end_time)
+    assert [len(s) for s in reference.step_lengths] == [len(s) for s in compiled.step_lengths]
+    want, got = objectives.evaluate(reference), objectives.evaluate(compiled)
+    for key in ("distance", "efficiency", "movability"):
+        np.testing.assert_allclose(got[key], want[key], rtol=1e-6, atol=1e-12, err_msg=key)
+    np.testing.assert_allclose(compiled.final_qpos, reference.final_qpos, atol=1e-9)
+
+
+def test_the_shipped_walker_walks_alike():
+    robot = load_robot(EXAMPLE_WALKER)
+    one_second = dataclasses.replace(robot.sim, episode_seconds=1.0)
+    reference = robot.rollout(sim=one_second)
+    compiled = robot.rollout(sim=dataclasses.replace(one_second, loop="compiled"))
+    np.testing.assert_allclose(compiled.distance, reference.distance, rtol=1e-9)
+    np.testing.assert_allclose(compiled.abs_work, reference.abs_work, rtol=1e-9)
+    whole = robot.rollout(sim=dataclasses.replace(robot.sim, loop="compiled"), trace=True)
+    assert len(whole.step_lengths[0]) == len(robot.rollout().step_lengths[0]) == 23
+    assert whole.end_time[0] == 5.0
+
+
+def test_traces_agree():
+    robot = load_robot(EXAMPLE_WALKER)
+    sim = dataclasses.replace(robot.sim, episode_seconds=0.5)
+    reference = robot.rollout(sim=sim, trace=True).trace
+    compiled = robot.rollout(sim=dataclasses.replace(sim, loop="compiled"), trace=True).trace
+    assert reference is not None and compiled is not None
+    np.testing.assert_allclose(compiled.qpos, reference.qpos, atol=1e-10)
+    np.testing.assert_allclose(compiled.torque, reference.torque, atol=1e-10)
+    np.testing.assert_allclose(compiled.com_x, reference.com_x, atol=1e-10)
+    assert np.array_equal(compiled.foot_contact, reference.foot_contact)
+
+
+def test_bit_identical_at_any_thread_count_and_in_any_batch():
+    preset, overrides = VARIANTS["oscillator, every path"]
+    cfg = _config(preset, overrides, "compiled", seconds=0.5)
+    bits = Blueprint(cfg).layout.random(40, np.random.default_rng(5))
+    one, two = simulate(cfg, bits, 1), simulate(cfg, bits, 2)
+    for name in ("status", "end_time", "com_end", "abs_work", "final_qpos", "joint_torque_integral"):
+        assert np.array_equal(getattr(one, name), getattr(two, name)), name
+    alone = simulate(cfg, bits[7:8], 1)
+    assert alone.com_end[0] == one.com_end[7] and alone.abs_work[0] == one.abs_work[7]
+
+
+def test_divergence_and_speed_rules_stop_robots_alike():
+    overrides = {"sim": {"max_speed": 3.0}}  # a rule that many random robots break at once
+    reference, compiled = _both("quick", overrides, n=60)
+    assert any("sim.max_speed" in r for r in reference.reason)
+    assert reference.reason == compiled.reason
+    assert np.array_equal(reference.end_time, compiled.end_time)
+
+
+def test_non_finite_torque_stops_robots_alike():
+    cfg = _config("quick", {}, "compiled")
+    bp = Blueprint(cfg)
+    ph = bp.decode(bp.layout.random(4, np.random.default_rng(0)))
+    params = dataclasses.replace(ph.params, w_out=ph.params.w_out.copy())
+    params.w_out[1] = np.nan
+    results = [
+        engine.rollout(
+            ph.morphologies,
+            ph.initial,
+            bp.controller,
+            params,
+            ph.controller_state,
+            dataclasses.replace(cfg.sim, loop=loop),
+            1,
+        )
+        for loop in ("python", "compiled")
+    ]
+    assert results[0].reason[1] == results[1].reason[1] == "controller output is not finite"
+    assert results[0].end_time[1] == results[1].end_time[1] == 0.0
+    assert results[0].reason == results[1].reason
+
+
+def test_a_controller_without_a_kernel_runs_on_the_numpy_loop_with_a_warning(monkeypatch):
+    monkeypatch.setattr(kernels, "unsupported_reason", lambda controller: "a test says no")
+    cfg = _config("quick", {}, "compiled", seconds=0.3)
+    bits = Blueprint(cfg).layout.random(6, np.random.default_rng(1))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        fallback = simulate(cfg, bits, 1)
+    assert any("a test says no" in str(w.message) for w in caught)
+    reference = simulate(_config("quick", {}, "python", seconds=0.3), bits, 1)
+    assert np.array_equal(fallback.final_qpos, reference.final_qpos)  # the NumPy loop itself
+
+
+def test_the_loop_is_part_of_the_run_identity():
+    from bipedevo.store.directory import run_id
+
+    python = config_mod.load(preset="quick", overrides={"sim": {"loop": "python"}})
+    compiled = config_mod.load(preset="quick", overrides={"sim": {"loop": "compiled"}})
+    assert run_id(python) != run_id(compiled)
