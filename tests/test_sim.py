@@ -245,6 +245,42 @@ def test_standing_robot_starts_with_a_foot_on_the_floor(sim: SimConfig) -> None:
         assert min(feet) == pytest.approx(0.0, abs=1e-3)  # after one control step of settling
 
 
+def test_a_planted_start_holds_the_supporting_foot_still_vertically(sim: SimConfig) -> None:
+    from mujoco import batch as mjbatch
+
+    from bipedevo.readout import Readout
+
+    init = InitialState(
+        np.array([0.1, -0.2, 0.0]),
+        np.array([[0.3, 0.2, -0.3, 0.1]] * 3),
+        np.array([0.2, 0.0, -0.3]),
+        np.array([1.0, -2.0, 0.5]),
+        np.array([[1.0, -1.0, 2.0, 0.5]] * 3),
+    )
+    morph = Morphology("B", 0.14, torque_limit=2.0)
+    speeds = {}
+    for planted in (False, True):
+        cfg = replace(sim, planted_start=planted)
+        model = compile_model(morph, cfg)
+        b = mjbatch.Batch(model, 3, 1)
+        out = Readout(b, [model] * 3, cfg)
+        support = out.place(init)
+        foot_speed = []
+        for i in range(3):
+            d = b.get_data(i)
+            mujoco.mj_forward(model, d)
+            v = np.zeros(6)
+            foot = out.foot_ids[max(int(support[i]), 0)]
+            mujoco.mj_objectVelocity(model, d, mujoco.mjtObj.mjOBJ_GEOM, foot, v, 0)
+            foot_speed.append(v[5])  # world-frame vertical speed of the foot's centre
+        speeds[planted] = np.array(foot_speed)
+        if planted:  # the rates and the forward speed are the genome's, only the root's vertical speed moves
+            np.testing.assert_array_equal(out.qvel[:, 2], init.pitch_rate)
+            np.testing.assert_array_equal(out.qvel[:, 0], init.forward_speed)
+    np.testing.assert_allclose(speeds[True], 0.0, atol=1e-12)
+    assert np.abs(speeds[False]).max() > 0.1  # the free start lifts or drives its foot
+
+
 # -- the named quantities add up -----------------------------------------------------------------
 
 

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -11,7 +12,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from bipedevo.interop.export import replay
+from bipedevo.interop.export import _quantities, replay
+from bipedevo.interop.robot import from_export
 
 BAD_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL")
 
@@ -172,11 +174,25 @@ def test_a_replay_written_from_the_docs_matches_bipedevo_replay(exported: Path) 
     doc = json.loads((exported / "controller.json").read_text())
     if doc["controller"].get("drive", "torque") != "torque":
         pytest.skip("the docs' servo formulas are not re-implemented here")
-    ours, theirs = replay_from_the_docs(exported), replay(exported)
+    ours, theirs = replay_from_the_docs(exported), numpy_loop_replay(exported)
     assert ours["status"] == theirs["status"]
     assert ours["sim_time"] == theirs["sim_time"]
     assert ours["distance"] == theirs["distance"]  # bit for bit
     assert ours["step_lengths"] == theirs["step_lengths"]
+    # the run itself used the compiled loop (the presets' choice), which agrees to its kernels'
+    # rounding (docs/engine.md): the same ending, distances to 1e-9
+    compiled = replay(exported)
+    assert json.loads((exported / "controller.json").read_text())["simulation"]["loop"] == "compiled"
+    assert compiled["status"] == ours["status"] and compiled["sim_time"] == ours["sim_time"]
+    assert compiled["distance"] == pytest.approx(ours["distance"], rel=1e-9, abs=1e-12)
+    assert compiled["step_lengths"] == pytest.approx(ours["step_lengths"], rel=1e-9, abs=1e-12)
+
+
+def numpy_loop_replay(folder: Path) -> dict:
+    """bipedevo's replay on the NumPy loop, the reference the docs describe bit for bit."""
+    robot = from_export(folder)
+    sim = dataclasses.replace(robot.sim, loop="python")
+    return _quantities(robot.rollout(sim=sim), sim)
 
 
 def test_the_docs_replay_the_shipped_walker_step_for_step() -> None:
