@@ -5,10 +5,19 @@ set -euo pipefail
 runs=${1:-runs}
 mkdir -p "$runs"
 
+# Runs made before a default changed name the old value: the NumPy loop (before the presets took
+# the compiled one), the first oscillator (before the oscillator presets took the five model-B
+# mechanisms and the planted start), the first joint damping.
+numpy=(--set 'sim.loop="python"')
+osc=controller.oscillator
+first=(--set "$osc.drive=\"torque\"" --set "$osc.thigh_angle=\"relative\"" --set "$osc.posture=false"
+       --set "$osc.phase_reset=false" --set "$osc.placement=false" --set sim.planted_start=false "${numpy[@]}")
+
 # the paper's budget: population 200, 600 + 300 generations, seed 1, both experiments side by side
-old=(--set sim.joint_damping=0.002)  # the runs of docs/results.md's tables: the first damping default
+old=(--set sim.joint_damping=0.002 "${numpy[@]}")  # the first damping default
 bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1" --workers 1 --quiet "${old[@]}" &
-bipedevo run --preset paper-oscillator --seed 1 --out "$runs/paper-oscillator-seed1" --workers 1 --quiet "${old[@]}" &
+bipedevo run --preset paper-oscillator --seed 1 --out "$runs/paper-oscillator-seed1" --workers 1 --quiet \
+    "${old[@]}" "${first[@]}" &
 wait
 
 # a reduced budget for more seeds: population 100, 200 + 100 generations
@@ -17,24 +26,26 @@ reduced=(--set phase1.population=100 --set phase1.generations=200 --set phase2.p
 for seed in 1 2 3 4 5; do
   bipedevo run --preset paper-nn --seed "$seed" --out "$runs/reduced-paper-nn-seed$seed" "${reduced[@]}" &
   bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/reduced-paper-oscillator-seed$seed" \
-      "${reduced[@]}" &
+      "${reduced[@]}" "${first[@]}" &
   wait
 done
 
-# with the current defaults (joint damping 0.02): the quick preset's five seeds, and both experiments
-# at the paper's budget
-# (one sweep: each seed bit-identical to `bipedevo run --preset quick --seed S`)
-bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick" --quiet
-for seed in 0 1 2 3 4; do ln -sfn "quick/seed-$seed" "$runs/quick-seed$seed"; done
-bipedevo run --preset paper-nn --seed 1 --out "$runs/current-paper-nn-seed1" --quiet
-bipedevo run --preset paper-oscillator --seed 1 --out "$runs/current-paper-oscillator-seed1" --quiet
+# with the current defaults (joint damping 0.02, the compiled loop): the quick presets' five seeds
+# (one run at a time, for their wall times), and both experiments at the paper's budget
+for seed in 0 1 2 3 4; do bipedevo run --preset quick --seed "$seed" --out "$runs/quick-seed$seed" --quiet; done
+bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator" --quiet
+bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-compiled" --quiet
+bipedevo run --preset paper-oscillator --seed 1 --out "$runs/paper-oscillator-seed1-compiled" --quiet
+# the same with the NumPy loop (the "before" of the compiled loop's wall time), and the first
+# oscillator at the current damping
+bipedevo run --preset paper-nn --seed 1 --out "$runs/current-paper-nn-seed1" --quiet "${numpy[@]}"
+bipedevo run --preset paper-oscillator --seed 1 --out "$runs/current-paper-oscillator-seed1" --quiet "${first[@]}"
 
-# model B: the oscillator mechanisms, phase 1 of quick-oscillator on seeds 0-4 ("What we tried to
-# make model B walk"; the variants of that table, one sweep each)
-osc=controller.oscillator
+# model B: the oscillator mechanisms, phase 1 of quick-oscillator on seeds 0-4 ("What made model B
+# walk"; the variants of that table, one sweep each, from the first oscillator)
 all5=(--set "$osc.drive=\"servo\"" --set "$osc.thigh_angle=\"absolute\"" --set "$osc.posture=true"
       --set "$osc.phase_reset=true" --set "$osc.placement=true")
-p1=(--preset quick-oscillator --seeds 0-4 --set phase2.generations=0 --quiet)
+p1=(--preset quick-oscillator --seeds 0-4 --set phase2.generations=0 --quiet "${first[@]}")
 bipedevo sweep "${p1[@]}" --out "$runs/modelb-first"
 bipedevo sweep "${p1[@]}" --out "$runs/modelb-posture" --set "$osc.posture=true"
 bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5" "${all5[@]}"
@@ -45,6 +56,13 @@ bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-pop200" "${all5[@]}" --set ph
 bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-servo-ranges" "${all5[@]}" \
     --set "$osc.amplitude_range=[0.0,0.6]" --set "$osc.servo_kp_range=[1.0,6.0]"
 bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-mut005" "${all5[@]}" --set phase1.mutation_rate=0.005
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-bits5" "${all5[@]}" --set "$osc.param_bits=5"
+bipedevo sweep "${p1[@]}" --out "$runs/modelb-all5-planted" "${all5[@]}" --set sim.planted_start=true
+bipedevo sweep "${p1[@]/0-4/5-9}" --out "$runs/modelb-all5-planted-5to9" "${all5[@]}" --set sim.planted_start=true
+for range in "-1.0,1.0" "-0.2,0.2"; do
+  bipedevo sweep "${p1[@]/0-4/0-9}" --out "$runs/modelb-all5-planted-speed$range" "${all5[@]}" \
+      --set sim.planted_start=true --set "genome.forward_speed_range=[$range]" --set 'sim.loop="compiled"'
+done
 
 for dir in "$runs"/paper-*-seed1 "$runs"/reduced-* "$runs"/quick-seed* "$runs"/current-*; do
   bipedevo summary "$dir" --json > "$dir.summary.json"
