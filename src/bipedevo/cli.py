@@ -278,6 +278,23 @@ def cmd_replay(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_gait(args: argparse.Namespace) -> int:
+    from bipedevo.gait_metrics import of_robot
+    from bipedevo.interop.robot import load_robot
+
+    gait = of_robot(load_robot(args.target, args.robot))
+    if args.json:
+        print(json.dumps(gait, indent=2))
+        return 0
+    for key, value in gait.items():
+        if key == "joint_ranges":
+            for joint, r in value.items():
+                print(f"{joint:>22}: {r['min_deg']:.1f} to {r['max_deg']:.1f} deg")
+        else:
+            print(f"{key:>22}: {value:.4g}" if isinstance(value, float) else f"{key:>22}: {value}")
+    return 0
+
+
 def cmd_render(args: argparse.Namespace) -> int:
     from bipedevo.interop.render import render_video
     from bipedevo.interop.robot import load_robot
@@ -433,6 +450,14 @@ def parser() -> argparse.ArgumentParser:
     which.add_argument("--individual", help="PHASE:GENERATION:IDX of a row of the individuals table")
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_export)
+
+    p = sub.add_parser(
+        "gait", help="a robot's gait in numbers: steps, period, speed, duty factor, ranges, CoT"
+    )
+    p.add_argument("target", help="a run directory (its preferred robot), an export, or 'example'")
+    p.add_argument("--robot", metavar="PHASE:GENERATION:IDX", help=robot_help)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_gait)
 
     p = sub.add_parser("replay", help="re-simulate an exported robot from its two files alone")
     p.add_argument("folder")

@@ -1,0 +1,38 @@
+"""A gait in numbers, on the shipped walker (23 alternating steps, 2.04 m in 5 s)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from bipedevo.cli import main
+from bipedevo.gait_metrics import characterize, of_robot
+from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
+
+
+def test_the_shipped_walkers_gait():
+    gait = of_robot(load_robot(EXAMPLE_WALKER))
+    assert gait["steps"] == 23 and gait["duration_s"] == 5.0
+    assert gait["speed_m_s"] == pytest.approx(gait["distance_m"] / 5.0)
+    assert gait["distance_m"] == pytest.approx(2.040, abs=1e-3)
+    # 23 alternating touchdowns in 5 s: one every ~0.22 s (docs/results.md, quick seed 0)
+    assert gait["step_period_s"] == pytest.approx(0.224, abs=0.01)
+    assert gait["step_length_m"] == pytest.approx(0.088, abs=0.005)
+    assert 0.45 < gait["duty_factor_left"] < 0.55 and 0.45 < gait["duty_factor_right"] < 0.55
+    assert 0.0 <= gait["double_support"] < 0.05
+    hip = gait["joint_ranges"]["hip"]
+    assert hip["min_deg"] == pytest.approx(-21.9, abs=0.5) and hip["max_deg"] == pytest.approx(21.8, abs=0.5)
+    assert 0.5 < gait["cost_of_transport"] < 2.0
+
+
+def test_characterize_needs_a_trace():
+    robot = load_robot(EXAMPLE_WALKER)
+    with pytest.raises(ValueError, match="traced rollout"):
+        characterize(robot.rollout(), robot.sim, [3, 4, 5])
+
+
+def test_gait_command_prints_json(capsys):
+    assert main(["gait", "example", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["steps"] == 23 and set(out["joint_ranges"]) == {"left_knee", "hip", "right_knee"}
