@@ -29,7 +29,7 @@ def characterize(
     if result.trace is None:
         raise ValueError("characterize() needs a traced rollout (rollout(..., trace=True))")
     trace = result.trace
-    steps_run = int(round(float(result.end_time[i]) / sim.control_dt))
+    steps_run = round(float(result.end_time[i]) / sim.control_dt)
     contact = trace.foot_contact[i, :steps_run]
     qpos = trace.qpos[i, :steps_run]
     lengths = np.asarray(result.step_lengths[i], float)
