@@ -33,6 +33,7 @@ from bipedevo.controllers.oscillator import (
 )
 
 NETWORK, OSCILLATOR = 1, 2
+WORK_ROWS = 9  # scratch rows the kernels use (network 6, oscillator 9)
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,8 @@ class Kernel:
     batch-first where it is per robot (empty arrays for the other kind's slots)."""
 
     kind: int
-    arrays: tuple[np.ndarray, ...]  # the slots of KERNEL_SLOTS, in order
+    arrays: tuple[np.ndarray, ...]  # the slots, in act()'s order
+    width: int  # scratch columns the kernel needs
     flags: np.ndarray  # int64 switches of the oscillator: absolute, servo, posture, phase reset, placement
 
 
@@ -73,7 +75,8 @@ def pack(controller: Any, params: Any) -> Kernel:
             np.ascontiguousarray(controller.tau_perm, np.int64),
             np.ascontiguousarray(controller.tau_sign, float),
         )
-        return Kernel(NETWORK, network + _NO_OSCILLATOR, np.zeros(5, np.int64))
+        width = max(p.w_hidden.shape[1], p.w_hidden.shape[2], p.w_out.shape[2])
+        return Kernel(NETWORK, network + _NO_OSCILLATOR, width, np.zeros(5, np.int64))
     q: OscillatorParams = params
     c, n = controller.cfg, q.tau_u.shape[0]
 
@@ -99,7 +102,8 @@ def pack(controller: Any, params: Any) -> Kernel:
         np.array([c.phase_reset_swing]),
     )
     switches = (c.thigh_angle == "absolute", c.drive == "servo", c.posture, c.phase_reset, c.placement)
-    return Kernel(OSCILLATOR, _NO_NETWORK + oscillator, np.array(switches, np.int64))
+    # the neurons' state (16) and the observation (15) are the widest rows
+    return Kernel(OSCILLATOR, _NO_NETWORK + oscillator, 2 * NEURONS + 16, np.array(switches, np.int64))
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -120,21 +124,21 @@ def network_act(
     sign: np.ndarray,
     tau_perm: np.ndarray,
     tau_sign: np.ndarray,
+    work: np.ndarray,
 ) -> None:
-    """MirroredNetwork.act for robot i: the two hidden layers on the state and its mirror."""
+    """MirroredNetwork.act for robot i: the two hidden layers on the state and its mirror
+    (work: scratch rows, so that a control step allocates nothing)."""
     n_in = scale.shape[0]
     hidden = w_hidden.shape[2]
     nj = w_out.shape[2]
-    x = np.empty(n_in + 1)
-    m = np.empty(n_in + 1)
+    x, m = work[0, : n_in + 1], work[1, : n_in + 1]
     for j in range(n_in):
         x[j] = obs[j] * scale[j]
     for j in range(n_in):
         m[j] = x[perm[j]] * sign[j]
     x[n_in] = 1.0
     m[n_in] = 1.0
-    h1 = np.empty(hidden)
-    h2 = np.empty(hidden)
+    h1, h2 = work[2, :hidden], work[3, :hidden]
     for h in range(hidden):
         a1 = 0.0
         a2 = 0.0
@@ -143,8 +147,7 @@ def network_act(
             a2 += m[j] * w_hidden[i, j, h]
         h1[h] = _sigmoid(a1)
         h2[h] = _sigmoid(a2)
-    u1 = np.empty(nj)
-    u2 = np.empty(nj)
+    u1, u2 = work[4, :nj], work[5, :nj]
     for o in range(nj):
         s1 = 0.0
         s2 = 0.0
@@ -191,14 +194,12 @@ def _derivative(system: np.ndarray, i: int, z: np.ndarray, drive: np.ndarray, ou
 
 
 @numba.njit(cache=True, nogil=True)
-def _rk4(system: np.ndarray, i: int, z: np.ndarray, drive: np.ndarray, dt: float) -> np.ndarray:
-    """One classical RK4 step of the neurons' ODE, in MatsuokaOscillator.act's order."""
+def _rk4(
+    system: np.ndarray, i: int, z: np.ndarray, drive: np.ndarray, dt: float, out: np.ndarray, work: np.ndarray
+) -> None:
+    """out = one classical RK4 step of the neurons' ODE from z, in MatsuokaOscillator.act's order."""
     nz = z.shape[0]
-    k1 = np.empty(nz)
-    k2 = np.empty(nz)
-    k3 = np.empty(nz)
-    k4 = np.empty(nz)
-    tmp = np.empty(nz)
+    k1, k2, k3, k4, tmp = work[0, :nz], work[1, :nz], work[2, :nz], work[3, :nz], work[4, :nz]
     _derivative(system, i, z, drive, k1)
     for c in range(nz):
         tmp[c] = z[c] + (0.5 * dt) * k1[c]
@@ -209,15 +210,19 @@ def _rk4(system: np.ndarray, i: int, z: np.ndarray, drive: np.ndarray, dt: float
     for c in range(nz):
         tmp[c] = z[c] + dt * k3[c]
     _derivative(system, i, tmp, drive, k4)
-    out = np.empty(nz)
     for c in range(nz):
         out[c] = z[c] + (dt / 6.0) * (((k1[c] + 2.0 * k2[c]) + 2.0 * k3[c]) + k4[c])
-    return out
 
 
 @numba.njit(cache=True, nogil=True)
 def _reset_at_touchdown(
-    i: int, obs: np.ndarray, state: np.ndarray, initial_u: np.ndarray, mirror: np.ndarray, swing: float
+    i: int,
+    obs: np.ndarray,
+    state: np.ndarray,
+    initial_u: np.ndarray,
+    mirror: np.ndarray,
+    swing: float,
+    start: np.ndarray,
 ) -> None:
     """MatsuokaOscillator._reset_at_touchdown for robot i, in place: the neurons restart from
     u(0) (or its mirror image) where a foot lands after a swing of at least `swing` s."""
@@ -235,9 +240,9 @@ def _reset_at_touchdown(
     if landed_l:  # a touchdown chooses the next stance foot (the left one if both land at once)
         state[nz + 2] = 0.0
     if landed_l or landed_r:
-        start = np.zeros(nz)
         for r in range(NEURONS):
             start[r] = initial_u[i, r]
+            start[NEURONS + r] = 0.0
         for c in range(nz):
             state[c] = start[c] if landed_l else start[mirror[c]]
 
@@ -277,6 +282,7 @@ def oscillator_act(
     initial_u: np.ndarray,
     mirror: np.ndarray,
     swing: np.ndarray,
+    work: np.ndarray,
 ) -> None:
     """MatsuokaOscillator.act for robot i: RK4 over one control step with the feedback held,
     then torque or servo drive, foot placement and the posture reflex as configured; the
@@ -286,17 +292,18 @@ def oscillator_act(
     phase_reset, with_placement = flags[3] != 0, flags[4] != 0
     nz = 2 * NEURONS
     if phase_reset:
-        _reset_at_touchdown(i, obs, state, initial_u, mirror, swing[0])
+        _reset_at_touchdown(i, obs, state, initial_u, mirror, swing[0], work[5, :nz])
         state[nz] += dt  # each foot's time in the air, counted to the next step
         state[nz + 1] += dt
     share_l, share_r = 0.0, 0.0
     if with_posture or with_placement:
         share_l, share_r = _shares(obs, state[nz + 2] if phase_reset else -1.0, phase_reset)
-    sensed = obs.copy()
+    sensed = work[6, : obs.shape[0]]
+    sensed[:] = obs
     if absolute:  # each thigh from the vertical (hip angle - trunk pitch)
         sensed[1] = obs[1] - obs[_PITCH]
         sensed[2] = obs[2] - obs[_PITCH]
-    drive = np.zeros(nz)
+    drive = work[7, :nz]
     for j in range(4):
         fb = feedback[i, j, 0] * sensed[sources[0, j]]
         fb = fb + feedback[i, j, 1] * sensed[sources[1, j]]
@@ -306,9 +313,10 @@ def oscillator_act(
         fb = fb + feedback[i, j, 5] * sensed[_PITCH]
         drive[2 * j] = (tonic[i, 2 * j] + fb) / tau_u[i, 2 * j]
         drive[2 * j + 1] = (tonic[i, 2 * j + 1] + -fb) / tau_u[i, 2 * j + 1]
-    z = _rk4(system, i, state[:nz].copy(), drive, dt)
-    for c in range(nz):
-        state[c] = z[c]
+    z = work[8, :nz]
+    z[:] = state[:nz]
+    _rk4(system, i, z, drive, dt, state[:nz], work)
+    z = state[:nz]
     for j in range(4):
         output = _relu(z[2 * j]) - _relu(z[2 * j + 1])
         if servo:
@@ -345,15 +353,27 @@ def act(
     dt: float,
     flags: np.ndarray,
     slots: Any,
+    work: np.ndarray,
 ) -> None:
-    """Dispatch to robot i's controller kernel."""
+    """Dispatch to robot i's controller kernel (work: a (WORK_ROWS, width) scratch array)."""
     if kind == NETWORK:
         network_act(
-            i, obs, torque, slots[0], slots[1], slots[2], slots[3], slots[4], slots[5], slots[6], slots[7]
+            i,
+            obs,
+            torque,
+            slots[0],
+            slots[1],
+            slots[2],
+            slots[3],
+            slots[4],
+            slots[5],
+            slots[6],
+            slots[7],
+            work,
         )
     else:
         oscillator_act(
             i, obs, state, torque, dt, flags, slots[8], slots[9], slots[10], slots[11], slots[12],
             slots[13], slots[14], slots[15], slots[16], slots[17], slots[18], slots[19], slots[20],
-            slots[21], slots[22], slots[23],
+            slots[21], slots[22], slots[23], work,
         )  # fmt: skip

@@ -67,6 +67,7 @@ def _episodes(
     kind: int,
     flags: np.ndarray,
     slots: Any,
+    width: int,
     state0: np.ndarray,
     status: np.ndarray,
     code: np.ndarray,
@@ -96,6 +97,7 @@ def _episodes(
     substeps, nsteps, terminate, trace = options[0], options[1], options[2] != 0, options[3] != 0
     obs = np.zeros(2 * nu + 7)  # readout.observation_names(): the columns Readout.observation() has
     torque = np.zeros(nu)
+    work = np.zeros((kernels.WORK_ROWS, width))  # the kernels' scratch: no allocation per step
     data = pointers[0]
     qpos = numba.carray(native.float_pointer(pointers[1]), (nq,))
     qvel = numba.carray(native.float_pointer(pointers[2]), (nv,))
@@ -127,7 +129,7 @@ def _episodes(
             obs[2 * nu + 4] = qvel[0]
             obs[2 * nu + 5] = geom_xpos[left_foot, 0] - qpos[0]
             obs[2 * nu + 6] = geom_xpos[right_foot, 0] - qpos[0]
-            kernels.act(kind, i, obs, state, torque, dt, flags, slots)
+            kernels.act(kind, i, obs, state, torque, dt, flags, slots, work)
             finite = True
             for j in range(nu):
                 if not math.isfinite(torque[j]):
@@ -141,15 +143,15 @@ def _episodes(
             for _ in range(substeps):
                 native.mj_step(model, data)
             steps[i] += 1
-            work = 0.0
+            step_work = 0.0
             for j in range(nu):
                 applied = abs(ctrl[j]) * (dt * 1.0)
                 joint_torque[i, j] += applied
-                if j == 0:
-                    work = applied * abs(qvel[vadr[j]])
+                if j == 0:  # summed in row_sum's order
+                    step_work = applied * abs(qvel[vadr[j]])
                 else:
-                    work += applied * abs(qvel[vadr[j]])
-            abs_work[i] += work
+                    step_work += applied * abs(qvel[vadr[j]])
+            abs_work[i] += step_work
 
             # numerical failure first: nothing read from a diverged state means anything
             why = RUNNING
@@ -255,6 +257,7 @@ def rollout_models(
         kernel.kind,
         kernel.flags,
         kernel.arrays,
+        kernel.width,
         np.ascontiguousarray(controller_state, float).reshape(n, -1),
         status,
         code,
