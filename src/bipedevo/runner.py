@@ -42,9 +42,21 @@ def drive(
         evaluator.close()
     summary = store.read_summary() or {}
     if not finished_before:  # a finished run resumes as a no-op: its figures stay as they are
-        store.write_timing(_timing(store, state.evaluations, resume))
+        store.write_timing({**_timing(store, state.evaluations, resume), "episode_loop": loop_in_use(config)})
     store.close()
     return summary
+
+
+def loop_in_use(config: Config) -> str:
+    """Which episode loop this process runs config on: 'compiled', 'python', or 'python' with the
+    reason the compiled loop asked for could not run (recorded in timing.json, beside the warning)."""
+    if config.sim.loop != "compiled":
+        return "python"
+    from bipedevo import engine
+    from bipedevo.phenotype import Blueprint
+
+    problem = engine.compiled_loop_problem(Blueprint(config).controller)
+    return "compiled" if problem is None else f"python ({problem})"
 
 
 def _timing(store: RunStore, evaluations: int, resumed: bool) -> dict[str, Any]:

@@ -150,6 +150,18 @@ def test_timing_adds_up_every_session(copy: Path) -> None:
     assert timing["wall_seconds"] == pytest.approx(seconds)
     assert timing["evaluations"] == evaluations
     assert timing["evaluations_per_second"] == pytest.approx(evaluations / seconds)
+    assert timing["episode_loop"] == "compiled"  # the presets' loop, and it ran
+
+
+def test_the_loop_in_use_names_a_fallback(monkeypatch: pytest.MonkeyPatch) -> None:
+    from bipedevo import engine
+    from bipedevo.runner import loop_in_use
+
+    cfg = tiny()
+    assert loop_in_use(cfg) == "compiled"
+    monkeypatch.setattr(engine, "compiled_loop_problem", lambda controller: "numba is broken here")
+    assert loop_in_use(cfg) == "python (numba is broken here)"
+    assert loop_in_use(config.load(preset="quick", overrides={"sim": {"loop": "python"}})) == "python"
 
 
 def test_a_path_that_does_not_exist_is_named(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
