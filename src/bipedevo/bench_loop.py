@@ -36,13 +36,14 @@ from bipedevo.results import InitialState
 
 
 def _generation(cfg: Config, nsim: int, walkers: int, seed: int) -> Phenotypes:
-    """nsim random robots of cfg; with the shipped walker (model A) in the last `walkers` rows."""
+    """nsim random robots of cfg; with the shipped walker (model A) in `walkers` random rows."""
     bp = Blueprint(cfg)
     ph = bp.decode(bp.layout.random(nsim, np.random.default_rng(seed)))
     if walkers <= 0 or cfg.body.model != "A":
         return ph
     walker = load_robot(EXAMPLE_WALKER)
-    rows = np.arange(nsim - walkers, nsim)
+    # at random places, as selection leaves them in a generation
+    rows = np.sort(np.random.default_rng(seed + 1).choice(nsim, size=walkers, replace=False))
     params = ph.params
     w_hidden, w_out = params.w_hidden.copy(), params.w_out.copy()
     w_hidden[rows], w_out[rows] = walker.params.w_hidden[0], walker.params.w_out[0]

@@ -40,6 +40,7 @@ from bipedevo.status import Status
 
 # why a robot stopped, as the loop reports it (Python turns codes into sentences)
 RUNNING, NOT_FINITE_TORQUE, NON_FINITE_STATE, SPEED, FELL, AIRBORNE = range(6)
+CHUNKS_PER_THREAD = 25
 WARNING_BASE = 64  # + one bit per MuJoCo instability warning raised (readout._BAD_WARNINGS)
 
 _AIRBORNE, _FELL, _UNSTABLE = int(Status.AIRBORNE), int(Status.FELL), int(Status.UNSTABLE)
@@ -288,7 +289,9 @@ def rollout_models(
     if workers <= 1:
         run(0, n)
     else:
-        chunk = max(1, math.ceil(n / (4 * workers)))
+        # small chunks, taken in turn: a generation's few walkers run 5 s, its fallers a fraction of
+        # a second, and whichever thread is free takes the next chunk
+        chunk = max(1, math.ceil(n / (CHUNKS_PER_THREAD * workers)))
         with ThreadPoolExecutor(workers) as pool:
             for job in [pool.submit(run, lo, min(n, lo + chunk)) for lo in range(0, n, chunk)]:
                 job.result()
