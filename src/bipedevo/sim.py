@@ -61,13 +61,17 @@ def rollout(
     episode whatever it does (benchmarks); a numerical failure still stops the
     robot it happens to.
     """
-    n = len(morphologies)
-    if n == 0:
+    models = compile_batch(morphologies, sim)
+    return rollout_models(models, initial, act, controller_state, sim, threads, trace, terminate)
+
+
+def compile_batch(morphologies: Sequence[Morphology], sim: SimConfig) -> list[mujoco.MjModel]:
+    """One compiled model per robot of a batch: at least one robot, all of one body model."""
+    if len(morphologies) == 0:
         raise ValueError("rollout needs at least one robot")
     if len({m.model for m in morphologies}) != 1:
         raise ValueError("one rollout runs one body model (A or B), not a mix")
-    models = [compile_model(m, sim) for m in morphologies]
-    return rollout_models(models, initial, act, controller_state, sim, threads, trace, terminate)
+    return [compile_model(m, sim) for m in morphologies]
 
 
 def rollout_models(

@@ -162,3 +162,16 @@ def test_the_loop_is_part_of_the_run_identity():
     python = config_mod.load(preset="quick", overrides={"sim": {"loop": "python"}})
     compiled = config_mod.load(preset="quick", overrides={"sim": {"loop": "compiled"}})
     assert run_id(python) != run_id(compiled)
+
+
+def test_the_cache_folder_is_named_by_the_engine_sources(tmp_path, monkeypatch):
+    """Numba invalidates a cached function when its own file changes, not a callee's: the
+    folder, named by a digest of every engine source, changes with any of them."""
+    import numba
+
+    from bipedevo.engine import native
+
+    assert numba.config.CACHE_DIR == native._cache_dir()
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    here = native._cache_dir()
+    assert here.startswith(str(tmp_path)) and "engine-" in here

@@ -18,7 +18,7 @@ import numpy as np
 
 from bipedevo import sim as numpy_loop
 from bipedevo.config import SimConfig
-from bipedevo.morphology import Morphology, compile_model
+from bipedevo.morphology import Morphology
 from bipedevo.results import InitialState, RolloutResult
 
 _warned: set[str] = set()
@@ -45,11 +45,7 @@ def rollout(
     terminate: bool = True,
 ) -> RolloutResult:
     """Simulate every robot under its controller parameters, on the loop sim.loop asks for."""
-    if len(morphologies) == 0:
-        raise ValueError("rollout needs at least one robot")
-    if len({m.model for m in morphologies}) != 1:
-        raise ValueError("one rollout runs one body model (A or B), not a mix")
-    models = [compile_model(m, sim) for m in morphologies]
+    models = numpy_loop.compile_batch(morphologies, sim)
     return rollout_models(
         models, initial, controller, params, controller_state, sim, threads, trace, terminate
     )

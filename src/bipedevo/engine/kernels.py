@@ -31,6 +31,7 @@ from bipedevo.controllers.oscillator import (
     MatsuokaOscillator,
     OscillatorParams,
 )
+from bipedevo.engine import native  # noqa: F401  (names the cache folder before the decorators below)
 
 NETWORK, OSCILLATOR = 1, 2
 WORK_ROWS = 9  # scratch rows the kernels use (network 6, oscillator 9)

@@ -15,16 +15,38 @@ from __future__ import annotations
 
 import ctypes
 import glob
+import hashlib
 import os
+from pathlib import Path
 from typing import Any
 
 import mujoco
+import numba
 import numpy as np
 from llvmlite import binding as llvm
 from llvmlite import ir
 from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
+
+
+def _cache_dir() -> str:
+    """Where Numba caches the compiled loop: a folder named by a digest of every engine source
+    file and the library versions. Numba invalidates a cached function when its own file
+    changes, not when a function it calls does (the loop inlines the kernels); a folder per
+    digest makes any change to the engine, or a new Numba or MuJoCo, compile afresh."""
+    digest = hashlib.sha256(f"{numba.__version__} {mujoco.__version__}".encode())
+    for source in sorted(Path(__file__).parent.glob("*.py")):
+        digest.update(source.read_bytes())
+    base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "bipedevo"
+    )
+    return os.path.join(base, "engine-" + digest.hexdigest()[:16])
+
+
+# before any compiled function of the engine is defined (kernels.py and loop.py import this
+# module first): Numba reads the folder when a function is decorated
+numba.config.CACHE_DIR = _cache_dir()
 
 
 def _library_path() -> str:
@@ -92,26 +114,23 @@ def mj_setState(  # noqa: N802 (MuJoCo's name)
     return sig, codegen
 
 
-@intrinsic
-def float_pointer(typingctx: Any, address: Any) -> Any:
-    """An int64 address as a float64* (the address of a NumPy view over MjData memory)."""
-    sig = types.CPointer(types.float64)(types.int64)
+def _pointer_cast(element: Any, name: str, doc: str) -> Any:
+    """An intrinsic that reads an int64 address as a pointer to element."""
 
-    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
-        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.float64)))
+    def typer(typingctx: Any, address: Any) -> Any:
+        sig = types.CPointer(element)(types.int64)
 
-    return sig, codegen
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+            return builder.inttoptr(args[0], context.get_value_type(types.CPointer(element)))
+
+        return sig, codegen
+
+    typer.__name__, typer.__doc__ = name, doc
+    return intrinsic(typer)
 
 
-@intrinsic
-def int_pointer(typingctx: Any, address: Any) -> Any:
-    """An int64 address as an int32* (MjData's warning counters)."""
-    sig = types.CPointer(types.int32)(types.int64)
-
-    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
-        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.int32)))
-
-    return sig, codegen
+float_pointer = _pointer_cast(types.float64, "float_pointer", "an address as float64* (a view of MjData)")
+int_pointer = _pointer_cast(types.int32, "int_pointer", "an address as int32* (MjData's warning counters)")
 
 
 def address(array: np.ndarray) -> int:
