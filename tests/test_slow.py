@@ -20,9 +20,11 @@ def test_a_quick_preset_end_to_end(preset: str, tmp_path: Path) -> None:
     summary = run(config.load(preset=preset), tmp_path / "r")
     assert summary["front"] and summary["preferred"] is not None
     assert summary["evaluations"] == 100 * 100 + 100 * 40 - 2 * 99  # elites are not re-evaluated
-    if preset == "quick":  # model A walks out of phase 1 (issue 4; seed 0: 24 alternating steps)
-        best = summary["phase1_best"]
-        assert best["n_steps"] >= 4 and best["status"] == "time_limit"
+    # both bodies walk out of phase 1 on seed 0 (model A: 27 alternating steps, issue 4; model B
+    # with the presets' oscillator: 25 steps, 4.89 m, the model-B issue), and so do the preferred
+    best, preferred = summary["phase1_best"], summary["preferred"]
+    assert best["n_steps"] >= 8 and best["status"] == "time_limit"
+    assert preferred["n_steps"] >= 8 and preferred["status"] == "time_limit"
     folder = export(tmp_path / "r", tmp_path / "x")
     expected = json.loads((folder / "controller.json").read_text())["expected"]
     got = replay(folder)
