@@ -49,6 +49,8 @@ def test_the_api_tour_runs_and_its_figures_agree_with_the_run(tmp_path: Path) ->
     assert run.preferred.distance == summary["preferred"]["distance"]
     assert len(out["history"]) == run.config.phase1.generations + run.config.phase2.generations
     assert out["trace"].distance == run.preferred.distance  # replay agrees with the stored row
+    gait = run.preferred.gait()
+    assert gait["steps"] == run.preferred.n_steps and gait["distance_m"] == run.preferred.distance
     page = run.preferred.report(tmp_path / "robot-report")
     assert run.preferred.id in page.read_text()
     assert run.preferred.export(tmp_path / "robot").joinpath("robot.xml").exists()

@@ -108,6 +108,13 @@ class Robot:
             status=self.status,
         )
 
+    def gait(self) -> dict[str, Any]:
+        """The gait in numbers: steps, length, period, speed, duty factors, joint ranges, CoT
+        (bipedevo.gait_metrics, `bipedevo gait`)."""
+        from bipedevo.gait_metrics import of_robot
+
+        return of_robot(self.evolved())
+
     def export(self, folder: str | Path) -> Path:
         from bipedevo.interop.export import export
 

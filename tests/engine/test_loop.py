@@ -171,7 +171,7 @@ def test_the_cache_folder_is_named_by_the_engine_sources(tmp_path, monkeypatch):
 
     from bipedevo.engine import native
 
-    assert numba.config.CACHE_DIR == native._cache_dir()
+    assert native._cache_dir() == numba.config.CACHE_DIR
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
     here = native._cache_dir()
     assert here.startswith(str(tmp_path)) and "engine-" in here
