@@ -295,6 +295,25 @@ def cmd_gait(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_robustness(args: argparse.Namespace) -> int:
+    from bipedevo.interop.robot import load_robot
+    from bipedevo.robustness import assess
+
+    result = assess(load_robot(args.target, args.robot), seed=args.seed)
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    n = result["nominal"]
+    print(f"nominal: {n['distance']:.3f} m, {n['steps']} steps, {n['status']} at {n['end_time']:.2f} s")
+    for row in result["perturbations"]:
+        print(
+            f"{row['name']:>34}: distance {row['distance_kept']:6.1%}, steps {row['steps_kept']:6.1%}, "
+            f"{row['status']} at {row['end_time']:.2f} s"
+        )
+    print(f"score (median distance kept): {result['score']:.3f}; worst: {result['worst']:.3f}")
+    return 0
+
+
 def cmd_render(args: argparse.Namespace) -> int:
     from bipedevo.interop.render import render_video
     from bipedevo.interop.robot import load_robot
@@ -458,6 +477,13 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--robot", metavar="PHASE:GENERATION:IDX", help=robot_help)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_gait)
+
+    p = sub.add_parser("robustness", help="a robot's episode under a fixed suite of perturbations")
+    p.add_argument("target", help="a run directory (its preferred robot), an export, or 'example'")
+    p.add_argument("--robot", metavar="PHASE:GENERATION:IDX", help=robot_help)
+    p.add_argument("--seed", type=int, default=0, help="of the sensor noise")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_robustness)
 
     p = sub.add_parser("replay", help="re-simulate an exported robot from its two files alone")
     p.add_argument("folder")

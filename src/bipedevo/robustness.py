@@ -1,0 +1,178 @@
+"""How robust an evolved robot is: its episode re-simulated under a fixed suite of perturbations.
+
+Each perturbation re-simulates the whole episode (the NumPy loop, with the
+run's rules) with one thing changed: the timestep, the masses, the floor's
+friction, a push, noisy sensors, a weaker motor, a delayed controller, a step
+in the floor. What is kept is measured against the unperturbed episode:
+`distance_kept` = distance / nominal distance, `steps_kept` = alternating steps
+/ nominal steps (both capped at 1: doing better under a push is not more
+robust), with how the episode ended. The score is the median of distance_kept.
+Everything is deterministic: the sensor noise comes from a generator seeded by
+`seed`. docs/robustness.md lists the suite and its reasons.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import statistics
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from bipedevo.interop.robot import EvolvedRobot
+from bipedevo.readout import ROOT_BODY_ID
+from bipedevo.results import RolloutResult
+from bipedevo.sim import EpisodeStepper
+from bipedevo.status import Status
+
+NOISE = 0.01  # standard deviation of the noise on every controller input (rad, rad/s, body weights, m, m/s)
+STEP_HEIGHT, STEP_AHEAD = 0.005, 0.3  # the floor step: 5 mm high, 0.3 m ahead in the walking direction
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    """One change to the episode; the defaults change nothing."""
+
+    name: str
+    timestep_divisor: int = 1
+    mass: float = 1.0  # factor on every link's mass and inertia
+    upper_body_mass: float = 1.0  # factor on the upper body's (model B)
+    friction: float = 1.0  # factor on every sliding friction coefficient
+    torque_limit: float = 1.0  # factor on the motors' torque limit
+    push: tuple[float, float] | None = None  # (time s, forward impulse N·s) on the root body
+    noise: bool = False
+    delay: int = 0  # control periods between the sensors and the motors
+    floor_step: bool = False
+
+
+def suite(model: str) -> list[Perturbation]:
+    """The documented suite; the upper body's mass only for model B."""
+    out = [
+        Perturbation("timestep 1/2", timestep_divisor=2),
+        Perturbation("timestep 1/4", timestep_divisor=4),
+        Perturbation("link masses -5 %", mass=0.95),
+        Perturbation("link masses +5 %", mass=1.05),
+    ]
+    if model == "B":
+        out += [
+            Perturbation("upper body mass -10 %", upper_body_mass=0.9),
+            Perturbation("upper body mass +10 %", upper_body_mass=1.1),
+        ]
+    out += [
+        Perturbation("floor friction -30 %", friction=0.7),
+        Perturbation("floor friction +30 %", friction=1.3),
+    ]
+    for impulse in (0.02, -0.02, 0.05, -0.05):
+        for at in (1.0, 2.0):
+            direction = "forward" if impulse > 0 else "backward"
+            out.append(Perturbation(f"push {direction} {abs(impulse)} N·s at {at:g} s", push=(at, impulse)))
+    out += [
+        Perturbation(f"sensor noise {NOISE}", noise=True),
+        Perturbation("torque limit -10 %", torque_limit=0.9),
+        Perturbation("one control period of delay", delay=1),
+        Perturbation(f"a {STEP_HEIGHT * 1000:g} mm step in the floor", floor_step=True),
+    ]
+    return out
+
+
+def _model(
+    robot: EvolvedRobot, p: Perturbation, timestep: float, step_at: float, direction: float
+) -> mujoco.MjModel:
+    if p.floor_step:
+        spec = mujoco.MjSpec.from_string(robot.xml)
+        start, length = step_at, 50.0
+        spec.worldbody.add_geom(
+            name="floor_step",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[length / 2, 0.5, STEP_HEIGHT / 2],
+            pos=[start + direction * length / 2, 0.0, STEP_HEIGHT / 2],
+        )
+        for sensor in spec.sensors:  # the step is floor too: the contact rules see both
+            if sensor.refname == "floor":
+                sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_BODY, "world"
+        model = spec.compile()
+    else:
+        model = robot.model()
+    model.opt.timestep = timestep
+    model.body_mass[1:] *= p.mass
+    model.body_inertia[1:] *= p.mass
+    if p.upper_body_mass != 1.0:
+        body = model.body("upper_body").id
+        model.body_mass[body] *= p.upper_body_mass
+        model.body_inertia[body] *= p.upper_body_mass
+    model.geom_friction[:, 0] *= p.friction
+    model.actuator_ctrlrange *= p.torque_limit
+    return model
+
+
+def _episode(
+    robot: EvolvedRobot, p: Perturbation, seed: int, step_at: float = 0.0, direction: float = 1.0
+) -> RolloutResult:
+    timestep = robot.sim.timestep / p.timestep_divisor
+    sim = dataclasses.replace(robot.sim, timestep=timestep, loop="python")
+    model = _model(robot, p, timestep, step_at, direction)
+    stepper = EpisodeStepper([model], robot.initial, sim, 1, False, sim.terminate)
+    act: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] = robot.act
+    rng = np.random.default_rng(seed)
+    push = stepper.b.bind("xfrc_applied")
+    push_step = -1 if p.push is None else round(p.push[0] / sim.control_dt)
+    held: list[np.ndarray] = []
+    state = robot.controller_state
+    for k in range(sim.control_steps):
+        obs = stepper.observation()
+        if p.noise:
+            obs = obs + rng.normal(0.0, NOISE, obs.shape)
+        torque, state = act(obs, state)
+        if p.delay:
+            held.append(torque)
+            torque = held.pop(0) if len(held) > p.delay else np.zeros_like(torque)
+        push[:] = 0.0
+        if k == push_step and p.push is not None:  # an impulse spread over one control period
+            push[0, ROOT_BODY_ID, 0] = p.push[1] / sim.control_dt
+        if not stepper.step(torque):
+            break
+    return stepper.result()
+
+
+def _kept(value: float, nominal: float) -> float:
+    if nominal <= 0:
+        return 1.0 if value >= nominal else 0.0
+    return min(1.0, value / nominal)
+
+
+def assess(robot: EvolvedRobot, seed: int = 0) -> dict[str, Any]:
+    """The suite's results for robot: each perturbation's distance and steps kept, the score."""
+    nominal = _episode(robot, Perturbation("nominal"), seed)
+    distance, steps = float(nominal.distance[0]), len(nominal.step_lengths[0])
+    direction = 1.0 if nominal.com_end[0] >= nominal.com_start[0] else -1.0
+    step_at = float(nominal.com_start[0]) + direction * STEP_AHEAD
+    rows: list[dict[str, Any]] = []
+    kept: list[float] = []
+    for p in suite(robot.morph.model):
+        r = _episode(robot, p, seed, step_at, direction)
+        kept.append(_kept(float(r.distance[0]), distance))
+        rows.append(
+            {
+                "name": p.name,
+                "distance_kept": kept[-1],
+                "steps_kept": _kept(float(len(r.step_lengths[0])), float(steps)),
+                "status": Status(int(r.status[0])).label,
+                "end_time": float(r.end_time[0]),
+            }
+        )
+    return {
+        "nominal": {
+            "distance": distance,
+            "steps": steps,
+            "status": Status(int(nominal.status[0])).label,
+            "end_time": float(nominal.end_time[0]),
+        },
+        "perturbations": rows,
+        "score": statistics.median(kept) if kept else math.nan,
+        "worst": min(kept) if kept else math.nan,
+        "seed": seed,
+    }
