@@ -253,7 +253,14 @@ def cmd_report(args: argparse.Namespace) -> int:
 
         print(f"report: {write_sweep_report(args.dir, out=args.out, video=args.video)}")
         return 0
-    path = write_report(args.dir, gif=not args.no_gif, individual=args.robot, out=args.out, video=args.video)
+    path = write_report(
+        args.dir,
+        gif=not args.no_gif,
+        individual=args.robot,
+        out=args.out,
+        video=args.video,
+        robustness=not args.no_robustness,
+    )
     print(f"report: {path}")
     return 0
 
@@ -432,6 +439,7 @@ def parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="figures, animation and an HTML page into DIR/report/")
     p.add_argument("dir")
     p.add_argument("--no-gif", action="store_true", help="skip the animation")
+    p.add_argument("--no-robustness", action="store_true", help="skip the perturbation suite's figure")
     p.add_argument(
         "--robot",
         metavar="PHASE:GENERATION:IDX",

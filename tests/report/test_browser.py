@@ -54,7 +54,7 @@ def test_report_opens_from_disk_with_every_image_decoded(finished: Path, tmp_pat
         images = driver.execute_script(
             "return Array.from(document.images).map(i => [i.complete, i.naturalWidth, i.naturalHeight]);"
         )
-        assert len(images) == 6
+        assert len(images) == 7  # six figures (robustness included) and the animation
         assert all(done and w > 0 and h > 0 for done, w, h in images)
         errors = [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
         assert errors == []

@@ -12,7 +12,7 @@ from bipedevo.report import write_report
 from bipedevo.runner import run
 from tests.helpers import tiny
 
-PNGS = ("pareto.png", "gait.png", "joints.png", "morphology.png", "progress.png")
+PNGS = ("pareto.png", "gait.png", "joints.png", "morphology.png", "progress.png", "robustness.png")
 
 
 @pytest.fixture(scope="module")
@@ -81,7 +81,7 @@ def test_the_report_animation_follows_the_robot_s_episode(finished: Path) -> Non
 def test_report_html_embeds_everything(finished: Path) -> None:
     html = (finished / "report" / "report.html").read_text()
     sources = re.findall(r'src="([^"]+)"', html)
-    assert len(sources) == 6  # five figures and the animation
+    assert len(sources) == 7  # six figures and the animation
     for src in sources:
         assert src.startswith(("data:image/png;base64,", "data:image/gif;base64,"))
         base64.b64decode(src.split(",", 1)[1], validate=True)
@@ -104,7 +104,7 @@ def test_a_run_still_in_phase1_gets_a_report_without_the_phase2_figures(tmp_path
     path = write_report(tmp_path / "r")
     report = tmp_path / "r" / "report"
     assert not (report / "pareto.png").exists()
-    for name in ("gait.png", "joints.png", "morphology.png", "progress.png", "gait.gif"):
+    for name in ("gait.png", "joints.png", "morphology.png", "progress.png", "robustness.png", "gait.gif"):
         assert (report / name).exists()
     assert "Phase 2 has not started" in path.read_text()
 

@@ -15,10 +15,12 @@ def write_report(
     individual: str | None = None,
     out: str | Path | None = None,
     video: bool = False,
+    robustness: bool = True,
 ) -> Path:
     """Figures and report.html into out (default DIR/report/); the robot shown is the preferred
     solution unless individual ('PHASE:GENERATION:IDX') names another; video adds an MP4 drawn
-    by MuJoCo's renderer (interop/render.py)."""
+    by MuJoCo's renderer (interop/render.py); robustness adds the perturbation suite's figure
+    (bipedevo.robustness: 18-20 re-simulations of the robot's episode)."""
     run = load(directory, individual)
     out = Path(out) if out is not None else Path(directory) / "report"
     out.mkdir(parents=True, exist_ok=True)
@@ -41,6 +43,15 @@ def write_report(
             from bipedevo.interop.robot import load_robot
 
             images["video"] = render_video(load_robot(directory, individual), out / "gait.mp4")
+        if robustness:
+            from bipedevo.interop.robot import load_robot
+            from bipedevo.robustness import assess
+
+            row = run.robot.row  # the robot the report shows, finished run or not
+            shown = f"{row['phase']}:{row['generation']}:{row['idx']}"
+            images["robustness"] = figures.robustness(
+                assess(load_robot(directory, shown)), out / "robustness.png"
+            )
     images["morphology"] = figures.morphology(run, out / "morphology.png")
     images["progress"] = figures.progress(run, out / "progress.png")
     path = out / "report.html"

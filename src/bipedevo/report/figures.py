@@ -1,9 +1,11 @@
 """The paper's figures from a run: Pareto front (Fig. 6), gait (Fig. 7, 11), joint angles
-(Fig. 8, 12), link length against performance, and the progress of both phases."""
+(Fig. 8, 12), link length against performance, the progress of both phases, and the
+robot's robustness under the perturbation suite."""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -208,4 +210,23 @@ def progress(run: RunData, path: Path) -> Path:
         ax.set_xlabel("generation")
     for a in axes[0]:
         a.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def robustness(result: dict[str, Any], path: Path) -> Path:
+    """Distance and steps kept under each perturbation of the suite (bipedevo.robustness)."""
+    rows = result["perturbations"]
+    names = [r["name"] for r in rows]
+    y = np.arange(len(rows))
+    fig, ax = plt.subplots(figsize=(7.5, 0.28 * len(rows) + 1.2))
+    ax.barh(y - 0.2, [r["distance_kept"] for r in rows], height=0.4, label="distance kept")
+    ax.barh(y + 0.2, [r["steps_kept"] for r in rows], height=0.4, label="steps kept", alpha=0.7)
+    ax.set_yticks(y, names, fontsize=7)
+    ax.invert_yaxis()
+    ax.set_xlim(0, 1.05)
+    ax.axvline(result["score"], color="k", lw=1, ls="--", label=f"score {result['score']:.2f} (median)")
+    n = result["nominal"]
+    ax.set_title(f"robustness: nominal {n['distance']:.2f} m, {n['steps']} steps", fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(alpha=0.3, axis="x")
     return _save(fig, path)

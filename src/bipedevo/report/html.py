@@ -124,6 +124,7 @@ def page(run: RunData, images: dict[str, Path | None], notes: list[str]) -> str:
         ("Animation", "gif"),
         ("Video (MuJoCo's renderer)", "video"),
         ("Joint angles (paper Fig. 8, 12)", "joints"),
+        ("Robustness (bipedevo robustness)", "robustness"),
         ("Link length and performance", "morphology"),
         ("Progress of both phases", "progress"),
     ]
