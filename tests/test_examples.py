@@ -51,6 +51,8 @@ def test_the_api_tour_runs_and_its_figures_agree_with_the_run(tmp_path: Path) ->
     assert out["trace"].distance == run.preferred.distance  # replay agrees with the stored row
     gait = run.preferred.gait()
     assert gait["steps"] == run.preferred.n_steps and gait["distance_m"] == run.preferred.distance
+    robust = run.preferred.robustness()
+    assert robust["nominal"]["steps"] == run.preferred.n_steps and 0.0 <= robust["score"] <= 1.0
     page = run.preferred.report(tmp_path / "robot-report")
     assert run.preferred.id in page.read_text()
     assert run.preferred.export(tmp_path / "robot").joinpath("robot.xml").exists()

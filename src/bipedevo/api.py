@@ -115,6 +115,12 @@ class Robot:
 
         return of_robot(self.evolved())
 
+    def robustness(self, seed: int = 0) -> dict[str, Any]:
+        """The episode under the perturbation suite (bipedevo.robustness, `bipedevo robustness`)."""
+        from bipedevo.robustness import assess
+
+        return assess(self.evolved(), seed=seed)
+
     def export(self, folder: str | Path) -> Path:
         from bipedevo.interop.export import export
 
