@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate every number and figure of docs/results.md (about an hour on a quiet 2-core machine).
+# Regenerate every number and figure of docs/results.md (several hours on a quiet 2-core machine).
 #   bash scripts/reproduce.sh [RUNS_DIR]
 set -euo pipefail
 runs=${1:-runs}
