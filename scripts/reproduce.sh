@@ -36,6 +36,7 @@ for seed in 0 1 2 3 4; do bipedevo run --preset quick --seed "$seed" --out "$run
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator" --quiet
 bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-compiled" --quiet
 bipedevo run --preset paper-oscillator --seed 1 --out "$runs/paper-oscillator-seed1-compiled" --quiet
+bipedevo run --preset paper-oscillator --seed 0 --out "$runs/paper-oscillator-seed0-compiled" --quiet
 # the same with the NumPy loop (the "before" of the compiled loop's wall time), and the first
 # oscillator at the current damping
 bipedevo run --preset paper-nn --seed 1 --out "$runs/current-paper-nn-seed1" --quiet "${numpy[@]}"
@@ -64,12 +65,18 @@ for range in "-1.0,1.0" "-0.2,0.2"; do
       --set sim.planted_start=true --set "genome.forward_speed_range=[$range]" --set 'sim.loop="compiled"'
 done
 
-for dir in "$runs"/paper-*-seed1 "$runs"/reduced-* "$runs"/quick-seed* "$runs"/current-*; do
+for dir in "$runs"/paper-*-seed[0-9] "$runs"/paper-*-compiled "$runs"/reduced-* "$runs"/quick-seed* "$runs"/current-*; do
   bipedevo summary "$dir" --json > "$dir.summary.json"
 done
 for sweep in "$runs"/modelb-*; do bipedevo summary "$sweep"; done
 bipedevo report "$runs/paper-nn-seed1"
 bipedevo report "$runs/paper-oscillator-seed1"
 bipedevo report "$runs/current-paper-nn-seed1"
-bipedevo report "$runs/quick-seed0"  # docs/results/quick-*.png
+bipedevo report "$runs/quick-seed0"
+bipedevo report "$runs/paper-nn-seed1-compiled"          # docs/results/current-nn-*
+bipedevo report "$runs/paper-oscillator-seed1-compiled"  # docs/results/paper-oscillator-*
+bipedevo report "$runs/quick-oscillator/seed-0"          # docs/results/quick-oscillator-*
+for dir in "$runs"/quick-seed[0-4] "$runs"/quick-oscillator/seed-[0-4] "$runs"/paper-*-compiled; do
+  bipedevo gait "$dir"; bipedevo robustness "$dir"     # "The two gaits side by side", "Robustness"
+done
 python scripts/results_table.py "$runs"
