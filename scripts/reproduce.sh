@@ -72,7 +72,9 @@ for sweep in "$runs"/modelb-*; do bipedevo summary "$sweep"; done
 bipedevo report "$runs/paper-nn-seed1"
 bipedevo report "$runs/paper-oscillator-seed1"
 bipedevo report "$runs/current-paper-nn-seed1"
-bipedevo report "$runs/quick-seed0"
+# the shipped walker and docs/results/quick-*.png: quick seed 0 as run with the NumPy loop
+bipedevo run --preset quick --seed 0 --out "$runs/quick-seed0-numpy" --quiet "${numpy[@]}"
+bipedevo report "$runs/quick-seed0-numpy"
 bipedevo report "$runs/paper-nn-seed1-compiled"          # docs/results/current-nn-*
 bipedevo report "$runs/paper-oscillator-seed1-compiled"  # docs/results/paper-oscillator-*
 bipedevo report "$runs/quick-oscillator/seed-0"          # docs/results/quick-oscillator-*
