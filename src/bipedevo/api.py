@@ -110,14 +110,14 @@ class Robot:
 
     def gait(self) -> dict[str, Any]:
         """The gait in numbers: steps, length, period, speed, duty factors, joint ranges, CoT
-        (bipedevo.gait_metrics, `bipedevo gait`)."""
-        from bipedevo.gait_metrics import of_robot
+        (bipedevo.assess.gait_metrics, `bipedevo gait`)."""
+        from bipedevo.assess.gait_metrics import of_robot
 
         return of_robot(self.evolved())
 
     def robustness(self, seed: int = 0) -> dict[str, Any]:
-        """The episode under the perturbation suite (bipedevo.robustness, `bipedevo robustness`)."""
-        from bipedevo.robustness import assess
+        """The episode under the perturbation suite (bipedevo.assess.robustness, `bipedevo robustness`)."""
+        from bipedevo.assess.robustness import assess
 
         return assess(self.evolved(), seed=seed)
 

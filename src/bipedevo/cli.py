@@ -286,7 +286,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 
 def cmd_gait(args: argparse.Namespace) -> int:
-    from bipedevo.gait_metrics import of_robot
+    from bipedevo.assess.gait_metrics import of_robot
     from bipedevo.interop.robot import load_robot
 
     gait = of_robot(load_robot(args.target, args.robot))
@@ -303,8 +303,8 @@ def cmd_gait(args: argparse.Namespace) -> int:
 
 
 def cmd_robustness(args: argparse.Namespace) -> int:
+    from bipedevo.assess.robustness import assess
     from bipedevo.interop.robot import load_robot
-    from bipedevo.robustness import assess
 
     result = assess(load_robot(args.target, args.robot), seed=args.seed)
     if args.json:

@@ -20,7 +20,7 @@ def write_report(
     """Figures and report.html into out (default DIR/report/); the robot shown is the preferred
     solution unless individual ('PHASE:GENERATION:IDX') names another; video adds an MP4 drawn
     by MuJoCo's renderer (interop/render.py); robustness adds the perturbation suite's figure
-    (bipedevo.robustness: 18-20 re-simulations of the robot's episode)."""
+    (bipedevo.assess.robustness: 18-20 re-simulations of the robot's episode)."""
     run = load(directory, individual)
     out = Path(out) if out is not None else Path(directory) / "report"
     out.mkdir(parents=True, exist_ok=True)
@@ -44,8 +44,8 @@ def write_report(
 
             images["video"] = render_video(load_robot(directory, individual), out / "gait.mp4")
         if robustness:
+            from bipedevo.assess.robustness import assess
             from bipedevo.interop.robot import load_robot
-            from bipedevo.robustness import assess
 
             row = run.robot.row  # the robot the report shows, finished run or not
             shown = f"{row['phase']}:{row['generation']}:{row['idx']}"

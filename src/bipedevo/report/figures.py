@@ -214,7 +214,7 @@ def progress(run: RunData, path: Path) -> Path:
 
 
 def robustness(result: dict[str, Any], path: Path) -> Path:
-    """Distance and steps kept under each perturbation of the suite (bipedevo.robustness)."""
+    """Distance and steps kept under each perturbation of the suite (bipedevo.assess.robustness)."""
     rows = result["perturbations"]
     names = [r["name"] for r in rows]
     y = np.arange(len(rows))

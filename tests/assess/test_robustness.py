@@ -6,9 +6,9 @@ import json
 
 import pytest
 
+from bipedevo.assess.robustness import Perturbation, _episode, assess, suite
 from bipedevo.cli import main
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
-from bipedevo.robustness import Perturbation, _episode, assess, suite
 
 
 @pytest.fixture(scope="module")

@@ -6,8 +6,8 @@ import json
 
 import pytest
 
+from bipedevo.assess.gait_metrics import characterize, of_robot
 from bipedevo.cli import main
-from bipedevo.gait_metrics import characterize, of_robot
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 
 
