@@ -36,7 +36,9 @@ for seed in 0 1 2 3 4; do bipedevo run --preset quick --seed "$seed" --out "$run
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator" --quiet
 bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-compiled" --quiet
 bipedevo run --preset paper-oscillator --seed 1 --out "$runs/paper-oscillator-seed1-compiled" --quiet
-bipedevo run --preset paper-oscillator --seed 0 --out "$runs/paper-oscillator-seed0-compiled" --quiet
+for seed in 0 2; do
+  bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/paper-oscillator-seed$seed-compiled" --quiet
+done
 # the same with the NumPy loop (the "before" of the compiled loop's wall time), and the first
 # oscillator at the current damping
 bipedevo run --preset paper-nn --seed 1 --out "$runs/current-paper-nn-seed1" --quiet "${numpy[@]}"
