@@ -63,17 +63,17 @@ def _workload(
     return ph.morphologies, ph.initial, real
 
 
-def _raw(
-    morphs: list[Morphology],
+def engine_floor(
+    models: list[mujoco.MjModel],
     initial: InitialState,
     sim: SimConfig,
     controls: np.ndarray,
     threads: int,
 ) -> tuple[float, np.ndarray]:
-    """Seconds for Batch.rollout to step the models through the recorded controls; final qpos."""
-    models = [compile_model(m, sim) for m in morphs]
-    b = mjbatch.Batch(models[0], len(morphs), threads)
-    b.set_models(models)
+    """Seconds for Batch.rollout to step the placed models through recorded controls (n, steps,
+    joints), nothing else in the loop; and the final qpos, to check it stepped the same physics."""
+    b = mjbatch.Batch(models[0], len(models), threads)
+    b.set_models(list(models))
     Readout(b, models, sim).place(initial)
     per_substep = np.repeat(controls, sim.substeps, axis=1)
     start = time.perf_counter()
@@ -93,8 +93,7 @@ def bench(
     """robot-steps per second with Python in the loop, without, and their ratio."""
     sim = replace(sim or SimConfig(), episode_seconds=sim_seconds)
     morphs, initial, make = _workload(controller, nsim, seed, sim)
-    for m in morphs:
-        compile_model(m, sim)  # compiling is set-up, not stepping
+    models = [compile_model(m, sim) for m in morphs]  # compiling is set-up, not stepping
     physics_steps = nsim * sim.control_steps * sim.substeps
     limit = np.array([m.torque_limit for m in morphs])[:, None]
     py_times, raw_times, identical = [], [], True
@@ -115,7 +114,7 @@ def bench(
         start = time.perf_counter()
         result = rollout(morphs, initial, act, state, sim, threads=threads, terminate=False)
         py_times.append(time.perf_counter() - start)
-        raw_seconds, raw_qpos = _raw(morphs, initial, sim, np.stack(controls, axis=1), threads)
+        raw_seconds, raw_qpos = engine_floor(models, initial, sim, np.stack(controls, axis=1), threads)
         raw_times.append(raw_seconds)
         assert result.final_qpos is not None
         identical &= bool(np.array_equal(raw_qpos, result.final_qpos, equal_nan=True))

@@ -23,15 +23,14 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from mujoco import batch as mjbatch
 
 from bipedevo import config as config_mod
 from bipedevo import engine
+from bipedevo.bench import engine_floor
 from bipedevo.config import Config
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 from bipedevo.morphology import compile_model
 from bipedevo.phenotype import Blueprint, Phenotypes
-from bipedevo.readout import Readout
 from bipedevo.results import InitialState
 
 
@@ -113,7 +112,7 @@ def bench_loop(
         same_endings &= bool(np.array_equal(a.status, b.status) and np.array_equal(a.end_time, b.end_time))
         whole_python.append(_timed(lambda: run(python, False))[0])
         whole_compiled.append(_timed(lambda: run(compiled, False))[0])
-        floor.append(_raw(models, gen.initial, base.sim, controls, threads))
+        floor.append(engine_floor(models, gen.initial, base.sim, controls, threads)[0])
     steps = nsim * base.sim.control_steps * base.sim.substeps
     lived = float(b.end_time.sum() / base.sim.control_dt * base.sim.substeps)
     return {
@@ -134,20 +133,3 @@ def bench_loop(
         "compiled_robot_steps_per_s": steps / statistics.median(whole_compiled),
         "mujoco": mujoco.__version__,
     }
-
-
-def _raw(
-    models: list[mujoco.MjModel],
-    initial: InitialState,
-    sim: config_mod.SimConfig,
-    controls: np.ndarray,
-    threads: int,
-) -> float:
-    """Seconds for Batch.rollout to step the placed models through the controls, nothing else."""
-    b = mjbatch.Batch(models[0], len(models), threads)
-    b.set_models(list(models))
-    Readout(b, models, sim).place(initial)
-    per_substep = np.repeat(controls, sim.substeps, axis=1)
-    start = time.perf_counter()
-    b.rollout(per_substep.shape[1], control=per_substep, record=())
-    return time.perf_counter() - start

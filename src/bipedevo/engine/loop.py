@@ -232,7 +232,7 @@ def rollout_models(
     placed = np.ascontiguousarray(stepper.b.state, float)  # (n, nstate) integration states
     m0 = models[0]
     layout = np.array(
-        [m0.nq, m0.nv, m0.nu, out.root_id, out.foot_ids[0], out.foot_ids[1], len(mujoco.MjData(m0).warning)],
+        [m0.nq, m0.nv, m0.nu, out.root_id, out.foot_ids[0], out.foot_ids[1], stepper.b.warning.shape[1]],
         np.int64,
     )
     status = np.zeros(n, np.int8)
