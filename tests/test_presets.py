@@ -9,8 +9,8 @@ from bipedevo.evaluators import simulate
 from bipedevo.phenotype import Blueprint
 from bipedevo.status import Status
 
-# the best phase-1 robot of `bipedevo run --preset quick --seed 0` (docs/results.md)
-QUICK_SEED0_WALKER = "cbc41e4587e018f9bdf41e33b32bab73f3e2baf8dcd9e9f6a0"
+# the best phase-1 robot of `bipedevo run --preset quick --seed 0` on the hard floor (docs/results.md)
+QUICK_SEED0_WALKER = "aa1328bd83a68d603468c2a5b37cc0b225748efc5798a7ef38"
 
 
 def _walk(damping: float) -> tuple[int, float, float, Status]:
@@ -30,8 +30,8 @@ def test_the_quick_preset_is_the_small_network_on_the_damped_body() -> None:
 def test_quick_seed0s_phase1_best_walks_the_whole_episode() -> None:
     steps, distance, end, status = _walk(0.02)
     assert status is Status.TIME_LIMIT and end == pytest.approx(5.0)
-    # 24 steps and 1.9006 m here; a stable gait, so a little slack for other CPUs' rounding
-    assert steps >= 20 and distance == pytest.approx(1.9006, abs=0.05)
+    # 21 steps and 2.6680 m here; a little slack for other CPUs' rounding
+    assert steps >= 18 and distance == pytest.approx(2.6680, abs=0.05)
 
 
 def test_the_same_robot_falls_at_once_on_near_frictionless_joints() -> None:

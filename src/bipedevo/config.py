@@ -89,6 +89,17 @@ class SimConfig:
     # a foot must have been off the floor this long for its landing to be a touchdown: a
     # shorter lift is a bounce or a tap, not a swing (a 0.28 m leg swings in ~0.3-0.5 s)
     min_swing_time: float = field(default=0.1, metadata=_range(0.0, 10.0))
+    # time constant of every contact with the floor (MuJoCo's solref, damping ratio 1). 0.02 s
+    # is MuJoCo's default and the first behaviour: a landing foot sinks ~2 mm into it. 0.002 s
+    # (the hard floor of the presets) is the stiffest MuJoCo resolves at the 1 ms step and the
+    # same floor at any finer step: a landing sinks < 0.3 mm (docs/paper.md, "The floor")
+    contact_timeconst: float = field(default=0.02, metadata=_range(0.0, 1.0, open_lo=True))
+    # a part of the robot counts as touching the floor once its lowest point comes within this
+    # distance of the floor plane, whatever the contact's depth (or when MuJoCo finds a contact):
+    # a shank or a trunk ends the episode, a foot is on the floor. 0 (the first behaviour): only
+    # a contact MuJoCo finds counts. The presets: 0.5 mm, a quarter of the 2 mm that a foot's
+    # sphere reaches below the end of its shank (docs/paper.md, "The floor")
+    touch_margin: float = field(default=0.0, metadata=_range(0.0, 0.1))
     # "compiled": the controller and the per-step read-outs run in compiled code beside
     # MuJoCo, a whole episode per call (bipedevo.engine, docs/engine.md); "python": the NumPy
     # loop, the reference, one Python step per control step
@@ -124,6 +135,17 @@ class SimConfig:
             raise ConfigError(
                 f"sim.joint_limit_timeconst ({self.joint_limit_timeconst}) must be at least twice "
                 f"sim.timestep ({self.timestep}): MuJoCo cannot resolve a stiffer constraint"
+            )
+        if self.contact_timeconst < 2 * self.timestep - 1e-12:
+            raise ConfigError(
+                f"sim.contact_timeconst ({self.contact_timeconst}) must be at least twice "
+                f"sim.timestep ({self.timestep}): MuJoCo cannot resolve a stiffer contact"
+            )
+        if self.touch_margin > 0 and self.touch_margin >= self.foot_radius - self.link_radius:
+            raise ConfigError(
+                f"sim.touch_margin ({self.touch_margin}) must be less than sim.foot_radius - "
+                f"sim.link_radius ({self.foot_radius - self.link_radius:g}): a foot standing on the "
+                "floor would count as a shank touching it"
             )
         if self.foot_radius < self.link_radius:
             raise ConfigError(
@@ -272,6 +294,34 @@ class EvaluatorConfig:
 
 
 @dataclass(frozen=True)
+class RobustnessConfig:
+    """Evaluation under perturbation (scenarios.py, docs/robustness.md). Off by default: the
+    paper evaluates each chromosome on one nominal episode."""
+
+    # perturbed episodes per chromosome, drawn once from the run's seed; the nominal episode
+    # runs as well and counts with them. 0: off. A generation costs (episodes + 1) times as much
+    episodes: int = field(default=0, metadata=_range(0, 64))
+    # how the objectives of the episodes become a chromosome's: their mean, or the worst of each
+    combine: Literal["mean", "worst"] = "mean"
+    # each episode draws every quantity below uniformly (the robustness suite's, docs/robustness.md)
+    mass: float = field(default=0.05, metadata=_range(0.0, 0.9))  # link masses x [1 - m, 1 + m]
+    upper_body_mass: float = field(default=0.10, metadata=_range(0.0, 0.9))  # model B's, on top
+    friction: float = field(default=0.3, metadata=_range(0.0, 0.9))  # floor friction x [1 - f, 1 + f]
+    torque_limit: float = field(default=0.1, metadata=_range(0.0, 0.9))  # motors' limit x [1 - t, 1]
+    push: float = field(default=0.05, metadata=_range(0.0, 10.0))  # forward impulse in [-p, p] N·s
+    push_window: tuple[float, float] = (0.5, 3.0)  # s: when the push comes
+    noise: float = field(default=0.01, metadata=_range(0.0, 1.0))  # sensor noise sd in [0, n]
+    delay: int = field(default=1, metadata=_range(0, 10))  # control periods of delay in 0..d
+    # the timestep is divided by a power of two up to this (1: the run's timestep only)
+    finest_timestep_divisor: int = field(default=4, metadata=_range(1, 64))
+
+    def _check(self) -> None:
+        d = self.finest_timestep_divisor
+        if d & (d - 1):
+            raise ConfigError(f"robustness.finest_timestep_divisor = {d} must be a power of two")
+
+
+@dataclass(frozen=True)
 class Config:
     seed: int = field(default=0, metadata=_range(0, 2**63 - 1))
     body: BodyConfig = BodyConfig()
@@ -280,6 +330,7 @@ class Config:
     genome: GenomeConfig = GenomeConfig()
     phase1: Phase1Config = Phase1Config()
     phase2: Phase2Config = Phase2Config()
+    robustness: RobustnessConfig = RobustnessConfig()
     evaluator: EvaluatorConfig = EvaluatorConfig()
 
 

@@ -14,7 +14,7 @@ from typing import Protocol
 
 import numpy as np
 
-from bipedevo import engine, objectives
+from bipedevo import engine, objectives, scenarios
 from bipedevo.config import Config
 from bipedevo.phenotype import Blueprint
 from bipedevo.results import RolloutResult
@@ -31,13 +31,15 @@ class Evaluation:
 
 
 class Evaluator(Protocol):
-    def evaluate(self, bits: np.ndarray) -> Evaluation: ...
+    def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
+        """bits simulated under the evaluator's config, or under config (a sweep's seats differ)."""
+        ...
 
     def close(self) -> None: ...
 
 
 def simulate(config: Config, bits: np.ndarray, threads: int, trace: bool = False) -> RolloutResult:
-    """Decode chromosomes and simulate them: the work of one chunk, wherever it runs."""
+    """Decode chromosomes and simulate their nominal episode."""
     bp = Blueprint(config)
     ph = bp.decode(bits)
     return engine.rollout(
@@ -53,9 +55,29 @@ def simulate(config: Config, bits: np.ndarray, threads: int, trace: bool = False
     )
 
 
-def assemble(config: Config, bits: np.ndarray, result: RolloutResult) -> Evaluation:
+Objectives = dict[str, np.ndarray]
+
+
+def simulate_objectives(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, Objectives]:
+    """The work of one chunk, wherever it runs: the nominal episode of every chromosome and its
+    objectives, over the perturbed episodes too when `[robustness]` asks for them."""
+    if config.robustness.episodes > 0:
+        return scenarios.simulate(config, bits, threads)
+    result = simulate(config, bits, threads)
+    return result, objectives.evaluate(result)
+
+
+def join(parts: list[tuple[RolloutResult, Objectives]]) -> tuple[RolloutResult, Objectives]:
+    """Chunks' results in order, as one."""
+    if len(parts) == 1:
+        return parts[0]
+    result = RolloutResult.concatenate([p[0] for p in parts])
+    return result, {name: np.concatenate([p[1][name] for p in parts]) for name in parts[0][1]}
+
+
+def assemble(config: Config, bits: np.ndarray, result: RolloutResult, values: Objectives) -> Evaluation:
     shank = Blueprint(config).layout.decode(bits)["shank_length"]
-    return Evaluation(result, objectives.evaluate(result), shank)
+    return Evaluation(result, values, shank)
 
 
 class LocalEvaluator:
@@ -65,13 +87,13 @@ class LocalEvaluator:
         self.config = config
         self.threads = config.evaluator.workers if workers is None else workers
 
-    def evaluate(self, bits: np.ndarray) -> Evaluation:
+    def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
+        config = config or self.config
         parts = [
-            simulate(self.config, bits[start : start + LOCAL_BATCH], self.threads)
+            simulate_objectives(config, bits[start : start + LOCAL_BATCH], self.threads)
             for start in range(0, len(bits), LOCAL_BATCH)
         ]
-        result = parts[0] if len(parts) == 1 else RolloutResult.concatenate(parts)
-        return assemble(self.config, bits, result)
+        return assemble(config, bits, *join(parts))
 
     def close(self) -> None:
         pass

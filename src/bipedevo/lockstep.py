@@ -61,18 +61,25 @@ class Lockstep:
         order = sorted(self._asked)
         parts = [self._asked.pop(i) for i in order]
         try:
-            result = self.shared.evaluate(np.concatenate(parts)).result
+            if any(self.configs[i].robustness.episodes > 0 for i in order):
+                # each seed perturbs its episodes its own way: one batch per seat
+                for i, bits in zip(order, parts, strict=True):
+                    self._answers[i] = self.shared.evaluate(bits, self.configs[i])
+                    self.batches += 1
+            else:
+                ev = self.shared.evaluate(np.concatenate(parts))
+                self.batches += 1
+                start = 0
+                for i, bits in zip(order, parts, strict=True):
+                    own: RolloutResult = ev.result.take(start, start + len(bits))
+                    values = {k: v[start : start + len(bits)] for k, v in ev.objectives.items()}
+                    self._answers[i] = assemble(self.configs[i], bits, own, values)
+                    start += len(bits)
         except BaseException as exc:  # every waiting run must hear of it
             self._failure = exc
             self._cv.notify_all()
             raise
-        self.batches += 1
         self.robots += sum(len(p) for p in parts)
-        start = 0
-        for i, bits in zip(order, parts, strict=True):
-            own: RolloutResult = result.take(start, start + len(bits))
-            self._answers[i] = assemble(self.configs[i], bits, own)
-            start += len(bits)
         self._cv.notify_all()
 
 
@@ -82,7 +89,9 @@ class Seat:
     def __init__(self, table: Lockstep, i: int):
         self.table, self.i = table, i
 
-    def evaluate(self, bits: np.ndarray) -> Evaluation:
+    def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
+        if config is not None and config != self.table.configs[self.i]:
+            raise ValueError("a sweep's seat evaluates under its own run's config only")
         return self.table.ask(self.i, bits)
 
     def close(self) -> None:

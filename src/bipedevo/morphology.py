@@ -188,6 +188,10 @@ def build_spec(morph: Morphology, sim: SimConfig) -> mujoco.MjSpec:
     spec.option.gravity = [0.0, 0.0, -sim.gravity]
     # a diverging robot must be reported, never silently reset
     spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
+    if sim.contact_timeconst != mujoco.MjSpec().default.geom.solref[0]:
+        # on every geom: MuJoCo mixes the solref of a contact's two geoms, so the floor's alone
+        # would be averaged with the robot's; the first behaviour writes nothing (same MJCF)
+        spec.default.geom.solref = [sim.contact_timeconst, 1.0]
     spec.visual.global_.offwidth = 640
     spec.visual.global_.offheight = 480
     world = spec.worldbody

@@ -22,7 +22,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, ConfigError
-from bipedevo.evaluators import Evaluation, LocalEvaluator, assemble, simulate
+from bipedevo.evaluators import Evaluation, LocalEvaluator, Objectives, assemble, join, simulate_objectives
 from bipedevo.results import RolloutResult
 
 INSTALL_HINT = "Ray is not installed: install it with `pip install 'bipedevo[ray]'` (or `pip install ray`)"
@@ -40,11 +40,13 @@ def _ray() -> Any:
     return ray
 
 
-def _chunk_task(config_text: str, packed: np.ndarray, n: int, total_bits: int) -> RolloutResult:
+def _chunk_task(
+    config_text: str, packed: np.ndarray, n: int, total_bits: int
+) -> tuple[RolloutResult, Objectives]:
     """One chunk, on a Ray worker: unpack, simulate on one core, return the quantities only."""
     bits = np.unpackbits(packed, axis=1)[:, :total_bits]
     assert bits.shape[0] == n
-    return simulate(config_mod.loads(config_text), bits, threads=1)
+    return simulate_objectives(config_mod.loads(config_text), bits, threads=1)
 
 
 class RayEvaluator:
@@ -62,13 +64,14 @@ class RayEvaluator:
                 ray.init(num_cpus=cpus, include_dashboard=False, log_to_driver=False)
         self.task = ray.remote(num_cpus=1, max_retries=ev.max_retries, retry_exceptions=False)(_chunk_task)
 
-    def evaluate(self, bits: np.ndarray) -> Evaluation:
+    def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
+        text = self.text if config is None else config_mod.dumps(config)
         size = self.config.evaluator.chunk_size
         total = bits.shape[1]
         refs = []
         for start in range(0, len(bits), size):
             chunk = bits[start : start + size]
-            refs.append(self.task.remote(self.text, np.packbits(chunk, axis=1), len(chunk), total))
+            refs.append(self.task.remote(text, np.packbits(chunk, axis=1), len(chunk), total))
         parts = []
         for k, ref in enumerate(refs):
             try:
@@ -81,8 +84,7 @@ class RayEvaluator:
                     f"{self.config.evaluator.max_retries} retries: {type(exc).__name__}: {exc}. The run "
                     "directory holds the last complete generation; `bipedevo resume DIR` continues it"
                 ) from exc
-        result = parts[0] if len(parts) == 1 else RolloutResult.concatenate(parts)
-        return assemble(self.config, bits, result)
+        return assemble(config or self.config, bits, *join(parts))
 
     def close(self) -> None:
         pass  # Ray stays up for the rest of the process: a second run reuses it

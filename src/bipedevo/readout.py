@@ -42,6 +42,25 @@ def observation_names(joints: Sequence[str]) -> list[str]:
     ]
 
 
+def link_geometry(models: Sequence[mujoco.MjModel], foot_ids: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """The robot's geoms other than its feet, and per robot and geom (half length, radius): what
+    reaches below a capsule's centre along its axis and across it (a sphere has no length)."""
+    model = models[0]
+    ids = [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0 and g not in foot_ids]
+    for g in ids:
+        if int(model.geom_type[g]) not in (
+            int(mujoco.mjtGeom.mjGEOM_CAPSULE),
+            int(mujoco.mjtGeom.mjGEOM_SPHERE),
+        ):
+            raise ValueError(f"geom {model.geom(g).name!r}: only capsules and spheres can be links")
+    capsule = model.geom_type[ids] == int(mujoco.mjtGeom.mjGEOM_CAPSULE)
+    reach = np.zeros((len(models), len(ids), 2))
+    for i, m in enumerate(models):
+        reach[i, :, 0] = np.where(capsule, m.geom_size[ids, 1], 0.0)
+        reach[i, :, 1] = m.geom_size[ids, 0]
+    return np.array(ids, np.int64), reach
+
+
 def actuated_joint_ids(model: mujoco.MjModel) -> list[int]:
     """The joints the actuators drive, in actuator order (the observation and torque order)."""
     return [int(model.actuator_trnid[a, 0]) for a in range(model.nu)]
@@ -75,6 +94,9 @@ class Readout:
         self.sensordata = b.bind("sensordata")
         self.subtree_com = b.bind("subtree_com")
         self.geom_xpos = b.bind("geom_xpos")
+        self.geom_xmat = b.bind("geom_xmat")
+        self.link_ids, self.link_reach = link_geometry(models, self.foot_ids)
+        self.foot_reach = np.array([m.geom_size[self.foot_ids, 0] for m in models])  # (n, 2) radii
         self._warning_counts = b.warning[:, :, 1]  # (n, warnings): how often each was raised
         self._warnings_seen = int(self._warning_counts.sum())
 
@@ -149,13 +171,30 @@ class Readout:
         return np.abs(self.sensordata[:, _FORCE_Z]) / self.weight[:, None]
 
     def foot_contact(self) -> np.ndarray:
-        """(n, 2) whether each foot touches the floor."""
-        return self.sensordata[:, _FOUND] > 0
+        """(n, 2) whether each foot touches the floor: a contact MuJoCo found, or, with
+        sim.touch_margin > 0, a foot whose lowest point is within that margin of the floor (a
+        foot resting on a hard floor hovers microns above it as often as it sinks into it)."""
+        touching = self.sensordata[:, _FOUND] > 0
+        if self.sim.touch_margin > 0:
+            touching |= self.geom_xpos[:, self.foot_ids, 2] - self.foot_reach < self.sim.touch_margin
+        return touching
 
     def non_foot_contact(self) -> np.ndarray:
-        """(n,) whether any part other than a foot touches the floor."""
+        """(n,) whether any part other than a foot touches the floor: a contact MuJoCo found, or,
+        with sim.touch_margin > 0, a link whose lowest point is within that margin of the floor."""
         sd = self.sensordata
-        return sd[:, _ANY] > sd[:, _LEFT] + sd[:, _RIGHT] + 0.5
+        touching = sd[:, _ANY] > sd[:, _LEFT] + sd[:, _RIGHT] + 0.5
+        if self.sim.touch_margin > 0:
+            touching |= self.link_clearance() < self.sim.touch_margin
+        return touching
+
+    def link_clearance(self) -> np.ndarray:
+        """(n,) height above the floor plane of the lowest point of any part other than a foot."""
+        ids = self.link_ids
+        # a capsule's lowest point: its centre, down its axis by the half length, down by its radius
+        axis_z = np.abs(self.geom_xmat[:, ids, 8])
+        lowest = self.geom_xpos[:, ids, 2] - axis_z * self.link_reach[:, :, 0] - self.link_reach[:, :, 1]
+        return lowest.min(axis=1)
 
     def foot_x(self) -> np.ndarray:
         """(n, 2) forward position of each foot's centre."""

@@ -18,8 +18,9 @@ from mujoco import batch as mjbatch
 
 from bipedevo import gait
 from bipedevo.config import SimConfig
+from bipedevo.disturbance import NO_DISTURBANCE, Disturbance, delayed
 from bipedevo.morphology import Morphology, compile_model
-from bipedevo.readout import Readout, actuated_joint_ids
+from bipedevo.readout import ROOT_BODY_ID, Readout, actuated_joint_ids
 from bipedevo.results import InitialState, RolloutResult, Trace, row_sum
 from bipedevo.status import Status
 
@@ -54,6 +55,7 @@ def rollout(
     threads: int = 0,
     trace: bool = False,
     terminate: bool = True,
+    disturbance: Disturbance = NO_DISTURBANCE,
 ) -> RolloutResult:
     """Simulate every robot until it terminates or the episode ends.
 
@@ -62,7 +64,7 @@ def rollout(
     robot it happens to.
     """
     models = compile_batch(morphologies, sim)
-    return rollout_models(models, initial, act, controller_state, sim, threads, trace, terminate)
+    return rollout_models(models, initial, act, controller_state, sim, threads, trace, terminate, disturbance)
 
 
 def compile_batch(morphologies: Sequence[Morphology], sim: SimConfig) -> list[mujoco.MjModel]:
@@ -83,13 +85,27 @@ def rollout_models(
     threads: int = 0,
     trace: bool = False,
     terminate: bool = True,
+    disturbance: Disturbance = NO_DISTURBANCE,
 ) -> RolloutResult:
-    """rollout() on compiled models (one per robot, all of one layout), e.g. loaded from MJCF."""
+    """rollout() on compiled models (one per robot, all of one layout), e.g. loaded from MJCF;
+    disturbance: sensor noise, a delay or a push, the same for every robot."""
     episode = EpisodeStepper(models, initial, sim, threads, trace, terminate)
     state = controller_state
+    noise, delay = disturbance.noise, disturbance.delay
+    push_step = disturbance.push_step(sim.control_dt)
+    push = episode.b.bind("xfrc_applied") if push_step >= 0 else None
+    push_force = disturbance.push_impulse / sim.control_dt
+    disturbance.check(sim.control_steps, 2 * len(episode.out.qadr) + 7)
+    held: list[np.ndarray] = []
     with np.errstate(all="ignore"):  # a diverging robot is caught by its status, not by warnings
-        for _ in range(sim.control_steps):
-            torque, state = act(episode.observation(), state)
+        for k in range(sim.control_steps):
+            obs = episode.observation()
+            if noise is not None:
+                obs = obs + noise[k]
+            torque, state = act(obs, state)
+            torque = delayed(torque, held, delay)
+            if push is not None and k in (push_step, push_step + 1):  # on for one control period
+                push[:, ROOT_BODY_ID, 0] = push_force if k == push_step else 0.0
             if not episode.step(torque):
                 break
     return episode.result()

@@ -118,6 +118,8 @@ def replay_from_the_docs(folder: Path) -> dict:
     substeps = round(dt / sim["timestep"])
     steps = math.ceil(round(sim["episode_seconds"] / dt, 9))
     air, status, k_done = 0.0, "time_limit", steps
+    margin = sim.get("touch_margin", 0.0)
+    links = [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0 and g not in feet]
     contacts, foot_x = [], []
     for k in range(steps):
         tau, state = act(observation(), state)
@@ -134,9 +136,23 @@ def replay_from_the_docs(folder: Path) -> dict:
             break
         com = data.subtree_com[root, 0]
         contact = [sensor(f)[0] > 0 for f in ("left_foot", "right_foot")]
+        if margin > 0:
+            contact = [
+                c or data.geom_xpos[g, 2] - model.geom_size[g, 0] < margin
+                for c, g in zip(contact, feet, strict=True)
+            ]
         contacts.append(contact)
         foot_x.append(data.geom_xpos[feet, 0].copy())
-        if sensor("any_contact")[0] > sensor("left_foot")[0] + sensor("right_foot")[0] + 0.5:
+        touched = sensor("any_contact")[0] > sensor("left_foot")[0] + sensor("right_foot")[0] + 0.5
+        if margin > 0:
+            lowest = [
+                data.geom_xpos[g, 2]
+                - abs(data.geom_xmat[g, 8]) * model.geom_size[g, 1]
+                - model.geom_size[g, 0]
+                for g in links
+            ]
+            touched = touched or min(lowest) < margin
+        if touched:
             status, k_done = "fell", k + 1
             break
         air = 0.0 if any(contact) else air + dt

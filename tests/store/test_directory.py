@@ -181,9 +181,11 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     from bipedevo import config as config_mod
     from bipedevo.store.directory import LATER_KEYS, run_id
 
-    cfg = config_mod.load(preset="quick", overrides={"sim": {"loop": "python", "planted_start": False}})
+    neutral = {key: value for (section, key), value in LATER_KEYS.items() if section == "sim"}
+    cfg = config_mod.load(preset="quick", overrides={"sim": neutral})
     content = config_mod.to_dict(cfg)
     content.pop("evaluator")
+    content.pop("robustness")  # a section that came later too, off
     for section, key in LATER_KEYS:
         del content[section][key]  # as a config written before these keys existed
     older = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]

@@ -1,7 +1,7 @@
 """How robust an evolved robot is: its episode re-simulated under a fixed suite of perturbations.
 
-Each perturbation re-simulates the whole episode (the NumPy loop, with the
-run's rules) with one thing changed: the timestep, the masses, the floor's
+Each perturbation re-simulates the whole episode (on the run's episode loop, with
+its rules) with one thing changed: the timestep, the masses, the floor's
 friction, a push, noisy sensors, a weaker motor, a delayed controller, a step
 in the floor. What is kept is measured against the unperturbed episode:
 `distance_kept` = distance / nominal distance, `steps_kept` = alternating steps
@@ -16,17 +16,17 @@ from __future__ import annotations
 import dataclasses
 import math
 import statistics
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import mujoco
 import numpy as np
 
+from bipedevo import engine
+from bipedevo.config import SimConfig
+from bipedevo.disturbance import Disturbance, perturbed_model
 from bipedevo.interop.robot import EvolvedRobot
-from bipedevo.readout import ROOT_BODY_ID
 from bipedevo.results import RolloutResult
-from bipedevo.sim import EpisodeStepper
 from bipedevo.status import Status
 
 NOISE = 0.01  # standard deviation of the noise on every controller input (rad, rad/s, body weights, m, m/s)
@@ -97,45 +97,37 @@ def _model(
         model = spec.compile()
     else:
         model = robot.model()
-    model.opt.timestep = timestep
-    model.body_mass[1:] *= p.mass
-    model.body_inertia[1:] *= p.mass
-    if p.upper_body_mass != 1.0:
-        body = model.body("upper_body").id
-        model.body_mass[body] *= p.upper_body_mass
-        model.body_inertia[body] *= p.upper_body_mass
-    model.geom_friction[:, 0] *= p.friction
-    model.actuator_ctrlrange *= p.torque_limit
-    return model
+    return perturbed_model(model, p.mass, p.upper_body_mass, p.friction, p.torque_limit, timestep)
+
+
+def disturbance(p: Perturbation, sim: SimConfig, columns: int, seed: int) -> Disturbance:
+    """What the loop adds for p: its push, its delay, and noise drawn from a generator seeded by seed."""
+    noise = None
+    if p.noise:
+        noise = np.random.default_rng(seed).normal(0.0, NOISE, (sim.control_steps, columns))
+    push_time, impulse = p.push if p.push is not None else (None, 0.0)
+    return Disturbance(noise=noise, delay=p.delay, push_time=push_time, push_impulse=impulse)
 
 
 def _episode(
     robot: EvolvedRobot, p: Perturbation, seed: int, step_at: float = 0.0, direction: float = 1.0
 ) -> RolloutResult:
     timestep = robot.sim.timestep / p.timestep_divisor
-    sim = dataclasses.replace(robot.sim, timestep=timestep, loop="python")
+    sim = dataclasses.replace(robot.sim, timestep=timestep)
     model = _model(robot, p, timestep, step_at, direction)
-    stepper = EpisodeStepper([model], robot.initial, sim, 1, False, sim.terminate)
-    act: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]] = robot.act
-    rng = np.random.default_rng(seed)
-    push = stepper.b.bind("xfrc_applied")
-    push_step = -1 if p.push is None else round(p.push[0] / sim.control_dt)
-    held: list[np.ndarray] = []
-    state = robot.controller_state
-    for k in range(sim.control_steps):
-        obs = stepper.observation()
-        if p.noise:
-            obs = obs + rng.normal(0.0, NOISE, obs.shape)
-        torque, state = act(obs, state)
-        if p.delay:
-            held.append(torque)
-            torque = held.pop(0) if len(held) > p.delay else np.zeros_like(torque)
-        push[:] = 0.0
-        if k == push_step and p.push is not None:  # an impulse spread over one control period
-            push[0, ROOT_BODY_ID, 0] = p.push[1] / sim.control_dt
-        if not stepper.step(torque):
-            break
-    return stepper.result()
+    columns = 2 * model.nu + 7
+    return engine.rollout_models(
+        [model],
+        robot.initial,
+        robot.controller,
+        robot.params,
+        robot.controller_state,
+        sim,
+        1,
+        False,
+        sim.terminate,
+        disturbance(p, sim, columns, seed),
+    )
 
 
 def _kept(value: float, nominal: float) -> float:

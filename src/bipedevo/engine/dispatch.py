@@ -18,6 +18,7 @@ import numpy as np
 
 from bipedevo import sim as numpy_loop
 from bipedevo.config import SimConfig
+from bipedevo.disturbance import NO_DISTURBANCE, Disturbance
 from bipedevo.morphology import Morphology
 from bipedevo.results import InitialState, RolloutResult
 
@@ -43,11 +44,12 @@ def rollout(
     threads: int = 0,
     trace: bool = False,
     terminate: bool = True,
+    disturbance: Disturbance = NO_DISTURBANCE,
 ) -> RolloutResult:
     """Simulate every robot under its controller parameters, on the loop sim.loop asks for."""
     models = numpy_loop.compile_batch(morphologies, sim)
     return rollout_models(
-        models, initial, controller, params, controller_state, sim, threads, trace, terminate
+        models, initial, controller, params, controller_state, sim, threads, trace, terminate, disturbance
     )
 
 
@@ -61,8 +63,10 @@ def rollout_models(
     threads: int = 0,
     trace: bool = False,
     terminate: bool = True,
+    disturbance: Disturbance = NO_DISTURBANCE,
 ) -> RolloutResult:
-    """rollout() on compiled models (one per robot, all of one layout)."""
+    """rollout() on compiled models (one per robot, all of one layout); disturbance: sensor
+    noise, a delay or a push, the same for every robot."""
     if sim.loop == "compiled":
         problem = compiled_loop_problem(controller)
         if problem is None:
@@ -70,7 +74,7 @@ def rollout_models(
 
             kernel = kernels.pack(controller, params)
             return loop.rollout_models(
-                models, initial, kernel, controller_state, sim, threads, trace, terminate
+                models, initial, kernel, controller_state, sim, threads, trace, terminate, disturbance
             )
         if problem not in _warned:
             _warned.add(problem)
@@ -80,4 +84,6 @@ def rollout_models(
     def act(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return controller.act(params, obs, state, dt)
 
-    return numpy_loop.rollout_models(models, initial, act, controller_state, sim, threads, trace, terminate)
+    return numpy_loop.rollout_models(
+        models, initial, act, controller_state, sim, threads, trace, terminate, disturbance
+    )

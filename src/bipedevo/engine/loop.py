@@ -31,6 +31,7 @@ import numba
 import numpy as np
 
 from bipedevo.config import SimConfig
+from bipedevo.disturbance import NO_DISTURBANCE, Disturbance
 from bipedevo.engine import kernels, native
 from bipedevo.morphology import SENSOR_LAYOUT
 from bipedevo.readout import _BAD_WARNINGS
@@ -56,14 +57,20 @@ def _episodes(
     pointers: np.ndarray,  # int64 addresses in one MjData: itself, then the fields of _pointers()
     initial_state: int,  # address of the (n, nstate) placed integration states
     nstate: int,
-    layout: np.ndarray,  # int64: nq, nv, nu, root body, left foot geom, right foot geom, nwarning
+    layout: np.ndarray,  # int64: nq, nv, nu, root body, left foot geom, right foot geom, nwarning, ngeom
     qadr: np.ndarray,
     vadr: np.ndarray,
     sensors: np.ndarray,
     bad_warnings: np.ndarray,
     weight: np.ndarray,
     limit: np.ndarray,
-    timing: np.ndarray,  # float64: control dt, flight tolerance, max speed
+    link_ids: np.ndarray,  # the geoms other than the feet (readout.link_geometry)
+    link_reach: np.ndarray,  # (n, links, 2): each one's half length and radius
+    foot_reach: np.ndarray,  # (n, 2): each foot's radius
+    timing: np.ndarray,  # float64: control dt, flight tolerance, max speed, touch margin, push force
+    noise: np.ndarray,  # (control steps, observation columns) added to the observations, or (0, 0)
+    held: np.ndarray,  # (delay, nu): the torques on their way to the motors
+    push_step: int,  # the control step that carries the push; -1 for none
     options: np.ndarray,  # int64: substeps, control steps, terminate, trace
     kind: int,
     flags: np.ndarray,
@@ -85,7 +92,7 @@ def _episodes(
     force_trace: np.ndarray,
     com_trace: np.ndarray,
 ) -> None:
-    nq, nv, nu, root, left_foot, right_foot, nwarn = (
+    nq, nv, nu, root, left_foot, right_foot, nwarn, ngeom = (
         layout[0],
         layout[1],
         layout[2],
@@ -93,8 +100,17 @@ def _episodes(
         layout[4],
         layout[5],
         layout[6],
+        layout[7],
     )
-    dt, flight_tolerance, max_speed = timing[0], timing[1], timing[2]
+    dt, flight_tolerance, max_speed, touch_margin, push_force = (
+        timing[0],
+        timing[1],
+        timing[2],
+        timing[3],
+        timing[4],
+    )
+    delay = held.shape[0]
+    noisy = noise.shape[0] > 0
     substeps, nsteps, terminate, trace = options[0], options[1], options[2] != 0, options[3] != 0
     obs = np.zeros(2 * nu + 7)  # readout.observation_names(): the columns Readout.observation() has
     torque = np.zeros(nu)
@@ -104,9 +120,12 @@ def _episodes(
     qvel = numba.carray(native.float_pointer(pointers[2]), (nv,))
     ctrl = numba.carray(native.float_pointer(pointers[3]), (nu,))
     sensordata = numba.carray(native.float_pointer(pointers[4]), (sensors.max() + 1,))
-    geom_xpos = numba.carray(native.float_pointer(pointers[5]), (max(left_foot, right_foot) + 1, 3))
+    geom_xpos = numba.carray(native.float_pointer(pointers[5]), (ngeom, 3))
+    geom_xmat = numba.carray(native.float_pointer(pointers[8]), (ngeom, 9))
     subtree_com = numba.carray(native.float_pointer(pointers[6]), (root + 1, 3))
     warnings = numba.carray(native.int_pointer(pointers[7]), (2 * nwarn,))  # (lastinfo, number) pairs
+    xfrc_applied = numba.carray(native.float_pointer(pointers[9]), (root + 1, 6))
+    in_transit = held.copy()  # this call's own: one robot's torques at a time
     for i in range(lo, hi):
         # a fresh MjData in robot i's placed state, as a batch row is loaded for a call
         model = models[i]
@@ -115,6 +134,7 @@ def _episodes(
         native.mj_forward(model, data)  # the derived fields of the placement
         state = state0[i].copy()
         airborne = 0.0
+        in_transit[:] = 0.0  # disturbance.delayed(): no torque arrives before the first
         # the observation of t = 0 reads the forward pass of the placement
         force_left = abs(sensordata[sensors[2]]) / weight[i]
         force_right = abs(sensordata[sensors[3]]) / weight[i]
@@ -130,7 +150,17 @@ def _episodes(
             obs[2 * nu + 4] = qvel[0]
             obs[2 * nu + 5] = geom_xpos[left_foot, 0] - qpos[0]
             obs[2 * nu + 6] = geom_xpos[right_foot, 0] - qpos[0]
+            if noisy:
+                for j in range(obs.shape[0]):
+                    obs[j] = obs[j] + noise[k, j]
             kernels.act(kind, i, obs, state, torque, dt, flags, slots, work)
+            if delay > 0:  # the oldest held torque goes to the motors, this step's joins the others
+                for j in range(nu):
+                    arriving = in_transit[0, j]
+                    for d in range(delay - 1):
+                        in_transit[d, j] = in_transit[d + 1, j]
+                    in_transit[delay - 1, j] = torque[j]
+                    torque[j] = arriving
             finite = True
             for j in range(nu):
                 if not math.isfinite(torque[j]):
@@ -141,6 +171,8 @@ def _episodes(
                 break
             for j in range(nu):
                 ctrl[j] = min(max(torque[j], -limit[i]), limit[i])
+            if push_step >= 0:
+                xfrc_applied[root, 0] = push_force if k == push_step else 0.0
             for _ in range(substeps):
                 native.mj_step(model, data)
             steps[i] += 1
@@ -179,6 +211,9 @@ def _episodes(
             force_right = abs(sensordata[sensors[3]]) / weight[i]
             left_contact = sensordata[sensors[0]] > 0
             right_contact = sensordata[sensors[1]] > 0
+            if touch_margin > 0:  # readout.Readout.foot_contact()
+                left_contact |= geom_xpos[left_foot, 2] - foot_reach[i, 0] < touch_margin
+                right_contact |= geom_xpos[right_foot, 2] - foot_reach[i, 1] < touch_margin
             contacts[k, i, 0] = left_contact
             contacts[k, i, 1] = right_contact
             foot_x[k, i, 0] = geom_xpos[left_foot, 0]
@@ -197,7 +232,15 @@ def _episodes(
                 break
             if terminate:
                 found = sensordata[sensors[0]] + sensordata[sensors[1]]
-                if sensordata[sensors[4]] > found + 0.5:
+                touching = sensordata[sensors[4]] > found + 0.5
+                if touch_margin > 0:  # readout.Readout.link_clearance(), link by link
+                    for g in range(link_ids.shape[0]):
+                        gid = link_ids[g]
+                        axis_z = abs(geom_xmat[gid, 8])
+                        lowest = geom_xpos[gid, 2] - axis_z * link_reach[i, g, 0] - link_reach[i, g, 1]
+                        if lowest < touch_margin:
+                            touching = True
+                if touching:
                     status[i] = _FELL
                     code[i] = FELL
                     break
@@ -206,6 +249,7 @@ def _episodes(
                     status[i] = _AIRBORNE
                     code[i] = AIRBORNE
                     break
+        xfrc_applied[root, 0] = 0.0  # the MjData goes on to the next robot
         for j in range(nq):
             final_qpos[i, j] = qpos[j]
         for j in range(nv):
@@ -225,14 +269,26 @@ def rollout_models(
     threads: int = 0,
     trace: bool = False,
     terminate: bool = True,
+    disturbance: Disturbance = NO_DISTURBANCE,
 ) -> RolloutResult:
     """sim.rollout_models() with the controller compiled: the same result, to the kernels' ulps."""
     stepper = EpisodeStepper(models, initial, sim, 1, trace, terminate)
+    disturbance.check(sim.control_steps, 2 * models[0].nu + 7)
+    push_force = disturbance.push_impulse / sim.control_dt
     n, out = stepper.n, stepper.out
     placed = np.ascontiguousarray(stepper.b.state, float)  # (n, nstate) integration states
     m0 = models[0]
     layout = np.array(
-        [m0.nq, m0.nv, m0.nu, out.root_id, out.foot_ids[0], out.foot_ids[1], stepper.b.warning.shape[1]],
+        [
+            m0.nq,
+            m0.nv,
+            m0.nu,
+            out.root_id,
+            out.foot_ids[0],
+            out.foot_ids[1],
+            stepper.b.warning.shape[1],
+            m0.ngeom,
+        ],
         np.int64,
     )
     status = np.zeros(n, np.int8)
@@ -253,7 +309,13 @@ def rollout_models(
         _BAD_WARNINGS.astype(np.int64),
         np.ascontiguousarray(out.weight, float),
         np.ascontiguousarray(stepper.limit[:, 0], float),
-        np.array([sim.control_dt, sim.flight_tolerance, sim.max_speed]),
+        out.link_ids,
+        np.ascontiguousarray(out.link_reach, float),
+        np.ascontiguousarray(out.foot_reach, float),
+        np.array([sim.control_dt, sim.flight_tolerance, sim.max_speed, sim.touch_margin, push_force]),
+        np.zeros((0, 0)) if disturbance.noise is None else np.ascontiguousarray(disturbance.noise, float),
+        np.zeros((disturbance.delay, m0.nu)),
+        disturbance.push_step(sim.control_dt),
         np.array([sim.substeps, sim.control_steps, int(terminate), int(trace)], np.int64),
         kernel.kind,
         kernel.flags,
@@ -311,6 +373,8 @@ def _pointers(data: mujoco.MjData) -> np.ndarray:
             native.address(data.geom_xpos),
             native.address(data.subtree_com),
             native.address(native.warning_counts(data)) - 4,  # the struct array: lastinfo first
+            native.address(data.geom_xmat),
+            native.address(data.xfrc_applied),
         ],
         np.int64,
     )

@@ -98,7 +98,12 @@ GENERATION_COLUMNS = (
 # Keys that came after runs existed, with the value that reproduces those runs: a config
 # holding that value hashes as if the key were absent, so a run made before the key came has
 # the same id under this version and still resumes.
-LATER_KEYS: dict[tuple[str, str], Any] = {("sim", "loop"): "python", ("sim", "planted_start"): False}
+LATER_KEYS: dict[tuple[str, str], Any] = {
+    ("sim", "loop"): "python",
+    ("sim", "planted_start"): False,
+    ("sim", "contact_timeconst"): 0.02,
+    ("sim", "touch_margin"): 0.0,
+}
 
 
 def run_id(config: Config) -> str:
@@ -106,6 +111,8 @@ def run_id(config: Config) -> str:
     section (where and on how many workers it runs changes nothing), so reruns match row for row."""
     content = config_mod.to_dict(config)
     content.pop("evaluator", None)
+    if content.get("robustness", {}).get("episodes", 0) == 0:  # off: the section changes nothing
+        content.pop("robustness", None)
     for (section, key), neutral in LATER_KEYS.items():
         if content.get(section, {}).get(key, neutral) == neutral:
             content.get(section, {}).pop(key, None)
