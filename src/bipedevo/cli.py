@@ -179,6 +179,12 @@ def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
             f"{pref['n_steps']} steps, distance {pref['distance']:.3f} m, shank {pref['shank_length']:.3f} m "
             f"({_ending(pref)})"
         )
+        rob = summary.get("robustness")
+        if rob:
+            lines.append(
+                f"robustness of the preferred robot: score {rob['score']:.3f}, worst {rob['worst']:.3f} "
+                f"({rob['worst_perturbation']}); `bipedevo robustness {out}` for the suite"
+            )
         lines.append(
             f"final front: {len(summary.get('front', []))} distinct robots; see {out / 'summary.json'}"
         )

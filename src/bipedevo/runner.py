@@ -43,8 +43,28 @@ def drive(
     summary = store.read_summary() or {}
     if not finished_before:  # a finished run resumes as a no-op: its figures stay as they are
         store.write_timing({**_timing(store, state.evaluations, resume), "episode_loop": loop_in_use(config)})
+    if summary.get("preferred") and "robustness" not in summary:
+        summary["robustness"] = preferred_robustness(store, summary["preferred"])
+        store.write_summary(summary)
     store.close()
     return summary
+
+
+def preferred_robustness(store: RunStore, preferred: dict[str, Any]) -> dict[str, Any]:
+    """The preferred robot under the robustness suite (docs/robustness.md), for summary.json: its
+    score (the median of the distance kept), its worst perturbation, and which robot it was."""
+    from bipedevo.assess.robustness import assess
+    from bipedevo.interop.robot import from_run
+
+    robot_id = f"{preferred['phase']}:{preferred['generation']}:{preferred['idx']}"
+    result = assess(from_run(store.dir, robot_id))
+    worst = min(result["perturbations"], key=lambda p: p["distance_kept"])
+    return {
+        "robot": robot_id,
+        "score": result["score"],
+        "worst": result["worst"],
+        "worst_perturbation": worst["name"],
+    }
 
 
 def loop_in_use(config: Config) -> str:

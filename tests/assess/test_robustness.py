@@ -63,3 +63,18 @@ def test_the_command_prints_the_documented_json(capsys):
     out = json.loads(capsys.readouterr().out)
     assert set(out) >= {"perturbations", "score"}
     assert set(out["perturbations"][0]) >= {"name", "distance_kept", "steps_kept", "status"}
+
+
+def test_a_finished_runs_summary_holds_its_preferred_robots_score(tmp_path):
+    from bipedevo.interop.robot import from_run
+    from bipedevo.runner import run
+    from tests.helpers import tiny
+
+    summary = run(tiny(), tmp_path / "run")
+    saved = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert saved["robustness"] == summary["robustness"]
+    pref = saved["preferred"]
+    robot_id = f"{pref['phase']}:{pref['generation']}:{pref['idx']}"
+    want = assess(from_run(tmp_path / "run", robot_id))
+    assert saved["robustness"]["robot"] == robot_id
+    assert saved["robustness"]["score"] == want["score"] and saved["robustness"]["worst"] == want["worst"]
