@@ -122,3 +122,23 @@ def test_a_foot_within_the_margin_is_on_the_floor() -> None:
     out.qpos[0, 1] += 0.0005  # 0.8 mm: off the floor
     stepper.b.forward()
     assert not out.foot_contact()[0].any()
+
+
+# the preferred robot of `bipedevo run --preset quick --seed 0` on the hard floor (docs/results.md)
+QUICK_SEED0_PREFERRED = "a811283d87ae89607468c03433dcc8b036246554138e276730"
+
+
+@pytest.mark.parametrize("divisor", [2, 4])
+def test_the_quick_seed0_walker_keeps_its_gait_at_a_finer_timestep(divisor: int) -> None:
+    from bipedevo import config, genome
+    from bipedevo.evaluators import simulate
+    from bipedevo.phenotype import Blueprint
+
+    cfg = config.load(preset="quick")
+    bits = genome.from_hex(QUICK_SEED0_PREFERRED, Blueprint(cfg).layout.total_bits)[None]
+    nominal = simulate(cfg, bits, threads=1)
+    fine = replace(cfg, sim=replace(cfg.sim, timestep=cfg.sim.timestep / divisor))
+    finer = simulate(fine, bits, threads=1)
+    assert len(nominal.step_lengths[0]) == 16 and nominal.end_time[0] == 5.0
+    assert len(finer.step_lengths[0]) == 16 and finer.end_time[0] == 5.0
+    assert finer.distance[0] >= 0.9 * nominal.distance[0]
