@@ -8,7 +8,10 @@ mkdir -p "$runs"
 # Runs made before a default changed name the old value: the NumPy loop (before the presets took
 # the compiled one), the first oscillator (before the oscillator presets took the five model-B
 # mechanisms and the planted start), the first joint damping.
-numpy=(--set 'sim.loop="python"')
+# Every run before the presets took the hard floor names MuJoCo's soft one (soft); the runs made
+# before the compiled loop came before it too.
+soft=(--set sim.contact_timeconst=0.02 --set sim.touch_margin=0)
+numpy=(--set 'sim.loop="python"' "${soft[@]}")
 osc=controller.oscillator
 first=(--set "$osc.drive=\"torque\"" --set "$osc.thigh_angle=\"relative\"" --set "$osc.posture=false"
        --set "$osc.phase_reset=false" --set "$osc.placement=false" --set sim.planted_start=false "${numpy[@]}")
@@ -32,12 +35,14 @@ done
 
 # with the current defaults (joint damping 0.02, the compiled loop): the quick presets' five seeds
 # (one run at a time, for their wall times), and both experiments at the paper's budget
-for seed in 0 1 2 3 4; do bipedevo run --preset quick --seed "$seed" --out "$runs/quick-seed$seed" --quiet; done
-bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator" --quiet
-bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-compiled" --quiet
-bipedevo run --preset paper-oscillator --seed 1 --out "$runs/paper-oscillator-seed1-compiled" --quiet
-for seed in 0 2; do
-  bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/paper-oscillator-seed$seed-compiled" --quiet
+for seed in 0 1 2 3 4; do
+  bipedevo run --preset quick --seed "$seed" --out "$runs/quick-seed$seed" --quiet "${soft[@]}"
+done
+bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator" --quiet "${soft[@]}"
+bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-compiled" --quiet "${soft[@]}"
+for seed in 0 1 2 3 4; do
+  bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/paper-oscillator-seed$seed-compiled" \
+      --quiet "${soft[@]}"
 done
 # the same with the NumPy loop (the "before" of the compiled loop's wall time), and the first
 # oscillator at the current damping
@@ -84,3 +89,16 @@ for dir in "$runs"/quick-seed[0-4] "$runs"/quick-oscillator/seed-[0-4] "$runs"/p
   bipedevo gait "$dir"; bipedevo robustness "$dir"     # "The two gaits side by side", "Robustness"
 done
 python scripts/results_table.py "$runs"
+
+# the hard floor (the presets since the robustness issue): the quick presets' five seeds, the quick
+# preset under perturbation at the same budget, and the robustness suite on every preferred robot
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard" --quiet
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-robust" --quiet \
+    --set robustness.episodes=2 --set robustness.finest_timestep_divisor=2
+bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet
+for sweep in quick-hard quick-hard-robust quick-oscillator-hard; do
+  for seed in 0 1 2 3 4; do
+    bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
+  done
+done
+bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-hard" --quiet
