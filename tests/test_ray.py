@@ -45,6 +45,19 @@ def test_ray_run_is_identical_to_a_local_run(ray_local, tmp_path: Path) -> None:
     ).read_text()
 
 
+def test_ray_evaluates_under_perturbation_as_a_local_run_does(ray_local, tmp_path: Path) -> None:
+    # each chunk draws the run's scenarios from the config text it is sent: the same everywhere
+    cfg = tiny(
+        sim={"episode_seconds": 1.0},
+        evaluator={"kind": "ray", "chunk_size": 4},
+        robustness={"episodes": 2},
+    )
+    a = run(cfg, tmp_path / "ray")
+    b = run(_local(cfg), tmp_path / "local")
+    assert a == b
+    assert deterministic_dump(tmp_path / "ray") == deterministic_dump(tmp_path / "local")
+
+
 class _Killer(threading.Thread):
     """Kills Ray workers running a chunk once `after` generations are done: the first it finds,
     or (repeat) every one it finds until stopped."""
