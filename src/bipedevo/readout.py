@@ -61,6 +61,11 @@ def link_geometry(models: Sequence[mujoco.MjModel], foot_ids: Sequence[int]) -> 
     return np.array(ids, np.int64), reach
 
 
+def observation_width(actuated: int) -> int:
+    """How many columns observation_names() has for a body of that many actuated joints."""
+    return 2 * actuated + 7
+
+
 def actuated_joint_ids(model: mujoco.MjModel) -> list[int]:
     """The joints the actuators drive, in actuator order (the observation and torque order)."""
     return [int(model.actuator_trnid[a, 0]) for a in range(model.nu)]

@@ -23,6 +23,7 @@ from bipedevo import engine, objectives
 from bipedevo.config import Config
 from bipedevo.disturbance import Disturbance, perturbed_model
 from bipedevo.phenotype import Blueprint
+from bipedevo.readout import observation_width
 from bipedevo.results import RolloutResult
 from bipedevo.sim import compile_batch
 
@@ -92,7 +93,7 @@ def _episode(config: Config, bits: np.ndarray, threads: int, scenario: Scenario 
             perturbed_model(m, s.mass, s.upper_body_mass, s.friction, s.torque_limit, sim.timestep)
             for m in models
         ]
-        columns = 2 * models[0].nu + 7
+        columns = observation_width(models[0].nu)
         noise = np.random.default_rng(s.noise_seed).normal(0.0, s.noise, (sim.control_steps, columns))
         disturbance = Disturbance(noise, s.delay, s.push_time, s.push_impulse)
     return engine.rollout_models(

@@ -20,7 +20,7 @@ from bipedevo import gait
 from bipedevo.config import SimConfig
 from bipedevo.disturbance import NO_DISTURBANCE, Disturbance, delayed
 from bipedevo.morphology import Morphology, compile_model
-from bipedevo.readout import ROOT_BODY_ID, Readout, actuated_joint_ids
+from bipedevo.readout import ROOT_BODY_ID, Readout, actuated_joint_ids, observation_width
 from bipedevo.results import InitialState, RolloutResult, Trace, row_sum
 from bipedevo.status import Status
 
@@ -95,7 +95,7 @@ def rollout_models(
     push_step = disturbance.push_step(sim.control_dt)
     push = episode.b.bind("xfrc_applied") if push_step >= 0 else None
     push_force = disturbance.push_impulse / sim.control_dt
-    disturbance.check(sim.control_steps, 2 * len(episode.out.qadr) + 7)
+    disturbance.check(sim.control_steps, observation_width(len(episode.out.qadr)))
     held: list[np.ndarray] = []
     with np.errstate(all="ignore"):  # a diverging robot is caught by its status, not by warnings
         for k in range(sim.control_steps):

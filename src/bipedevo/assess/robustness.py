@@ -26,6 +26,7 @@ from bipedevo import engine
 from bipedevo.config import SimConfig
 from bipedevo.disturbance import Disturbance, perturbed_model
 from bipedevo.interop.robot import EvolvedRobot
+from bipedevo.readout import observation_width
 from bipedevo.results import RolloutResult
 from bipedevo.status import Status
 
@@ -115,7 +116,7 @@ def _episode(
     timestep = robot.sim.timestep / p.timestep_divisor
     sim = dataclasses.replace(robot.sim, timestep=timestep)
     model = _model(robot, p, timestep, step_at, direction)
-    columns = 2 * model.nu + 7
+    columns = observation_width(model.nu)
     return engine.rollout_models(
         [model],
         robot.initial,

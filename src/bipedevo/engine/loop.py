@@ -34,7 +34,7 @@ from bipedevo.config import SimConfig
 from bipedevo.disturbance import NO_DISTURBANCE, Disturbance
 from bipedevo.engine import kernels, native
 from bipedevo.morphology import SENSOR_LAYOUT
-from bipedevo.readout import _BAD_WARNINGS
+from bipedevo.readout import _BAD_WARNINGS, observation_width
 from bipedevo.results import InitialState, RolloutResult
 from bipedevo.sim import EpisodeStepper
 from bipedevo.status import Status
@@ -273,7 +273,7 @@ def rollout_models(
 ) -> RolloutResult:
     """sim.rollout_models() with the controller compiled: the same result, to the kernels' ulps."""
     stepper = EpisodeStepper(models, initial, sim, 1, trace, terminate)
-    disturbance.check(sim.control_steps, 2 * models[0].nu + 7)
+    disturbance.check(sim.control_steps, observation_width(models[0].nu))
     push_force = disturbance.push_impulse / sim.control_dt
     n, out = stepper.n, stepper.out
     placed = np.ascontiguousarray(stepper.b.state, float)  # (n, nstate) integration states
