@@ -20,8 +20,8 @@ def test_a_quick_preset_end_to_end(preset: str, tmp_path: Path) -> None:
     summary = run(config.load(preset=preset), tmp_path / "r")
     assert summary["front"] and summary["preferred"] is not None
     assert summary["evaluations"] == 100 * 100 + 100 * 40 - 2 * 99  # elites are not re-evaluated
-    # both bodies walk out of phase 1 on seed 0 (model A: 27 alternating steps, issue 4; model B
-    # with the presets' oscillator: 25 steps, 4.89 m, the model-B issue), and so do the preferred
+    # both bodies walk out of phase 1 on seed 0 (on the presets' hard floor, model A: 21 alternating
+    # steps, 2.67 m; model B with the presets' oscillator: 26 steps, 7.02 m), and so do the preferred
     best, preferred = summary["phase1_best"], summary["preferred"]
     assert best["n_steps"] >= 8 and best["status"] == "time_limit"
     assert preferred["n_steps"] >= 8 and preferred["status"] == "time_limit"
