@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from bipedevo.readout import observation_width
+
 
 @dataclass(frozen=True)
 class Disturbance:
@@ -44,6 +46,13 @@ class Disturbance:
 
 
 NO_DISTURBANCE = Disturbance()
+
+
+def noise_table(seed: int, sd: float, control_steps: int, actuated: int) -> np.ndarray:
+    """An episode's sensor noise: Gaussian, standard deviation sd, a row per control step and a
+    column per observation of a body with that many actuated joints, from a generator seeded by
+    seed (the same table for the same seed, whatever runs it)."""
+    return np.random.default_rng(seed).normal(0.0, sd, (control_steps, observation_width(actuated)))
 
 
 def perturbed_model(

@@ -17,13 +17,13 @@ import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 
 from bipedevo import engine, objectives
-from bipedevo.config import Config
-from bipedevo.disturbance import Disturbance, perturbed_model
-from bipedevo.phenotype import Blueprint
-from bipedevo.readout import observation_width
+from bipedevo.config import Config, SimConfig
+from bipedevo.disturbance import Disturbance, noise_table, perturbed_model
+from bipedevo.phenotype import Blueprint, Phenotypes
 from bipedevo.results import RolloutResult
 from bipedevo.sim import compile_batch
 
@@ -80,21 +80,22 @@ def scenarios(config: Config) -> list[Scenario]:
     return out
 
 
-def _episode(config: Config, bits: np.ndarray, threads: int, scenario: Scenario | None) -> RolloutResult:
-    bp = Blueprint(config)
-    ph = bp.decode(bits)
-    sim = config.sim
-    models = compile_batch(ph.morphologies, sim)
+def _episode(
+    bp: Blueprint,
+    ph: Phenotypes,
+    models: list[mujoco.MjModel],
+    sim: SimConfig,
+    threads: int,
+    s: Scenario | None,
+) -> RolloutResult:
     disturbance = Disturbance()
-    if scenario is not None:
-        sim = dataclasses.replace(sim, timestep=sim.timestep / scenario.timestep_divisor)
-        s = scenario
+    if s is not None:
+        sim = dataclasses.replace(sim, timestep=sim.timestep / s.timestep_divisor)
         models = [
             perturbed_model(m, s.mass, s.upper_body_mass, s.friction, s.torque_limit, sim.timestep)
             for m in models
         ]
-        columns = observation_width(models[0].nu)
-        noise = np.random.default_rng(s.noise_seed).normal(0.0, s.noise, (sim.control_steps, columns))
+        noise = noise_table(s.noise_seed, s.noise, sim.control_steps, models[0].nu)
         disturbance = Disturbance(noise, s.delay, s.push_time, s.push_impulse)
     return engine.rollout_models(
         models,
@@ -112,9 +113,13 @@ def _episode(config: Config, bits: np.ndarray, threads: int, scenario: Scenario 
 def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, dict[str, np.ndarray]]:
     """The nominal episode of every chromosome (what the run's records describe, what a replay
     shows) and the objectives combined over it and the perturbed ones."""
-    nominal = _episode(config, bits, threads, None)
+    bp = Blueprint(config)
+    ph = bp.decode(bits)  # once: every episode runs the same robots
+    models = compile_batch(ph.morphologies, config.sim)
+    nominal = _episode(bp, ph, models, config.sim, threads, None)
     runs = [objectives.evaluate(nominal)]
-    runs += [objectives.evaluate(_episode(config, bits, threads, s)) for s in scenarios(config)]
+    for s in scenarios(config):
+        runs.append(objectives.evaluate(_episode(bp, ph, models, config.sim, threads, s)))
     return nominal, combine(runs, config.robustness.combine)
 
 

@@ -18,6 +18,7 @@ import numpy as np
 from bipedevo.config import SimConfig
 from bipedevo.interop.robot import EvolvedRobot
 from bipedevo.objectives import cost_of_transport
+from bipedevo.readout import actuated_joint_ids
 from bipedevo.results import RolloutResult
 from bipedevo.status import Status
 
@@ -69,5 +70,5 @@ def characterize(
 def of_robot(robot: EvolvedRobot) -> dict[str, Any]:
     """The gait of an evolved robot (a run's individual or an export), from a traced replay."""
     model = robot.model()
-    columns = [int(model.jnt_qposadr[model.actuator_trnid[a, 0]]) for a in range(model.nu)]
+    columns = [int(model.jnt_qposadr[j]) for j in actuated_joint_ids(model)]
     return characterize(robot.rollout(trace=True), robot.sim, columns)

@@ -20,13 +20,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import mujoco
-import numpy as np
 
 from bipedevo import engine
 from bipedevo.config import SimConfig
-from bipedevo.disturbance import Disturbance, perturbed_model
+from bipedevo.disturbance import Disturbance, noise_table, perturbed_model
 from bipedevo.interop.robot import EvolvedRobot
-from bipedevo.readout import observation_width
 from bipedevo.results import RolloutResult
 from bipedevo.status import Status
 
@@ -101,11 +99,9 @@ def _model(
     return perturbed_model(model, p.mass, p.upper_body_mass, p.friction, p.torque_limit, timestep)
 
 
-def disturbance(p: Perturbation, sim: SimConfig, columns: int, seed: int) -> Disturbance:
+def disturbance(p: Perturbation, sim: SimConfig, actuated: int, seed: int) -> Disturbance:
     """What the loop adds for p: its push, its delay, and noise drawn from a generator seeded by seed."""
-    noise = None
-    if p.noise:
-        noise = np.random.default_rng(seed).normal(0.0, NOISE, (sim.control_steps, columns))
+    noise = noise_table(seed, NOISE, sim.control_steps, actuated) if p.noise else None
     push_time, impulse = p.push if p.push is not None else (None, 0.0)
     return Disturbance(noise=noise, delay=p.delay, push_time=push_time, push_impulse=impulse)
 
@@ -116,7 +112,6 @@ def _episode(
     timestep = robot.sim.timestep / p.timestep_divisor
     sim = dataclasses.replace(robot.sim, timestep=timestep)
     model = _model(robot, p, timestep, step_at, direction)
-    columns = observation_width(model.nu)
     return engine.rollout_models(
         [model],
         robot.initial,
@@ -127,7 +122,7 @@ def _episode(
         1,
         False,
         sim.terminate,
-        disturbance(p, sim, columns, seed),
+        disturbance(p, sim, model.nu, seed),
     )
 
 
