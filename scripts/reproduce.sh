@@ -102,3 +102,11 @@ for sweep in quick-hard quick-hard-robust quick-oscillator-hard; do
   done
 done
 bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-hard" --quiet
+# the oscillator at the paper's budget on the hard floor (docs/results.md, "The hard floor")
+for seed in 0 1 2 3 4; do
+  bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/paper-oscillator-seed$seed-hard" --quiet
+  bipedevo gait "$runs/paper-oscillator-seed$seed-hard"
+  bipedevo robustness "$runs/paper-oscillator-seed$seed-hard" --json \
+      > "$runs/paper-oscillator-seed$seed-hard.robustness.json"
+done
+python scripts/landing_depth.py; python scripts/landing_depth.py --model A  # docs/paper.md, "the floor"
