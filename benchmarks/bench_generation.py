@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from bipedevo.ray_evaluator import bench_evaluators
+from bipedevo.evolution.ray_evaluator import bench_evaluators
 
 
 def main() -> None:

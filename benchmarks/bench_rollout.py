@@ -2,7 +2,7 @@
 
     python benchmarks/bench_rollout.py [--nsim 200] [--seconds 1] [--repeats 5]
 
-Both figures of a ratio are measured in the same run, interleaved (bipedevo.bench),
+Both figures of a ratio are measured in the same run, interleaved (bipedevo.bench.rollout),
 because the machines are shared and noisy; compare ratios, not raw rates.
 """
 
@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from bipedevo.bench import bench
+from bipedevo.bench.rollout import bench
 from bipedevo.config import SimConfig
 
 

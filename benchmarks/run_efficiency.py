@@ -27,10 +27,11 @@ import numpy as np
 from mujoco import batch as mjbatch
 
 from bipedevo import config as config_mod
-from bipedevo import engine, genome
-from bipedevo.morphology import compile_model
-from bipedevo.phenotype import Blueprint
-from bipedevo.readout import Readout
+from bipedevo import engine
+from bipedevo.evolution import genome
+from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.simulation.morphology import compile_model
+from bipedevo.simulation.readout import Readout
 from bipedevo.store import RunStore
 
 

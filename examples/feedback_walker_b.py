@@ -29,11 +29,11 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from bipedevo.config import SimConfig
-from bipedevo.morphology import Morphology
-from bipedevo.results import InitialState, RolloutResult
-from bipedevo.sim import rollout
+from bipedevo.simulation.morphology import Morphology
+from bipedevo.simulation.numpy_loop import rollout
+from bipedevo.simulation.results import InitialState, RolloutResult
 
-# observation columns of model B (bipedevo.readout.observation_names)
+# observation columns of model B (bipedevo.simulation.readout.observation_names)
 L_KNEE, L_HIP, R_HIP, R_KNEE = 0, 1, 2, 3
 L_FORCE, R_FORCE, PITCH, PITCH_RATE = 4, 5, 6, 7
 RATES = slice(8, 12)

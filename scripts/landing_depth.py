@@ -19,7 +19,7 @@ import mujoco
 
 from bipedevo import config as config_mod
 from bipedevo.config import SimConfig
-from bipedevo.morphology import Morphology, compile_model
+from bipedevo.simulation.morphology import Morphology, compile_model
 
 HEIGHTS = (0.005, 0.02, 0.05, 0.2)  # impact at 0.31, 0.63, 0.99 and 1.98 m/s
 # (name, timestep, contact time constant, solimp or None for MuJoCo's default)

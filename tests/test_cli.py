@@ -8,8 +8,8 @@ import pytest
 
 from bipedevo import config
 from bipedevo.cli import _print_outcome, main
-from bipedevo.phenotype import Blueprint
-from bipedevo.ray_evaluator import EvaluationError
+from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evolution.ray_evaluator import EvaluationError
 
 
 def test_info_json_lists_every_field_and_the_total(capsys: pytest.CaptureFixture[str]) -> None:

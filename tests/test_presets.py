@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import pytest
 
-from bipedevo import config, genome
-from bipedevo.evaluators import simulate
-from bipedevo.phenotype import Blueprint
-from bipedevo.status import Status
+from bipedevo import config
+from bipedevo.evolution import genome
+from bipedevo.evolution.evaluators import simulate
+from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.simulation.status import Status
 
 # the best phase-1 robot of `bipedevo run --preset quick --seed 0` on the hard floor (docs/results.md)
 QUICK_SEED0_WALKER = "aa1328bd83a68d603468c2a5b37cc0b225748efc5798a7ef38"

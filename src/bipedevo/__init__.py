@@ -25,9 +25,9 @@ from bipedevo.api import (
     run,
 )
 from bipedevo.config import Config, ConfigError, load
-from bipedevo.morphology import Morphology
-from bipedevo.sim import InitialState, RolloutResult, rollout
-from bipedevo.status import Status
+from bipedevo.simulation.morphology import Morphology
+from bipedevo.simulation.numpy_loop import InitialState, RolloutResult, rollout
+from bipedevo.simulation.status import Status
 
 __version__ = "0.1.0"
 __all__ = [

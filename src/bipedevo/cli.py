@@ -13,7 +13,7 @@ from typing import Any
 
 from bipedevo import config as config_mod
 from bipedevo.config import PRESETS, Config, ConfigError
-from bipedevo.status import Status
+from bipedevo.simulation.status import Status
 
 
 class UsageError(Exception):
@@ -23,12 +23,12 @@ class UsageError(Exception):
 def _known_errors() -> tuple[type[BaseException], ...]:
     """Errors a user can cause (bad input, damaged or missing files, a full disk, a lost
     cluster): one line each, no traceback."""
-    from bipedevo.genome import GenomeError
+    from bipedevo.evolution.genome import GenomeError
+    from bipedevo.evolution.ray_evaluator import EvaluationError
     from bipedevo.interop.render import RenderError
     from bipedevo.interop.schema import ExportError
     from bipedevo.interop.viewer import ViewerError
-    from bipedevo.morphology import MorphologyError
-    from bipedevo.ray_evaluator import EvaluationError
+    from bipedevo.simulation.morphology import MorphologyError
     from bipedevo.store import StoreError
 
     return (
@@ -192,7 +192,7 @@ def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    from bipedevo.phenotype import Blueprint
+    from bipedevo.evolution.phenotype import Blueprint
 
     cfg = _config(args, default_preset="paper-nn")
     layout = Blueprint(cfg).layout.describe()
@@ -211,16 +211,16 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from bipedevo.bench import bench
+    from bipedevo.bench.rollout import bench
 
     if args.loop:
-        from bipedevo.bench_loop import bench_loop
+        from bipedevo.bench.loop import bench_loop
 
         result: dict[str, Any] = bench_loop(
             args.preset or "quick", args.nsim, args.walkers, args.seconds, args.threads, args.repeats
         )
     elif args.sweep:
-        from bipedevo.bench_sweep import bench_sweep
+        from bipedevo.bench.sweep import bench_sweep
 
         result = bench_sweep(
             seeds=args.seeds,
@@ -230,7 +230,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
             workers=args.threads,
         )
     elif args.evaluator == "ray":
-        from bipedevo.ray_evaluator import bench_evaluators
+        from bipedevo.evolution.ray_evaluator import bench_evaluators
 
         result = bench_evaluators(
             args.controller,
@@ -345,8 +345,8 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 
 def cmd_summary(args: argparse.Namespace) -> int:
-    from bipedevo.analysis import summarize_run
-    from bipedevo.summary_table import print_summary
+    from bipedevo.assess.run_summary import summarize_run
+    from bipedevo.assess.summary_table import print_summary
     from bipedevo.sweep import is_sweep, summarize_sweep
 
     sweep = is_sweep(args.dir)

@@ -295,7 +295,7 @@ class EvaluatorConfig:
 
 @dataclass(frozen=True)
 class RobustnessConfig:
-    """Evaluation under perturbation (scenarios.py, docs/robustness.md). Off by default: the
+    """Evaluation under perturbation (evolution/scenarios.py, docs/robustness.md). Off by default: the
     paper evaluates each chromosome on one nominal episode."""
 
     # perturbed episodes per chromosome, drawn once from the run's seed; the nominal episode

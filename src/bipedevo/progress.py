@@ -9,7 +9,7 @@ from rich.console import Console
 from rich.live import Live
 from rich.table import Table
 
-from bipedevo.evolution import GenerationReport
+from bipedevo.evolution.two_phase import GenerationReport
 
 
 def _fmt(value: Any, digits: int = 3) -> str:

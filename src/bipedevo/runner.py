@@ -6,16 +6,16 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo.config import Config
-from bipedevo.evaluators import Evaluator, LocalEvaluator
-from bipedevo.evolution import Evolution, EvolutionState, GenerationReport
+from bipedevo.evolution.evaluators import Evaluator, LocalEvaluator
+from bipedevo.evolution.two_phase import Evolution, EvolutionState, GenerationReport
 from bipedevo.progress import Progress
-from bipedevo.store import RunLock, RunStore, StoreError
+from bipedevo.store import RunLock, RunStore, StoreError, engine_versions
 
 
 def make_evaluator(config: Config, workers: int | None = None) -> Evaluator:
     """The evaluator config.evaluator names; Ray is imported only when asked for."""
     if config.evaluator.kind == "ray":
-        from bipedevo.ray_evaluator import RayEvaluator
+        from bipedevo.evolution.ray_evaluator import RayEvaluator
 
         return RayEvaluator(config, workers)
     return LocalEvaluator(config, workers)
@@ -42,7 +42,8 @@ def drive(
         evaluator.close()
     summary = store.read_summary() or {}
     if not finished_before:  # a finished run resumes as a no-op: its figures stay as they are
-        store.write_timing({**_timing(store, state.evaluations, resume), "episode_loop": loop_in_use(config)})
+        timing = _timing(store, state.evaluations, resume)
+        store.write_timing({**timing, "episode_loop": loop_in_use(config), "engine": engine_versions()})
     if summary.get("preferred") and "robustness" not in summary:
         summary["robustness"] = preferred_robustness(store, summary["preferred"])
         store.write_summary(summary)
@@ -73,7 +74,7 @@ def loop_in_use(config: Config) -> str:
     if config.sim.loop != "compiled":
         return "python"
     from bipedevo import engine
-    from bipedevo.phenotype import Blueprint
+    from bipedevo.evolution.phenotype import Blueprint
 
     problem = engine.compiled_loop_problem(Blueprint(config).controller)
     return "compiled" if problem is None else f"python ({problem})"

@@ -1,4 +1,4 @@
-"""A seed sweep: one run per seed in DIR/seed-<s>/, advanced in lockstep (lockstep.py).
+"""A seed sweep: one run per seed in DIR/seed-<s>/, advanced in lockstep (evolution/lockstep.py).
 
     DIR/sweep.json      the base config (TOML text), the seeds, and, at the end, the per-seed
                         table and the aggregate (summarize_sweep)
@@ -20,8 +20,8 @@ from typing import Any
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, ConfigError
-from bipedevo.evolution import GenerationReport
-from bipedevo.lockstep import Lockstep
+from bipedevo.evolution.lockstep import Lockstep
+from bipedevo.evolution.two_phase import GenerationReport
 from bipedevo.progress import Progress
 from bipedevo.runner import drive, make_evaluator
 from bipedevo.store import RunLock, RunStore, StoreError, atomic_write
@@ -185,7 +185,7 @@ def summarize_sweep(
     directory: str | Path, base: Config | None = None, seeds: list[int] | None = None
 ) -> dict[str, Any]:
     """Per seed: the preferred robot's figures and phase 1's walkers; and their aggregate."""
-    from bipedevo.analysis import summarize_run
+    from bipedevo.assess.run_summary import summarize_run
 
     directory = Path(directory)
     if base is None or seeds is None:

@@ -7,7 +7,7 @@ import pytest
 
 from bipedevo.config import NetworkConfig
 from bipedevo.controllers import MirroredNetwork, mirror_maps
-from bipedevo.morphology import Morphology
+from bipedevo.simulation.morphology import Morphology
 
 
 def _network(model: str, hidden: int = 10) -> tuple[MirroredNetwork, Morphology]:

@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 from bipedevo.config import OscillatorConfig
 from bipedevo.controllers import MatsuokaOscillator
 from bipedevo.controllers.oscillator import NEURONS
-from bipedevo.morphology import Morphology
+from bipedevo.simulation.morphology import Morphology
 
 TAU_U, TAU_V, BETA, W_PAIR, U0 = 0.05, 0.6, 2.5, 2.0, 1.0
 
@@ -131,7 +131,7 @@ def test_torques_stay_within_the_limit_and_rows_are_independent(rng) -> None:
 
 def test_genome_size_is_near_the_papers_three_hundred_bits() -> None:
     from bipedevo.config import BodyConfig, Config, ControllerConfig
-    from bipedevo.phenotype import Blueprint
+    from bipedevo.evolution.phenotype import Blueprint
 
     bp = Blueprint(Config(body=BodyConfig(model="B"), controller=ControllerConfig(kind="oscillator")))
     assert bp.layout.total_bits == 310

@@ -7,8 +7,8 @@ import numpy as np
 from bipedevo.config import OscillatorConfig
 from bipedevo.controllers import MatsuokaOscillator, servo
 from bipedevo.controllers.oscillator import _MIRROR, NEURONS
-from bipedevo.morphology import Morphology
-from bipedevo.readout import observation_names
+from bipedevo.simulation.morphology import Morphology
+from bipedevo.simulation.readout import observation_names
 
 N_OBS = len(observation_names(Morphology("B", 0.13).actuated_joints))
 # observation columns exchanged with the legs: joints and rates reversed, feet swapped

@@ -15,11 +15,12 @@ import numpy as np
 import pytest
 
 from bipedevo import config as config_mod
-from bipedevo import engine, objectives
+from bipedevo import engine
 from bipedevo.engine import kernels, verify
-from bipedevo.evaluators import simulate
+from bipedevo.evolution import objectives
+from bipedevo.evolution.evaluators import simulate
+from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
-from bipedevo.phenotype import Blueprint
 
 SERVO_ALL = {
     "drive": "servo",

@@ -42,11 +42,11 @@ def test_every_figure_is_written_and_not_blank(finished: Path) -> None:
 
 def test_the_animation_has_a_frame_every_40_ms(tmp_path: Path) -> None:
     from bipedevo.config import SimConfig
-    from bipedevo.morphology import Morphology
     from bipedevo.report import animation
     from bipedevo.report.data import Robot, stick_points
-    from bipedevo.results import InitialState
-    from bipedevo.sim import rollout
+    from bipedevo.simulation.morphology import Morphology
+    from bipedevo.simulation.numpy_loop import rollout
+    from bipedevo.simulation.results import InitialState
 
     cfg = tiny(sim={"episode_seconds": 2.0})
     morph = Morphology("A", 0.14)
@@ -91,8 +91,8 @@ def test_report_html_embeds_everything(finished: Path) -> None:
 
 
 def test_a_run_still_in_phase1_gets_a_report_without_the_phase2_figures(tmp_path: Path) -> None:
-    from bipedevo.evaluators import LocalEvaluator
-    from bipedevo.evolution import Evolution
+    from bipedevo.evolution.evaluators import LocalEvaluator
+    from bipedevo.evolution.two_phase import Evolution
     from bipedevo.store import RunStore
 
     cfg = tiny()

@@ -13,8 +13,8 @@ import pytest
 
 from bipedevo import config
 from bipedevo.cli import main
-from bipedevo.evaluators import LocalEvaluator
-from bipedevo.evolution import Evolution
+from bipedevo.evolution.evaluators import LocalEvaluator
+from bipedevo.evolution.two_phase import Evolution
 from bipedevo.runner import resume, run
 from bipedevo.store import RunStore, StoreError, deterministic_dump
 from tests.helpers import generations_written, tiny

@@ -19,8 +19,8 @@ import pytest
 from bipedevo import config
 from bipedevo.cli import main
 from bipedevo.interop.export import export
-from bipedevo.runner import run
-from bipedevo.store import RunStore, StoreError
+from bipedevo.runner import resume, run
+from bipedevo.store import RunStore, StoreError, engine_versions
 from tests.helpers import tiny
 
 COMMANDS = ("resume", "report", "export", "summary")
@@ -224,3 +224,48 @@ def test_a_hand_edited_controller_json_is_refused_naming_the_key(
     edit(doc)
     (folder / "controller.json").write_text(json.dumps(doc))
     _refused(capsys, ["replay", str(folder)], named)
+
+
+def _interrupted(tmp_path: Path) -> Path:
+    """A run stopped after two generations, as a kill leaves it."""
+    from bipedevo.evolution.evaluators import LocalEvaluator
+    from bipedevo.evolution.two_phase import Evolution
+
+    cfg, out = tiny(), tmp_path / "cut"
+    store = RunStore(out)
+    store.create(cfg)
+    evo = Evolution(cfg, LocalEvaluator(cfg), store)
+    evo.step(evo.start())
+    store.close()
+    return out
+
+
+def test_a_run_started_on_another_mujoco_is_refused_on_resume(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = _interrupted(tmp_path)
+    stored = RunStore(out).stored_engine()
+    assert stored is not None and stored["mujoco"] == engine_versions()["mujoco"]
+    db = sqlite3.connect(out / "run.sqlite")
+    with db:
+        db.execute(
+            "UPDATE meta SET value = ? WHERE key = 'engine'", [json.dumps({**stored, "mujoco": "3.9.9"})]
+        )
+    db.close()
+    before = _files(out)
+    _refused(
+        capsys, ["resume", str(out), "--quiet"], "MuJoCo 3.9.9", engine_versions()["mujoco"], "pip install"
+    )
+    assert _files(out) == before
+
+
+def test_a_run_made_before_the_engine_was_recorded_still_resumes(tmp_path: Path) -> None:
+    out = _interrupted(tmp_path)
+    db = sqlite3.connect(out / "run.sqlite")
+    with db:
+        db.execute("DELETE FROM meta WHERE key = 'engine'")
+    db.close()
+    assert RunStore(out).stored_engine() is None
+    summary = resume(out)
+    assert summary["preferred"] is not None
+    assert json.loads((out / "timing.json").read_text())["engine"] == engine_versions()

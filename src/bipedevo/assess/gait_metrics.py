@@ -16,11 +16,11 @@ from typing import Any
 import numpy as np
 
 from bipedevo.config import SimConfig
+from bipedevo.evolution.objectives import cost_of_transport
 from bipedevo.interop.robot import EvolvedRobot
-from bipedevo.objectives import cost_of_transport
-from bipedevo.readout import actuated_joint_ids
-from bipedevo.results import RolloutResult
-from bipedevo.status import Status
+from bipedevo.simulation.readout import actuated_joint_ids
+from bipedevo.simulation.results import RolloutResult
+from bipedevo.simulation.status import Status
 
 
 def characterize(

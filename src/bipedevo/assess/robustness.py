@@ -23,10 +23,10 @@ import mujoco
 
 from bipedevo import engine
 from bipedevo.config import SimConfig
-from bipedevo.disturbance import Disturbance, noise_table, perturbed_model
 from bipedevo.interop.robot import EvolvedRobot
-from bipedevo.results import RolloutResult
-from bipedevo.status import Status
+from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model
+from bipedevo.simulation.results import RolloutResult
+from bipedevo.simulation.status import Status
 
 NOISE = 0.01  # standard deviation of the noise on every controller input (rad, rad/s, body weights, m, m/s)
 STEP_HEIGHT, STEP_AHEAD = 0.005, 0.3  # the floor step: 5 mm high, 0.3 m ahead in the walking direction

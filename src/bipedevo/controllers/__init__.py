@@ -8,7 +8,7 @@ from bipedevo.config import ControllerConfig
 from bipedevo.controllers.base import Controller, mirror_maps
 from bipedevo.controllers.network import MirroredNetwork, NetworkParams
 from bipedevo.controllers.oscillator import MatsuokaOscillator, OscillatorParams
-from bipedevo.morphology import Morphology
+from bipedevo.simulation.morphology import Morphology
 
 __all__ = [
     "Controller",

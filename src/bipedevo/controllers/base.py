@@ -13,8 +13,8 @@ from typing import Any, Protocol, TypeVar
 
 import numpy as np
 
-from bipedevo.genome import GenomeField
-from bipedevo.morphology import Morphology
+from bipedevo.evolution.genome import GenomeField
+from bipedevo.simulation.morphology import Morphology
 
 P = TypeVar("P")
 

@@ -27,8 +27,8 @@ import numpy as np
 
 from bipedevo.config import NetworkConfig
 from bipedevo.controllers.base import matvec, mirror_maps
-from bipedevo.genome import GenomeField
-from bipedevo.morphology import Morphology
+from bipedevo.evolution.genome import GenomeField
+from bipedevo.simulation.morphology import Morphology
 
 ANGLE_SCALE = 2.0 / math.pi
 

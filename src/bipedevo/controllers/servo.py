@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-# observation columns (bipedevo.readout.observation_names) of model B
+# observation columns (bipedevo.simulation.readout.observation_names) of model B
 PITCH, PITCH_RATE = 6, 7
 RATES = slice(8, 12)
 LEFT_FORCE, RIGHT_FORCE = 4, 5

@@ -2,7 +2,7 @@
 read-outs run in compiled code beside MuJoCo, a whole episode per call (docs/engine.md).
 
 rollout() is the one entry point: it runs the compiled loop where the controller has
-a kernel and the loop verified itself, and the NumPy loop (sim.py, the reference)
+a kernel and the loop verified itself, and the NumPy loop (simulation/numpy_loop.py, the reference)
 otherwise.
 """
 

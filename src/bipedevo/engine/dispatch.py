@@ -1,6 +1,6 @@
 """Which loop runs an episode: the compiled one where it can, the NumPy one otherwise.
 
-The NumPy loop (sim.py) is the reference and always available. The compiled
+The NumPy loop (simulation/numpy_loop.py) is the reference and always available. The compiled
 loop runs when the config asks for it (`sim.loop = "compiled"`), the
 controller has a kernel, and the loop passed its self-check in this process
 (verify.py); otherwise a one-line warning says why and the NumPy loop runs,
@@ -16,11 +16,11 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from bipedevo import sim as numpy_loop
 from bipedevo.config import SimConfig
-from bipedevo.disturbance import NO_DISTURBANCE, Disturbance
-from bipedevo.morphology import Morphology
-from bipedevo.results import InitialState, RolloutResult
+from bipedevo.simulation import numpy_loop
+from bipedevo.simulation.disturbance import NO_DISTURBANCE, Disturbance
+from bipedevo.simulation.morphology import Morphology
+from bipedevo.simulation.results import InitialState, RolloutResult
 
 _warned: set[str] = set()
 

@@ -31,13 +31,13 @@ import numba
 import numpy as np
 
 from bipedevo.config import SimConfig
-from bipedevo.disturbance import NO_DISTURBANCE, Disturbance
 from bipedevo.engine import kernels, native
-from bipedevo.morphology import SENSOR_LAYOUT
-from bipedevo.readout import _BAD_WARNINGS, observation_width
-from bipedevo.results import InitialState, RolloutResult
-from bipedevo.sim import EpisodeStepper
-from bipedevo.status import Status
+from bipedevo.simulation.disturbance import NO_DISTURBANCE, Disturbance
+from bipedevo.simulation.morphology import SENSOR_LAYOUT
+from bipedevo.simulation.numpy_loop import EpisodeStepper
+from bipedevo.simulation.readout import _BAD_WARNINGS, observation_width
+from bipedevo.simulation.results import InitialState, RolloutResult
+from bipedevo.simulation.status import Status
 
 # why a robot stopped, as the loop reports it (Python turns codes into sentences)
 RUNNING, NOT_FINITE_TORQUE, NON_FINITE_STATE, SPEED, FELL, AIRBORNE = range(6)

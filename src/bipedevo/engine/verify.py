@@ -15,8 +15,8 @@ import numpy as np
 
 from bipedevo.config import Config, ControllerConfig, SimConfig
 from bipedevo.controllers.network import MirroredNetwork
-from bipedevo.morphology import Morphology, compile_model
-from bipedevo.results import InitialState
+from bipedevo.simulation.morphology import Morphology, compile_model
+from bipedevo.simulation.results import InitialState
 
 
 @functools.cache
@@ -29,8 +29,8 @@ def problem() -> str | None:
 
 
 def _compare() -> str | None:
-    from bipedevo import sim as numpy_loop
     from bipedevo.engine import kernels, loop
+    from bipedevo.simulation import numpy_loop
 
     sim = SimConfig(episode_seconds=0.3)
     morph = Morphology.from_config(Config().body, 0.14)

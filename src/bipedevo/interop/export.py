@@ -16,13 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo import genome, objectives
 from bipedevo.config import SimConfig
+from bipedevo.evolution import genome, objectives
+from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import EvolvedRobot, controller_document, find_individual, from_export, robot_xml
-from bipedevo.morphology import Morphology, to_mjcf
-from bipedevo.phenotype import Blueprint
-from bipedevo.results import RolloutResult
-from bipedevo.status import Status
+from bipedevo.simulation.morphology import Morphology, to_mjcf
+from bipedevo.simulation.results import RolloutResult
+from bipedevo.simulation.status import Status
 from bipedevo.store import RunStore, StoreError
 
 

@@ -33,9 +33,9 @@ import numpy as np
 from gymnasium import spaces
 
 from bipedevo.interop.robot import EvolvedRobot, load_robot
-from bipedevo.results import InitialState
-from bipedevo.sim import EpisodeStepper
-from bipedevo.status import Status
+from bipedevo.simulation.numpy_loop import EpisodeStepper
+from bipedevo.simulation.results import InitialState
+from bipedevo.simulation.status import Status
 
 ENV_ID = "bipedevo/Biped-v0"
 

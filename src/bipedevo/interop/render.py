@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 
 from bipedevo.interop.robot import EvolvedRobot
-from bipedevo.results import Trace
+from bipedevo.simulation.results import Trace
 
 
 class RenderError(RuntimeError):

@@ -18,15 +18,16 @@ import mujoco
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo import engine, genome
+from bipedevo import engine
 from bipedevo.config import Config, SimConfig
 from bipedevo.controllers import Controller, make_controller
+from bipedevo.evolution import genome
+from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.schema import SCHEMA, ExportError, check_document
-from bipedevo.morphology import Morphology, to_mjcf
-from bipedevo.phenotype import Blueprint
-from bipedevo.readout import observation_names
-from bipedevo.results import InitialState, RolloutResult
-from bipedevo.sim import EpisodeStepper
+from bipedevo.simulation.morphology import Morphology, to_mjcf
+from bipedevo.simulation.numpy_loop import EpisodeStepper
+from bipedevo.simulation.readout import observation_names
+from bipedevo.simulation.results import InitialState, RolloutResult
 from bipedevo.store import RunStore, StoreError
 
 CONTROLLER_FILE, ROBOT_FILE = "controller.json", "robot.xml"

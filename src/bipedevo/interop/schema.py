@@ -54,7 +54,7 @@ def _compare(path: str, expected: Any, actual: Any) -> None:
 
 def check_document(doc: Any) -> Config:
     """The document's config, once the whole document has been checked against it."""
-    from bipedevo.phenotype import Blueprint  # the exporter's own decoder gives the reference
+    from bipedevo.evolution.phenotype import Blueprint  # the exporter's own decoder gives the reference
 
     if not isinstance(doc, dict):
         raise ExportError("controller.json must hold a JSON object")

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo import config as config_mod
-from bipedevo.phenotype import Blueprint
+from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.report.data import RunData
 
 STYLE = """

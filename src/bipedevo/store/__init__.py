@@ -13,6 +13,7 @@ from bipedevo.store.directory import (
     RunStore,
     atomic_write,
     deterministic_dump,
+    engine_versions,
     run_id,
 )
 from bipedevo.store.errors import StoreError
@@ -28,5 +29,6 @@ __all__ = [
     "StoreError",
     "atomic_write",
     "deterministic_dump",
+    "engine_versions",
     "run_id",
 ]

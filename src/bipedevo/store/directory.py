@@ -14,6 +14,7 @@ the two leaves rows newer than the checkpoint; resume deletes exactly those.
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
 import io
 import json
 import os
@@ -119,6 +120,12 @@ def run_id(config: Config) -> str:
     return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
 
 
+def engine_versions() -> dict[str, str]:
+    """The versions of what computes a run's numbers: MuJoCo (the physics), NumPy (the random
+    streams, the NumPy loop) and Numba (the compiled loop). Recorded when a run starts."""
+    return {name: importlib.metadata.version(name) for name in ("mujoco", "numpy", "numba")}
+
+
 def atomic_write(path: Path, data: bytes) -> None:
     """Write a whole file or nothing: a full disk or a read-only directory leaves the old file."""
     tmp = path.with_name(f".{path.name}.tmp")
@@ -189,7 +196,12 @@ class RunStore:
             with db:
                 db.executemany(
                     "INSERT OR REPLACE INTO meta VALUES (?, ?)",
-                    [("run", run_id(config)), ("config", config_mod.dumps(config)), ("schema", "1")],
+                    [
+                        ("run", run_id(config)),
+                        ("config", config_mod.dumps(config)),
+                        ("schema", "1"),
+                        ("engine", json.dumps(engine_versions(), sort_keys=True)),
+                    ],
                 )
         except sqlite3.Error as exc:
             raise self.database_error(exc) from exc
@@ -386,6 +398,17 @@ class RunStore:
     def stored_run_id(self) -> str | None:
         rows = self.query("SELECT value FROM meta WHERE key = 'run'")
         return str(rows[0]["value"]) if rows else None
+
+    def stored_engine(self) -> dict[str, str] | None:
+        """The engine versions the run started on; None for a run made before they were recorded."""
+        rows = self.query("SELECT value FROM meta WHERE key = 'engine'")
+        if not rows:
+            return None
+        try:
+            versions = json.loads(str(rows[0]["value"]))
+        except json.JSONDecodeError as exc:
+            raise StoreError(f"{self.dir / self.DB}: the run's engine record is damaged ({exc})") from exc
+        return {str(k): str(v) for k, v in versions.items()}
 
     def query(self, sql: str, params: Iterable[Any] = ()) -> list[sqlite3.Row]:
         db = self.db()

@@ -12,7 +12,7 @@ from typing import Any
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, ConfigError
-from bipedevo.store.directory import RunStore, chain_digest, generation_digest, run_id
+from bipedevo.store.directory import RunStore, chain_digest, engine_versions, generation_digest, run_id
 from bipedevo.store.errors import StoreError
 
 
@@ -77,6 +77,24 @@ def check_identity(store: RunStore, config: Config, checkpoint_meta: dict[str, A
     if in_checkpoint is not None and in_checkpoint != expected:
         raise StoreError(
             f"{store.dir / store.CHECKPOINT} belongs to run {in_checkpoint}, not to this run ({expected})"
+        )
+
+
+def check_engine(store: RunStore) -> None:
+    """The run continues on the MuJoCo it started on. Releases differ in the last bits (4.0.1 and
+    4.1.0 replay the shipped walker 0.13 mm apart), and selection turns an ulp into another
+    population within generations: a run continued on another release would be two experiments in
+    one history. A run made before the versions were recorded passes."""
+    stored = store.stored_engine()
+    if stored is None:
+        return
+    have = engine_versions()["mujoco"]
+    if stored.get("mujoco") != have:
+        raise StoreError(
+            f"{store.dir} was started on MuJoCo {stored.get('mujoco')} and this installation has MuJoCo "
+            f"{have}, whose physics differ in the last bits: resuming would continue it as another "
+            f"experiment. Resume it with the run's engine (pip install mujoco=={stored.get('mujoco')}), "
+            f"or start a new run; nothing was changed"
         )
 
 

@@ -1,0 +1,128 @@
+"""From chromosomes to robots: the whole layout of a config, and decoding into what a rollout needs.
+
+The chromosome holds, in order (paper Sec. II-C): the body (the shank's length;
+the thigh is the rest of the fixed leg), the initial state (root pitch, joint
+angles, forward speed, pitch rate, joint rates), then the controller's
+parameters (and, for the oscillator, its neurons' initial states).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from bipedevo.config import Config, ConfigError
+from bipedevo.controllers import Controller, make_controller
+from bipedevo.evolution.genome import GenomeField, GenomeLayout
+from bipedevo.simulation.morphology import Morphology
+from bipedevo.simulation.results import InitialState
+
+
+@dataclass
+class Phenotypes:
+    """A batch of decoded robots: everything a rollout and a record need."""
+
+    morphologies: list[Morphology]
+    initial: InitialState
+    params: Any
+    controller_state: np.ndarray
+    genes: dict[str, np.ndarray]
+
+
+def _initial_angle_range(joint: str) -> tuple[float, float]:
+    # half of each joint's range: a start near the middle of a joint's travel
+    if "knee" in joint:
+        return 0.0, math.pi / 4
+    return -math.pi / 4, math.pi / 4
+
+
+class Blueprint:
+    """The genome layout of a config and the decoder from bits to phenotypes."""
+
+    def __init__(self, config: Config):
+        self.config = config
+        body, g = config.body, config.genome
+        self.prototype = Morphology.from_config(body, body.leg_length * 0.5)
+        try:
+            self.controller: Controller[Any] = make_controller(config.controller, self.prototype)
+        except ValueError as exc:
+            raise ConfigError(
+                f"controller.kind = {config.controller.kind!r} with body.model = {body.model!r}: {exc}"
+            ) from exc
+        joints = self.prototype.actuated_joints
+        leg = body.leg_length
+        fields = [
+            GenomeField(
+                "shank_length",
+                g.shank_bits,
+                body.shank_min * leg,
+                body.shank_max * leg,
+                (),
+                "lower-limb length, m (thigh = leg - shank)",
+            ),
+            GenomeField(
+                "init_root_pitch",
+                g.state_bits,
+                -g.pitch_range,
+                g.pitch_range,
+                (),
+                "pitch of the root link at t = 0, rad",
+            ),
+            *(
+                GenomeField(
+                    f"init_angle_{j}",
+                    g.state_bits,
+                    *_initial_angle_range(j),
+                    (),
+                    f"{j} angle at t = 0, rad",
+                )
+                for j in joints
+            ),
+            GenomeField(
+                "init_forward_speed",
+                g.state_bits,
+                *g.forward_speed_range,
+                (),
+                "forward speed of the root at t = 0, m/s",
+            ),
+            GenomeField(
+                "init_pitch_rate",
+                g.state_bits,
+                -g.pitch_rate_range,
+                g.pitch_rate_range,
+                (),
+                "pitch rate of the root at t = 0, rad/s",
+            ),
+            *(
+                GenomeField(
+                    f"init_rate_{j}",
+                    g.state_bits,
+                    -g.joint_rate_range,
+                    g.joint_rate_range,
+                    (),
+                    f"{j} rate at t = 0, rad/s",
+                )
+                for j in joints
+            ),
+            *self.controller.genome_fields(),
+        ]
+        self.layout = GenomeLayout(fields, g.encoding)
+        self.joints = joints
+
+    def decode(self, bits: np.ndarray) -> Phenotypes:
+        genes = self.layout.decode(bits)
+        body = self.config.body
+        morphs = [Morphology.from_config(body, s) for s in genes["shank_length"]]
+        initial = InitialState(
+            root_pitch=genes["init_root_pitch"],
+            joint_angles=np.stack([genes[f"init_angle_{j}"] for j in self.joints], axis=1),
+            forward_speed=genes["init_forward_speed"],
+            pitch_rate=genes["init_pitch_rate"],
+            joint_rates=np.stack([genes[f"init_rate_{j}"] for j in self.joints], axis=1),
+        )
+        limits = np.array([m.torque_limit for m in morphs])
+        params = self.controller.params(genes, limits)
+        return Phenotypes(morphs, initial, params, self.controller.init_state(params, genes), genes)

@@ -1,0 +1,130 @@
+"""Evaluation under perturbation (`[robustness]`, docs/robustness.md): each chromosome runs its
+nominal episode and `robustness.episodes` perturbed ones, and its objectives are the mean or
+the worst over them.
+
+The perturbed episodes (scenarios) are drawn once from the run's seed, on a stream of their
+own, and are the same for every chromosome of the run: a robot's objectives then depend on
+nothing but its genes, so that elites keep their values across generations, a resumed run
+goes on exactly, and a result is bit-identical at any worker count and on Ray. Each scenario
+draws every quantity of the robustness suite: link and upper-body masses, floor friction,
+torque limit, timestep, a push, sensor noise, a delay (not the floor step: it needs a model
+rebuilt for every robot).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from bipedevo import engine
+from bipedevo.config import Config, SimConfig
+from bipedevo.evolution import objectives
+from bipedevo.evolution.phenotype import Blueprint, Phenotypes
+from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model
+from bipedevo.simulation.numpy_loop import compile_batch
+from bipedevo.simulation.results import RolloutResult
+
+# the scenarios' own stream of the run's seed: drawing them takes nothing from the GA's generator
+SCENARIO_STREAM = 0x5CE7A210
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One perturbed episode, as scenarios() draws it."""
+
+    mass: float
+    upper_body_mass: float
+    friction: float
+    torque_limit: float
+    timestep_divisor: int
+    push_time: float
+    push_impulse: float
+    noise: float
+    delay: int
+    noise_seed: int
+
+    def describe(self) -> str:
+        return (
+            f"masses x{self.mass:.3f} (upper body x{self.upper_body_mass:.3f}), friction "
+            f"x{self.friction:.3f}, torque limit x{self.torque_limit:.3f}, timestep / "
+            f"{self.timestep_divisor}, push {self.push_impulse:+.4f} N·s at {self.push_time:.2f} s, "
+            f"noise {self.noise:.4f}, delay {self.delay}"
+        )
+
+
+def scenarios(config: Config) -> list[Scenario]:
+    """The run's perturbed episodes: the same list for a config wherever it is evaluated."""
+    rb = config.robustness
+    rng = np.random.default_rng([config.seed, SCENARIO_STREAM])
+    divisors = [2**k for k in range(rb.finest_timestep_divisor.bit_length())]
+    out = []
+    for _ in range(rb.episodes):
+        upper = rng.uniform(1 - rb.upper_body_mass, 1 + rb.upper_body_mass)
+        out.append(
+            Scenario(
+                mass=float(rng.uniform(1 - rb.mass, 1 + rb.mass)),
+                upper_body_mass=float(upper) if config.body.model == "B" else 1.0,
+                friction=float(rng.uniform(1 - rb.friction, 1 + rb.friction)),
+                torque_limit=float(rng.uniform(1 - rb.torque_limit, 1.0)),
+                timestep_divisor=int(divisors[rng.integers(len(divisors))]),
+                push_time=float(rng.uniform(*rb.push_window)),
+                push_impulse=float(rng.uniform(-rb.push, rb.push)),
+                noise=float(rng.uniform(0.0, rb.noise)),
+                delay=int(rng.integers(rb.delay + 1)),
+                noise_seed=int(rng.integers(2**63)),
+            )
+        )
+    return out
+
+
+def _episode(
+    bp: Blueprint,
+    ph: Phenotypes,
+    models: list[mujoco.MjModel],
+    sim: SimConfig,
+    threads: int,
+    s: Scenario | None,
+) -> RolloutResult:
+    disturbance = Disturbance()
+    if s is not None:
+        sim = dataclasses.replace(sim, timestep=sim.timestep / s.timestep_divisor)
+        models = [
+            perturbed_model(m, s.mass, s.upper_body_mass, s.friction, s.torque_limit, sim.timestep)
+            for m in models
+        ]
+        noise = noise_table(s.noise_seed, s.noise, sim.control_steps, models[0].nu)
+        disturbance = Disturbance(noise, s.delay, s.push_time, s.push_impulse)
+    return engine.rollout_models(
+        models,
+        ph.initial,
+        bp.controller,
+        ph.params,
+        ph.controller_state,
+        sim,
+        threads=threads,
+        terminate=sim.terminate,
+        disturbance=disturbance,
+    )
+
+
+def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, dict[str, np.ndarray]]:
+    """The nominal episode of every chromosome (what the run's records describe, what a replay
+    shows) and the objectives combined over it and the perturbed ones."""
+    bp = Blueprint(config)
+    ph = bp.decode(bits)  # once: every episode runs the same robots
+    models = compile_batch(ph.morphologies, config.sim)
+    nominal = _episode(bp, ph, models, config.sim, threads, None)
+    runs = [objectives.evaluate(nominal)]
+    for s in scenarios(config):
+        runs.append(objectives.evaluate(_episode(bp, ph, models, config.sim, threads, s)))
+    return nominal, combine(runs, config.robustness.combine)
+
+
+def combine(runs: Sequence[dict[str, np.ndarray]], how: str) -> dict[str, np.ndarray]:
+    """Each objective's mean over the episodes, or its worst (all are maximised)."""
+    reduce = np.mean if how == "mean" else np.min
+    return {name: reduce(np.stack([r[name] for r in runs]), axis=0) for name in objectives.NAMES}

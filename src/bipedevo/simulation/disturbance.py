@@ -1,0 +1,89 @@
+"""What a perturbed episode changes: the robot's model (masses, friction, motors, timestep) and
+what its loop adds while it runs (sensor noise, a delay, a push).
+
+Both the robustness suite (assess/robustness.py) and the evaluation under perturbation
+(evolution/scenarios.py) describe an episode this way, and both episode loops (numpy_loop.py and the
+compiled one) apply a Disturbance alike, so that a perturbed episode runs on either.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from bipedevo.simulation.readout import observation_width
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """What the loop adds to an episode, the same for every robot of a batch; the defaults add
+    nothing."""
+
+    noise: np.ndarray | None = None  # (control steps, observation columns), added to each observation
+    delay: int = 0  # control periods between the sensors and the motors (the motors idle meanwhile)
+    push_time: float | None = None  # s: when the push starts
+    push_impulse: float = 0.0  # N·s forward on the root body, spread over one control period
+
+    def push_step(self, control_dt: float) -> int:
+        """The control step that carries the push; -1 for none."""
+        return -1 if self.push_time is None else round(self.push_time / control_dt)
+
+    def check(self, control_steps: int, observation_columns: int) -> None:
+        if self.delay < 0:
+            raise ValueError(f"a delay of {self.delay} control periods: it must be 0 or more")
+        if self.noise is not None and (
+            self.noise.ndim != 2
+            or self.noise.shape[0] < control_steps
+            or self.noise.shape[1] != observation_columns
+        ):
+            raise ValueError(
+                f"sensor noise of shape {self.noise.shape}: it needs ({control_steps}, "
+                f"{observation_columns}), a row per control step and a column per observation"
+            )
+
+
+NO_DISTURBANCE = Disturbance()
+
+
+def noise_table(seed: int, sd: float, control_steps: int, actuated: int) -> np.ndarray:
+    """An episode's sensor noise: Gaussian, standard deviation sd, a row per control step and a
+    column per observation of a body with that many actuated joints, from a generator seeded by
+    seed (the same table for the same seed, whatever runs it)."""
+    return np.random.default_rng(seed).normal(0.0, sd, (control_steps, observation_width(actuated)))
+
+
+def perturbed_model(
+    model: mujoco.MjModel,
+    mass: float = 1.0,
+    upper_body_mass: float = 1.0,
+    friction: float = 1.0,
+    torque_limit: float = 1.0,
+    timestep: float | None = None,
+) -> mujoco.MjModel:
+    """A copy of model with every link's mass and inertia scaled by mass (the upper body's by
+    upper_body_mass on top), every sliding friction by friction, the motors' limit by
+    torque_limit, and the given timestep; model itself is left alone (it may be cached)."""
+    out = copy.copy(model)
+    if timestep is not None:
+        out.opt.timestep = timestep
+    out.body_mass[1:] *= mass
+    out.body_inertia[1:] *= mass
+    if upper_body_mass != 1.0:
+        body = out.body("upper_body").id
+        out.body_mass[body] *= upper_body_mass
+        out.body_inertia[body] *= upper_body_mass
+    out.geom_friction[:, 0] *= friction
+    out.actuator_ctrlrange *= torque_limit
+    return out
+
+
+def delayed(torque: np.ndarray, held: list[np.ndarray], delay: int) -> np.ndarray:
+    """The torque the motors apply this control step when the controller's reaches them `delay`
+    steps late (zero torque until the first one arrives); held is the queue in between."""
+    if delay == 0:
+        return torque
+    held.append(torque)
+    return held.pop(0) if len(held) > delay else np.zeros_like(torque)

@@ -1,0 +1,101 @@
+"""Evaluation under perturbation (`[robustness]`): scenarios drawn from the run's seed, the
+objectives combined over them, the same wherever and however they are evaluated."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from bipedevo import config as config_mod
+from bipedevo.config import ConfigError
+from bipedevo.evolution import objectives, scenarios
+from bipedevo.evolution.evaluators import LocalEvaluator, simulate
+from bipedevo.evolution.lockstep import Lockstep
+from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.store.directory import run_id
+
+SHORT = {"sim": {"episode_seconds": 1.0}}
+
+
+def _config(seed: int = 0, preset: str = "quick", **robustness) -> config_mod.Config:
+    return config_mod.load(preset=preset, overrides={**SHORT, "seed": seed, "robustness": robustness})
+
+
+def test_scenarios_come_from_the_seed_and_stay_in_their_ranges() -> None:
+    a, again, other = (scenarios.scenarios(_config(s, episodes=20)) for s in (3, 3, 4))
+    assert a == again and a != other
+    rb = _config(episodes=1).robustness
+    for s in a:
+        assert 1 - rb.mass <= s.mass <= 1 + rb.mass
+        assert s.upper_body_mass == 1.0  # model A has none
+        assert 1 - rb.friction <= s.friction <= 1 + rb.friction
+        assert 1 - rb.torque_limit <= s.torque_limit <= 1.0
+        assert s.timestep_divisor in (1, 2, 4)
+        assert rb.push_window[0] <= s.push_time <= rb.push_window[1] and abs(s.push_impulse) <= rb.push
+        assert 0 <= s.noise <= rb.noise and s.delay in (0, 1)
+    assert {s.timestep_divisor for s in a} == {1, 2, 4}
+    b = scenarios.scenarios(_config(3, "quick-oscillator", episodes=20))
+    assert any(s.upper_body_mass != 1.0 for s in b)
+
+
+def test_the_objectives_are_the_mean_or_the_worst_over_the_episodes() -> None:
+    cfg = _config(episodes=3)
+    bits = Blueprint(cfg).layout.random(30, np.random.default_rng(2))
+    nominal_result, mean = scenarios.simulate(cfg, bits, 2)
+    worst_cfg = dataclasses.replace(cfg, robustness=dataclasses.replace(cfg.robustness, combine="worst"))
+    _, worst = scenarios.simulate(worst_cfg, bits, 2)
+    nominal = objectives.evaluate(simulate(cfg, bits, 2))
+    for name in objectives.NAMES:
+        assert np.array_equal(objectives.evaluate(nominal_result)[name], nominal[name])
+        assert np.all(worst[name] <= nominal[name]) and np.all(worst[name] <= mean[name] + 1e-12)
+    # the perturbations matter: the mean differs from the nominal for most robots
+    assert np.mean(mean["distance"] != nominal["distance"]) > 0.5
+
+
+def test_robust_evaluation_is_bit_identical_at_any_thread_count_and_alone() -> None:
+    cfg = _config(episodes=2)
+    bits = Blueprint(cfg).layout.random(24, np.random.default_rng(7))
+    one = LocalEvaluator(cfg, 1).evaluate(bits)
+    two = LocalEvaluator(cfg, 2).evaluate(bits)
+    alone = LocalEvaluator(cfg, 1).evaluate(bits[5:6])
+    for name in objectives.NAMES:
+        assert np.array_equal(one.objectives[name], two.objectives[name])
+        assert alone.objectives[name][0] == one.objectives[name][5]
+
+
+def test_a_sweep_evaluates_each_seed_under_its_own_scenarios() -> None:
+    configs = [_config(s, episodes=2) for s in (0, 1)]
+    bits = [Blueprint(c).layout.random(10, np.random.default_rng(s)) for s, c in enumerate(configs)]
+    table = Lockstep(LocalEvaluator(configs[0], 2), configs)
+    answers: dict[int, object] = {}
+    import threading
+
+    def ask(i: int) -> None:
+        answers[i] = table.seat(i).evaluate(bits[i])
+
+    threads = [threading.Thread(target=ask, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for i, cfg in enumerate(configs):
+        want = LocalEvaluator(cfg, 2).evaluate(bits[i])
+        assert np.array_equal(answers[i].objectives["distance"], want.objectives["distance"])  # type: ignore[attr-defined]
+
+
+def test_the_section_off_leaves_the_run_id_and_on_changes_it() -> None:
+    plain = config_mod.load(preset="quick")
+    off = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 0, "push": 0.2}})
+    on = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    assert run_id(plain) == run_id(off) != run_id(on)
+
+
+def test_bad_robustness_settings_are_refused() -> None:
+    with pytest.raises(ConfigError, match="power of two"):
+        _config(episodes=1, finest_timestep_divisor=3)
+    with pytest.raises(ConfigError, match=r"robustness\.combine"):
+        _config(episodes=1, combine="median")
+    with pytest.raises(ConfigError, match=r"unknown config key 'robustness\.episode'"):
+        _config(episode=1)

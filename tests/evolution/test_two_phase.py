@@ -1,0 +1,114 @@
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bipedevo.evolution import operators
+from bipedevo.evolution.evaluators import LocalEvaluator
+from bipedevo.evolution.two_phase import Evolution
+from bipedevo.runner import run
+from bipedevo.store import RunStore, deterministic_dump
+from tests.helpers import tiny
+
+
+def test_same_seed_same_run_with_one_or_two_workers(tmp_path: Path) -> None:
+    cfg = tiny()
+    a = run(cfg, tmp_path / "a", workers=1)
+    b = run(cfg, tmp_path / "b", workers=2)
+    assert a == b
+    assert deterministic_dump(tmp_path / "a") == deterministic_dump(tmp_path / "b")
+    assert (tmp_path / "a" / "summary.json").read_text() == (tmp_path / "b" / "summary.json").read_text()
+    other = run(tiny(seed=8), tmp_path / "c", workers=2)
+    assert other != a  # the seed matters
+
+
+def test_the_reported_front_is_the_non_dominated_set_of_the_stored_population(tmp_path: Path) -> None:
+    summary = run(tiny(), tmp_path / "r")
+    store = RunStore(tmp_path / "r")
+    last = store.query("SELECT MAX(generation) AS g FROM generations WHERE phase = 2")[0]["g"]
+    rows = store.query(
+        "SELECT d.genome, d.efficiency, d.movability FROM population p JOIN individuals d ON d.phase = 2 "
+        "AND d.generation = p.src_generation AND d.idx = p.src_idx WHERE p.phase = 2 AND p.generation = ?",
+        (last,),
+    )
+    objs = np.array([[r["efficiency"], r["movability"]] for r in rows])
+    brute = {
+        rows[i]["genome"]
+        for i in range(len(rows))
+        if not any((objs[j] >= objs[i]).all() and (objs[j] > objs[i]).any() for j in range(len(rows)))
+    }
+    assert {m["genome"] for m in summary["front"]} == brute
+    pref = summary["preferred"]
+    assert pref["movability"] == max(m["movability"] for m in summary["front"])
+    assert json.loads((tmp_path / "r" / "summary.json").read_text())["preferred"] == pref
+
+
+def test_phase2_starts_from_the_best_of_phase1(tmp_path: Path) -> None:
+    cfg = tiny()
+    run(cfg, tmp_path / "r")
+    store = RunStore(tmp_path / "r")
+    last1 = cfg.phase1.generations - 1
+    p1 = store.query(
+        "SELECT d.genome, d.distance FROM population p JOIN individuals d ON d.phase = 1 "
+        "AND d.generation = p.src_generation AND d.idx = p.src_idx WHERE p.phase = 1 AND p.generation = ? "
+        "ORDER BY d.distance DESC, p.slot",
+        (last1,),
+    )
+    best: list[str] = []
+    for r in p1:
+        if r["genome"] not in best:
+            best.append(r["genome"])
+    best = best[: cfg.phase2.seeds_from_phase1]
+    p2_first = [
+        r["genome"]
+        for r in store.query("SELECT genome FROM individuals WHERE phase = 2 AND generation = 0 ORDER BY idx")
+    ]
+    assert p2_first[: len(best)] == best
+    assert len(p2_first) == cfg.phase2.population
+
+
+def test_phase1_keeps_its_elites_and_improves_monotonically(tmp_path: Path) -> None:
+    run(tiny(), tmp_path / "r")
+    store = RunStore(tmp_path / "r")
+    best = [
+        r["best_distance"]
+        for r in store.query("SELECT best_distance FROM generations WHERE phase = 1 ORDER BY generation")
+    ]
+    assert best == sorted(best)  # with elites the best can only stay or improve
+    rows = store.query("SELECT COUNT(*) AS n FROM individuals WHERE phase = 1 AND generation = 1")
+    assert rows[0]["n"] == 12 - 2  # elites are carried, not re-evaluated
+
+
+def test_roulette_wheel_prefers_the_fit(rng: np.random.Generator) -> None:
+    from bipedevo.evolution.operators import BitProblem, RouletteWheelSelection, population
+
+    fitness = np.array([0.0, 1.0, 3.0])
+    pop = population(np.zeros((3, 4), np.uint8), fitness)
+    picks = RouletteWheelSelection().do(BitProblem(4, 1), pop, 6000, 1, to_pop=False, random_state=rng)
+    share = np.bincount(picks.ravel(), minlength=3) / picks.size
+    np.testing.assert_allclose(share, [0.0, 0.25, 0.75], atol=0.02)
+
+
+def test_crowding_distance_on_a_hand_made_front() -> None:
+    objs = np.array([[0.0, 4.0], [1.0, 3.0], [2.0, 1.0], [4.0, 0.0], [0.5, 0.5]])
+    rank, crowd = operators.rank_and_crowding(objs)
+    assert rank.tolist() == [0, 0, 0, 0, 1]
+    assert np.isinf(crowd[0]) and np.isinf(crowd[3])
+    # normalised neighbour gaps, averaged over the two objectives (pymoo's convention):
+    # ((2-0)/4 + (4-1)/4) / 2 = 0.625 and ((4-1)/4 + (3-0)/4) / 2 = 0.75
+    assert crowd[1] == pytest.approx(0.625)
+    assert crowd[2] == pytest.approx(0.75)
+
+
+def test_failed_simulations_are_counted(tmp_path: Path) -> None:
+    cfg = tiny()
+    store = RunStore(tmp_path / "r")
+    store.create(cfg)
+    evo = Evolution(cfg, LocalEvaluator(cfg), store)
+    state = evo.start()
+    row = store.query("SELECT failed, evaluations FROM generations")[0]
+    assert row["evaluations"] == cfg.phase1.population and row["failed"] >= 0
+    assert state.evaluations == cfg.phase1.population

@@ -1,0 +1,112 @@
+"""A perturbed episode: the model's changes, and what the loop adds (noise, delay, push)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from bipedevo import config as config_mod
+from bipedevo import engine
+from bipedevo.evolution import objectives
+from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.simulation.disturbance import Disturbance, delayed, perturbed_model
+from bipedevo.simulation.morphology import Morphology, compile_model
+from bipedevo.simulation.numpy_loop import compile_batch
+
+
+def test_perturbed_model_scales_a_copy_and_leaves_the_cached_model_alone() -> None:
+    cfg = config_mod.load(preset="quick-oscillator")
+    model = compile_model(Morphology("B", 0.14), cfg.sim)
+    mass, friction = model.body_mass.copy(), model.geom_friction.copy()
+    limit = model.actuator_ctrlrange.copy()
+    out = perturbed_model(model, 1.05, 0.9, 0.7, 0.9, 0.0005)
+    upper = model.body("upper_body").id
+    assert out.body_mass[upper] == pytest.approx(mass[upper] * 1.05 * 0.9)
+    assert out.body_mass[2] == pytest.approx(mass[2] * 1.05)
+    assert np.allclose(out.geom_friction[:, 0], friction[:, 0] * 0.7)
+    assert np.allclose(out.actuator_ctrlrange, limit * 0.9)
+    assert out.opt.timestep == 0.0005
+    assert np.array_equal(model.body_mass, mass) and model.opt.timestep == cfg.sim.timestep
+
+
+def test_a_delayed_torque_arrives_that_many_steps_late() -> None:
+    held: list[np.ndarray] = []
+    sent = [np.full((1, 2), float(k + 1)) for k in range(5)]
+    applied = [delayed(t, held, 2)[0, 0] for t in sent]
+    assert applied == [0.0, 0.0, 1.0, 2.0, 3.0]
+    assert delayed(sent[0], [], 0) is sent[0]
+
+
+def test_a_noise_table_of_the_wrong_shape_is_refused() -> None:
+    with pytest.raises(ValueError, match="sensor noise of shape"):
+        Disturbance(noise=np.zeros((3, 4))).check(200, 13)
+    with pytest.raises(ValueError, match="delay"):
+        Disturbance(delay=-1).check(200, 13)
+
+
+def _random(preset: str, n: int, seed: int, loop: str, disturbance: Disturbance, seconds: float = 1.0):
+    cfg = config_mod.load(preset=preset, overrides={"sim": {"loop": loop, "episode_seconds": seconds}})
+    bp = Blueprint(cfg)
+    ph = bp.decode(bp.layout.random(n, np.random.default_rng(seed)))
+    models = compile_batch(ph.morphologies, cfg.sim)
+    return engine.rollout_models(
+        models,
+        ph.initial,
+        bp.controller,
+        ph.params,
+        ph.controller_state,
+        cfg.sim,
+        2,
+        False,
+        True,
+        disturbance,
+    )
+
+
+@pytest.mark.parametrize("preset", ["quick", "quick-oscillator"])
+def test_both_loops_apply_noise_delay_and_push_alike(preset: str) -> None:
+    columns = 2 * (3 if preset == "quick" else 4) + 7
+    noise = np.random.default_rng(1).normal(0.0, 0.01, (200, columns))
+    disturbance = Disturbance(noise=noise, delay=1, push_time=0.3, push_impulse=0.02)
+    reference = _random(preset, 60, 4, "python", disturbance)
+    compiled = _random(preset, 60, 4, "compiled", disturbance)
+    assert np.array_equal(reference.status, compiled.status)
+    assert reference.reason == compiled.reason
+    want, got = objectives.evaluate(reference), objectives.evaluate(compiled)
+    for key in objectives.NAMES:
+        np.testing.assert_allclose(got[key], want[key], rtol=1e-6, atol=1e-12, err_msg=key)
+    # and the disturbance changed the episodes: it is applied, not ignored
+    calm = _random(preset, 60, 4, "compiled", Disturbance())
+    assert not np.allclose(calm.com_end, compiled.com_end)
+
+
+def test_a_push_moves_the_robot_by_its_impulse() -> None:
+    # a forward push of J N·s on a robot of mass m adds J / m to its centre of mass's speed
+    cfg = config_mod.load(preset="quick", overrides={"sim": {"episode_seconds": 0.1, "terminate": False}})
+    bp = Blueprint(cfg)
+    ph = bp.decode(bp.layout.random(1, np.random.default_rng(0)))
+    runs = {}
+    for impulse in (0.0, 0.01):
+        disturbance = Disturbance(push_time=0.05, push_impulse=impulse)
+        for loop in ("python", "compiled"):
+            sim = dataclasses.replace(cfg.sim, loop=loop)
+            models = compile_batch(ph.morphologies, sim)
+            runs[impulse, loop] = engine.rollout_models(
+                models,
+                ph.initial,
+                bp.controller,
+                ph.params,
+                ph.controller_state,
+                sim,
+                1,
+                True,
+                False,
+                disturbance,
+            )
+    for loop in ("python", "compiled"):
+        moved = runs[0.01, loop].com_end[0] - runs[0.0, loop].com_end[0]
+        mass = float(runs[0.0, loop].mass[0])
+        # pushed at 0.05 s, for 0.05 s more (less what the feet's friction takes back)
+        assert 0.3 * 0.01 / mass * 0.05 < moved < 1.2 * 0.01 / mass * 0.05

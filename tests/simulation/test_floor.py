@@ -1,0 +1,145 @@
+"""The hard floor and the geometric touch rule (sim.contact_timeconst, sim.touch_margin)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import mujoco
+import numpy as np
+import pytest
+
+from bipedevo.config import ConfigError, SimConfig
+from bipedevo.simulation.morphology import Morphology, compile_model, to_mjcf
+from bipedevo.simulation.numpy_loop import EpisodeStepper, rollout
+from bipedevo.simulation.results import InitialState
+from bipedevo.simulation.status import Status
+from tests.simulation.test_numpy_loop import constant
+
+HARD = SimConfig(episode_seconds=1.0, contact_timeconst=0.002, touch_margin=0.0005)
+SOFT = SimConfig(episode_seconds=1.0)
+
+
+def _drop(model_name: str, sim: SimConfig, height: float) -> float:
+    """Deepest penetration of a foot when the robot, standing straight, falls from height."""
+    model = compile_model(Morphology(model_name, 0.14), sim)
+    data = mujoco.MjData(model)
+    data.qpos[1] = height
+    feet = [model.geom(g).id for g in ("left_foot", "right_foot")]
+    deepest = 0.0
+    for _ in range(round(0.2 / sim.timestep)):
+        mujoco.mj_step(model, data)
+        deepest = max(deepest, -(data.geom_xpos[feet, 2].min() - sim.foot_radius))
+    return deepest
+
+
+@pytest.mark.parametrize("model_name", ["A", "B"])
+def test_a_landing_sinks_under_a_third_of_a_millimetre_into_the_hard_floor(model_name: str) -> None:
+    # a 5 mm drop lands at 0.31 m/s, a brisk touchdown of these robots' feet
+    assert _drop(model_name, HARD, 0.005) < 0.0003
+    assert _drop(model_name, SOFT, 0.005) > 0.002  # MuJoCo's default floor: over 2 mm
+
+
+@pytest.mark.parametrize("divisor", [2, 4])
+def test_the_hard_floor_is_the_same_floor_at_a_finer_timestep(divisor: int) -> None:
+    fine = replace(HARD, timestep=HARD.timestep / divisor)
+    assert _drop("B", fine, 0.005) == pytest.approx(_drop("B", HARD, 0.005), abs=0.0001)
+
+
+def test_every_geom_carries_the_floor_time_constant_and_the_soft_mjcf_is_unchanged() -> None:
+    # MuJoCo mixes the two geoms' solref of a contact: the floor's alone would be averaged away
+    model = compile_model(Morphology("B", 0.14), HARD)
+    assert np.all(model.geom_solref[:, 0] == 0.002)
+    assert 'solref="' not in to_mjcf(Morphology("B", 0.14), SOFT)
+
+
+def test_the_floor_and_the_margin_are_checked() -> None:
+    with pytest.raises(ConfigError, match="contact_timeconst"):
+        SimConfig(
+            timestep=0.002, control_dt=0.004, contact_timeconst=0.002, joint_limit_timeconst=0.004
+        )._check()
+    with pytest.raises(ConfigError, match="touch_margin"):
+        SimConfig(touch_margin=0.002)._check()  # the foot reaches 2 mm below its shank's end
+
+
+def test_link_clearance_is_the_lowest_point_of_a_part_other_than_a_foot(rng: np.random.Generator) -> None:
+    n = 40
+    init = replace(
+        InitialState.standing(n, 4),
+        root_pitch=rng.uniform(-1.0, 1.0, n),
+        joint_angles=np.column_stack(
+            [rng.uniform(0, 1.5, n), rng.uniform(-1.5, 1.5, (n, 2)), rng.uniform(0, 1.5, n)]
+        ),
+    )
+    models = [compile_model(Morphology("B", s), HARD) for s in rng.uniform(0.05, 0.25, n)]
+    out = EpisodeStepper(models, init, HARD, 1, False).out
+    clearance = out.link_clearance()
+    data = mujoco.MjData(models[0])
+    for i in range(n):  # MuJoCo's own signed distance of each link to the floor
+        data.qpos[:] = out.qpos[i]
+        mujoco.mj_kinematics(models[i], data)
+        want = min(mujoco.mj_geomDistance(models[i], data, int(g), 0, 1.0, None) for g in out.link_ids)
+        assert clearance[i] == pytest.approx(want, abs=1e-9)
+    straight = EpisodeStepper(models[:1], InitialState.standing(1, 4), HARD, 1, False).out
+    # straight legs on the floor: a shank's end sits foot radius - link radius above it
+    assert straight.link_clearance()[0] == pytest.approx(HARD.foot_radius - HARD.link_radius, abs=1e-6)
+
+
+def test_a_split_stance_stands_on_the_hard_floor_but_touches_the_soft_one_with_a_shank() -> None:
+    # the issue's fault: a foot sinks ~2 mm into MuJoCo's soft floor, and the shank, 2 mm above
+    # the foot's lowest point, "touches"; on the hard floor the stance is what it is: it stands
+    init = replace(
+        InitialState.standing(1, 3), joint_angles=np.array([[0.0, 0.5, 0.0]]), root_pitch=np.array([0.4])
+    )
+    morphs, still = [Morphology("A", 0.14)], constant(np.zeros(3))
+    soft = rollout(morphs, init, still, np.zeros((1, 0)), SOFT)
+    assert Status(int(soft.status[0])) is Status.FELL and soft.end_time[0] < 0.2
+    hard = rollout(morphs, init, still, np.zeros((1, 0)), HARD)
+    assert Status(int(hard.status[0])) is Status.TIME_LIMIT
+
+
+def test_without_the_margin_a_foot_resting_on_the_hard_floor_flickers_off_it() -> None:
+    # crouched, torque-free: the knees buckle onto the floor. With no margin the loaded feet lose
+    # MuJoCo's contact for control steps at a time and the fall reads as "both feet off the floor"
+    morphs = [Morphology("A", 0.14)]
+    init = replace(InitialState.standing(1, 3), joint_angles=np.array([[0.3, 0.0, 0.3]]))
+    still = constant(np.zeros(3))
+    flicker = rollout(morphs, init, still, np.zeros((1, 0)), replace(HARD, touch_margin=0.0))
+    assert Status(int(flicker.status[0])) is Status.AIRBORNE
+    fell = rollout(morphs, init, still, np.zeros((1, 0)), HARD)
+    assert Status(int(fell.status[0])) is Status.FELL
+    assert fell.reason[0] == "a part other than a foot touched the floor"
+
+
+def test_a_foot_within_the_margin_is_on_the_floor() -> None:
+    init = InitialState.standing(1, 3)
+    models = [compile_model(Morphology("A", 0.14), HARD)]
+    stepper = EpisodeStepper(models, init, HARD, 1, False)
+    out = stepper.out
+    out.qpos[0, 1] += 0.0003  # lift the robot 0.3 mm: no contact, but within 0.5 mm
+    stepper.b.forward()
+    assert not (out.sensordata[0, [0, 4]] > 0).any()
+    assert out.foot_contact()[0].all()
+    out.qpos[0, 1] += 0.0005  # 0.8 mm: off the floor
+    stepper.b.forward()
+    assert not out.foot_contact()[0].any()
+
+
+# the preferred robot of `bipedevo run --preset quick --seed 0` on the hard floor (docs/results.md)
+QUICK_SEED0_PREFERRED = "a811283d87ae89607468c03433dcc8b036246554138e276730"
+
+
+@pytest.mark.parametrize("divisor", [2, 4])
+def test_the_quick_seed0_walker_keeps_its_gait_at_a_finer_timestep(divisor: int) -> None:
+    from bipedevo import config
+    from bipedevo.evolution import genome
+    from bipedevo.evolution.evaluators import simulate
+    from bipedevo.evolution.phenotype import Blueprint
+
+    cfg = config.load(preset="quick")
+    bits = genome.from_hex(QUICK_SEED0_PREFERRED, Blueprint(cfg).layout.total_bits)[None]
+    nominal = simulate(cfg, bits, threads=1)
+    fine = replace(cfg, sim=replace(cfg.sim, timestep=cfg.sim.timestep / divisor))
+    finer = simulate(fine, bits, threads=1)
+    assert len(nominal.step_lengths[0]) == 16 and nominal.end_time[0] == 5.0
+    assert len(finer.step_lengths[0]) == 16 and finer.end_time[0] == 5.0
+    assert finer.distance[0] >= 0.9 * nominal.distance[0]

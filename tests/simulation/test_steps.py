@@ -1,0 +1,45 @@
+from __future__ import annotations
+
+import numpy as np
+
+from bipedevo.simulation import steps
+
+DT = 0.005
+
+
+def _times(n: int) -> np.ndarray:
+    return DT * np.arange(1, n + 1)
+
+
+def test_touchdowns_skip_bounces_and_steps_alternate() -> None:
+    n = 60
+    contact = np.zeros((n, 2), bool)
+    contact[:, 0] = True  # the left foot stands throughout...
+    contact[10:12, 0] = False  # ...apart from a 10 ms bounce: no touchdown
+    contact[20:, 1] = True  # the right foot, in the air since t = 0, lands at step 20
+    contact[30:, 1] = False
+    contact[40:, 1] = True  # and lands again after 50 ms: a touchdown, but no new step
+    x = np.zeros((n, 2))
+    x[:, 1] = 0.1
+    ev = steps.touchdowns(contact, x, _times(n), support=0, min_swing_time=0.03)
+    assert ev[:, 1].tolist() == [1.0, 1.0]
+    np.testing.assert_allclose(ev[:, 0], [21 * DT, 41 * DT])
+    lengths = steps.steps(ev, x, _times(n), support=0)
+    np.testing.assert_allclose(lengths, [0.1])  # the second landing repeats the right foot
+
+
+def test_alternating_walk_gives_one_step_per_landing() -> None:
+    n = 100
+    contact = np.zeros((n, 2), bool)
+    x = np.zeros((n, 2))
+    # left stands first; then right, left, right, left take turns every 20 steps
+    for k, (start, foot) in enumerate([(0, 0), (20, 1), (40, 0), (60, 1), (80, 0)]):
+        contact[start : start + 20, foot] = True
+        if start:
+            contact[start : start + 2, 1 - foot] = True  # a short double support
+        x[start:, foot] = 0.05 * (k + 1)
+    ev = steps.touchdowns(contact, x, _times(n), support=0, min_swing_time=0.03)
+    assert ev[:, 1].tolist() == [1, 0, 1, 0]
+    lengths = steps.steps(ev, x, _times(n), support=0)
+    assert len(lengths) == 4
+    assert (lengths > 0).all()
