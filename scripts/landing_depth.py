@@ -15,11 +15,8 @@ import argparse
 import json
 from dataclasses import replace
 
-import mujoco
-
 from bipedevo import config as config_mod
-from bipedevo.config import SimConfig
-from bipedevo.simulation.morphology import Morphology, compile_model
+from bipedevo.assess.landing import drop_depth
 
 HEIGHTS = (0.005, 0.02, 0.05, 0.2)  # impact at 0.31, 0.63, 0.99 and 1.98 m/s
 # (name, timestep, contact time constant, solimp or None for MuJoCo's default)
@@ -32,21 +29,6 @@ FLOORS: tuple[tuple[str, float, float, list[float] | None], ...] = (
 )
 
 
-def deepest_landing(model_name: str, sim: SimConfig, height: float, solimp: list[float] | None) -> float:
-    """Deepest penetration (m) of a foot sphere when the standing robot falls from height."""
-    model = compile_model(Morphology(model_name, 0.14), sim)
-    if solimp is not None:
-        model.geom_solimp[:] = solimp
-    data = mujoco.MjData(model)
-    data.qpos[1] = height
-    feet = [model.geom(g).id for g in ("left_foot", "right_foot")]
-    deepest = 0.0
-    for _ in range(round(0.3 / sim.timestep)):
-        mujoco.mj_step(model, data)
-        deepest = max(deepest, sim.foot_radius - float(data.geom_xpos[feet, 2].min()))
-    return deepest
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--model", choices=["A", "B"], default="B")
@@ -56,7 +38,7 @@ def main() -> None:
     rows = []
     for name, timestep, timeconst, solimp in FLOORS:
         sim = replace(base, timestep=timestep, contact_timeconst=timeconst)
-        depths = [deepest_landing(args.model, sim, h, solimp) for h in HEIGHTS]
+        depths = [drop_depth(args.model, sim, h, solimp) for h in HEIGHTS]
         rows.append({"floor": name, "deepest_mm": [round(1000 * d, 3) for d in depths]})
     speeds = [round((2 * 9.81 * h) ** 0.5, 2) for h in HEIGHTS]
     if args.json:

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Literal
 
 import mujoco
 import numpy as np
 import pytest
 
+from bipedevo.assess.landing import drop_depth, episode_depth
 from bipedevo.config import ConfigError, SimConfig
 from bipedevo.simulation.morphology import Morphology, compile_model, to_mjcf
 from bipedevo.simulation.numpy_loop import EpisodeStepper, rollout
@@ -19,21 +21,15 @@ HARD = SimConfig(episode_seconds=1.0, contact_timeconst=0.002, touch_margin=0.00
 SOFT = SimConfig(episode_seconds=1.0)
 
 
-def _drop(model_name: str, sim: SimConfig, height: float) -> float:
+def _drop(model_name: Literal["A", "B"], sim: SimConfig, height: float) -> float:
     """Deepest penetration of a foot when the robot, standing straight, falls from height."""
-    model = compile_model(Morphology(model_name, 0.14), sim)
-    data = mujoco.MjData(model)
-    data.qpos[1] = height
-    feet = [model.geom(g).id for g in ("left_foot", "right_foot")]
-    deepest = 0.0
-    for _ in range(round(0.2 / sim.timestep)):
-        mujoco.mj_step(model, data)
-        deepest = max(deepest, -(data.geom_xpos[feet, 2].min() - sim.foot_radius))
-    return deepest
+    return drop_depth(model_name, sim, height, seconds=0.2)
 
 
 @pytest.mark.parametrize("model_name", ["A", "B"])
-def test_a_landing_sinks_under_a_third_of_a_millimetre_into_the_hard_floor(model_name: str) -> None:
+def test_a_landing_sinks_under_a_third_of_a_millimetre_into_the_hard_floor(
+    model_name: Literal["A", "B"],
+) -> None:
     # a 5 mm drop lands at 0.31 m/s, a brisk touchdown of these robots' feet
     assert _drop(model_name, HARD, 0.005) < 0.0003
     assert _drop(model_name, SOFT, 0.005) > 0.002  # MuJoCo's default floor: over 2 mm
@@ -143,3 +139,14 @@ def test_the_quick_seed0_walker_keeps_its_gait_at_a_finer_timestep(divisor: int)
     assert len(nominal.step_lengths[0]) == 16 and nominal.end_time[0] == 5.0
     assert len(finer.step_lengths[0]) == 16 and finer.end_time[0] == 5.0
     assert finer.distance[0] >= 0.9 * nominal.distance[0]
+
+
+def test_the_shipped_walker_sinks_1_9_mm_into_the_soft_floor_seen_at_every_physics_step() -> None:
+    # the issue's measurement, from the robot's own episode: 1.9 mm at its first landing
+    from bipedevo.interop.robot import load_robot
+
+    robot = load_robot("example")
+    depth = episode_depth(robot)
+    assert depth["deepest_landing_m"] == pytest.approx(0.0019, abs=0.00005)
+    assert depth["steps"] == 23
+    assert depth["distance_m"] == pytest.approx(float(robot.rollout().distance[0]), abs=1e-6)
