@@ -43,3 +43,22 @@ def test_alternating_walk_gives_one_step_per_landing() -> None:
     lengths = steps.steps(ev, x, _times(n), support=0)
     assert len(lengths) == 4
     assert (lengths > 0).all()
+
+
+def test_a_split_stance_stepping_in_place_takes_long_absolute_steps_and_signed_ones_that_cancel() -> None:
+    # the left foot stays 0.2 m ahead; each foot lifts and lands in place in turn (docs/results.md)
+    n = 100
+    contact = np.ones((n, 2), bool)
+    for start in range(10, n - 10, 40):
+        contact[start : start + 25, 1] = False  # the right foot lifts and lands where it was
+        contact[start + 20 : start + 45, 0] = False  # then the left
+    contact[:, 1][85:] = True
+    x = np.zeros((n, 2))
+    x[:, 0] = 0.2
+    ev = steps.touchdowns(contact, x, _times(n), support=-1, min_swing_time=0.03)
+    lengths = steps.steps(ev, x, _times(n), support=-1)
+    lead = steps.steps(ev, x, _times(n), support=-1, signed=True)
+    assert len(lengths) >= 3
+    np.testing.assert_allclose(lengths, 0.2)
+    np.testing.assert_allclose(np.abs(lead), 0.2)
+    assert set(np.sign(lead)) == {-1.0, 1.0}  # the right foot lands behind the left, the left ahead

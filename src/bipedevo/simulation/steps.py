@@ -40,14 +40,19 @@ def touchdowns(
     return np.array(events, float).reshape(-1, 3)
 
 
-def steps(events: np.ndarray, foot_x: np.ndarray, times: np.ndarray, support: int) -> np.ndarray:
-    """Lengths of the alternating steps among the touchdowns, m."""
+def steps(
+    events: np.ndarray, foot_x: np.ndarray, times: np.ndarray, support: int, signed: bool = False
+) -> np.ndarray:
+    """Lengths of the alternating steps among the touchdowns, m: |x_landing - x_other| (what eq. 6
+    is computed from), or with signed the landing foot's lead over the other (negative behind it:
+    scripts/rescore_signed_steps.py measures what the absolute length lets phase 2 reward)."""
     last = support
     out: list[float] = []
     for t, foot, x in events:
         f = int(foot)
         if f != last:
             k = int(np.searchsorted(times, t - 1e-12))
-            out.append(abs(x - float(foot_x[k, 1 - f])))
+            lead = x - float(foot_x[k, 1 - f])
+            out.append(lead if signed else abs(lead))
             last = f
     return np.array(out, float)
