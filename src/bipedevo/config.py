@@ -89,10 +89,16 @@ class SimConfig:
     # a foot must have been off the floor this long for its landing to be a touchdown: a
     # shorter lift is a bounce or a tap, not a swing (a 0.28 m leg swings in ~0.3-0.5 s)
     min_swing_time: float = field(default=0.1, metadata=_range(0.0, 10.0))
+    # a step's length for eq. 6: "absolute", |x_landing - x_other| (the first behaviour and the
+    # presets'), or "signed", the landing foot's lead over the other, negative when it lands behind.
+    # The absolute length lets a split stance that lifts each foot in turn score regular steps of
+    # its width without moving: what phase 2 found at the paper's budget on the hard floor
+    # (docs/results.md; scripts/rescore_signed_steps.py)
+    step_length: Literal["absolute", "signed"] = "absolute"
     # time constant of every contact with the floor (MuJoCo's solref, damping ratio 1). 0.02 s
     # is MuJoCo's default and the first behaviour: a landing foot sinks ~2 mm into it. 0.002 s
     # (the hard floor of the presets) is the stiffest MuJoCo resolves at the 1 ms step and the
-    # same floor at any finer step: a landing sinks < 0.3 mm (docs/paper.md, "The floor")
+    # same floor at any finer step: a 0.31 m/s landing sinks 0.2 mm (docs/paper.md, "The floor")
     contact_timeconst: float = field(default=0.02, metadata=_range(0.0, 1.0, open_lo=True))
     # a part of the robot counts as touching the floor once its lowest point comes within this
     # distance of the floor plane, whatever the contact's depth (or when MuJoCo finds a contact):

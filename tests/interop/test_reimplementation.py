@@ -176,7 +176,8 @@ def replay_from_the_docs(folder: Path) -> dict:
     lengths = []
     for _t, foot, k in sorted(events):
         if foot != last:
-            lengths.append(abs(foot_x[k][foot] - foot_x[k][1 - foot]))
+            lead = foot_x[k][foot] - foot_x[k][1 - foot]
+            lengths.append(lead if sim.get("step_length") == "signed" else abs(lead))
             last = foot
     return {
         "status": status,

@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from bipedevo.simulation import steps
 
@@ -62,3 +63,25 @@ def test_a_split_stance_stepping_in_place_takes_long_absolute_steps_and_signed_o
     np.testing.assert_allclose(lengths, 0.2)
     np.testing.assert_allclose(np.abs(lead), 0.2)
     assert set(np.sign(lead)) == {-1.0, 1.0}  # the right foot lands behind the left, the left ahead
+
+
+def test_a_walker_lands_each_foot_ahead_so_its_signed_steps_are_its_absolute_ones() -> None:
+    from dataclasses import replace
+
+    from bipedevo import config
+    from bipedevo.config import ConfigError, SimConfig
+    from bipedevo.interop.robot import load_robot
+    from bipedevo.store import run_id
+    from tests.helpers import tiny
+
+    robot = load_robot("example")
+    absolute = robot.rollout().step_lengths[0]
+    signed = robot.rollout(sim=replace(robot.sim, step_length="signed")).step_lengths[0]
+    assert len(absolute) == 23
+    np.testing.assert_array_equal(signed, absolute)
+    # the default leaves every earlier run's id as it was; the other value is another experiment
+    cfg = tiny()
+    assert run_id(cfg) == run_id(replace(cfg, sim=replace(cfg.sim, step_length="absolute")))
+    assert run_id(cfg) != run_id(replace(cfg, sim=replace(cfg.sim, step_length="signed")))
+    with pytest.raises(ConfigError, match="step_length"):
+        config.from_dict(SimConfig, {"step_length": "backwards"}, "sim")

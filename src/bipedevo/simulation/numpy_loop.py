@@ -229,7 +229,8 @@ class EpisodeStepper:
             support = int(self.support[i])
             ev = steps.touchdowns(contacts[:m, i], foot_x[:m, i], times[:m], support, sim.min_swing_time)
             events.append(ev)
-            step_lengths.append(steps.steps(ev, foot_x[:m, i], times[:m], support))
+            signed = sim.step_length == "signed"
+            step_lengths.append(steps.steps(ev, foot_x[:m, i], times[:m], support, signed))
         result_trace = None
         if self.trace:
             result_trace = Trace(

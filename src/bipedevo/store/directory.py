@@ -104,6 +104,7 @@ LATER_KEYS: dict[tuple[str, str], Any] = {
     ("sim", "planted_start"): False,
     ("sim", "contact_timeconst"): 0.02,
     ("sim", "touch_margin"): 0.0,
+    ("sim", "step_length"): "absolute",
 }
 
 
