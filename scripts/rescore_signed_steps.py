@@ -7,7 +7,7 @@ bipedevo measures a step's length as the distance between the feet at touchdown,
 one foot always ahead, and lifts each foot in turn then takes "regular steps" of
 its stance width without moving. This re-simulates the final front (the NumPy
 loop, which gives the recorded distances) and scores eq. 6 again with signed
-lengths (a foot landing behind the other is a negative step): which robot would
+lengths (`sim.step_length = "signed"`) (a foot landing behind the other is a negative step): which robot would
 be preferred, and how many of the preferred robot's steps land ahead. Indicative
 only: it re-ranks the front this run evolved, it does not evolve another.
 docs/results.md, "The oscillator at the paper's budget on the hard floor".
@@ -16,7 +16,6 @@ docs/results.md, "The oscillator at the paper's budget on the hard floor".
 from __future__ import annotations
 
 import dataclasses
-import functools
 import json
 import sys
 from pathlib import Path
@@ -27,20 +26,18 @@ from bipedevo import config as config_mod
 from bipedevo.evolution import genome, objectives
 from bipedevo.evolution.evaluators import simulate
 from bipedevo.evolution.phenotype import Blueprint
-from bipedevo.simulation import steps as steps_mod
 
 
 def main() -> None:
     run_dir = Path(sys.argv[1])
     cfg = config_mod.loads((run_dir / "config.toml").read_text())
     cfg = dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, loop="python"))
+    signed_cfg = dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, step_length="signed"))
     front = json.loads((run_dir / "summary.json").read_text())["front"]
     bits = np.stack([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in front])
     base = simulate(cfg, bits, threads=0)
     off = max(abs(float(base.distance[i]) - row["distance"]) for i, row in enumerate(front))
-    # the NumPy loop finds steps through this module
-    steps_mod.steps = functools.partial(steps_mod.steps, signed=True)
-    res = simulate(cfg, bits, threads=0)
+    res = simulate(signed_cfg, bits, threads=0)
     print(f"final front: {len(front)} robots (re-simulated distances within {off:.1e} m of the records)")
     for name, lengths in (("absolute", base.step_lengths), ("signed", res.step_lengths)):
         i = int(np.argmax(objectives.f_movability(lengths)))

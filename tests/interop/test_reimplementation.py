@@ -176,7 +176,7 @@ def replay_from_the_docs(folder: Path) -> dict:
     lengths = []
     for _t, foot, k in sorted(events):
         if foot != last:
-            lead = foot_x[k][foot] - foot_x[k][1 - foot]
+            lead = (foot_x[k][foot] - foot_x[k][1 - foot]) * (1.0 if com - com_start >= 0 else -1.0)
             lengths.append(lead if sim.get("step_length") == "signed" else abs(lead))
             last = foot
     return {

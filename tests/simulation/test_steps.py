@@ -63,6 +63,8 @@ def test_a_split_stance_stepping_in_place_takes_long_absolute_steps_and_signed_o
     np.testing.assert_allclose(lengths, 0.2)
     np.testing.assert_allclose(np.abs(lead), 0.2)
     assert set(np.sign(lead)) == {-1.0, 1.0}  # the right foot lands behind the left, the left ahead
+    # a robot going the other way (toward -x) leads with the other foot
+    np.testing.assert_allclose(steps.steps(ev, x, _times(n), support=-1, signed=True, direction=-0.3), -lead)
 
 
 def test_a_walker_lands_each_foot_ahead_so_its_signed_steps_are_its_absolute_ones() -> None:

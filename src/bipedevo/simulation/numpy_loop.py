@@ -230,7 +230,8 @@ class EpisodeStepper:
             ev = steps.touchdowns(contacts[:m, i], foot_x[:m, i], times[:m], support, sim.min_swing_time)
             events.append(ev)
             signed = sim.step_length == "signed"
-            step_lengths.append(steps.steps(ev, foot_x[:m, i], times[:m], support, signed))
+            direction = float(self.com_end[i] - self.com_start[i])  # a robot may walk either way
+            step_lengths.append(steps.steps(ev, foot_x[:m, i], times[:m], support, signed, direction))
         result_trace = None
         if self.trace:
             result_trace = Trace(

@@ -41,10 +41,16 @@ def touchdowns(
 
 
 def steps(
-    events: np.ndarray, foot_x: np.ndarray, times: np.ndarray, support: int, signed: bool = False
+    events: np.ndarray,
+    foot_x: np.ndarray,
+    times: np.ndarray,
+    support: int,
+    signed: bool = False,
+    direction: float = 1.0,
 ) -> np.ndarray:
     """Lengths of the alternating steps among the touchdowns, m: |x_landing - x_other| (what eq. 6
-    is computed from), or with signed the landing foot's lead over the other (negative behind it:
+    is computed from), or with signed the landing foot's lead over the other in the direction the
+    robot travels (direction: the sign of its displacement; negative when the foot lands behind:
     scripts/rescore_signed_steps.py measures what the absolute length lets phase 2 reward)."""
     last = support
     out: list[float] = []
@@ -53,6 +59,6 @@ def steps(
         if f != last:
             k = int(np.searchsorted(times, t - 1e-12))
             lead = x - float(foot_x[k, 1 - f])
-            out.append(lead if signed else abs(lead))
+            out.append(lead * (1.0 if direction >= 0 else -1.0) if signed else abs(lead))
             last = f
     return np.array(out, float)
