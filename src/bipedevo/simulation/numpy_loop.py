@@ -224,12 +224,12 @@ class EpisodeStepper:
         end_time = episode.steps * sim.control_dt
         events, step_lengths = [], []
         times, contacts, foot_x = self.times, self.contacts, self.foot_x
+        signed = sim.step_length == "signed"
         for i in range(n):
             m = int(episode.steps[i])
             support = int(self.support[i])
             ev = steps.touchdowns(contacts[:m, i], foot_x[:m, i], times[:m], support, sim.min_swing_time)
             events.append(ev)
-            signed = sim.step_length == "signed"
             direction = float(self.com_end[i] - self.com_start[i])  # a robot may walk either way
             step_lengths.append(steps.steps(ev, foot_x[:m, i], times[:m], support, signed, direction))
         result_trace = None
