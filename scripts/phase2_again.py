@@ -1,14 +1,21 @@
-"""Phase 2 again from a finished run's last phase-1 population, with other settings, into a new
-run directory: the A/B of a phase-2 setting with phase 1 held fixed.
+"""Phase 2 again from a finished run's phase 1, with other settings, into a new run directory: the
+A/B of a phase-2 setting with phase 1 held fixed.
 
-    python scripts/phase2_again.py RUN_DIR OUT_DIR KEY=VALUE [KEY=VALUE ...]
+    python scripts/phase2_again.py RUN_DIR OUT_DIR KEY=VALUE [KEY=VALUE ...] [--fresh-stream]
 
-e.g. `python scripts/phase2_again.py runs/paper-oscillator-seed0-hard runs/p2-signed
-'sim.step_length="signed"'`. Phase 1 depends on f_distance alone, so a phase-2 setting (eq. 6's
-step length, say) changes nothing before phase 2 and the run's phase-1 population is the one
-both phase 2s start from. Phase 2's random stream is drawn afresh from [seed, 2] (the run's own
-is in no file). Prints the generations' best and mean distance and movability as it goes and the
-preferred robot at the end. docs/results.md, "The oscillator at the paper's budget on the hard floor".
+e.g. `python scripts/phase2_again.py runs/paper-oscillator-seed0 runs/p2-signed-seed0
+'sim.step_length="signed"'`. Phase 1 selects on f_distance alone, so a setting that only moves eq. 5
+or eq. 6 (the step length, say) changes nothing before phase 2: the run's phase 1 is the one the
+other setting's run would have had.
+
+By default the random stream is the run's own: phase 1's operators are replayed on the stored
+distances (no simulation), every generation's children checked chromosome by chromosome against the
+stored ones, and phase 2 starts from the replayed generator. OUT_DIR's phase 2 is then, bit for bit,
+the phase 2 of `bipedevo run` with the run's settings and KEY=VALUE (the replay is checked once more
+on the source run's own phase 2: its generation 0 must be the chromosomes the replayed generator
+draws). --fresh-stream draws phase 2's stream afresh from [seed, 2] instead (the first A/B did).
+Prints the generations' best distance and movability as it goes and the preferred robot at the end.
+docs/results.md, "The oscillator at the paper's budget on the hard floor".
 """
 
 from __future__ import annotations
@@ -21,7 +28,8 @@ from pathlib import Path
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo.evolution import genome
+from bipedevo.config import Config
+from bipedevo.evolution import genome, operators
 from bipedevo.evolution.evaluators import LocalEvaluator
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.two_phase import Evolution, EvolutionState
@@ -34,29 +42,96 @@ FROM population p JOIN individuals i
   ON i.phase = 1 AND i.generation = p.src_generation AND i.idx = p.src_idx
 WHERE p.phase = 1 AND p.generation = ? ORDER BY p.slot
 """
+NEW_ROWS = """
+SELECT genome, distance FROM individuals
+WHERE phase = ? AND generation = ? AND idx >= ? ORDER BY idx
+"""
 
 
-def main() -> None:
-    source, out = Path(sys.argv[1]), Path(sys.argv[2])
-    overrides: dict[str, object] = {}
-    for item in sys.argv[3:]:
-        overrides.update(config_mod.parse_override(item))
-    cfg = config_mod.load(source / "config.toml", overrides=overrides)
+def last_population(con: sqlite3.Connection, cfg: Config, nbits: int) -> EvolutionState:
     last = cfg.phase1.generations - 1
-    con = sqlite3.connect(f"file:{(source / 'run.sqlite').resolve()}?mode=ro", uri=True)
     rows = con.execute(POPULATION, (last,)).fetchall()
-    con.close()
     if len(rows) != cfg.phase1.population:
-        raise SystemExit(f"{source}: phase 1's last population has {len(rows)} members, not the config's")
-    nbits = Blueprint(cfg).layout.total_bits
-    state = EvolutionState(
+        raise SystemExit(f"phase 1's last population has {len(rows)} members, not the config's")
+    return EvolutionState(
         1,
         last,
         np.stack([genome.from_hex(r[0], nbits) for r in rows]),
         np.array([r[1:4] for r in rows], float),
         np.array([r[4:6] for r in rows], np.int64),
-        np.random.default_rng([cfg.seed, 2]).bit_generator.state,
+        {},
     )
+
+
+def _stored(
+    con: sqlite3.Connection, phase: int, generation: int, first: int, nbits: int
+) -> tuple[np.ndarray, np.ndarray]:
+    rows = con.execute(NEW_ROWS, (phase, generation, first)).fetchall()
+    return np.stack([genome.from_hex(r[0], nbits) for r in rows]), np.array([r[1] for r in rows], float)
+
+
+def replay_phase1(con: sqlite3.Connection, cfg: Config) -> np.random.Generator:
+    """The generator as the run left phase 1: Evolution.start and _phase1_generation's draws, fed the
+    stored distances; raises if a replayed chromosome differs from the stored one."""
+    bp, p1 = Blueprint(cfg), cfg.phase1
+    nbits = bp.layout.total_bits
+    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(cfg.seed)))
+    bits = bp.layout.random(p1.population, rng)
+    stored_bits, fitness = _stored(con, 1, 0, 0, nbits)
+    if not np.array_equal(bits, stored_bits):
+        raise SystemExit("replay: phase 1's generation 0 differs from the stored one")
+    for generation in range(1, p1.generations):
+        elites = np.argsort(-fitness, kind="stable")[: p1.elites]
+        children = operators.offspring_phase1(
+            bits,
+            fitness,
+            p1.population - p1.elites,
+            p1.crossover,
+            p1.crossover_rate,
+            p1.mutation_rate,
+            rng,
+            p1.fitness_scaling,
+        )
+        stored_bits, child_fitness = _stored(con, 1, generation, p1.elites, nbits)
+        if not np.array_equal(children, stored_bits):
+            raise SystemExit(f"replay: phase 1's generation {generation} differs from the stored one")
+        bits = np.concatenate([bits[elites], children])
+        fitness = np.concatenate([fitness[elites], child_fitness])
+    return rng
+
+
+def check_phase2_start(con: sqlite3.Connection, cfg: Config, rng: np.random.Generator) -> None:
+    """The source run's phase-2 generation 0 past its seeds is what the replayed generator draws."""
+    bp, p2 = Blueprint(cfg), cfg.phase2
+    probe = np.random.Generator(np.random.PCG64())
+    probe.bit_generator.state = rng.bit_generator.state
+    stored, _ = _stored(con, 2, 0, 0, bp.layout.total_bits)
+    last = last_population(con, cfg, bp.layout.total_bits).bits
+    seeds = min(p2.seeds_from_phase1, len({row.tobytes() for row in last}))  # as Evolution._phase2_start
+    fresh = bp.layout.random(p2.population - seeds, probe)
+    if not np.array_equal(stored[len(stored) - len(fresh) :], fresh):
+        raise SystemExit("replay: the source run's phase 2 did not start from the replayed generator")
+
+
+def main() -> None:
+    args = [a for a in sys.argv[1:] if a != "--fresh-stream"]
+    fresh_stream = len(args) != len(sys.argv) - 1
+    source, out = Path(args[0]), Path(args[1])
+    overrides: dict[str, object] = {}
+    for item in args[2:]:
+        overrides.update(config_mod.parse_override(item))
+    own = config_mod.load(source / "config.toml")
+    cfg = config_mod.load(source / "config.toml", overrides=overrides)
+    con = sqlite3.connect(f"file:{(source / 'run.sqlite').resolve()}?mode=ro", uri=True)
+    state = last_population(con, cfg, Blueprint(cfg).layout.total_bits)
+    if fresh_stream:
+        state.rng_state = dict(np.random.default_rng([cfg.seed, 2]).bit_generator.state)
+    else:
+        rng = replay_phase1(con, own)
+        check_phase2_start(con, own, rng)
+        state.rng_state = dict(rng.bit_generator.state)
+        print("phase 1 replayed: every chromosome as stored; the source's phase 2 starts from it", flush=True)
+    con.close()
     store = RunStore(out)
     store.create(cfg)
     evo = Evolution(cfg, LocalEvaluator(cfg), store, Progress("quiet"))
