@@ -95,18 +95,28 @@ python scripts/results_table.py "$runs"
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard" --quiet
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-robust" --quiet \
     --set robustness.episodes=2 --set robustness.finest_timestep_divisor=2
-bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet
-for sweep in quick-hard quick-hard-robust quick-oscillator-hard; do
+# the oscillator presets scored absolute step lengths until they took signed ones (docs/paper.md, "a step")
+absolute=(--set 'sim.step_length="absolute"')
+bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet "${absolute[@]}"
+bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-signed" --quiet
+for sweep in quick-hard quick-hard-robust quick-oscillator-hard quick-oscillator-signed; do
   for seed in 0 1 2 3 4; do
     bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
   done
 done
 bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-hard" --quiet
 # the oscillator at the paper's budget on the hard floor (docs/results.md, "The hard floor")
+# with absolute step lengths, then the presets' signed ones (seeds 0 and 1 of the latter are phase 2
+# of the former replayed with the other key: bit for bit the run's, an hour less each)
 for seed in 0 1 2 3 4; do
-  bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/paper-oscillator-seed$seed-hard" --quiet
-  bipedevo gait "$runs/paper-oscillator-seed$seed-hard"
-  bipedevo robustness "$runs/paper-oscillator-seed$seed-hard" --json \
-      > "$runs/paper-oscillator-seed$seed-hard.robustness.json"
+  bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/paper-oscillator-seed$seed-hard" --quiet \
+      "${absolute[@]}"
+  python scripts/phase2_again.py "$runs/paper-oscillator-seed$seed-hard" \
+      "$runs/paper-oscillator-signed-seed$seed" 'sim.step_length="signed"'
+  for run in paper-oscillator-seed$seed-hard paper-oscillator-signed-seed$seed; do
+    bipedevo gait "$runs/$run"
+    bipedevo robustness "$runs/$run" --json > "$runs/$run.robustness.json"
+    python scripts/deepest_landing.py "$runs/$run"
+  done
 done
 python scripts/landing_depth.py; python scripts/landing_depth.py --model A  # docs/paper.md, "the floor"

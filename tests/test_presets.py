@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from bipedevo import config
-from bipedevo.evolution import genome
+from bipedevo.evolution import genome, objectives
 from bipedevo.evolution.evaluators import simulate
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.simulation.status import Status
@@ -39,3 +39,41 @@ def test_the_same_robot_falls_at_once_on_near_frictionless_joints() -> None:
     # why the damping default is 0.02 (docs/paper.md): the gait lives on the servo's friction
     steps, distance, end, status = _walk(0.002)
     assert status is not Status.TIME_LIMIT and end < 0.1 and steps == 0 and distance < 0.05
+
+
+# the preferred robots of `bipedevo run --preset paper-oscillator --seed S --set
+# 'sim.step_length="absolute"'` on the hard floor (docs/results.md): seed 0's holds a split stance
+# and lifts each foot in turn, seed 1's walks 6.32 m
+SPLIT_STANCE = (
+    "005027d16ca588b8b6965e006adf8324de0b7eb9d9d7995223e65eaaabd8f03319eb1a800398bd32dd558b888c16a3f0e0"
+)
+WALKER_TOWARD_MINUS_X = (
+    "083011efa0202c75363a026d4abc2cef9a95f30a64131f11f55c526b9a9aa9356c2fb0320b6b9d29a03e5dcfd73a2f2560"
+)
+
+
+def _movability(hex_genome: str, step_length: str | None) -> tuple[float, float]:
+    overrides = {} if step_length is None else {"sim": {"step_length": step_length}}
+    cfg = config.load(preset="paper-oscillator", overrides=overrides)
+    bits = genome.from_hex(hex_genome, Blueprint(cfg).layout.total_bits)[None]
+    values = objectives.evaluate(simulate(cfg, bits, threads=1))
+    return float(values["movability"][0]), float(values["distance"][0])
+
+
+def test_the_oscillator_presets_score_signed_steps_and_the_network_presets_absolute_ones() -> None:
+    for name in ("paper-oscillator", "quick-oscillator"):
+        assert config.load(preset=name).sim.step_length == "signed"
+    for name in ("paper-nn", "quick"):
+        assert config.load(preset=name).sim.step_length == "absolute"
+
+
+def test_signed_steps_give_a_split_stance_no_regularity_and_a_walker_all_of_it() -> None:
+    # why the oscillator presets score signed steps (docs/paper.md, "a step"): the split stance was
+    # the front's best f_movability with absolute lengths, 8.494; the walker's score does not move
+    split_absolute, split_distance = _movability(SPLIT_STANCE, "absolute")
+    split_signed, _ = _movability(SPLIT_STANCE, None)
+    assert split_absolute == pytest.approx(8.494, abs=0.01) and split_distance < 0.5
+    assert split_signed < 1.0
+    walker_absolute, walker_distance = _movability(WALKER_TOWARD_MINUS_X, "absolute")
+    walker_signed, _ = _movability(WALKER_TOWARD_MINUS_X, None)
+    assert walker_distance > 6.0 and walker_signed == walker_absolute == pytest.approx(5.764, abs=0.01)

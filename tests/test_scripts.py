@@ -1,0 +1,81 @@
+"""scripts/phase2_again.py: phase 2 again from a run's phase 1 is the phase 2 of the run with the
+other setting, bit for bit (docs/results.md, the oscillator at the paper's budget)."""
+
+from __future__ import annotations
+
+import sqlite3
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bipedevo import config
+from bipedevo.runner import run
+
+ROOT = Path(__file__).resolve().parents[1]
+SMALL = {
+    "phase1": {"population": 12, "generations": 4, "elites": 2},
+    "phase2": {"population": 12, "generations": 3, "seeds_from_phase1": 4},
+    "evaluator": {"workers": 1},
+}
+PHASE2 = (
+    "SELECT generation, idx, genome, distance, efficiency, movability, step_lengths FROM individuals"
+    " WHERE phase = 2 ORDER BY generation, idx"
+)
+
+
+def _phase2_rows(run_dir: Path) -> list[tuple[object, ...]]:
+    con = sqlite3.connect(run_dir / "run.sqlite")
+    try:
+        return con.execute(PHASE2).fetchall()
+    finally:
+        con.close()
+
+
+def _again(source: Path, out: Path, *keys: str) -> subprocess.CompletedProcess[str]:
+    command = [sys.executable, str(ROOT / "scripts" / "phase2_again.py"), str(source), str(out), *keys]
+    return subprocess.run(command, capture_output=True, text=True, check=False)
+
+
+@pytest.fixture(scope="module")
+def absolute_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    cfg = config.load(preset="quick-oscillator", overrides={**SMALL, "sim": {"step_length": "absolute"}})
+    out = tmp_path_factory.mktemp("runs") / "absolute"
+    run(cfg, out)
+    return out
+
+
+def test_phase2_again_with_another_phase2_setting_is_the_run_made_with_it(
+    absolute_run: Path, tmp_path: Path
+) -> None:
+    # phase2.mutation_rate changes phase 2 whatever the robots do (these small runs' robots take no
+    # step, so signed and absolute lengths would score them alike)
+    changed = {
+        **SMALL,
+        "sim": {"step_length": "absolute"},
+        "phase2": {**SMALL["phase2"], "mutation_rate": 0.2},
+    }
+    run(config.load(preset="quick-oscillator", overrides=changed), tmp_path / "made")
+    done = _again(absolute_run, tmp_path / "again", "phase2.mutation_rate=0.2")
+    assert done.returncode == 0, done.stderr
+    assert "phase 1 replayed" in done.stdout
+    rows = _phase2_rows(tmp_path / "again")
+    assert len(rows) == 12 * 3 and rows == _phase2_rows(tmp_path / "made")
+    assert rows != _phase2_rows(absolute_run)  # the setting did change phase 2
+
+
+def test_a_phase1_that_is_not_the_runs_own_is_refused(absolute_run: Path, tmp_path: Path) -> None:
+    copy = tmp_path / "edited"
+    copy.mkdir()
+    for name in ("config.toml", "run.sqlite"):
+        (copy / name).write_bytes((absolute_run / name).read_bytes())
+    con = sqlite3.connect(copy / "run.sqlite")
+    con.execute(
+        "UPDATE individuals SET distance = distance + 1 WHERE phase = 1 AND generation = 1 AND idx = 5"
+    )
+    con.commit()
+    con.close()
+    done = _again(copy, tmp_path / "again", 'sim.step_length="signed"')
+    assert done.returncode != 0 and "differs from the stored one" in done.stderr
+    assert not (tmp_path / "again").exists()
