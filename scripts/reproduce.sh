@@ -106,17 +106,23 @@ for sweep in quick-hard quick-hard-robust quick-oscillator-hard quick-oscillator
 done
 bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-hard" --quiet
 # the oscillator at the paper's budget on the hard floor (docs/results.md, "The hard floor")
-# with absolute step lengths, then the presets' signed ones (seeds 0 and 1 of the latter are phase 2
-# of the former replayed with the other key: bit for bit the run's, an hour less each)
-for seed in 0 1 2 3 4; do
+# with absolute step lengths (seeds 0 and 1), then the presets' signed ones: seeds 0 and 1 as phase 2
+# of the former replayed with the other key (bit for bit the command's, an hour less each), seed 2 on
+# whole (docs/results/paper-oscillator-signed-* are its report)
+for seed in 0 1; do
   bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/paper-oscillator-seed$seed-hard" --quiet \
       "${absolute[@]}"
   python scripts/phase2_again.py "$runs/paper-oscillator-seed$seed-hard" \
       "$runs/paper-oscillator-signed-seed$seed" 'sim.step_length="signed"'
-  for run in paper-oscillator-seed$seed-hard paper-oscillator-signed-seed$seed; do
-    bipedevo gait "$runs/$run"
-    bipedevo robustness "$runs/$run" --json > "$runs/$run.robustness.json"
-    python scripts/deepest_landing.py "$runs/$run"
-  done
+done
+for seed in 2 3; do
+  bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/paper-oscillator-signed-seed$seed" --quiet
+done
+bipedevo report "$runs/paper-oscillator-signed-seed2"
+for run in paper-oscillator-seed0-hard paper-oscillator-seed1-hard paper-oscillator-signed-seed{0,1,2,3}; do
+  bipedevo gait "$runs/$run"
+  bipedevo robustness "$runs/$run" --json > "$runs/$run.robustness.json"
+  python scripts/deepest_landing.py "$runs/$run"
+  python scripts/rescore_signed_steps.py "$runs/$run"
 done
 python scripts/landing_depth.py; python scripts/landing_depth.py --model A  # docs/paper.md, "the floor"
