@@ -29,10 +29,17 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config
-from bipedevo.evolution import genome, operators
+from bipedevo.evolution import genome
 from bipedevo.evolution.evaluators import LocalEvaluator
 from bipedevo.evolution.phenotype import Blueprint
-from bipedevo.evolution.two_phase import Evolution, EvolutionState
+from bipedevo.evolution.two_phase import (
+    Evolution,
+    EvolutionState,
+    first_generator,
+    generator_at,
+    phase1_offspring,
+    phase2_seeds,
+)
 from bipedevo.progress import Progress
 from bipedevo.store import RunStore
 
@@ -71,27 +78,17 @@ def _stored(
 
 
 def replay_phase1(con: sqlite3.Connection, cfg: Config) -> np.random.Generator:
-    """The generator as the run left phase 1: Evolution.start and _phase1_generation's draws, fed the
-    stored distances; raises if a replayed chromosome differs from the stored one."""
+    """The generator as the run left phase 1: Evolution.start's and phase1_offspring's draws, fed
+    the stored distances; raises if a replayed chromosome differs from the stored one."""
     bp, p1 = Blueprint(cfg), cfg.phase1
     nbits = bp.layout.total_bits
-    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(cfg.seed)))
+    rng = first_generator(cfg.seed)
     bits = bp.layout.random(p1.population, rng)
     stored_bits, fitness = _stored(con, 1, 0, 0, nbits)
     if not np.array_equal(bits, stored_bits):
         raise SystemExit("replay: phase 1's generation 0 differs from the stored one")
     for generation in range(1, p1.generations):
-        elites = np.argsort(-fitness, kind="stable")[: p1.elites]
-        children = operators.offspring_phase1(
-            bits,
-            fitness,
-            p1.population - p1.elites,
-            p1.crossover,
-            p1.crossover_rate,
-            p1.mutation_rate,
-            rng,
-            p1.fitness_scaling,
-        )
+        elites, children = phase1_offspring(p1, bits, fitness, rng)
         stored_bits, child_fitness = _stored(con, 1, generation, p1.elites, nbits)
         if not np.array_equal(children, stored_bits):
             raise SystemExit(f"replay: phase 1's generation {generation} differs from the stored one")
@@ -103,12 +100,11 @@ def replay_phase1(con: sqlite3.Connection, cfg: Config) -> np.random.Generator:
 def check_phase2_start(con: sqlite3.Connection, cfg: Config, rng: np.random.Generator) -> None:
     """The source run's phase-2 generation 0 past its seeds is what the replayed generator draws."""
     bp, p2 = Blueprint(cfg), cfg.phase2
-    probe = np.random.Generator(np.random.PCG64())
-    probe.bit_generator.state = rng.bit_generator.state
+    probe = generator_at(rng.bit_generator.state)
     stored, _ = _stored(con, 2, 0, 0, bp.layout.total_bits)
-    last = last_population(con, cfg, bp.layout.total_bits).bits
-    seeds = min(p2.seeds_from_phase1, len({row.tobytes() for row in last}))  # as Evolution._phase2_start
-    fresh = bp.layout.random(p2.population - seeds, probe)
+    last = last_population(con, cfg, bp.layout.total_bits)
+    seeds = phase2_seeds(last.bits, last.objectives[:, 0], p2.seeds_from_phase1)
+    fresh = bp.layout.random(p2.population - len(seeds), probe)
     if not np.array_equal(stored[len(stored) - len(fresh) :], fresh):
         raise SystemExit("replay: the source run's phase 2 did not start from the replayed generator")
 

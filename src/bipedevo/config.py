@@ -90,8 +90,9 @@ class SimConfig:
     # shorter lift is a bounce or a tap, not a swing (a 0.28 m leg swings in ~0.3-0.5 s)
     min_swing_time: float = field(default=0.1, metadata=_range(0.0, 10.0))
     # a step's length for eq. 6: "absolute", |x_landing - x_other| (the first behaviour and the
-    # presets'), or "signed", the landing foot's lead over the other in the direction the robot went
-    # (the sign of its displacement), negative when it lands behind.
+    # network presets'), or "signed" (the oscillator presets'), the landing foot's lead over the
+    # other in the direction the robot went (the sign of its displacement), negative when it lands
+    # behind.
     # The absolute length lets a split stance that lifts each foot in turn score regular steps of
     # its width without moving: what phase 2 found at the paper's budget on the hard floor
     # (docs/results.md; scripts/rescore_signed_steps.py)

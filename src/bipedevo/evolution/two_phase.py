@@ -12,13 +12,13 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from bipedevo.config import Config
+from bipedevo.config import Config, Phase1Config
 from bipedevo.evolution import genome, operators
 from bipedevo.evolution.evaluators import Evaluation, Evaluator
 from bipedevo.evolution.objectives import cost_of_transport
@@ -88,10 +88,51 @@ class GenerationReport:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
-def _generator(state: dict[str, Any]) -> np.random.Generator:
+def generator_at(state: Mapping[str, Any]) -> np.random.Generator:
+    """The run's random stream where a checkpoint (or a replay) left it."""
     rng = np.random.Generator(np.random.PCG64())
     rng.bit_generator.state = state
     return rng
+
+
+def first_generator(seed: int) -> np.random.Generator:
+    """The run's one random stream at its start: every draw of both phases comes from it."""
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed)))
+
+
+def phase1_offspring(
+    p1: Phase1Config, bits: np.ndarray, fitness: np.ndarray, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """Phase 1's next generation before it is evaluated: the indices of the elites (carried with
+    their objectives) and the children. Selection reads f_distance alone, which is what lets
+    scripts/phase2_again.py replay phase 1 from the stored distances."""
+    elites = np.argsort(-fitness, kind="stable")[: p1.elites]
+    children = operators.offspring_phase1(
+        bits,
+        fitness,
+        p1.population - p1.elites,
+        p1.crossover,
+        p1.crossover_rate,
+        p1.mutation_rate,
+        rng,
+        p1.fitness_scaling,
+    )
+    return elites, children
+
+
+def phase2_seeds(bits: np.ndarray, distance: np.ndarray, count: int) -> list[int]:
+    """The indices of phase 1's best distinct chromosomes by distance, at most count: a copy
+    adds nothing to a population."""
+    seeds: list[int] = []
+    seen: set[bytes] = set()
+    for i in np.argsort(-distance, kind="stable"):
+        key = bits[i].tobytes()
+        if key not in seen:
+            seen.add(key)
+            seeds.append(int(i))
+        if len(seeds) == count:
+            break
+    return seeds
 
 
 def _objective_matrix(ev: Evaluation) -> np.ndarray:
@@ -118,7 +159,7 @@ class Evolution:
 
     # -- the loop ------------------------------------------------------------------
     def start(self) -> EvolutionState:
-        rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(self.config.seed)))
+        rng = first_generator(self.config.seed)
         bits = self.blueprint.layout.random(self.config.phase1.population, rng)
         return self._record(1, 0, bits, None, rng, evaluations=0)
 
@@ -145,7 +186,7 @@ class Evolution:
 
     def step(self, state: EvolutionState) -> EvolutionState:
         p1, p2 = self.config.phase1, self.config.phase2
-        rng = _generator(state.rng_state)
+        rng = generator_at(state.rng_state)
         if state.phase == 1 and state.generation + 1 < p1.generations:
             return self._phase1_generation(state, rng)
         if state.phase == 1 and p2.generations > 0:
@@ -156,35 +197,14 @@ class Evolution:
 
     # -- phase 1 -----------------------------------------------------------------------
     def _phase1_generation(self, state: EvolutionState, rng: np.random.Generator) -> EvolutionState:
-        p1 = self.config.phase1
-        fitness = state.objectives[:, 0]
-        elites = np.argsort(-fitness, kind="stable")[: p1.elites]
-        children = operators.offspring_phase1(
-            state.bits,
-            fitness,
-            p1.population - p1.elites,
-            p1.crossover,
-            p1.crossover_rate,
-            p1.mutation_rate,
-            rng,
-            p1.fitness_scaling,
-        )
+        elites, children = phase1_offspring(self.config.phase1, state.bits, state.objectives[:, 0], rng)
         carried = (state.bits[elites], state.objectives[elites], state.src[elites])
         return self._record(1, state.generation + 1, children, carried, rng, state.evaluations)
 
     # -- phase 2 -----------------------------------------------------------------------
     def _phase2_start(self, state: EvolutionState, rng: np.random.Generator) -> EvolutionState:
         p2 = self.config.phase2
-        order = np.argsort(-state.objectives[:, 0], kind="stable")
-        seeds: list[int] = []
-        seen: set[bytes] = set()
-        for i in order:  # the best distinct chromosomes: a copy adds nothing to a population
-            key = state.bits[i].tobytes()
-            if key not in seen:
-                seen.add(key)
-                seeds.append(int(i))
-            if len(seeds) == p2.seeds_from_phase1:
-                break
+        seeds = phase2_seeds(state.bits, state.objectives[:, 0], p2.seeds_from_phase1)
         fresh = self.blueprint.layout.random(p2.population - len(seeds), rng)
         bits = np.concatenate([state.bits[seeds], fresh]) if seeds else fresh
         return self._record(2, 0, bits, None, rng, state.evaluations)
