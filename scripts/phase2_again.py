@@ -97,12 +97,13 @@ def replay_phase1(con: sqlite3.Connection, cfg: Config) -> np.random.Generator:
     return rng
 
 
-def check_phase2_start(con: sqlite3.Connection, cfg: Config, rng: np.random.Generator) -> None:
+def check_phase2_start(
+    con: sqlite3.Connection, cfg: Config, rng: np.random.Generator, last: EvolutionState
+) -> None:
     """The source run's phase-2 generation 0 past its seeds is what the replayed generator draws."""
     bp, p2 = Blueprint(cfg), cfg.phase2
     probe = generator_at(rng.bit_generator.state)
     stored, _ = _stored(con, 2, 0, 0, bp.layout.total_bits)
-    last = last_population(con, cfg, bp.layout.total_bits)
     seeds = phase2_seeds(last.bits, last.objectives[:, 0], p2.seeds_from_phase1)
     fresh = bp.layout.random(p2.population - len(seeds), probe)
     if not np.array_equal(stored[len(stored) - len(fresh) :], fresh):
@@ -124,7 +125,7 @@ def main() -> None:
         state.rng_state = dict(np.random.default_rng([cfg.seed, 2]).bit_generator.state)
     else:
         rng = replay_phase1(con, own)
-        check_phase2_start(con, own, rng)
+        check_phase2_start(con, own, rng, state)
         state.rng_state = dict(rng.bit_generator.state)
         print("phase 1 replayed: every chromosome as stored; the source's phase 2 starts from it", flush=True)
     con.close()
