@@ -322,6 +322,12 @@ class RobustnessConfig:
     delay: int = field(default=1, metadata=_range(0, 10))  # control periods of delay in 0..d
     # the timestep is divided by a power of two up to this (1: the run's timestep only)
     finest_timestep_divisor: int = field(default=4, metadata=_range(1, 64))
+    # how each episode's divisor is chosen: drawn, or "cycled" (episode i takes the i-th of the
+    # divisors finest-first, ..., 2, 1, so that K >= their number covers every one of them)
+    timesteps: Literal["drawn", "cycled"] = "drawn"
+    # a step up in the floor, U(0, h) m high, U(0.1, 0.5) m ahead of the robot's start in the
+    # direction its nominal episode went (0: a flat floor, as before the key came)
+    floor_step: float = field(default=0.0, metadata=_range(0.0, 0.05))
 
     def _check(self) -> None:
         d = self.finest_timestep_divisor

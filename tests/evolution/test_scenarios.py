@@ -4,19 +4,26 @@ objectives combined over them, the same wherever and however they are evaluated.
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
 
 from bipedevo import config as config_mod
 from bipedevo.config import ConfigError
-from bipedevo.evolution import objectives, scenarios
+from bipedevo.evolution import genome, objectives, scenarios
 from bipedevo.evolution.evaluators import LocalEvaluator, simulate
 from bipedevo.evolution.lockstep import Lockstep
 from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.interop.robot import EXAMPLE_WALKER, EvolvedRobot
 from bipedevo.store.directory import run_id
 
 SHORT = {"sim": {"episode_seconds": 1.0}}
+
+
+def _example() -> tuple[dict, str, str]:
+    doc = json.loads((EXAMPLE_WALKER / "controller.json").read_text())
+    return doc, (EXAMPLE_WALKER / "robot.xml").read_text(), "example"
 
 
 def _config(seed: int = 0, preset: str = "quick", **robustness) -> config_mod.Config:
@@ -99,3 +106,53 @@ def test_bad_robustness_settings_are_refused() -> None:
         _config(episodes=1, combine="median")
     with pytest.raises(ConfigError, match=r"unknown config key 'robustness\.episode'"):
         _config(episode=1)
+
+
+def test_cycled_timesteps_cover_every_divisor_and_change_nothing_else() -> None:
+    drawn = scenarios.scenarios(_config(5, episodes=6))
+    cycled = scenarios.scenarios(_config(5, episodes=6, timesteps="cycled"))
+    assert [s.timestep_divisor for s in cycled] == [4, 2, 1, 4, 2, 1]
+    for d, c in zip(drawn, cycled, strict=True):
+        assert dataclasses.replace(c, timestep_divisor=d.timestep_divisor) == d
+
+
+def test_a_drawn_floor_step_is_drawn_after_the_rest_and_in_its_range() -> None:
+    flat = scenarios.scenarios(_config(5, episodes=8))
+    stepped = scenarios.scenarios(_config(5, episodes=8, floor_step=0.005))
+    assert all(s.floor_step == 0.0 for s in flat)
+    for s in stepped:
+        assert 0 < s.floor_step <= 0.005 and 0.1 <= s.floor_step_ahead <= 0.5
+    assert stepped[0].mass == flat[0].mass  # the first scenario's other quantities come first
+    assert "floor step" in stepped[0].describe() and "floor step" not in flat[0].describe()
+
+
+def test_a_floor_step_in_the_way_changes_the_walk_and_a_flat_scenario_does_not() -> None:
+    # the shipped walker (23 steps, 2.04 m) under one scenario that changes only the floor
+    robot = EvolvedRobot.from_document(*_example())
+    only_floor = {
+        "episodes": 1, "mass": 0.0, "friction": 0.0, "torque_limit": 0.0, "push": 0.0,
+        "noise": 0.0, "delay": 0, "finest_timestep_divisor": 1,
+    }  # fmt: skip
+    flat = config_mod.from_dict(
+        config_mod.Config, {**config_mod.to_dict(robot.config), "robustness": only_floor}, "config"
+    )
+    bits = genome.from_hex(robot.doc["genome"], Blueprint(flat).layout.total_bits)[None, :]
+    stepped = dataclasses.replace(flat, robustness=dataclasses.replace(flat.robustness, floor_step=0.02))
+    nominal, same = scenarios.simulate(flat, bits, 1)
+    _, on_step = scenarios.simulate(stepped, bits, 1)
+    plain = objectives.evaluate(nominal)
+    assert plain["distance"][0] > 2.0
+    assert np.array_equal(same["distance"], plain["distance"])  # a scenario that changes nothing
+    (s,) = scenarios.scenarios(stepped)
+    assert 0 < s.floor_step <= 0.02
+    # the mean of the two episodes: the one on the step went less far
+    assert on_step["distance"][0] < plain["distance"][0]
+
+
+def test_the_new_keys_at_their_neutral_values_keep_an_earlier_robust_run_id() -> None:
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    neutral = config_mod.load(
+        preset="quick", overrides={"robustness": {"episodes": 2, "timesteps": "drawn", "floor_step": 0.0}}
+    )
+    cycled = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "timesteps": "cycled"}})
+    assert run_id(before) == run_id(neutral) != run_id(cycled)

@@ -187,7 +187,8 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     content.pop("evaluator")
     content.pop("robustness")  # a section that came later too, off
     for section, key in LATER_KEYS:
-        del content[section][key]  # as a config written before these keys existed
+        if section in content:
+            del content[section][key]  # as a config written before these keys existed
     older = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
     assert run_id(cfg) == older
     moved = config_mod.load(preset="quick", overrides={"sim": {"planted_start": True}})

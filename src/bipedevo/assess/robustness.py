@@ -24,7 +24,7 @@ import mujoco
 from bipedevo import engine
 from bipedevo.config import SimConfig
 from bipedevo.interop.robot import EvolvedRobot
-from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model
+from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model, stepped_model
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
 
@@ -81,21 +81,7 @@ def suite(model: str) -> list[Perturbation]:
 def _model(
     robot: EvolvedRobot, p: Perturbation, timestep: float, step_at: float, direction: float
 ) -> mujoco.MjModel:
-    if p.floor_step:
-        spec = mujoco.MjSpec.from_string(robot.xml)
-        start, length = step_at, 50.0
-        spec.worldbody.add_geom(
-            name="floor_step",
-            type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[length / 2, 0.5, STEP_HEIGHT / 2],
-            pos=[start + direction * length / 2, 0.0, STEP_HEIGHT / 2],
-        )
-        for sensor in spec.sensors:  # the step is floor too: the contact rules see both
-            if sensor.refname == "floor":
-                sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_BODY, "world"
-        model = spec.compile()
-    else:
-        model = robot.model()
+    model = stepped_model(robot.xml, step_at, direction, STEP_HEIGHT) if p.floor_step else robot.model()
     return perturbed_model(model, p.mass, p.upper_body_mass, p.friction, p.torque_limit, timestep)
 
 

@@ -7,8 +7,8 @@ own, and are the same for every chromosome of the run: a robot's objectives then
 nothing but its genes, so that elites keep their values across generations, a resumed run
 goes on exactly, and a result is bit-identical at any worker count and on Ray. Each scenario
 draws every quantity of the robustness suite: link and upper-body masses, floor friction,
-torque limit, timestep, a push, sensor noise, a delay (not the floor step: it needs a model
-rebuilt for every robot).
+torque limit, timestep, a push, sensor noise, a delay, and with `robustness.floor_step` a step
+up in the floor (in the direction each robot's nominal episode went: a model of its own).
 """
 
 from __future__ import annotations
@@ -24,12 +24,14 @@ from bipedevo import engine
 from bipedevo.config import Config, SimConfig
 from bipedevo.evolution import objectives
 from bipedevo.evolution.phenotype import Blueprint, Phenotypes
-from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model
+from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model, stepped_model
+from bipedevo.simulation.morphology import to_mjcf
 from bipedevo.simulation.numpy_loop import compile_batch
 from bipedevo.simulation.results import RolloutResult
 
 # the scenarios' own stream of the run's seed: drawing them takes nothing from the GA's generator
 SCENARIO_STREAM = 0x5CE7A210
+FLOOR_STEP_AHEAD = (0.1, 0.5)  # m: where a drawn floor step begins, from the robot's start
 
 
 @dataclass(frozen=True)
@@ -46,6 +48,8 @@ class Scenario:
     noise: float
     delay: int
     noise_seed: int
+    floor_step: float = 0.0  # m high; 0: a flat floor
+    floor_step_ahead: float = 0.0  # m from the robot's start, in the direction it went
 
     def describe(self) -> str:
         return (
@@ -53,6 +57,11 @@ class Scenario:
             f"x{self.friction:.3f}, torque limit x{self.torque_limit:.3f}, timestep / "
             f"{self.timestep_divisor}, push {self.push_impulse:+.4f} N·s at {self.push_time:.2f} s, "
             f"noise {self.noise:.4f}, delay {self.delay}"
+            + (
+                f", a {self.floor_step * 1000:.2f} mm floor step {self.floor_step_ahead:.3f} m ahead"
+                if self.floor_step > 0
+                else ""
+            )
         )
 
 
@@ -61,23 +70,28 @@ def scenarios(config: Config) -> list[Scenario]:
     rb = config.robustness
     rng = np.random.default_rng([config.seed, SCENARIO_STREAM])
     divisors = [2**k for k in range(rb.finest_timestep_divisor.bit_length())]
+    cycle = divisors[1:][::-1] + divisors[:1]  # finest first: the nominal episode has the run's own
     out = []
-    for _ in range(rb.episodes):
+    for i in range(rb.episodes):
         upper = rng.uniform(1 - rb.upper_body_mass, 1 + rb.upper_body_mass)
-        out.append(
-            Scenario(
-                mass=float(rng.uniform(1 - rb.mass, 1 + rb.mass)),
-                upper_body_mass=float(upper) if config.body.model == "B" else 1.0,
-                friction=float(rng.uniform(1 - rb.friction, 1 + rb.friction)),
-                torque_limit=float(rng.uniform(1 - rb.torque_limit, 1.0)),
-                timestep_divisor=int(divisors[rng.integers(len(divisors))]),
-                push_time=float(rng.uniform(*rb.push_window)),
-                push_impulse=float(rng.uniform(-rb.push, rb.push)),
-                noise=float(rng.uniform(0.0, rb.noise)),
-                delay=int(rng.integers(rb.delay + 1)),
-                noise_seed=int(rng.integers(2**63)),
-            )
+        s = Scenario(
+            mass=float(rng.uniform(1 - rb.mass, 1 + rb.mass)),
+            upper_body_mass=float(upper) if config.body.model == "B" else 1.0,
+            friction=float(rng.uniform(1 - rb.friction, 1 + rb.friction)),
+            torque_limit=float(rng.uniform(1 - rb.torque_limit, 1.0)),
+            timestep_divisor=int(divisors[rng.integers(len(divisors))]),
+            push_time=float(rng.uniform(*rb.push_window)),
+            push_impulse=float(rng.uniform(-rb.push, rb.push)),
+            noise=float(rng.uniform(0.0, rb.noise)),
+            delay=int(rng.integers(rb.delay + 1)),
+            noise_seed=int(rng.integers(2**63)),
         )
+        if rb.timesteps == "cycled":  # drawn all the same: the other quantities stay as "drawn" has them
+            s = dataclasses.replace(s, timestep_divisor=cycle[i % len(cycle)])
+        if rb.floor_step > 0:  # drawn only then: runs from before the key draw what they drew
+            height, ahead = rng.uniform(0.0, rb.floor_step), rng.uniform(*FLOOR_STEP_AHEAD)
+            s = dataclasses.replace(s, floor_step=float(height), floor_step_ahead=float(ahead))
+        out.append(s)
     return out
 
 
@@ -88,10 +102,13 @@ def _episode(
     sim: SimConfig,
     threads: int,
     s: Scenario | None,
+    nominal: RolloutResult | None = None,
 ) -> RolloutResult:
     disturbance = Disturbance()
     if s is not None:
         sim = dataclasses.replace(sim, timestep=sim.timestep / s.timestep_divisor)
+        if s.floor_step > 0 and nominal is not None:
+            models = _stepped(ph, nominal, sim, s)
         models = [
             perturbed_model(m, s.mass, s.upper_body_mass, s.friction, s.torque_limit, sim.timestep)
             for m in models
@@ -111,6 +128,21 @@ def _episode(
     )
 
 
+def _stepped(ph: Phenotypes, nominal: RolloutResult, sim: SimConfig, s: Scenario) -> list[mujoco.MjModel]:
+    """Each robot on a floor with the scenario's step, ahead of it in the direction its nominal
+    episode went (robots walk either way): a model per robot, as the suite's floor step has."""
+    out = []
+    for i, morph in enumerate(ph.morphologies):
+        start = float(nominal.com_start[i])
+        direction = 1.0 if nominal.com_end[i] >= start else -1.0
+        out.append(
+            stepped_model(
+                to_mjcf(morph, sim), start + direction * s.floor_step_ahead, direction, s.floor_step
+            )
+        )
+    return out
+
+
 def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, dict[str, np.ndarray]]:
     """The nominal episode of every chromosome (what the run's records describe, what a replay
     shows) and the objectives combined over it and the perturbed ones."""
@@ -120,7 +152,7 @@ def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutRes
     nominal = _episode(bp, ph, models, config.sim, threads, None)
     runs = [objectives.evaluate(nominal)]
     for s in scenarios(config):
-        runs.append(objectives.evaluate(_episode(bp, ph, models, config.sim, threads, s)))
+        runs.append(objectives.evaluate(_episode(bp, ph, models, config.sim, threads, s, nominal)))
     return nominal, combine(runs, config.robustness.combine)
 
 

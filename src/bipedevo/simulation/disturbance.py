@@ -80,6 +80,24 @@ def perturbed_model(
     return out
 
 
+def stepped_model(xml: str, start: float, direction: float, height: float) -> mujoco.MjModel:
+    """The robot of MJCF text xml on a floor with a step up: a box `height` high from x = start
+    on, toward `direction` (+1 or -1). The step counts as floor for the contact rules: the
+    sensors that look for the floor look for the world body, which holds both."""
+    spec = mujoco.MjSpec.from_string(xml)
+    length = 50.0  # far beyond any episode's walk
+    spec.worldbody.add_geom(
+        name="floor_step",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[length / 2, 0.5, height / 2],
+        pos=[start + direction * length / 2, 0.0, height / 2],
+    )
+    for sensor in spec.sensors:
+        if sensor.refname == "floor":
+            sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_BODY, "world"
+    return spec.compile()
+
+
 def delayed(torque: np.ndarray, held: list[np.ndarray], delay: int) -> np.ndarray:
     """The torque the motors apply this control step when the controller's reaches them `delay`
     steps late (zero torque until the first one arrives); held is the queue in between."""

@@ -105,6 +105,8 @@ LATER_KEYS: dict[tuple[str, str], Any] = {
     ("sim", "contact_timeconst"): 0.02,
     ("sim", "touch_margin"): 0.0,
     ("sim", "step_length"): "absolute",
+    ("robustness", "timesteps"): "drawn",
+    ("robustness", "floor_step"): 0.0,
 }
 
 
