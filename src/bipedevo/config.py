@@ -108,6 +108,12 @@ class SimConfig:
     # a contact MuJoCo finds counts. The presets: 0.5 mm, a quarter of the 2 mm that a foot's
     # sphere reaches below the end of its shank (docs/paper.md, "The floor")
     touch_margin: float = field(default=0.0, metadata=_range(0.0, 0.1))
+    # when "only the feet touch" is decided: "control_step" (the first behaviour) reads the
+    # state after each control period's physics steps; "physics_step" also ends the episode
+    # ("fell", at that control step) for a part other than a foot that touched at any physics
+    # step in between: a landing's deepest instant lasts about a millisecond, less than the 5 ms
+    # control period. Foot contact and flight are still read at the control steps
+    touch_check: Literal["control_step", "physics_step"] = "control_step"
     # "compiled": the controller and the per-step read-outs run in compiled code beside
     # MuJoCo, a whole episode per call (bipedevo.engine, docs/engine.md); "python": the NumPy
     # loop, the reference, one Python step per control step

@@ -150,3 +150,52 @@ def test_the_shipped_walker_sinks_1_9_mm_into_the_soft_floor_seen_at_every_physi
     assert depth["deepest_landing_m"] == pytest.approx(0.0019, abs=0.00005)
     assert depth["steps"] == 23
     assert depth["distance_m"] == pytest.approx(float(robot.rollout().distance[0]), abs=1e-6)
+
+
+# the preferred robot of `bipedevo run --preset paper-oscillator --seed 2` (docs/results.md): its
+# fastest landing sinks 2.06 mm at one physics step, which brings its shank's end within the
+# touch margin between two control steps
+PAPER_OSCILLATOR_SEED2_PREFERRED = (
+    "30d6b8564ecb8a8df9875f23f2a5a3ecc162e9c5c678381da9845f887f72e2251d9163adad3b96c65b9e5cbdc403ef5080"
+)
+
+
+@pytest.mark.parametrize("loop", ["compiled", "python"])
+def test_a_shank_that_skims_the_floor_between_two_control_steps_ends_the_episode_at_every_physics_step(
+    loop: str,
+) -> None:
+    from bipedevo import config
+    from bipedevo.evolution import genome
+    from bipedevo.evolution.evaluators import simulate
+    from bipedevo.evolution.phenotype import Blueprint
+
+    cfg = config.load(preset="paper-oscillator", overrides={"sim": {"loop": loop}})
+    bits = genome.from_hex(PAPER_OSCILLATOR_SEED2_PREFERRED, Blueprint(cfg).layout.total_bits)[None]
+    control = simulate(cfg, bits, threads=1)
+    assert len(control.step_lengths[0]) == 41 and control.end_time[0] == 5.0
+    every = simulate(replace(cfg, sim=replace(cfg.sim, touch_check="physics_step")), bits, threads=1)
+    assert Status(int(every.status[0])) is Status.FELL
+    assert every.end_time[0] == pytest.approx(1.105)
+    assert every.reason[0] == "a part other than a foot touched the floor"
+
+
+def test_checking_every_physics_step_only_ends_episodes_sooner_and_both_loops_agree() -> None:
+    from bipedevo import config
+    from bipedevo.evolution.evaluators import simulate
+    from bipedevo.evolution.phenotype import Blueprint
+
+    ends = {}
+    for loop in ("python", "compiled"):
+        for check in ("control_step", "physics_step"):
+            cfg = config.load(
+                preset="quick-oscillator",
+                overrides={"sim": {"loop": loop, "touch_check": check, "episode_seconds": 2.0}},
+            )
+            bits = Blueprint(cfg).layout.random(200, np.random.default_rng(3))
+            r = simulate(cfg, bits, threads=2)
+            ends[loop, check] = (r.status, r.end_time)
+    for check in ("control_step", "physics_step"):
+        assert np.array_equal(ends["python", check][0], ends["compiled", check][0])
+        assert np.array_equal(ends["python", check][1], ends["compiled", check][1])
+    before, after = ends["compiled", "control_step"][1], ends["compiled", "physics_step"][1]
+    assert np.all(after <= before) and np.sum(after < before) >= 2

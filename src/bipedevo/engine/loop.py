@@ -49,6 +49,31 @@ _LEFT, _RIGHT, _ANY = (SENSOR_LAYOUT[k].start for k in ("left_foot", "right_foot
 _SENSORS = np.array([_LEFT, _RIGHT, _LEFT + 3, _RIGHT + 3, _ANY], np.int64)  # found L/R, force z L/R, any
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _touches(
+    sensordata: np.ndarray,
+    sensors: np.ndarray,
+    geom_xpos: np.ndarray,
+    geom_xmat: np.ndarray,
+    link_ids: np.ndarray,
+    link_reach: np.ndarray,
+    i: int,
+    touch_margin: float,
+) -> bool:
+    """Readout.non_foot_contact() for robot i: MuJoCo found a contact other than a foot's, or
+    (touch_margin > 0) a link's lowest point is within the margin of the floor."""
+    found = sensordata[sensors[0]] + sensordata[sensors[1]]
+    touching = sensordata[sensors[4]] > found + 0.5
+    if touch_margin > 0:  # readout.Readout.link_clearance(), link by link
+        for g in range(link_ids.shape[0]):
+            gid = link_ids[g]
+            axis_z = abs(geom_xmat[gid, 8])
+            lowest = geom_xpos[gid, 2] - axis_z * link_reach[i, g, 0] - link_reach[i, g, 1]
+            if lowest < touch_margin:
+                touching = True
+    return touching
+
+
 @numba.njit(cache=True, nogil=True)
 def _episodes(
     lo: int,
@@ -71,7 +96,7 @@ def _episodes(
     noise: np.ndarray,  # (control steps, observation columns) added to the observations, or (0, 0)
     held: np.ndarray,  # (delay, nu): the torques on their way to the motors
     push_step: int,  # the control step that carries the push; -1 for none
-    options: np.ndarray,  # int64: substeps, control steps, terminate, trace
+    options: np.ndarray,  # int64: substeps, control steps, terminate, trace, touch at every physics step
     kind: int,
     flags: np.ndarray,
     slots: Any,
@@ -112,6 +137,7 @@ def _episodes(
     delay = held.shape[0]
     noisy = noise.shape[0] > 0
     substeps, nsteps, terminate, trace = options[0], options[1], options[2] != 0, options[3] != 0
+    touch_every_step = terminate and options[4] != 0
     obs = np.zeros(2 * nu + 7)  # readout.observation_names(): the columns Readout.observation() has
     torque = np.zeros(nu)
     work = np.zeros((kernels.WORK_ROWS, width))  # the kernels' scratch: no allocation per step
@@ -173,8 +199,13 @@ def _episodes(
                 ctrl[j] = min(max(torque[j], -limit[i]), limit[i])
             if push_step >= 0:
                 xfrc_applied[root, 0] = push_force if k == push_step else 0.0
-            for _ in range(substeps):
+            touched = False  # sim.touch_check = "physics_step": seen between two control steps
+            for sub in range(substeps):
                 native.mj_step(model, data)
+                if touch_every_step and sub < substeps - 1:  # the last is the control step's own
+                    touched |= _touches(
+                        sensordata, sensors, geom_xpos, geom_xmat, link_ids, link_reach, i, touch_margin
+                    )
             steps[i] += 1
             step_work = 0.0
             for j in range(nu):
@@ -231,15 +262,9 @@ def _episodes(
                 code[i] = why
                 break
             if terminate:
-                found = sensordata[sensors[0]] + sensordata[sensors[1]]
-                touching = sensordata[sensors[4]] > found + 0.5
-                if touch_margin > 0:  # readout.Readout.link_clearance(), link by link
-                    for g in range(link_ids.shape[0]):
-                        gid = link_ids[g]
-                        axis_z = abs(geom_xmat[gid, 8])
-                        lowest = geom_xpos[gid, 2] - axis_z * link_reach[i, g, 0] - link_reach[i, g, 1]
-                        if lowest < touch_margin:
-                            touching = True
+                touching = touched or _touches(
+                    sensordata, sensors, geom_xpos, geom_xmat, link_ids, link_reach, i, touch_margin
+                )
                 if touching:
                     status[i] = _FELL
                     code[i] = FELL
@@ -316,7 +341,16 @@ def rollout_models(
         np.zeros((0, 0)) if disturbance.noise is None else np.ascontiguousarray(disturbance.noise, float),
         np.zeros((disturbance.delay, m0.nu)),
         disturbance.push_step(sim.control_dt),
-        np.array([sim.substeps, sim.control_steps, int(terminate), int(trace)], np.int64),
+        np.array(
+            [
+                sim.substeps,
+                sim.control_steps,
+                int(terminate),
+                int(trace),
+                int(sim.touch_check == "physics_step"),
+            ],
+            np.int64,
+        ),
         kernel.kind,
         kernel.flags,
         kernel.arrays,

@@ -180,13 +180,7 @@ class EpisodeStepper:
                 self.running = episode.active.astype(float)
                 if self.ids.size == 0:
                     return False
-            try:
-                self.b.step(self.ids, nstep=sim.substeps)
-            except mjbatch.SimulationError as exc:  # those kept their state; the others ran
-                rows = np.isin(np.arange(self.n), exc.ids)
-                reasons = [f"MuJoCo error: {self.b.error(int(i))}" for i in exc.ids]
-                episode.stop(rows, Status.UNSTABLE, reasons)
-                self.running = episode.active.astype(float)
+            touched = self._physics(sim.substeps, self.terminate and sim.touch_check == "physics_step")
             running = self.running
             episode.steps += running.astype(np.int64)
             applied = np.abs(out.ctrl) * (dt * running[:, None])
@@ -207,7 +201,7 @@ class EpisodeStepper:
                 self.force_trace[k] = self.force  # type: ignore[index]
                 self.com_trace[k] = out.com_x()  # type: ignore[index]
             if self.terminate:
-                fell = episode.active & out.non_foot_contact()
+                fell = episode.active & (out.non_foot_contact() | touched)
                 if fell.any():
                     episode.stop(fell, Status.FELL, "a part other than a foot touched the floor")
                 self.airborne = np.where(contact[:, 0] | contact[:, 1], 0.0, self.airborne + dt)
@@ -216,6 +210,28 @@ class EpisodeStepper:
                     episode.stop(flying, Status.AIRBORNE, "both feet off the floor")
         self.k = k + 1
         return True
+
+    def _physics(self, substeps: int, touch_every_step: bool) -> np.ndarray:
+        """The control period's physics steps; with touch_every_step, which robots had a part
+        other than a foot touch the floor at one of them before the last (the control step
+        reads the last itself)."""
+        touched = np.zeros(self.n, bool)
+        chunks = [1] * substeps if touch_every_step else [substeps]
+        for c, nstep in enumerate(chunks):
+            try:
+                self.b.step(self.ids, nstep=nstep)
+            except mjbatch.SimulationError as exc:  # those kept their state; the others ran
+                rows = np.isin(np.arange(self.n), exc.ids)
+                reasons = [f"MuJoCo error: {self.b.error(int(i))}" for i in exc.ids]
+                self.episode.stop(rows, Status.UNSTABLE, reasons)
+                self.running = self.episode.active.astype(float)
+                if c < len(chunks) - 1:  # the rest of the period steps the others only
+                    self.ids = np.flatnonzero(self.episode.active).astype(np.int32)
+                    if self.ids.size == 0:
+                        break
+            if c < len(chunks) - 1:
+                touched |= self.episode.active & self.out.non_foot_contact()
+        return touched
 
     def result(self) -> RolloutResult:
         """The named per-robot quantities; robots still running end at the time limit."""

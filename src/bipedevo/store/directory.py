@@ -105,6 +105,7 @@ LATER_KEYS: dict[tuple[str, str], Any] = {
     ("sim", "contact_timeconst"): 0.02,
     ("sim", "touch_margin"): 0.0,
     ("sim", "step_length"): "absolute",
+    ("sim", "touch_check"): "control_step",
     ("robustness", "timesteps"): "drawn",
     ("robustness", "floor_step"): 0.0,
 }
