@@ -8,7 +8,7 @@ import pytest
 
 from bipedevo.evolution import operators
 from bipedevo.evolution.evaluators import LocalEvaluator
-from bipedevo.evolution.two_phase import Evolution
+from bipedevo.evolution.two_phase import Evolution, phase2_seeds
 from bipedevo.runner import run
 from bipedevo.store import RunStore, deterministic_dump
 from tests.helpers import tiny
@@ -68,6 +68,14 @@ def test_phase2_starts_from_the_best_of_phase1(tmp_path: Path) -> None:
     ]
     assert p2_first[: len(best)] == best
     assert len(p2_first) == cfg.phase2.population
+
+
+def test_phase2_seeds_are_the_best_distinct_chromosomes_and_none_for_a_count_of_zero() -> None:
+    bits = np.array([[0, 1], [1, 1], [0, 1], [1, 0]], np.uint8)
+    distance = np.array([3.0, 1.0, 3.0, 2.0])  # rows 0 and 2 are one chromosome
+    assert phase2_seeds(bits, distance, 2) == [0, 3]
+    assert phase2_seeds(bits, distance, 10) == [0, 3, 1]
+    assert phase2_seeds(bits, distance, 0) == []  # once: every distinct chromosome
 
 
 def test_phase1_keeps_its_elites_and_improves_monotonically(tmp_path: Path) -> None:

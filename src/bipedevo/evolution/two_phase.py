@@ -126,12 +126,12 @@ def phase2_seeds(bits: np.ndarray, distance: np.ndarray, count: int) -> list[int
     seeds: list[int] = []
     seen: set[bytes] = set()
     for i in np.argsort(-distance, kind="stable"):
+        if len(seeds) >= count:  # first: count 0 seeds nothing (phase 2 starts from random robots)
+            break
         key = bits[i].tobytes()
         if key not in seen:
             seen.add(key)
             seeds.append(int(i))
-        if len(seeds) == count:
-            break
     return seeds
 
 
