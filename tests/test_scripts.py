@@ -1,8 +1,10 @@
-"""scripts/phase2_again.py: phase 2 again from a run's phase 1 is the phase 2 of the run with the
-other setting, bit for bit (docs/results.md, the oscillator at the paper's budget)."""
+"""The scripts: phase2_again.py (phase 2 again from a run's phase 1 is the phase 2 of the run with
+the other setting, bit for bit: docs/results.md, the oscillator at the paper's budget) and
+touch_check.py (the episode with the touch rule at every physics step)."""
 
 from __future__ import annotations
 
+import json
 import sqlite3
 import subprocess
 import sys
@@ -79,3 +81,16 @@ def test_a_phase1_that_is_not_the_runs_own_is_refused(absolute_run: Path, tmp_pa
     done = _again(copy, tmp_path / "again", 'sim.step_length="signed"')
     assert done.returncode != 0 and "differs from the stored one" in done.stderr
     assert not (tmp_path / "again").exists()
+
+
+def test_touch_check_runs_the_episode_with_each_check_at_three_timesteps() -> None:
+    command = [sys.executable, str(ROOT / "scripts" / "touch_check.py"), "example", "--json"]
+    done = subprocess.run(command, capture_output=True, text=True, check=True)
+    (robot,) = json.loads(done.stdout)
+    rows = {(r["touch_check"], r["timestep_divisor"]): r for r in robot["episodes"]}
+    assert len(rows) == 6
+    for check in ("control_step", "physics_step"):
+        # the shipped walker (soft floor): its whole walk at 1 ms and 0.5 ms, and at 0.25 ms the
+        # shank that touches at its first landing, whichever check sees it
+        assert rows[check, 1]["steps"] == rows[check, 2]["steps"] == 23
+        assert rows[check, 4]["status"] == "fell" and rows[check, 4]["end_time_s"] == pytest.approx(0.075)

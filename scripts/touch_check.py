@@ -1,0 +1,76 @@
+"""What a robot's episode becomes when "only the feet touch" is checked at every physics step.
+
+    python scripts/touch_check.py TARGET [TARGET ...] [--robot PHASE:GENERATION:IDX] [--json]
+
+TARGET: a run directory (its preferred robot, or the --robot one), an export folder or `example`.
+The episode runs with `sim.touch_check` = "control_step" (the presets') and "physics_step", at
+the run's timestep and at 1/2 and 1/4 of it, on the run's own loop; each line gives the steps,
+the distance and how the episode ended. docs/paper.md ("when 'only the feet touch' is checked")
+quotes it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+from typing import Any
+
+from bipedevo import engine
+from bipedevo.interop.robot import EvolvedRobot, load_robot
+from bipedevo.simulation.disturbance import perturbed_model
+from bipedevo.simulation.status import Status
+
+CHECKS = ("control_step", "physics_step")
+DIVISORS = (1, 2, 4)
+
+
+def episode(robot: EvolvedRobot, check: str, divisor: int) -> dict[str, Any]:
+    sim = dataclasses.replace(robot.sim, touch_check=check, timestep=robot.sim.timestep / divisor)
+    model = perturbed_model(robot.model(), timestep=sim.timestep)
+    r = engine.rollout_models(
+        [model],
+        robot.initial,
+        robot.controller,
+        robot.params,
+        robot.controller_state,
+        sim,
+        1,
+        False,
+        sim.terminate,
+    )
+    return {
+        "touch_check": check,
+        "timestep_divisor": divisor,
+        "steps": len(r.step_lengths[0]),
+        "distance_m": float(r.distance[0]),
+        "status": Status(int(r.status[0])).label,
+        "end_time_s": float(r.end_time[0]),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("targets", nargs="+")
+    parser.add_argument("--robot", help="an individual of the run(s) instead of the preferred robot")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    out = []
+    for target in args.targets:
+        robot = load_robot(target, args.robot)
+        rows = [episode(robot, c, d) for c in CHECKS for d in DIVISORS]
+        out.append({"robot": robot.name, "episodes": rows})
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return
+    for item in out:
+        print(item["robot"])
+        for r in item["episodes"]:
+            print(
+                f"  {r['touch_check']:<12} timestep 1/{r['timestep_divisor']}: {r['steps']} steps, "
+                f"{r['distance_m']:.2f} m, {r['status']} at {r['end_time_s']:.3f} s"
+            )
+
+
+if __name__ == "__main__":
+    main()
