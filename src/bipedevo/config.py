@@ -286,6 +286,7 @@ class Phase2Config:
     population: int = field(default=200, metadata=_range(2, 100000))
     generations: int = field(default=300, metadata=_range(0, 1000000))
     mutation_rate: float = field(default=0.01, metadata=_range(0.0, 1.0))
+    # phase 1's best distinct chromosomes that start phase 2, the rest drawn at random; 0: none
     seeds_from_phase1: int = field(default=20, metadata=_range(0, 100000))
 
     def _check(self) -> None:
