@@ -316,8 +316,10 @@ class RobustnessConfig:
     # perturbed episodes per chromosome, drawn once from the run's seed; the nominal episode
     # runs as well and counts with them. 0: off. A generation costs (episodes + 1) times as much
     episodes: int = field(default=0, metadata=_range(0, 64))
-    # how the objectives of the episodes become a chromosome's: their mean, or the worst of each
-    combine: Literal["mean", "worst"] = "mean"
+    # how the objectives of the episodes become a chromosome's: their mean, the worst of each,
+    # or "worst-in-phase-2": the mean distance (phase 1's objective) and the worst efficiency
+    # and movability (phase 2's)
+    combine: Literal["mean", "worst", "worst-in-phase-2"] = "mean"
     # each episode draws every quantity below uniformly (the robustness suite's, docs/robustness.md)
     mass: float = field(default=0.05, metadata=_range(0.0, 0.9))  # link masses x [1 - m, 1 + m]
     upper_body_mass: float = field(default=0.10, metadata=_range(0.0, 0.9))  # model B's, on top

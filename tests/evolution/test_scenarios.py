@@ -156,3 +156,23 @@ def test_the_new_keys_at_their_neutral_values_keep_an_earlier_robust_run_id() ->
     )
     cycled = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "timesteps": "cycled"}})
     assert run_id(before) == run_id(neutral) != run_id(cycled)
+
+
+def test_worst_in_phase_2_takes_the_mean_distance_and_the_worst_of_phase_2s_objectives() -> None:
+    runs = [
+        {
+            "distance": np.array([2.0, 0.0]),
+            "efficiency": np.array([1.0, 5.0]),
+            "movability": np.array([3.0, 1.0]),
+        },
+        {
+            "distance": np.array([1.0, 4.0]),
+            "efficiency": np.array([2.0, 4.0]),
+            "movability": np.array([0.5, 2.0]),
+        },
+    ]
+    got = scenarios.combine(runs, "worst-in-phase-2")
+    assert got["distance"].tolist() == [1.5, 2.0]
+    assert got["efficiency"].tolist() == [1.0, 4.0] and got["movability"].tolist() == [0.5, 1.0]
+    assert scenarios.combine(runs, "mean")["movability"].tolist() == [1.75, 1.5]
+    assert scenarios.combine(runs, "worst")["distance"].tolist() == [1.0, 0.0]

@@ -14,7 +14,7 @@ up in the floor (in the direction each robot's nominal episode went: a model of 
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -156,7 +156,21 @@ def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutRes
     return nominal, combine(runs, config.robustness.combine)
 
 
+# combine = "worst-in-phase-2": phase 1's objective by the mean, phase 2's by the worst
+WORST_IN_PHASE_2: dict[str, Callable[..., np.ndarray]] = {
+    "distance": np.mean,
+    "efficiency": np.min,
+    "movability": np.min,
+}
+
+
 def combine(runs: Sequence[dict[str, np.ndarray]], how: str) -> dict[str, np.ndarray]:
-    """Each objective's mean over the episodes, or its worst (all are maximised)."""
-    reduce = np.mean if how == "mean" else np.min
-    return {name: reduce(np.stack([r[name] for r in runs]), axis=0) for name in objectives.NAMES}
+    """Each objective's mean over the episodes, or its worst (all are maximised), or with
+    "worst-in-phase-2" the mean distance (phase 1 selects on it alone) and the worst
+    efficiency and movability (phase 2's): phase 1 then finds gaits that walk on the whole,
+    and phase 2 keeps those that step regularly in every episode."""
+    if how == "worst-in-phase-2":
+        reducers = WORST_IN_PHASE_2
+    else:
+        reducers = dict.fromkeys(objectives.NAMES, np.mean if how == "mean" else np.min)
+    return {name: reducers[name](np.stack([r[name] for r in runs]), axis=0) for name in objectives.NAMES}
