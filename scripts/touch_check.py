@@ -16,9 +16,8 @@ import dataclasses
 import json
 from typing import Any
 
-from bipedevo import engine
+from bipedevo.assess.robustness import Perturbation, run_perturbed
 from bipedevo.interop.robot import EvolvedRobot, load_robot
-from bipedevo.simulation.disturbance import perturbed_model
 from bipedevo.simulation.status import Status
 
 CHECKS = ("control_step", "physics_step")
@@ -26,19 +25,8 @@ DIVISORS = (1, 2, 4)
 
 
 def episode(robot: EvolvedRobot, check: str, divisor: int) -> dict[str, Any]:
-    sim = dataclasses.replace(robot.sim, touch_check=check, timestep=robot.sim.timestep / divisor)
-    model = perturbed_model(robot.model(), timestep=sim.timestep)
-    r = engine.rollout_models(
-        [model],
-        robot.initial,
-        robot.controller,
-        robot.params,
-        robot.controller_state,
-        sim,
-        1,
-        False,
-        sim.terminate,
-    )
+    checked = dataclasses.replace(robot, sim=dataclasses.replace(robot.sim, touch_check=check))
+    r = run_perturbed(checked, Perturbation(f"timestep 1/{divisor}", timestep_divisor=divisor))
     return {
         "touch_check": check,
         "timestep_divisor": divisor,

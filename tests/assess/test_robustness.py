@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from bipedevo.assess.robustness import Perturbation, _episode, assess, suite
+from bipedevo.assess.robustness import Perturbation, run_perturbed, assess, suite
 from bipedevo.cli import main
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 
@@ -46,15 +46,15 @@ def test_the_walker_as_measured_independently(result):
 
 def test_no_perturbation_is_the_run_itself():
     robot = load_robot(EXAMPLE_WALKER)
-    same = _episode(robot, Perturbation("nothing"), seed=0)
+    same = run_perturbed(robot, Perturbation("nothing"), seed=0)
     assert same.distance[0] == robot.rollout().distance[0]  # the NumPy loop: bit for bit
 
 
 def test_noise_is_deterministic_by_seed():
     robot = load_robot(EXAMPLE_WALKER)
     noisy = Perturbation("noise", noise=True)
-    a, b = _episode(robot, noisy, seed=3), _episode(robot, noisy, seed=3)
-    c = _episode(robot, noisy, seed=4)
+    a, b = run_perturbed(robot, noisy, seed=3), run_perturbed(robot, noisy, seed=3)
+    c = run_perturbed(robot, noisy, seed=4)
     assert a.distance[0] == b.distance[0] and a.final_qpos.tolist() != c.final_qpos.tolist()
 
 

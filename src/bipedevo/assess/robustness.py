@@ -92,9 +92,11 @@ def disturbance(p: Perturbation, sim: SimConfig, actuated: int, seed: int) -> Di
     return Disturbance(noise=noise, delay=p.delay, push_time=push_time, push_impulse=impulse)
 
 
-def _episode(
-    robot: EvolvedRobot, p: Perturbation, seed: int, step_at: float = 0.0, direction: float = 1.0
+def run_perturbed(
+    robot: EvolvedRobot, p: Perturbation, seed: int = 0, step_at: float = 0.0, direction: float = 1.0
 ) -> RolloutResult:
+    """robot's whole episode under p, with the robot's own episode rules (robot.sim); seed: the
+    sensor noise's, step_at and direction: where a floor step begins and which way it goes."""
     timestep = robot.sim.timestep / p.timestep_divisor
     sim = dataclasses.replace(robot.sim, timestep=timestep)
     model = _model(robot, p, timestep, step_at, direction)
@@ -120,14 +122,14 @@ def _kept(value: float, nominal: float) -> float:
 
 def assess(robot: EvolvedRobot, seed: int = 0) -> dict[str, Any]:
     """The suite's results for robot: each perturbation's distance and steps kept, the score."""
-    nominal = _episode(robot, Perturbation("nominal"), seed)
+    nominal = run_perturbed(robot, Perturbation("nominal"), seed)
     distance, steps = float(nominal.distance[0]), len(nominal.step_lengths[0])
     direction = 1.0 if nominal.com_end[0] >= nominal.com_start[0] else -1.0
     step_at = float(nominal.com_start[0]) + direction * STEP_AHEAD
     rows: list[dict[str, Any]] = []
     kept: list[float] = []
     for p in suite(robot.morph.model):
-        r = _episode(robot, p, seed, step_at, direction)
+        r = run_perturbed(robot, p, seed, step_at, direction)
         kept.append(_kept(float(r.distance[0]), distance))
         rows.append(
             {
