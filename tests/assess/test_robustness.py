@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from bipedevo.assess.robustness import Perturbation, run_perturbed, assess, suite
+from bipedevo.assess.robustness import Perturbation, assess, run_perturbed, suite
 from bipedevo.cli import main
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 
