@@ -95,11 +95,19 @@ python scripts/results_table.py "$runs"
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard" --quiet
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-robust" --quiet \
     --set robustness.episodes=2 --set robustness.finest_timestep_divisor=2
+# three perturbed episodes at every timestep divisor with a floor step: the worst of each objective
+# (stopped at phase-1 generation 73, none walking), then the mean distance with phase 2's worst
+robust3=(--set robustness.episodes=3 --set 'robustness.timesteps="cycled"' --set robustness.floor_step=0.005)
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-worst" --quiet "${robust3[@]}" \
+    --set 'robustness.combine="worst"'
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-k3" --quiet "${robust3[@]}" \
+    --set 'robustness.combine="worst-in-phase-2"'
+for seed in 0 1 2 3 4; do python scripts/touch_check.py "$runs/quick-robust-k3/seed-$seed"; done
 # the oscillator presets scored absolute step lengths until they took signed ones (docs/paper.md, "a step")
 absolute=(--set 'sim.step_length="absolute"')
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet "${absolute[@]}"
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-signed" --quiet
-for sweep in quick-hard quick-hard-robust quick-oscillator-hard quick-oscillator-signed; do
+for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-oscillator-hard quick-oscillator-signed; do
   for seed in 0 1 2 3 4; do
     bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
   done

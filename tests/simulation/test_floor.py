@@ -199,3 +199,26 @@ def test_checking_every_physics_step_only_ends_episodes_sooner_and_both_loops_ag
         assert np.array_equal(ends["python", check][1], ends["compiled", check][1])
     before, after = ends["compiled", "control_step"][1], ends["compiled", "physics_step"][1]
     assert np.all(after <= before) and np.sum(after < before) >= 2
+
+
+# the preferred robot of the quick preset evolved under perturbation (docs/results.md, "Three
+# episodes at every timestep"): seed 1 of `bipedevo sweep --preset quick --seeds 0-4 --set
+# robustness.episodes=3 --set 'robustness.combine="worst-in-phase-2"' --set
+# 'robustness.timesteps="cycled"' --set robustness.floor_step=0.005`
+QUICK_ROBUST_SEED1_PREFERRED = "36c9f5d60b735aae70fdbc703fab40c220254fd36815d1d710"
+
+
+@pytest.mark.parametrize("divisor", [2, 4])
+def test_a_walker_evolved_at_every_timestep_keeps_its_steps_and_distance_at_finer_ones(divisor: int) -> None:
+    from bipedevo import config
+    from bipedevo.evolution import genome
+    from bipedevo.evolution.evaluators import simulate
+    from bipedevo.evolution.phenotype import Blueprint
+
+    cfg = config.load(preset="quick")  # the nominal episode: the [robustness] keys change no robot
+    bits = genome.from_hex(QUICK_ROBUST_SEED1_PREFERRED, Blueprint(cfg).layout.total_bits)[None]
+    nominal = simulate(cfg, bits, threads=1)
+    finer = simulate(replace(cfg, sim=replace(cfg.sim, timestep=cfg.sim.timestep / divisor)), bits, threads=1)
+    assert len(nominal.step_lengths[0]) == 24 and nominal.end_time[0] == 5.0
+    assert len(finer.step_lengths[0]) == 24 and finer.end_time[0] == 5.0
+    assert finer.distance[0] >= 0.95 * nominal.distance[0]
