@@ -102,13 +102,12 @@ def _episode(
     sim: SimConfig,
     threads: int,
     s: Scenario | None,
-    nominal: RolloutResult | None = None,
 ) -> RolloutResult:
+    """One episode of every robot on models: the nominal one (s None), or scenario s's, whose
+    floor step, if any, models already carry."""
     disturbance = Disturbance()
     if s is not None:
         sim = dataclasses.replace(sim, timestep=sim.timestep / s.timestep_divisor)
-        if s.floor_step > 0 and nominal is not None:
-            models = _stepped(ph, nominal, sim, s)
         models = [
             perturbed_model(m, s.mass, s.upper_body_mass, s.friction, s.torque_limit, sim.timestep)
             for m in models
@@ -128,18 +127,15 @@ def _episode(
     )
 
 
-def _stepped(ph: Phenotypes, nominal: RolloutResult, sim: SimConfig, s: Scenario) -> list[mujoco.MjModel]:
-    """Each robot on a floor with the scenario's step, ahead of it in the direction its nominal
-    episode went (robots walk either way): a model per robot, as the suite's floor step has."""
+def _stepped(xmls: Sequence[str], nominal: RolloutResult, s: Scenario) -> list[mujoco.MjModel]:
+    """Each robot (its MJCF text) on a floor with the scenario's step, ahead of it in the
+    direction its nominal episode went (robots walk either way): a model per robot, as the
+    suite's floor step has."""
     out = []
-    for i, morph in enumerate(ph.morphologies):
+    for i, xml in enumerate(xmls):
         start = float(nominal.com_start[i])
         direction = 1.0 if nominal.com_end[i] >= start else -1.0
-        out.append(
-            stepped_model(
-                to_mjcf(morph, sim), start + direction * s.floor_step_ahead, direction, s.floor_step
-            )
-        )
+        out.append(stepped_model(xml, start + direction * s.floor_step_ahead, direction, s.floor_step))
     return out
 
 
@@ -151,8 +147,13 @@ def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutRes
     models = compile_batch(ph.morphologies, config.sim)
     nominal = _episode(bp, ph, models, config.sim, threads, None)
     runs = [objectives.evaluate(nominal)]
+    xmls: list[str] = []  # the robots' MJCF, written once for every scenario with a floor step
     for s in scenarios(config):
-        runs.append(objectives.evaluate(_episode(bp, ph, models, config.sim, threads, s, nominal)))
+        episode_models = models
+        if s.floor_step > 0:
+            xmls = xmls or [to_mjcf(m, config.sim) for m in ph.morphologies]
+            episode_models = _stepped(xmls, nominal, s)
+        runs.append(objectives.evaluate(_episode(bp, ph, episode_models, config.sim, threads, s)))
     return nominal, combine(runs, config.robustness.combine)
 
 
