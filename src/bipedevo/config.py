@@ -327,6 +327,10 @@ class RobustnessConfig:
     torque_limit: float = field(default=0.1, metadata=_range(0.0, 0.9))  # motors' limit x [1 - t, 1]
     push: float = field(default=0.05, metadata=_range(0.0, 10.0))  # forward impulse in [-p, p] N·s
     push_window: tuple[float, float] = (0.5, 3.0)  # s: when the push comes
+    # how strong each episode's push is: drawn in [-p, p], or "alternating": the full p, forward
+    # in even episodes and backward in odd ones (at its drawn time), so that K >= 2 sees the
+    # strongest push both ways: a uniform draw of a few episodes seldom does
+    pushes: Literal["drawn", "alternating"] = "drawn"
     noise: float = field(default=0.01, metadata=_range(0.0, 1.0))  # sensor noise sd in [0, n]
     delay: int = field(default=1, metadata=_range(0, 10))  # control periods of delay in 0..d
     # the timestep is divided by a power of two up to this (1: the run's timestep only)

@@ -116,6 +116,15 @@ def test_cycled_timesteps_cover_every_divisor_and_change_nothing_else() -> None:
         assert dataclasses.replace(c, timestep_divisor=d.timestep_divisor) == d
 
 
+def test_alternating_pushes_are_the_full_impulse_both_ways_and_change_nothing_else() -> None:
+    drawn = scenarios.scenarios(_config(5, episodes=5, push=0.04))
+    alternating = scenarios.scenarios(_config(5, episodes=5, push=0.04, pushes="alternating"))
+    assert [s.push_impulse for s in alternating] == [0.04, -0.04, 0.04, -0.04, 0.04]
+    assert all(abs(s.push_impulse) < 0.04 for s in drawn)
+    for d, a in zip(drawn, alternating, strict=True):
+        assert dataclasses.replace(a, push_impulse=d.push_impulse) == d
+
+
 def test_a_drawn_floor_step_is_drawn_after_the_rest_and_in_its_range() -> None:
     flat = scenarios.scenarios(_config(5, episodes=8))
     stepped = scenarios.scenarios(_config(5, episodes=8, floor_step=0.005))
@@ -152,10 +161,15 @@ def test_a_floor_step_in_the_way_changes_the_walk_and_a_flat_scenario_does_not()
 def test_the_new_keys_at_their_neutral_values_keep_an_earlier_robust_run_id() -> None:
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
     neutral = config_mod.load(
-        preset="quick", overrides={"robustness": {"episodes": 2, "timesteps": "drawn", "floor_step": 0.0}}
+        preset="quick",
+        overrides={"robustness": {"episodes": 2, "timesteps": "drawn", "floor_step": 0.0, "pushes": "drawn"}},
     )
     cycled = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "timesteps": "cycled"}})
+    alternating = config_mod.load(
+        preset="quick", overrides={"robustness": {"episodes": 2, "pushes": "alternating"}}
+    )
     assert run_id(before) == run_id(neutral) != run_id(cycled)
+    assert run_id(alternating) not in (run_id(before), run_id(cycled))
 
 
 def test_worst_in_phase_2_takes_the_mean_distance_and_the_worst_of_phase_2s_objectives() -> None:

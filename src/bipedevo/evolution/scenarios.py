@@ -88,6 +88,8 @@ def scenarios(config: Config) -> list[Scenario]:
         )
         if rb.timesteps == "cycled":  # drawn all the same: the other quantities stay as "drawn" has them
             s = dataclasses.replace(s, timestep_divisor=cycle[i % len(cycle)])
+        if rb.pushes == "alternating":  # likewise: only the impulse's value changes
+            s = dataclasses.replace(s, push_impulse=rb.push if i % 2 == 0 else -rb.push)
         if rb.floor_step > 0:  # drawn only then: runs from before the key draw what they drew
             height, ahead = rng.uniform(0.0, rb.floor_step), rng.uniform(*FLOOR_STEP_AHEAD)
             s = dataclasses.replace(s, floor_step=float(height), floor_step_ahead=float(ahead))

@@ -108,6 +108,7 @@ LATER_KEYS: dict[tuple[str, str], Any] = {
     ("sim", "touch_check"): "control_step",
     ("robustness", "timesteps"): "drawn",
     ("robustness", "floor_step"): 0.0,
+    ("robustness", "pushes"): "drawn",
 }
 
 
