@@ -65,6 +65,10 @@ def preferred_robustness(store: RunStore, preferred: dict[str, Any]) -> dict[str
         "score": result["score"],
         "worst": result["worst"],
         "worst_perturbation": worst["name"],
+        # a robust run's preferred distance and steps are the combined objectives it was selected
+        # on; the nominal episode's own are these
+        "nominal_distance": result["nominal"]["distance"],
+        "nominal_steps": result["nominal"]["steps"],
     }
 
 

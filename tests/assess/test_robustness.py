@@ -78,3 +78,7 @@ def test_a_finished_runs_summary_holds_its_preferred_robots_score(tmp_path):
     want = assess(from_run(tmp_path / "run", robot_id))
     assert saved["robustness"]["robot"] == robot_id
     assert saved["robustness"]["score"] == want["score"] and saved["robustness"]["worst"] == want["worst"]
+    assert saved["robustness"]["nominal_distance"] == want["nominal"]["distance"]
+    assert saved["robustness"]["nominal_steps"] == want["nominal"]["steps"]
+    # without perturbed episodes the preferred robot's objectives are its nominal episode's
+    assert saved["robustness"]["nominal_distance"] == pytest.approx(pref["distance"])

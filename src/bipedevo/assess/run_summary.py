@@ -48,7 +48,10 @@ def summarize_run(directory: str | Path) -> dict[str, Any]:
         "evaluations": summary.get("evaluations"),
         "wall_seconds": timing.get("wall_seconds"),
         "evaluations_per_second": timing.get("evaluations_per_second"),
+        "robustness_episodes": config.robustness.episodes,
     }
+    if summary.get("robustness"):
+        out["robustness"] = summary["robustness"]
     best = summary.get("phase1_best")
     if best:
         out["phase1_best"] = {

@@ -71,6 +71,22 @@ def run_table(s: dict[str, Any]) -> Table:
             f"f_mov {_f(pref.get('movability'))}, cost of transport {_f(pref.get('cost_of_transport'), 2)}",
         ),
     ]
+    episodes = s.get("robustness_episodes") or 0
+    if episodes:  # the objectives are the combination, not the nominal episode's
+        rows[-1] = (f"preferred robot (over {episodes + 1} episodes)", rows[-1][1])
+    rob = s.get("robustness")
+    if rob:
+        nominal = ""
+        if "nominal_distance" in rob:  # summaries from before it was recorded lack it
+            steps, distance = _f(rob.get("nominal_steps")), _f(rob.get("nominal_distance"), unit=" m")
+            nominal = f"; nominal episode {steps} steps, {distance}"
+        rows.append(
+            (
+                "robustness suite",
+                f"score {_f(rob.get('score'), 2)}, worst {_f(rob.get('worst'), 2)} "
+                f"({rob.get('worst_perturbation', '–')}){nominal}",
+            )
+        )
     for what, value in rows:
         table.add_row(what, value)
     return table
