@@ -56,6 +56,9 @@ def run_table(s: dict[str, Any]) -> Table:
     table = Table(title="the run", show_header=False)
     table.add_column("what")
     table.add_column("value")
+    episodes = s.get("robustness_episodes") or 0
+    # a robust run's objectives are the combination over its episodes, not the nominal episode's
+    preferred = f"preferred robot (over {episodes + 1} episodes)" if episodes else "preferred robot"
     rows = [
         (
             "body, controller, seed",
@@ -65,15 +68,12 @@ def run_table(s: dict[str, Any]) -> Table:
         ("wall time", _f(s.get("wall_seconds"), 0, " s")),
         ("evaluations per second", _f(s.get("evaluations_per_second"), 1)),
         (
-            "preferred robot",
+            preferred,
             f"{_f(pref.get('n_steps'))} steps, {_f(pref.get('distance'), unit=' m')} in "
             f"{_f(pref.get('sim_time'), 2, ' s')} ({pref.get('status', '–')}), "
             f"f_mov {_f(pref.get('movability'))}, cost of transport {_f(pref.get('cost_of_transport'), 2)}",
         ),
     ]
-    episodes = s.get("robustness_episodes") or 0
-    if episodes:  # the objectives are the combination, not the nominal episode's
-        rows[-1] = (f"preferred robot (over {episodes + 1} episodes)", rows[-1][1])
     rob = s.get("robustness")
     if rob:
         nominal = ""
