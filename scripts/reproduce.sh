@@ -104,7 +104,9 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-k3" --quiet 
     --set 'robustness.combine="worst-in-phase-2"'
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-push" --quiet "${robust3[@]}" \
     --set 'robustness.combine="worst-in-phase-2"' --set 'robustness.pushes="alternating"'
-for seed in 0 1 2 3 4; do python scripts/touch_check.py "$runs/quick-robust-k3/seed-$seed"; done
+for sweep in quick-robust-k3 quick-robust-push; do
+  for seed in 0 1 2 3 4; do python scripts/touch_check.py "$runs/$sweep/seed-$seed"; done
+done
 # the oscillator presets scored absolute step lengths until they took signed ones (docs/paper.md, "a step")
 absolute=(--set 'sim.step_length="absolute"')
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet "${absolute[@]}"
