@@ -178,6 +178,11 @@ class NetworkConfig:
     # hidden -> output weights span +-output_range: a smaller span makes gentle torques,
     # which a robot of 0.18 kg with 1 N·m joints needs, as likely as saturated ones
     output_range: float = field(default=1.0, metadata=_range(0.0, 1000.0, open_lo=True))
+    # what the network reads: "paper" (joint angles and the feet's forces, Sec. II-B) or
+    # "paper+balance", which adds the hip's forward speed and each foot's distance ahead of
+    # the hip, the d and v of SIMBICON's balance feedback, so that a push is felt before the
+    # joints or feet feel it (docs/controllers.md)
+    inputs: Literal["paper", "paper+balance"] = "paper"
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ import pytest
 from bipedevo.config import NetworkConfig
 from bipedevo.controllers import MirroredNetwork, mirror_maps
 from bipedevo.simulation.morphology import Morphology
+from bipedevo.simulation.readout import observation_names, observation_width
 
 
 def _network(model: str, hidden: int = 10) -> tuple[MirroredNetwork, Morphology]:
@@ -95,3 +96,53 @@ def test_genome_size_is_near_the_papers_thousand_bits() -> None:
     net, _ = _network("A")
     bits = sum(f.total_bits for f in net.genome_fields())
     assert bits == 900  # (5 inputs + bias) x 10 hidden + 10 x 3 outputs, 10 bits each
+
+
+def _full_obs(n: int, joints: tuple[str, ...], rng: np.random.Generator) -> np.ndarray:
+    return rng.uniform(-1.0, 1.0, (n, observation_width(len(joints))))
+
+
+def _balance_mirror(morph: Morphology) -> tuple[np.ndarray, np.ndarray]:
+    """The leg exchange over the whole observation: the paper's maps, the speed kept, the feet exchanged."""
+    names = observation_names(morph.actuated_joints)
+    obs_perm, obs_sign, _, _ = mirror_maps(morph)
+    perm, sign = np.arange(len(names)), np.ones(len(names))
+    perm[: obs_perm.size], sign[: obs_sign.size] = obs_perm, obs_sign
+    left, right = names.index("left_foot_x_from_hip"), names.index("right_foot_x_from_hip")
+    perm[left], perm[right] = right, left
+    return perm, sign
+
+
+@pytest.mark.parametrize("model", ["A", "B"])
+def test_balance_inputs_keep_the_mirror_exact(model: str, rng) -> None:
+    morph = Morphology(model, 0.14, torque_limit=1.0 if model == "A" else 2.0)
+    net = MirroredNetwork(NetworkConfig(hidden=4, inputs="paper+balance"), morph)
+    params = _random_params(net, 64, rng, morph.torque_limit)
+    obs = _full_obs(64, morph.actuated_joints, rng)
+    perm, sign = _balance_mirror(morph)
+    _, _, tau_perm, tau_sign = mirror_maps(morph)
+    torque, _ = net.act(params, obs, net.init_state(params), 0.005)
+    mirrored, _ = net.act(params, obs[:, perm] * sign, net.init_state(params), 0.005)
+    np.testing.assert_array_equal(mirrored, torque[:, tau_perm] * tau_sign)
+    assert not np.allclose(mirrored, torque)
+
+
+def test_balance_inputs_read_the_speed_and_the_feet_and_the_paper_inputs_do_not(rng) -> None:
+    morph = Morphology("A", 0.14)
+    names = observation_names(morph.actuated_joints)
+    paper = MirroredNetwork(NetworkConfig(hidden=3), morph)
+    balance = MirroredNetwork(NetworkConfig(hidden=3, inputs="paper+balance"), morph)
+    # three more inputs, each with a weight to every hidden neuron
+    sizes = {net.cfg.inputs: net.genome_fields()[0].shape for net in (paper, balance)}
+    assert sizes == {"paper": (len(names[:5]) + 1, 3), "paper+balance": (len(names[:5]) + 4, 3)}
+    obs = _full_obs(16, morph.actuated_joints, rng)
+    for column in ("root_forward_speed", "left_foot_x_from_hip", "right_foot_x_from_hip"):
+        pushed = obs.copy()
+        pushed[:, names.index(column)] += 0.3
+        for net, reads in ((paper, False), (balance, True)):
+            params = _random_params(net, 16, rng, 1.0)
+            before, _ = net.act(params, obs, net.init_state(params), 0.005)
+            after, _ = net.act(params, pushed, net.init_state(params), 0.005)
+            assert (not np.allclose(before, after)) == reads, (net.cfg.inputs, column)
+    # each read in leg lengths (per second)
+    assert balance.obs_scale[-3:].tolist() == [1 / morph.leg_length] * 3

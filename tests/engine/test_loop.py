@@ -31,6 +31,10 @@ SERVO_ALL = {
 }
 VARIANTS = {
     "network (model A)": ("quick", {}),
+    "network with balance inputs (model B)": (
+        "quick",
+        {"body": {"model": "B", "torque_limit": 2.0}, "controller": {"network": {"inputs": "paper+balance"}}},
+    ),
     "torque oscillator (model B)": ("quick-oscillator", {}),
     "oscillator, absolute thighs": (
         "quick-oscillator",

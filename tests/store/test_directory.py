@@ -181,15 +181,21 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     from bipedevo import config as config_mod
     from bipedevo.store.directory import LATER_KEYS, run_id
 
-    neutral = {key: value for (section, key), value in LATER_KEYS.items() if section == "sim"}
+    neutral = {path[1]: value for path, value in LATER_KEYS.items() if path[0] == "sim"}
     cfg = config_mod.load(preset="quick", overrides={"sim": neutral})
     content = config_mod.to_dict(cfg)
     content.pop("evaluator")
     content.pop("robustness")  # a section that came later too, off
-    for section, key in LATER_KEYS:
-        if section in content:
-            del content[section][key]  # as a config written before these keys existed
+    for *tables, key in LATER_KEYS:
+        table = content
+        for name in tables:
+            table = table.get(name, {})
+        table.pop(key, None)  # as a config written before these keys existed
+    assert "inputs" not in content["controller"]["network"]  # a key two tables deep goes too
     older = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
     assert run_id(cfg) == older
     moved = config_mod.load(preset="quick", overrides={"sim": {"planted_start": True}})
     assert run_id(moved) != older
+    balance_inputs = {"controller": {"network": {"inputs": "paper+balance"}}}
+    balance = config_mod.load(preset="quick", overrides=balance_inputs)
+    assert run_id(balance) != run_id(config_mod.load(preset="quick"))

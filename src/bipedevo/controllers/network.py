@@ -5,6 +5,13 @@ feet's floor forces ext1, ext2 in body weights, and a constant bias input of 1
 (the paper's eq. 1 has no bias; without one a robot at rest with straight legs
 could only output zero torque). No velocities, accelerations or ZMP.
 
+With inputs = "paper+balance" (off by default) it also reads the hip's forward
+speed and each foot's distance ahead of the hip, both in leg lengths (per
+second): SIMBICON's v and d, the two quantities a walker needs to place its
+foot after a push, which the paper's inputs show only once the push has moved
+the joints or the feet. Exchanging the legs keeps the speed and exchanges the
+feet.
+
 Two hidden layers of sigmoid neurons run in parallel. Hidden layer 1 sees the
 state x; hidden layer 2 applies the same weights to the mirrored state M x,
 the legs exchanged (Fig. 4). The output layer's weights from hidden layer 2 are
@@ -29,6 +36,7 @@ from bipedevo.config import NetworkConfig
 from bipedevo.controllers.base import matvec, mirror_maps
 from bipedevo.evolution.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
+from bipedevo.simulation.readout import observation_names
 
 ANGLE_SCALE = 2.0 / math.pi
 
@@ -59,6 +67,14 @@ class MirroredNetwork:
         n_in = len(self.joints) + 2  # the joint angles and the two feet: the paper's inputs
         self.obs_perm, self.obs_sign = obs_perm[:n_in], obs_sign[:n_in]
         self.obs_scale = np.concatenate([np.full(len(self.joints), ANGLE_SCALE), [1.0, 1.0]])
+        if cfg.inputs == "paper+balance":
+            # the speed stays, the feet exchange (positions n_in + 1 and n_in + 2 of the input)
+            self.inputs += ["root_forward_speed", "left_foot_x_from_hip", "right_foot_x_from_hip"]
+            self.obs_perm = np.concatenate([self.obs_perm, [n_in, n_in + 2, n_in + 1]])
+            self.obs_sign = np.concatenate([self.obs_sign, [1.0, 1.0, 1.0]])
+            self.obs_scale = np.concatenate([self.obs_scale, np.full(3, 1.0 / morph.leg_length)])
+        names = observation_names(self.joints)
+        self.obs_columns = np.array([names.index(name) for name in self.inputs], np.int64)
 
     def genome_fields(self) -> list[GenomeField]:
         c = self.cfg
@@ -70,7 +86,7 @@ class MirroredNetwork:
                 -c.weight_range,
                 c.weight_range,
                 (n_in, c.hidden),
-                "input (joint angles, ext1, ext2, bias) -> hidden layer 1 weights",
+                f"input ({', '.join(self.inputs)}, bias) -> hidden layer 1 weights",
             ),
             GenomeField(
                 "w_out",
@@ -95,7 +111,7 @@ class MirroredNetwork:
     def act(
         self, params: NetworkParams, obs: np.ndarray, state: np.ndarray, dt: float
     ) -> tuple[np.ndarray, np.ndarray]:
-        x = obs[:, : self.obs_scale.size] * self.obs_scale  # joint angles and feet only (Sec. II-B)
+        x = obs[:, self.obs_columns] * self.obs_scale  # joint angles and feet (Sec. II-B), [balance]
         mirrored = x[:, self.obs_perm] * self.obs_sign
         ones = np.ones((x.shape[0], 1))
         both = np.stack([np.concatenate([x, ones], 1), np.concatenate([mirrored, ones], 1)], axis=1)

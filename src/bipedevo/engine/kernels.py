@@ -62,7 +62,7 @@ def unsupported_reason(controller: Any) -> str | None:
 def pack(controller: Any, params: Any) -> Kernel:
     """The kernel of a supported controller (unsupported_reason() is None) with its parameters.
 
-    Slots 0-7 are the network's, 8-23 the oscillator's; the other kind's slots hold
+    Slots 0-8 are the network's, 9-24 the oscillator's; the other kind's slots hold
     empty arrays of the right types, so that one compiled loop serves both."""
     if isinstance(controller, MirroredNetwork):
         p: NetworkParams = params
@@ -75,6 +75,7 @@ def pack(controller: Any, params: Any) -> Kernel:
             np.ascontiguousarray(controller.obs_sign, float),
             np.ascontiguousarray(controller.tau_perm, np.int64),
             np.ascontiguousarray(controller.tau_sign, float),
+            np.ascontiguousarray(controller.obs_columns, np.int64),
         )
         width = max(p.w_hidden.shape[1], p.w_hidden.shape[2], p.w_out.shape[2])
         return Kernel(NETWORK, network + _NO_OSCILLATOR, width, np.zeros(5, np.int64))
@@ -125,16 +126,18 @@ def network_act(
     sign: np.ndarray,
     tau_perm: np.ndarray,
     tau_sign: np.ndarray,
+    columns: np.ndarray,
     work: np.ndarray,
 ) -> None:
     """MirroredNetwork.act for robot i: the two hidden layers on the state and its mirror
-    (work: scratch rows, so that a control step allocates nothing)."""
+    (columns: the observation column of each input; work: scratch rows, so that a control
+    step allocates nothing)."""
     n_in = scale.shape[0]
     hidden = w_hidden.shape[2]
     nj = w_out.shape[2]
     x, m = work[0, : n_in + 1], work[1, : n_in + 1]
     for j in range(n_in):
-        x[j] = obs[j] * scale[j]
+        x[j] = obs[columns[j]] * scale[j]
     for j in range(n_in):
         m[j] = x[perm[j]] * sign[j]
     x[n_in] = 1.0
@@ -168,7 +171,7 @@ _NO_SOURCES = np.zeros((0, 0), np.int64)
 _OSC_MIRROR = _MIRROR.astype(np.int64)
 _INDEX = np.zeros(0, np.int64)
 # the empty slots of the kind not running: the dtypes and dimensions of the real ones
-_NO_NETWORK = (_empty(3), _empty(3), _empty(1), _empty(1), _INDEX, _empty(1), _INDEX, _empty(1))
+_NO_NETWORK = (_empty(3), _empty(3), _empty(1), _empty(1), _INDEX, _empty(1), _INDEX, _empty(1), _INDEX)
 _NO_OSCILLATOR: tuple[np.ndarray, ...] = (_empty(3), _empty(2), _empty(2), _empty(3), _empty(2), _empty(1))
 _NO_OSCILLATOR += (_NO_SOURCES, *(_empty(2),) * 6, _empty(2), _INDEX, _empty(1))
 # observation columns (readout.observation_names) of model B
@@ -370,11 +373,12 @@ def act(
             slots[5],
             slots[6],
             slots[7],
+            slots[8],
             work,
         )
     else:
         oscillator_act(
-            i, obs, state, torque, dt, flags, slots[8], slots[9], slots[10], slots[11], slots[12],
-            slots[13], slots[14], slots[15], slots[16], slots[17], slots[18], slots[19], slots[20],
-            slots[21], slots[22], slots[23], work,
+            i, obs, state, torque, dt, flags, slots[9], slots[10], slots[11], slots[12], slots[13],
+            slots[14], slots[15], slots[16], slots[17], slots[18], slots[19], slots[20], slots[21],
+            slots[22], slots[23], slots[24], work,
         )  # fmt: skip

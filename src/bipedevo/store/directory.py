@@ -99,7 +99,7 @@ GENERATION_COLUMNS = (
 # Keys that came after runs existed, with the value that reproduces those runs: a config
 # holding that value hashes as if the key were absent, so a run made before the key came has
 # the same id under this version and still resumes.
-LATER_KEYS: dict[tuple[str, str], Any] = {
+LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("sim", "loop"): "python",
     ("sim", "planted_start"): False,
     ("sim", "contact_timeconst"): 0.02,
@@ -109,6 +109,7 @@ LATER_KEYS: dict[tuple[str, str], Any] = {
     ("robustness", "timesteps"): "drawn",
     ("robustness", "floor_step"): 0.0,
     ("robustness", "pushes"): "drawn",
+    ("controller", "network", "inputs"): "paper",
 }
 
 
@@ -119,9 +120,12 @@ def run_id(config: Config) -> str:
     content.pop("evaluator", None)
     if content.get("robustness", {}).get("episodes", 0) == 0:  # off: the section changes nothing
         content.pop("robustness", None)
-    for (section, key), neutral in LATER_KEYS.items():
-        if content.get(section, {}).get(key, neutral) == neutral:
-            content.get(section, {}).pop(key, None)
+    for (*tables, key), neutral in LATER_KEYS.items():
+        table = content
+        for name in tables:
+            table = table.get(name, {})
+        if table.get(key, neutral) == neutral:
+            table.pop(key, None)
     return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
 
 
