@@ -18,9 +18,10 @@ from bipedevo.interop.robot import from_export
 BAD_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL")
 
 
-def _network(c: dict):
+def _network(c: dict, order: list[str]):
     w_hidden, w_out = np.array(c["w_hidden"]), np.array(c["w_out"])
     scale = np.array(c["input_scale"][:-1])
+    columns = [order.index(name) for name in c["inputs"][:-1]]  # the observation column of each input
     m = c["mirror"]
     perm, sign = np.array(m["input_permutation"]), np.array(m["input_sign"])
     out_perm, out_sign = np.array(m["output_permutation"]), np.array(m["output_sign"])
@@ -30,7 +31,7 @@ def _network(c: dict):
         return 0.5 + 0.5 * np.tanh(0.5 * a)
 
     def act(obs, state):
-        x = obs[: scale.size] * scale
+        x = obs[columns] * scale
         both = np.stack([np.append(x, 1.0), np.append(x[perm] * sign, 1.0)])[None]
         hidden = sigmoid(np.matmul(both, w_hidden[None]))
         u = np.matmul(hidden, w_out[None])[0]
@@ -75,7 +76,7 @@ def replay_from_the_docs(folder: Path) -> dict:
     model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
     data = mujoco.MjData(model)
     sim, init, c = doc["simulation"], doc["initial_state"], doc["controller"]
-    act = _network(c) if c["kind"] == "network" else _oscillator(c)
+    act = _network(c, doc["observation"]["order"]) if c["kind"] == "network" else _oscillator(c)
     joints = doc["joints"]
     qadr = [model.jnt_qposadr[model.joint(j).id] for j in joints]
     vadr = [model.jnt_dofadr[model.joint(j).id] for j in joints]
