@@ -104,14 +104,19 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-k3" --quiet 
     --set 'robustness.combine="worst-in-phase-2"'
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-push" --quiet "${robust3[@]}" \
     --set 'robustness.combine="worst-in-phase-2"' --set 'robustness.pushes="alternating"'
-for sweep in quick-robust-k3 quick-robust-push; do
+# the same with the network's balance inputs (docs/controllers.md; docs/results.md, "Balance inputs")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-balance" --quiet "${robust3[@]}" \
+    --set 'robustness.combine="worst-in-phase-2"' --set 'robustness.pushes="alternating"' \
+    --set 'controller.network.inputs="paper+balance"'
+for sweep in quick-robust-k3 quick-robust-push quick-robust-balance; do
   for seed in 0 1 2 3 4; do python scripts/touch_check.py "$runs/$sweep/seed-$seed"; done
 done
 # the oscillator presets scored absolute step lengths until they took signed ones (docs/paper.md, "a step")
 absolute=(--set 'sim.step_length="absolute"')
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet "${absolute[@]}"
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-signed" --quiet
-for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-robust-push quick-oscillator-hard quick-oscillator-signed; do
+for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-robust-push quick-robust-balance \
+    quick-oscillator-hard quick-oscillator-signed; do
   for seed in 0 1 2 3 4; do
     bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
   done

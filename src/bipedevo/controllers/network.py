@@ -68,7 +68,7 @@ class MirroredNetwork:
         self.obs_perm, self.obs_sign = obs_perm[:n_in], obs_sign[:n_in]
         self.obs_scale = np.concatenate([np.full(len(self.joints), ANGLE_SCALE), [1.0, 1.0]])
         if cfg.inputs == "paper+balance":
-            # the speed stays, the feet exchange (positions n_in + 1 and n_in + 2 of the input)
+            # inputs n_in (the speed) stays, n_in + 1 and n_in + 2 (the feet) exchange
             self.inputs += ["root_forward_speed", "left_foot_x_from_hip", "right_foot_x_from_hip"]
             self.obs_perm = np.concatenate([self.obs_perm, [n_in, n_in + 2, n_in + 1]])
             self.obs_sign = np.concatenate([self.obs_sign, [1.0, 1.0, 1.0]])
