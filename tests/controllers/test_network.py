@@ -22,12 +22,13 @@ def _random_params(net: MirroredNetwork, n: int, rng: np.random.Generator, limit
 
 
 def _random_obs(n: int, joints: int, rng: np.random.Generator) -> np.ndarray:
-    angles, feet, pitch = (
+    """Every observation column: angles, feet's forces, then the pitch, rates, speed, feet's distances."""
+    angles, feet, rest = (
         rng.uniform(-1.5, 1.5, (n, joints)),
         rng.uniform(0, 2, (n, 2)),
-        rng.uniform(-1, 1, (n, 1)),
+        rng.uniform(-1, 1, (n, observation_width(joints) - joints - 2)),
     )
-    return np.concatenate([angles, feet, pitch], axis=1)
+    return np.concatenate([angles, feet, rest], axis=1)
 
 
 @pytest.mark.parametrize("model", ["A", "B"])
@@ -45,7 +46,9 @@ def test_mirroring_the_state_mirrors_the_torques_exactly(model: str, rng) -> Non
 
 def test_model_a_mirror_exchanges_knees_and_negates_the_hip() -> None:
     perm, sign, tperm, tsign = mirror_maps(Morphology("A", 0.14))
-    assert perm.tolist() == [2, 1, 0, 4, 3, 5] and sign.tolist() == [1, -1, 1, 1, 1, 1]
+    # angles, feet's forces, pitch, pitch rate | joint rates, speed, feet's distances from the hip
+    assert perm.tolist() == [2, 1, 0, 4, 3, 5, 6, 9, 8, 7, 10, 12, 11]
+    assert sign.tolist() == [1, -1, 1, 1, 1, 1, 1, 1, -1, 1, 1, 1, 1]
     assert tperm.tolist() == [2, 1, 0] and tsign.tolist() == [1, -1, 1]
 
 
@@ -98,29 +101,13 @@ def test_genome_size_is_near_the_papers_thousand_bits() -> None:
     assert bits == 900  # (5 inputs + bias) x 10 hidden + 10 x 3 outputs, 10 bits each
 
 
-def _full_obs(n: int, joints: tuple[str, ...], rng: np.random.Generator) -> np.ndarray:
-    return rng.uniform(-1.0, 1.0, (n, observation_width(len(joints))))
-
-
-def _balance_mirror(morph: Morphology) -> tuple[np.ndarray, np.ndarray]:
-    """The leg exchange over the whole observation: the paper's maps, the speed kept, the feet exchanged."""
-    names = observation_names(morph.actuated_joints)
-    obs_perm, obs_sign, _, _ = mirror_maps(morph)
-    perm, sign = np.arange(len(names)), np.ones(len(names))
-    perm[: obs_perm.size], sign[: obs_sign.size] = obs_perm, obs_sign
-    left, right = names.index("left_foot_x_from_hip"), names.index("right_foot_x_from_hip")
-    perm[left], perm[right] = right, left
-    return perm, sign
-
-
 @pytest.mark.parametrize("model", ["A", "B"])
 def test_balance_inputs_keep_the_mirror_exact(model: str, rng) -> None:
     morph = Morphology(model, 0.14, torque_limit=1.0 if model == "A" else 2.0)
     net = MirroredNetwork(NetworkConfig(hidden=4, inputs="paper+balance"), morph)
     params = _random_params(net, 64, rng, morph.torque_limit)
-    obs = _full_obs(64, morph.actuated_joints, rng)
-    perm, sign = _balance_mirror(morph)
-    _, _, tau_perm, tau_sign = mirror_maps(morph)
+    obs = _random_obs(64, len(morph.actuated_joints), rng)
+    perm, sign, tau_perm, tau_sign = mirror_maps(morph)
     torque, _ = net.act(params, obs, net.init_state(params), 0.005)
     mirrored, _ = net.act(params, obs[:, perm] * sign, net.init_state(params), 0.005)
     np.testing.assert_array_equal(mirrored, torque[:, tau_perm] * tau_sign)
@@ -135,7 +122,7 @@ def test_balance_inputs_read_the_speed_and_the_feet_and_the_paper_inputs_do_not(
     # three more inputs, each with a weight to every hidden neuron
     sizes = {net.cfg.inputs: net.genome_fields()[0].shape for net in (paper, balance)}
     assert sizes == {"paper": (len(names[:5]) + 1, 3), "paper+balance": (len(names[:5]) + 4, 3)}
-    obs = _full_obs(16, morph.actuated_joints, rng)
+    obs = _random_obs(16, len(morph.actuated_joints), rng)
     for column in ("root_forward_speed", "left_foot_x_from_hip", "right_foot_x_from_hip"):
         pushed = obs.copy()
         pushed[:, names.index(column)] += 0.3

@@ -15,6 +15,7 @@ import numpy as np
 
 from bipedevo.evolution.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
+from bipedevo.simulation.readout import observation_width
 
 P = TypeVar("P")
 
@@ -50,16 +51,25 @@ class Controller(Protocol[P]):
 def mirror_maps(morph: Morphology) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Index and sign maps that exchange the legs: (obs perm, obs sign, torque perm, torque sign).
 
-    Joints are in chain order (left foot to right foot), so exchanging the legs
-    reverses them; the feet's forces swap; the root's pitch stays. Model A's
-    hip is the right thigh relative to the left one, so its angle and torque
-    change sign.
+    The observation maps cover every column of readout.observation_names, so that
+    mirrored[:, c] = obs[:, perm[c]] * sign[c]. Joints are in chain order (left foot
+    to right foot), so exchanging the legs reverses them, their angles and their
+    rates alike; the feet's forces swap, and so do the feet's distances from the
+    hip; the root's pitch, pitch rate and forward speed stay. Model A's hip is the
+    right thigh relative to the left one, so its angle, rate and torque change sign.
+    (Model A's root is the left thigh, whose mirror image, the right thigh's pitch, is
+    no column: the map keeps the root's pitch, and no model-A controller reads it.)
     """
     nj = len(morph.actuated_joints)
     joint_perm = np.arange(nj)[::-1]
     joint_sign = morph.joint_mirror_sign
-    obs_perm = np.concatenate([joint_perm, [nj + 1, nj, nj + 2]])
-    obs_sign = np.concatenate([joint_sign, [1.0, 1.0, 1.0]])
+    feet, pitch, pitch_rate = nj, nj + 2, nj + 3  # first columns of each group
+    rates, speed, foot_x = nj + 4, 2 * nj + 4, 2 * nj + 5
+    obs_perm = np.concatenate(
+        [joint_perm, [feet + 1, feet], [pitch, pitch_rate], rates + joint_perm, [speed], [foot_x + 1, foot_x]]
+    )
+    obs_sign = np.concatenate([joint_sign, np.ones(4), joint_sign, np.ones(3)])
+    assert obs_perm.size == observation_width(nj)
     return obs_perm, obs_sign, joint_perm.copy(), joint_sign.copy()
 
 

@@ -62,19 +62,21 @@ class MirroredNetwork:
     def __init__(self, cfg: NetworkConfig, morph: Morphology):
         self.cfg = cfg
         self.joints = morph.actuated_joints
+        # the joint angles and the two feet: the paper's inputs
         self.inputs = [*(f"theta_{j}" for j in self.joints), "ext1_left_foot", "ext2_right_foot"]
-        obs_perm, obs_sign, self.tau_perm, self.tau_sign = mirror_maps(morph)
-        n_in = len(self.joints) + 2  # the joint angles and the two feet: the paper's inputs
-        self.obs_perm, self.obs_sign = obs_perm[:n_in], obs_sign[:n_in]
-        self.obs_scale = np.concatenate([np.full(len(self.joints), ANGLE_SCALE), [1.0, 1.0]])
+        scales = [*(ANGLE_SCALE for _ in self.joints), 1.0, 1.0]
         if cfg.inputs == "paper+balance":
-            # inputs n_in (the speed) stays, n_in + 1 and n_in + 2 (the feet) exchange
             self.inputs += ["root_forward_speed", "left_foot_x_from_hip", "right_foot_x_from_hip"]
-            self.obs_perm = np.concatenate([self.obs_perm, [n_in, n_in + 2, n_in + 1]])
-            self.obs_sign = np.concatenate([self.obs_sign, [1.0, 1.0, 1.0]])
-            self.obs_scale = np.concatenate([self.obs_scale, np.full(3, 1.0 / morph.leg_length)])
+            scales += [1.0 / morph.leg_length] * 3
+        self.obs_scale = np.array(scales)
         names = observation_names(self.joints)
         self.obs_columns = np.array([names.index(name) for name in self.inputs], np.int64)
+        # the whole observation's leg exchange, restricted to the inputs: input i's mirror image
+        # is the input reading column obs_perm[column i] (every input's image is an input too)
+        obs_perm, obs_sign, self.tau_perm, self.tau_sign = mirror_maps(morph)
+        position = {int(column): i for i, column in enumerate(self.obs_columns)}
+        self.obs_perm = np.array([position[int(obs_perm[c])] for c in self.obs_columns], np.int64)
+        self.obs_sign = obs_sign[self.obs_columns]
 
     def genome_fields(self) -> list[GenomeField]:
         c = self.cfg
@@ -111,7 +113,7 @@ class MirroredNetwork:
     def act(
         self, params: NetworkParams, obs: np.ndarray, state: np.ndarray, dt: float
     ) -> tuple[np.ndarray, np.ndarray]:
-        x = obs[:, self.obs_columns] * self.obs_scale  # joint angles and feet (Sec. II-B), [balance]
+        x = obs[:, self.obs_columns] * self.obs_scale  # the inputs (Sec. II-B; balance: also v, d)
         mirrored = x[:, self.obs_perm] * self.obs_sign
         ones = np.ones((x.shape[0], 1))
         both = np.stack([np.concatenate([x, ones], 1), np.concatenate([mirrored, ones], 1)], axis=1)
