@@ -59,6 +59,26 @@ def test_the_outcome_says_how_each_robot_s_episode_ended(capsys: pytest.CaptureF
     assert out[3].startswith("final front: 1 distinct robots")
 
 
+def test_the_outcome_names_a_validated_choice_and_the_paper_s(capsys: pytest.CaptureFixture[str]) -> None:
+    member = {"distance": 0.9, "n_steps": 8, "shank_length": 0.105, "efficiency": 9.0, "movability": 0.3}
+    pref = {**member, "phase": 2, "generation": 3, "idx": 4, "status": "time_limit", "sim_time": 5.0}
+    summary = {
+        "preferred": pref,
+        "front": [member, pref],
+        "validation": {
+            "episodes": {"nominal": 1, "evolved_on": 6, "fresh": 24},
+            "movability_choice": "2:1:0",
+            "members": [
+                {"robot": "2:1:0", "walked": 0, "mean_distance": 0.4},
+                {"robot": "2:3:4", "walked": 9, "mean_distance": 0.8},
+            ],
+        },
+    }
+    _print_outcome(Path("r"), summary, quiet=False)
+    line = capsys.readouterr().out.splitlines()[2]
+    assert "robot 2:3:4, walks 9 of 31 episodes" in line and "chooses 2:1:0" in line
+
+
 def _raising(exc: BaseException):  # a sub-command that fails as the library would
     def command(args: object) -> int:
         raise exc

@@ -94,3 +94,27 @@ def test_touch_check_runs_the_episode_with_each_check_at_three_timesteps() -> No
         # shank that touches at its first landing, whichever check sees it
         assert rows[check, 1]["steps"] == rows[check, 2]["steps"] == 23
         assert rows[check, 4]["status"] == "fell" and rows[check, 4]["end_time_s"] == pytest.approx(0.075)
+
+
+def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> None:
+    short = {**SMALL, "sim": {"episode_seconds": 1.0}}
+    plain = config.load(preset="quick", overrides={**short, "robustness": {"episodes": 1}})
+    validated = config.load(
+        preset="quick",
+        overrides={
+            **short,
+            "robustness": {"episodes": 1, "preferred": "validated", "validation_episodes": 3},
+        },
+    )
+    run(plain, tmp_path / "plain")
+    run(validated, tmp_path / "validated")
+    command = [sys.executable, str(ROOT / "scripts" / "validated_preferred.py"), str(tmp_path / "plain")]
+    done = subprocess.run([*command, "--episodes", "3", "--json"], capture_output=True, text=True, check=True)
+    (row,) = json.loads(done.stdout)
+    summary = json.loads((tmp_path / "validated" / "summary.json").read_text())
+    assert row["validation"] == summary["validation"]
+    pref = summary["preferred"]
+    assert row["validated_choice"]["robot"] == f"{pref['phase']}:{pref['generation']}:{pref['idx']}"
+    assert row["movability_choice"]["robot"] == summary["validation"]["movability_choice"]
+    for choice in ("validated_choice", "movability_choice"):
+        assert 0.0 <= row[choice]["worst"] <= row[choice]["score"] <= 1.0

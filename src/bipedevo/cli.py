@@ -179,6 +179,15 @@ def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
             f"{pref['n_steps']} steps, distance {pref['distance']:.3f} m, shank {pref['shank_length']:.3f} m "
             f"({_ending(pref)})"
         )
+        checked = summary.get("validation")
+        if checked:
+            found = {m["robot"]: m for m in checked["members"]}
+            chosen = f"{pref['phase']}:{pref['generation']}:{pref['idx']}"
+            lines.append(
+                f"  chosen by validation: robot {chosen}, walks {found[chosen]['walked']} of "
+                f"{1 + checked['episodes']['evolved_on'] + checked['episodes']['fresh']} episodes "
+                f"(the paper's rule, the best f_movability, chooses {checked['movability_choice']})"
+            )
         rob = summary.get("robustness")
         if rob:
             lines.append(

@@ -346,6 +346,13 @@ class RobustnessConfig:
     # a step up in the floor, U(0, h) m high, U(0.1, 0.5) m ahead of the robot's start in the
     # direction its nominal episode went (0: a flat floor, as before the key came)
     floor_step: float = field(default=0.0, metadata=_range(0.0, 0.05))
+    # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
+    # "movability", the paper's (its best f_movability), or "validated": the member whose worst
+    # distance over its nominal episode, the run's own perturbed episodes and
+    # `validation_episodes` fresh ones drawn after them is the longest. Either way the
+    # robustness suite (bipedevo robustness) is never seen by the choice
+    preferred: Literal["movability", "validated"] = "movability"
+    validation_episodes: int = field(default=24, metadata=_range(1, 64))
 
     def _check(self) -> None:
         d = self.finest_timestep_divisor

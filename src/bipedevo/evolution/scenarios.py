@@ -141,21 +141,29 @@ def _stepped(xmls: Sequence[str], nominal: RolloutResult, s: Scenario) -> list[m
     return out
 
 
-def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, dict[str, np.ndarray]]:
-    """The nominal episode of every chromosome (what the run's records describe, what a replay
-    shows) and the objectives combined over it and the perturbed ones."""
+def episodes(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, list[RolloutResult]]:
+    """The nominal episode of every chromosome and, in the order scenarios() draws them, its
+    perturbed ones."""
     bp = Blueprint(config)
     ph = bp.decode(bits)  # once: every episode runs the same robots
     models = compile_batch(ph.morphologies, config.sim)
     nominal = _episode(bp, ph, models, config.sim, threads, None)
-    runs = [objectives.evaluate(nominal)]
+    perturbed = []
     xmls: list[str] = []  # the robots' MJCF, written once for every scenario with a floor step
     for s in scenarios(config):
         episode_models = models
         if s.floor_step > 0:
             xmls = xmls or [to_mjcf(m, config.sim) for m in ph.morphologies]
             episode_models = _stepped(xmls, nominal, s)
-        runs.append(objectives.evaluate(_episode(bp, ph, episode_models, config.sim, threads, s)))
+        perturbed.append(_episode(bp, ph, episode_models, config.sim, threads, s))
+    return nominal, perturbed
+
+
+def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, dict[str, np.ndarray]]:
+    """The nominal episode of every chromosome (what the run's records describe, what a replay
+    shows) and the objectives combined over it and the perturbed ones."""
+    nominal, perturbed = episodes(config, bits, threads)
+    runs = [objectives.evaluate(r) for r in (nominal, *perturbed)]
     return nominal, combine(runs, config.robustness.combine)
 
 

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo.config import Config, Phase1Config
-from bipedevo.evolution import genome, operators
+from bipedevo.evolution import genome, operators, validation
 from bipedevo.evolution.evaluators import Evaluation, Evaluator
 from bipedevo.evolution.objectives import cost_of_transport
 from bipedevo.evolution.phenotype import Blueprint
@@ -173,7 +173,7 @@ class Evolution:
         integrity.verify_resumable(self.store, self.config, state.phase, state.generation, meta)
         if state.done:
             if self.store.read_summary() is None:
-                self.store.write_summary(summarize(self.store, state))
+                self.store.write_summary(self._summary(state))
             return state
         integrity.check_engine(self.store)  # a finished run computes nothing more: any engine reads it
         self.store.truncate_after(state.phase, state.generation)
@@ -356,10 +356,25 @@ class Evolution:
 
     # -- the end ---------------------------------------------------------------------------------
     def _finish(self, state: EvolutionState) -> EvolutionState:
-        self.store.write_summary(summarize(self.store, state))
+        self.store.write_summary(self._summary(state))
         state.done = True
         self.store.save_checkpoint(state.arrays(), state.meta())
         return state
+
+    def _summary(self, state: EvolutionState) -> dict[str, Any]:
+        """summarize()'s, with the preferred solution chosen by validation where the config
+        asks for it (evolution/validation.py). The front's validation episodes run on this
+        machine's cores, a Ray run's too: a front is at most a population, about as much work as
+        one robust generation, and the count needs each episode's ending, which an evaluator's
+        combined objectives do not keep."""
+        summary = summarize(self.store, state)
+        if self.config.robustness.preferred == "validated" and summary["front"]:
+            slots = [m["slot"] for m in summary["front"]]
+            ev = self.config.evaluator
+            summary["preferred"], summary["validation"] = validation.validate_front(
+                self.config, summary["front"], state.bits[slots], ev.workers if ev.kind == "local" else 0
+            )
+        return summary
 
 
 def _member(store: RunStore, phase: int, src: np.ndarray) -> dict[str, Any]:

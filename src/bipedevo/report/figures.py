@@ -49,7 +49,9 @@ def pareto(run: RunData, path: Path) -> Path:
             color="gold",
             edgecolor="k",
             zorder=5,
-            label="preferred (best $f_{movability}$)",
+            label="preferred (validated)"
+            if (run.summary or {}).get("validation")
+            else "preferred (best $f_{movability}$)",
         )
     ax.set_xlabel("$f_{efficiency}$ (eq. 5)")
     ax.set_ylabel("$f_{movability}$ (eq. 6)")

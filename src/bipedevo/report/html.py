@@ -46,7 +46,7 @@ def _front_table(run: RunData) -> str:
     front = (run.summary or {}).get("front") or []
     if not front:
         return '<p class="note">No phase-2 front yet.</p>'
-    head = (
+    head: tuple[str, ...] = (
         "phase:gen:idx",
         "shank (m)",
         "thigh (m)",
@@ -57,6 +57,10 @@ def _front_table(run: RunData) -> str:
         "cost of transport",
         "status",
     )
+    validation = (run.summary or {}).get("validation")
+    checked = {v["robot"]: v for v in validation["members"]} if validation else {}
+    if validation:
+        head += ("validation episodes walked", "their mean distance (m)")
     rows = []
     pref = (run.summary or {}).get("preferred") or {}
     for m in front:
@@ -73,10 +77,25 @@ def _front_table(run: RunData) -> str:
             _num(cot),
             html.escape(m["status"]),
         ]
+        if validation:
+            v = checked.get(f"{m['phase']}:{m['generation']}:{m['idx']}", {})
+            cells += [_num(v.get("walked")), _num(v.get("mean_distance"))]
         rows.append("<tr>" + "".join(f'<td class="n">{c}</td>' for c in cells) + "</tr>")
+    if validation:
+        episodes = validation["episodes"]
+        total = episodes["nominal"] + episodes["evolved_on"] + episodes["fresh"]
+        rule = (
+            f"the front member that walks (the whole episode, ≥ 4 steps, ≥ 10 cm) in the most of {total} "
+            f"validation episodes: its nominal one, the {episodes['evolved_on']} perturbed ones it "
+            f"evolved on and {episodes['fresh']} fresh ones (robustness.preferred = 'validated'; "
+            "the paper's rule, the best f_movability, would have chosen "
+            f"{html.escape(validation['movability_choice'])})"
+        )
+    else:
+        rule = "the front's best f_movability (paper Sec. III)"
     return (
         "<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>" + "".join(rows) + "</table>"
-        "<p>★ the preferred solution: the front's best f_movability (paper Sec. III).</p>"
+        f"<p>★ the preferred solution: {rule}.</p>"
     )
 
 

@@ -110,6 +110,8 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "floor_step"): 0.0,
     ("robustness", "pushes"): "drawn",
     ("controller", "network", "inputs"): "paper",
+    ("robustness", "preferred"): "movability",
+    ("robustness", "validation_episodes"): 24,
 }
 
 
@@ -118,8 +120,9 @@ def run_id(config: Config) -> str:
     section (where and on how many workers it runs changes nothing), so reruns match row for row."""
     content = config_mod.to_dict(config)
     content.pop("evaluator", None)
-    if content.get("robustness", {}).get("episodes", 0) == 0:  # off: the section changes nothing
-        content.pop("robustness", None)
+    rb = content.get("robustness", {})
+    if rb.get("episodes", 0) == 0 and rb.get("preferred", "movability") == "movability":
+        content.pop("robustness", None)  # off: the section changes nothing
     for (*tables, key), neutral in LATER_KEYS.items():
         table = content
         for name in tables:

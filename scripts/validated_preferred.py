@@ -1,0 +1,92 @@
+"""A finished run's preferred robot chosen again by validation, and both robots under the suite.
+
+    python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--json]
+
+For each run directory: its final front re-simulated over the validation episodes that
+`robustness.preferred = "validated"` would have given it (its nominal episode, its own
+perturbed episodes and V fresh ones; evolution/validation.py), the member that choice
+prefers, and the robustness suite's result (bipedevo robustness) for it and for the run's own
+preferred robot (the paper's rule). Nothing in the run directory changes. The run's front is
+the same whichever rule it ran with, so this is the validated run's choice, bit for bit
+(tests/test_scripts.py); docs/results.md's "Choosing the preferred robot" comes from here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bipedevo.assess.robustness import assess
+from bipedevo.evolution import genome, validation
+from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.interop.robot import from_run
+from bipedevo.store import RunStore
+
+
+def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
+    result = assess(from_run(run_dir, robot))
+    below = [p["name"] for p in result["perturbations"] if p["distance_kept"] < 0.5]
+    return {
+        "robot": robot,
+        "nominal": result["nominal"],
+        "score": result["score"],
+        "worst": result["worst"],
+        "below_half": below,
+    }
+
+
+def rechoose(run_dir: Path, episodes: int, workers: int) -> dict[str, Any]:
+    store = RunStore(run_dir, readonly=True)
+    config = store.load_config()
+    summary = store.read_summary()
+    store.close()
+    if not summary or not summary.get("front"):
+        raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
+    rb = dataclasses.replace(config.robustness, preferred="validated", validation_episodes=episodes)
+    config = dataclasses.replace(config, robustness=rb)
+    total = Blueprint(config).layout.total_bits
+    bits = np.stack([genome.from_hex(m["genome"], total) for m in summary["front"]])
+    chosen, record = validation.validate_front(config, summary["front"], bits, workers)
+    paper = validation.robot_id(summary["preferred"])
+    validated = validation.robot_id(chosen)
+    return {
+        "run": str(run_dir),
+        "validation": record,
+        "movability_choice": _suite(run_dir, paper),
+        "validated_choice": _suite(run_dir, validated),
+    }
+
+
+def _line(label: str, row: dict[str, Any]) -> str:
+    n = row["nominal"]
+    return (
+        f"  {label} {row['robot']}: {n['steps']} steps, {n['distance']:.2f} m, {n['status']} at "
+        f"{n['end_time']:.2f} s; suite score {row['score']:.2f}, worst {row['worst']:.2f}, "
+        f"{len(row['below_half'])} below 0.5 {row['below_half']}"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("runs", nargs="+", type=Path)
+    parser.add_argument("--episodes", type=int, default=24, help="fresh validation episodes (default 24)")
+    parser.add_argument("--workers", type=int, default=0, help="threads (0: every core)")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    rows = [rechoose(r, args.episodes, args.workers) for r in args.runs]
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return
+    for row in rows:
+        print(row["run"])
+        print(_line("paper's rule (best f_movability)", row["movability_choice"]))
+        print(_line("validated", row["validated_choice"]))
+
+
+if __name__ == "__main__":
+    main()

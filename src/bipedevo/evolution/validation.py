@@ -1,0 +1,107 @@
+"""Choosing the preferred solution by validation (`robustness.preferred = "validated"`).
+
+The paper takes the final front's best f_movability as its preferred solution (Sec. III).
+Under evaluation with perturbations that rule can prefer a robot that steps most regularly in
+the few episodes it evolved on and falls in its own nominal one (docs/results.md, "Choosing
+the preferred robot"). The validated rule re-simulates every front member over more episodes
+than evolution saw and prefers the one that walks (the whole episode, at least four steps and
+10 cm) in the most of them; ties go to the longer mean distance over them,
+then to the paper's order. Counting walked episodes, not distances: a robot that lunges forward
+and falls covers as much ground in a second as a walker in three, and a robot that stands
+still is unaffected by a push but does not walk.
+
+The validation episodes are the run's scenario stream continued (evolution/scenarios.py):
+drawn with `episodes = K + V`, the first K are the run's own perturbed episodes, bit for bit,
+and the V after them are fresh draws of the same distribution; the count is over the nominal
+episode, the K and the V. The robustness suite (assess/robustness.py: one perturbation at a
+time, fixed pushes at 1 s and 2 s, a 5 mm floor step) is seen by neither evolution nor this
+choice: it stays a held-out test of whichever robot is chosen.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from bipedevo.config import Config
+from bipedevo.evolution import scenarios
+from bipedevo.simulation.results import RolloutResult
+from bipedevo.simulation.status import Status
+
+# a walked episode: the whole of it, at least four alternating steps and 10 cm from the start
+# (assess/run_summary.py's "walks", over the whole episode: stepping in place is not walking)
+WALKED_STEPS, WALKED_DISTANCE = 4, 0.1
+
+
+def validation_config(config: Config) -> Config:
+    """The config whose scenarios are the run's K perturbed episodes and the V drawn after them."""
+    rb = config.robustness
+    return dataclasses.replace(
+        config, robustness=dataclasses.replace(rb, episodes=rb.episodes + rb.validation_episodes)
+    )
+
+
+def walked(result: RolloutResult) -> np.ndarray:
+    """Which robots of an episode walked it: the whole episode, at least WALKED_STEPS steps and
+    WALKED_DISTANCE m."""
+    steps = np.array([len(s) for s in result.step_lengths])
+    whole = result.status == int(Status.TIME_LIMIT)
+    return whole & (steps >= WALKED_STEPS) & (np.asarray(result.distance) >= WALKED_DISTANCE)
+
+
+def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, np.ndarray]:
+    """Each robot's episodes walked and mean distance (m) over its validation episodes."""
+    nominal, perturbed = scenarios.episodes(validation_config(config), bits, threads)
+    everyone = (nominal, *perturbed)
+    return {
+        "walked": np.sum([walked(r) for r in everyone], axis=0).astype(int),
+        "mean_distance": np.mean([r.distance for r in everyone], axis=0),
+    }
+
+
+def choose(walked_episodes: Sequence[int], mean_distance: Sequence[float]) -> int:
+    """The index of the member that walked the most episodes, ties to the longer mean distance,
+    then to the earlier member (the front comes sorted by the paper's rule: best f_movability,
+    then f_efficiency, then slot). A front in which nobody walked any keeps the paper's choice."""
+    if len(walked_episodes) == 0:
+        raise ValueError("an empty front has no preferred solution")
+    if max(walked_episodes) == 0:
+        return 0
+    return max(
+        range(len(walked_episodes)), key=lambda j: (int(walked_episodes[j]), float(mean_distance[j]), -j)
+    )
+
+
+def robot_id(member: dict[str, Any]) -> str:
+    return f"{member['phase']}:{member['generation']}:{member['idx']}"
+
+
+def validate_front(
+    config: Config, members: list[dict[str, Any]], bits: np.ndarray, threads: int
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The preferred member of the front (members, sorted by the paper's rule, and their
+    chromosomes bits) and summary.json's record of the choice: the rule, the episodes, the
+    paper's own choice and every member's episodes walked and mean distance."""
+    found = validate(config, bits, threads)
+    chosen = choose(found["walked"].tolist(), found["mean_distance"].tolist())
+    record = {
+        "rule": (
+            f"the front member that walks (the whole episode, >= {WALKED_STEPS} steps and "
+            f">= {WALKED_DISTANCE} m) in the most validation episodes; ties: the longer mean "
+            "distance, then the best f_movability"
+        ),
+        "episodes": {
+            "nominal": 1,
+            "evolved_on": config.robustness.episodes,
+            "fresh": config.robustness.validation_episodes,
+        },
+        "movability_choice": robot_id(members[0]),
+        "members": [
+            {"robot": robot_id(m), "walked": int(w), "mean_distance": float(d)}
+            for m, w, d in zip(members, found["walked"], found["mean_distance"], strict=True)
+        ],
+    }
+    return members[chosen], record

@@ -1,0 +1,140 @@
+"""Choosing the preferred solution by validation (`robustness.preferred = "validated"`): fresh
+episodes after the run's own, the max-min choice, the same wherever it is computed."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bipedevo import config as config_mod
+from bipedevo.config import ConfigError
+from bipedevo.evolution import genome, scenarios, validation
+from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.interop.robot import EXAMPLE_WALKER
+from bipedevo.report import html
+from bipedevo.report.data import load
+from bipedevo.runner import run
+from bipedevo.simulation.numpy_loop import compile_batch
+from bipedevo.simulation.status import Status
+from bipedevo.store import RunStore, deterministic_dump
+from bipedevo.store.directory import run_id
+from bipedevo.sweep import seed_dir, sweep
+from tests.helpers import tiny
+
+VALIDATED = {"episodes": 1, "preferred": "validated", "validation_episodes": 3}
+
+
+def test_the_validation_episodes_continue_the_run_s_own_stream() -> None:
+    cfg = tiny(robustness={"episodes": 2, "validation_episodes": 5, "floor_step": 0.005})
+    own = scenarios.scenarios(cfg)
+    checked = scenarios.scenarios(validation.validation_config(cfg))
+    assert len(own) == 2 and len(checked) == 7
+    assert checked[:2] == own  # the episodes evolution saw, bit for bit
+    assert all(s not in own for s in checked[2:])  # and five it did not
+
+
+def test_the_choice_is_the_most_episodes_walked_then_the_mean_distance_then_the_paper_s_order() -> None:
+    assert validation.choose([0, 5, 2], [0.9, 0.4, 2.0]) == 1
+    assert validation.choose([3, 1, 3], [0.5, 2.0, 0.7]) == 2
+    assert validation.choose([3, 3], [0.5, 0.5]) == 0
+    assert validation.choose([0, 0, 0], [0.1, 0.9, 0.4]) == 0  # nobody walks: the paper's choice
+    with pytest.raises(ValueError, match="empty front"):
+        validation.choose([], [])
+
+
+def _walker_and_others(n: int) -> tuple[config_mod.Config, np.ndarray]:
+    """The shipped walker's chromosome (the quick preset's seed 0, 5 s episodes) among n random ones."""
+    doc = json.loads((EXAMPLE_WALKER / "controller.json").read_text())
+    cfg = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 1, "validation_episodes": 3}})
+    layout = Blueprint(cfg).layout
+    bits = layout.random(n, np.random.default_rng(4))
+    return cfg, np.concatenate([bits[:2], genome.from_hex(doc["genome"], layout.total_bits)[None], bits[2:]])
+
+
+def test_the_episodes_walked_are_counted_episode_by_episode_and_the_walker_is_chosen() -> None:
+    cfg, bits = _walker_and_others(5)
+    found = validation.validate(cfg, bits, 2)
+    # each episode on its own, from the scenarios' own episode function
+    vcfg = validation.validation_config(cfg)
+    bp = Blueprint(vcfg)
+    ph = bp.decode(bits)
+    models = compile_batch(ph.morphologies, vcfg.sim)
+    results = [scenarios._episode(bp, ph, models, vcfg.sim, 1, s) for s in (None, *scenarios.scenarios(vcfg))]
+    steps = np.array([[len(x) for x in r.step_lengths] for r in results])
+    status = np.array([[Status(int(x)) for x in r.status] for r in results])
+    distance = np.array([r.distance for r in results])
+    walked = ((status == Status.TIME_LIMIT) & (steps >= 4) & (distance >= 0.1)).sum(axis=0)
+    assert found["walked"].tolist() == walked.tolist()
+    assert np.allclose(found["mean_distance"], np.mean([r.distance for r in results], axis=0))
+    assert found["walked"][2] >= 1 and found["walked"].max() == found["walked"][2]  # the walker
+    assert validation.choose(found["walked"].tolist(), found["mean_distance"].tolist()) == 2
+    # the same at one thread and for the walker alone
+    alone = validation.validate(cfg, bits[2:3], 1)
+    assert alone["walked"][0] == found["walked"][2] and alone["mean_distance"][0] == found["mean_distance"][2]
+
+
+@pytest.fixture(scope="module")
+def validated_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("validated") / "r"
+    run(tiny(robustness=VALIDATED), out, workers=1)
+    return out
+
+
+def test_a_validated_run_records_its_choice_by_the_rule(validated_run: Path) -> None:
+    summary = json.loads((validated_run / "summary.json").read_text())
+    record = summary["validation"]
+    members = record["members"]
+    assert [m["robot"] for m in members] == [validation.robot_id(m) for m in summary["front"]]
+    assert record["episodes"] == {"nominal": 1, "evolved_on": 1, "fresh": 3}
+    assert all(0 <= m["walked"] <= 5 for m in members)
+    chosen = validation.choose([m["walked"] for m in members], [m["mean_distance"] for m in members])
+    assert validation.robot_id(summary["preferred"]) == members[chosen]["robot"]
+    assert record["movability_choice"] == members[0]["robot"]
+    # recomputed from the store's chromosomes, on another number of threads
+    cfg = RunStore(validated_run, readonly=True).load_config()
+    total = Blueprint(cfg).layout.total_bits
+    bits = np.stack([genome.from_hex(row["genome"], total) for row in summary["front"]])
+    again = validation.validate(cfg, bits, 2)
+    assert again["walked"].tolist() == [m["walked"] for m in members]
+    assert again["mean_distance"].tolist() == [m["mean_distance"] for m in members]
+
+
+def test_the_same_run_with_the_paper_s_rule_has_the_same_front(validated_run: Path, tmp_path: Path) -> None:
+    paper = tiny(robustness={**VALIDATED, "preferred": "movability"})
+    run(paper, tmp_path / "p", workers=2)
+    validated = json.loads((validated_run / "summary.json").read_text())
+    plain = json.loads((tmp_path / "p" / "summary.json").read_text())
+    assert plain["front"] == validated["front"] and "validation" not in plain
+    assert validation.robot_id(plain["preferred"]) == validated["validation"]["movability_choice"]
+
+
+def test_the_report_shows_each_member_s_worst_distance_and_the_rule(validated_run: Path) -> None:
+    table = html._front_table(load(validated_run))
+    assert "validation episodes walked" in table and "would have chosen" in table
+
+
+def test_a_sweep_validates_each_seed_as_its_own_run_does(tmp_path: Path) -> None:
+    cfg = tiny(robustness=VALIDATED)
+    sweep(cfg, [7, 8], tmp_path / "s")
+    run(dataclasses.replace(cfg, seed=8), tmp_path / "alone")
+    assert deterministic_dump(seed_dir(tmp_path / "s", 8)) == deterministic_dump(tmp_path / "alone")
+    swept = json.loads((seed_dir(tmp_path / "s", 8) / "summary.json").read_text())
+    alone = json.loads((tmp_path / "alone" / "summary.json").read_text())
+    assert swept["validation"] == alone["validation"] and swept["preferred"] == alone["preferred"]
+
+
+def test_the_rule_s_keys_at_their_defaults_keep_the_run_id() -> None:
+    plain = config_mod.load(preset="quick")
+    same = config_mod.load(
+        preset="quick", overrides={"robustness": {"preferred": "movability", "validation_episodes": 24}}
+    )
+    other = config_mod.load(preset="quick", overrides={"robustness": {"preferred": "validated"}})
+    assert run_id(plain) == run_id(same) != run_id(other)
+    with pytest.raises(ConfigError, match=r"robustness\.preferred"):
+        config_mod.load(preset="quick", overrides={"robustness": {"preferred": "best"}})
+    with pytest.raises(ConfigError, match=r"robustness\.validation_episodes"):
+        config_mod.load(preset="quick", overrides={"robustness": {"validation_episodes": 0}})
