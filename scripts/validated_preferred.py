@@ -37,6 +37,11 @@ def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
         "score": result["score"],
         "worst": result["worst"],
         "below_half": below,
+        "timesteps": {  # the convergence property: distance and steps kept at 1/2 and 1/4
+            p["name"]: [p["distance_kept"], p["steps_kept"]]
+            for p in result["perturbations"]
+            if p["name"].startswith("timestep")
+        },
     }
 
 

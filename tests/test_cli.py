@@ -121,3 +121,10 @@ def test_an_interrupted_run_names_its_directory_in_the_hint(
     monkeypatch.setattr(runner, "run", interrupted)
     assert main(["run", "--preset", "quick", "--out", str(tmp_path / "r"), "--quiet"]) == 130
     assert f"bipedevo resume {tmp_path / 'r'}" in capsys.readouterr().err
+
+
+def test_bench_set_keys_are_for_the_loop_bench_only(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "--set", "sim.timestep=0.0005"]) == 2
+    assert "--loop only" in capsys.readouterr().err
+    assert main(["bench", "--loop", "--set", "sim.timestepp=0.0005"]) == 2
+    assert "sim.timestepp" in capsys.readouterr().err

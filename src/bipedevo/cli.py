@@ -222,11 +222,22 @@ def cmd_info(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     from bipedevo.bench.rollout import bench
 
+    if args.set and not args.loop:
+        raise UsageError("bench --set applies to --loop only (the other benches have no config)")
     if args.loop:
         from bipedevo.bench.loop import bench_loop
 
+        overrides: dict[str, Any] = {}
+        for assignment in args.set or []:
+            overrides = config_mod.merge(overrides, config_mod.parse_override(assignment))
         result: dict[str, Any] = bench_loop(
-            args.preset or "quick", args.nsim, args.walkers, args.seconds, args.threads, args.repeats
+            args.preset or "quick",
+            args.nsim,
+            args.walkers,
+            args.seconds,
+            args.threads,
+            args.repeats,
+            overrides=overrides,
         )
     elif args.sweep:
         from bipedevo.bench.sweep import bench_sweep
@@ -448,7 +459,18 @@ def parser() -> argparse.ArgumentParser:
         help="the compiled episode loop against the NumPy loop and the engine alone (--seconds 5 is usual)",
     )
     p.add_argument("--preset", help="--loop: the preset whose controller and body to run (default quick)")
-    p.add_argument("--walkers", type=int, default=8, help="--loop: copies of the shipped walker (model A)")
+    p.add_argument(
+        "--walkers",
+        type=int,
+        default=8,
+        help="--loop: copies of the shipped walker (where it is a robot of the config)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="--loop: override a setting of the preset (repeatable), e.g. --set sim.timestep=0.0005",
+    )
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("report", help="figures, animation and an HTML page into DIR/report/")

@@ -2,7 +2,7 @@ from __future__ import annotations
 
 import pytest
 
-from bipedevo.bench.loop import _generation, bench_loop
+from bipedevo.bench.loop import _generation, bench_loop, walkers_fit
 from bipedevo.config import load
 
 
@@ -25,3 +25,11 @@ def test_the_walkers_sit_at_random_rows() -> None:
     rows = [i for i in range(20) if np.array_equal(gen.params.w_out[i], walker)]
     assert len(rows) == 4
     assert rows != list(range(16, 20))  # not all in the last rows, where one thread would run them all
+
+
+def test_the_loop_bench_takes_set_keys_and_leaves_out_a_walker_that_does_not_fit() -> None:
+    balance = {"controller": {"network": {"inputs": "paper+balance"}}}
+    assert walkers_fit(load(preset="quick")) and not walkers_fit(load(preset="quick", overrides=balance))
+    assert not walkers_fit(load(preset="quick-oscillator"))
+    r = bench_loop("quick", nsim=12, walkers=3, seconds=0.5, threads=1, repeats=1, overrides=balance)
+    assert r["generation_same_endings"] is True and r["walkers"] == 0 and r["overrides"] == balance

@@ -34,11 +34,25 @@ from bipedevo.simulation.morphology import compile_model
 from bipedevo.simulation.results import InitialState
 
 
+def walkers_fit(cfg: Config) -> bool:
+    """Whether the shipped walker (the quick preset's network, model A) is a robot of cfg: the
+    same body model, controller and network shape (balance inputs or another size are not)."""
+    if cfg.body.model != "A" or cfg.controller.kind != "network":
+        return False
+    bp = Blueprint(cfg)
+    ours = bp.decode(bp.layout.random(1, np.random.default_rng(0))).params
+    walker = load_robot(EXAMPLE_WALKER).params
+    return bool(
+        walker.w_hidden.shape[1:] == ours.w_hidden.shape[1:]
+        and walker.w_out.shape[1:] == ours.w_out.shape[1:]
+    )
+
+
 def _generation(cfg: Config, nsim: int, walkers: int, seed: int) -> Phenotypes:
-    """nsim random robots of cfg; with the shipped walker (model A) in `walkers` random rows."""
+    """nsim random robots of cfg; with the shipped walker in `walkers` random rows where it fits."""
     bp = Blueprint(cfg)
     ph = bp.decode(bp.layout.random(nsim, np.random.default_rng(seed)))
-    if walkers <= 0 or cfg.body.model != "A":
+    if walkers <= 0 or not walkers_fit(cfg):
         return ph
     walker = load_robot(EXAMPLE_WALKER)
     # at random places, as selection leaves them in a generation
@@ -75,9 +89,13 @@ def bench_loop(
     threads: int = 0,
     repeats: int = 3,
     seed: int = 0,
+    overrides: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """Ratios of the compiled loop against the NumPy loop and against Batch.rollout."""
-    base = config_mod.load(preset=preset, overrides={"sim": {"episode_seconds": seconds}})
+    """Ratios of the compiled loop against the NumPy loop and against Batch.rollout, for the
+    preset with overrides (the CLI's --set keys) laid over it."""
+    base = config_mod.load(
+        preset=preset, overrides=config_mod.merge(overrides or {}, {"sim": {"episode_seconds": seconds}})
+    )
     python = dataclasses.replace(base.sim, loop="python")
     compiled = dataclasses.replace(base.sim, loop="compiled")
     bp = Blueprint(base)
@@ -118,7 +136,8 @@ def bench_loop(
     return {
         "preset": preset,
         "nsim": nsim,
-        "walkers": walkers if base.body.model == "A" else 0,
+        "overrides": overrides or {},
+        "walkers": walkers if walkers_fit(base) else 0,
         "threads": threads or os.cpu_count(),
         "sim_seconds": seconds,
         "repeats": repeats,
