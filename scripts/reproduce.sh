@@ -108,14 +108,22 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-push" --quie
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-balance" --quiet "${robust3[@]}" \
     --set 'robustness.combine="worst-in-phase-2"' --set 'robustness.pushes="alternating"' \
     --set 'controller.network.inputs="paper+balance"'
-for sweep in quick-robust-k3 quick-robust-push quick-robust-balance; do
-  for seed in 0 1 2 3 4; do python scripts/touch_check.py "$runs/$sweep/seed-$seed"; done
+# six perturbed episodes, and the preferred robot chosen again by validation for these sweeps
+# (docs/results.md, "Choosing the preferred robot"; about 3 hours here for the K = 6 sweep)
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-k6" --quiet \
+    --set robustness.episodes=6 --set 'robustness.timesteps="cycled"' --set robustness.floor_step=0.005 \
+    --set 'robustness.combine="worst-in-phase-2"' --set 'robustness.pushes="alternating"'
+for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6; do
+  for seed in 0 1 2 3 4; do
+    python scripts/touch_check.py "$runs/$sweep/seed-$seed"
+    python scripts/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"
+  done
 done
 # the oscillator presets scored absolute step lengths until they took signed ones (docs/paper.md, "a step")
 absolute=(--set 'sim.step_length="absolute"')
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet "${absolute[@]}"
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-signed" --quiet
-for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-robust-push quick-robust-balance \
+for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 \
     quick-oscillator-hard quick-oscillator-signed; do
   for seed in 0 1 2 3 4; do
     bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
