@@ -25,7 +25,7 @@ from bipedevo.assess.robustness import assess
 from bipedevo.evolution import genome, validation
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import from_run
-from bipedevo.store import RunStore
+from bipedevo.store import RunStore, individual_id
 
 
 def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
@@ -57,13 +57,13 @@ def rechoose(run_dir: Path, episodes: int, workers: int) -> dict[str, Any]:
     total = Blueprint(config).layout.total_bits
     bits = np.stack([genome.from_hex(m["genome"], total) for m in summary["front"]])
     chosen, record = validation.validate_front(config, summary["front"], bits, workers)
-    paper = validation.robot_id(summary["preferred"])
-    validated = validation.robot_id(chosen)
+    paper, validated = individual_id(summary["preferred"]), individual_id(chosen)
+    paper_suite = _suite(run_dir, paper)  # the suite once where both rules choose the same robot
     return {
         "run": str(run_dir),
         "validation": record,
-        "movability_choice": _suite(run_dir, paper),
-        "validated_choice": _suite(run_dir, validated),
+        "movability_choice": paper_suite,
+        "validated_choice": paper_suite if validated == paper else _suite(run_dir, validated),
     }
 
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, ConfigError
-from bipedevo.store import RunStore
+from bipedevo.store import RunStore, individual_id
 
 
 def load_config(
@@ -64,7 +64,7 @@ class Robot:
     @classmethod
     def from_row(cls, row: Mapping[str, Any], run_dir: Path) -> Robot:
         return cls(
-            id=f"{row['phase']}:{row['generation']}:{row['idx']}",
+            id=individual_id(row),
             phase=int(row["phase"]),
             generation=int(row["generation"]),
             idx=int(row["idx"]),
@@ -179,7 +179,7 @@ class Run:
     def _member(self, member: Mapping[str, Any] | None) -> Robot | None:
         if not member:
             return None
-        return self.robot(f"{member['phase']}:{member['generation']}:{member['idx']}")
+        return self.robot(individual_id(member))
 
     @property
     def preferred(self) -> Robot | None:

@@ -53,10 +53,16 @@ def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
-def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+def _set_keys(args: argparse.Namespace) -> dict[str, Any]:
+    """The --set KEY=VALUE assignments, merged in order."""
     out: dict[str, Any] = {}
     for assignment in getattr(args, "set", None) or []:
         out = config_mod.merge(out, config_mod.parse_override(assignment))
+    return out
+
+
+def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+    out = _set_keys(args)
     if getattr(args, "seed", None) is not None:
         out["seed"] = args.seed
     evaluator: dict[str, Any] = {}
@@ -181,11 +187,13 @@ def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
         )
         checked = summary.get("validation")
         if checked:
+            from bipedevo.store import individual_id
+
             found = {m["robot"]: m for m in checked["members"]}
-            chosen = f"{pref['phase']}:{pref['generation']}:{pref['idx']}"
+            chosen = individual_id(pref)
             lines.append(
                 f"  chosen by validation: robot {chosen}, walks {found[chosen]['walked']} of "
-                f"{1 + checked['episodes']['evolved_on'] + checked['episodes']['fresh']} episodes "
+                f"{sum(checked['episodes'].values())} episodes "
                 f"(the paper's rule, the best f_movability, chooses {checked['movability_choice']})"
             )
         rob = summary.get("robustness")
@@ -227,9 +235,6 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.loop:
         from bipedevo.bench.loop import bench_loop
 
-        overrides: dict[str, Any] = {}
-        for assignment in args.set or []:
-            overrides = config_mod.merge(overrides, config_mod.parse_override(assignment))
         result: dict[str, Any] = bench_loop(
             args.preset or "quick",
             args.nsim,
@@ -237,7 +242,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
             args.seconds,
             args.threads,
             args.repeats,
-            overrides=overrides,
+            overrides=_set_keys(args),
         )
     elif args.sweep:
         from bipedevo.bench.sweep import bench_sweep

@@ -347,9 +347,9 @@ class RobustnessConfig:
     # direction its nominal episode went (0: a flat floor, as before the key came)
     floor_step: float = field(default=0.0, metadata=_range(0.0, 0.05))
     # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
-    # "movability", the paper's (its best f_movability), or "validated": the member whose worst
-    # distance over its nominal episode, the run's own perturbed episodes and
-    # `validation_episodes` fresh ones drawn after them is the longest. Either way the
+    # "movability", the paper's (its best f_movability), or "validated": the member that walks
+    # (the whole episode, >= 4 steps, >= 10 cm) in the most of its nominal episode, the run's own
+    # perturbed episodes and `validation_episodes` fresh ones drawn after them. Either way the
     # robustness suite (bipedevo robustness) is never seen by the choice
     preferred: Literal["movability", "validated"] = "movability"
     validation_episodes: int = field(default=24, metadata=_range(1, 64))

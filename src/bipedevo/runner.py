@@ -9,7 +9,7 @@ from bipedevo.config import Config
 from bipedevo.evolution.evaluators import Evaluator, LocalEvaluator
 from bipedevo.evolution.two_phase import Evolution, EvolutionState, GenerationReport
 from bipedevo.progress import Progress
-from bipedevo.store import RunLock, RunStore, StoreError, engine_versions
+from bipedevo.store import RunLock, RunStore, StoreError, engine_versions, individual_id
 
 
 def make_evaluator(config: Config, workers: int | None = None) -> Evaluator:
@@ -57,7 +57,7 @@ def preferred_robustness(store: RunStore, preferred: dict[str, Any]) -> dict[str
     from bipedevo.assess.robustness import assess
     from bipedevo.interop.robot import from_run
 
-    robot_id = f"{preferred['phase']}:{preferred['generation']}:{preferred['idx']}"
+    robot_id = individual_id(preferred)
     result = assess(from_run(store.dir, robot_id))
     worst = min(result["perturbations"], key=lambda p: p["distance_kept"])
     return {

@@ -20,7 +20,7 @@ from bipedevo.report.data import load
 from bipedevo.runner import run
 from bipedevo.simulation.numpy_loop import compile_batch
 from bipedevo.simulation.status import Status
-from bipedevo.store import RunStore, deterministic_dump
+from bipedevo.store import RunStore, deterministic_dump, individual_id
 from bipedevo.store.directory import run_id
 from bipedevo.sweep import seed_dir, sweep
 from tests.helpers import tiny
@@ -88,11 +88,11 @@ def test_a_validated_run_records_its_choice_by_the_rule(validated_run: Path) -> 
     summary = json.loads((validated_run / "summary.json").read_text())
     record = summary["validation"]
     members = record["members"]
-    assert [m["robot"] for m in members] == [validation.robot_id(m) for m in summary["front"]]
+    assert [m["robot"] for m in members] == [individual_id(m) for m in summary["front"]]
     assert record["episodes"] == {"nominal": 1, "evolved_on": 1, "fresh": 3}
     assert all(0 <= m["walked"] <= 5 for m in members)
     chosen = validation.choose([m["walked"] for m in members], [m["mean_distance"] for m in members])
-    assert validation.robot_id(summary["preferred"]) == members[chosen]["robot"]
+    assert individual_id(summary["preferred"]) == members[chosen]["robot"]
     assert record["movability_choice"] == members[0]["robot"]
     # recomputed from the store's chromosomes, on another number of threads
     cfg = RunStore(validated_run, readonly=True).load_config()
@@ -109,7 +109,7 @@ def test_the_same_run_with_the_paper_s_rule_has_the_same_front(validated_run: Pa
     validated = json.loads((validated_run / "summary.json").read_text())
     plain = json.loads((tmp_path / "p" / "summary.json").read_text())
     assert plain["front"] == validated["front"] and "validation" not in plain
-    assert validation.robot_id(plain["preferred"]) == validated["validation"]["movability_choice"]
+    assert individual_id(plain["preferred"]) == validated["validation"]["movability_choice"]
 
 
 def test_the_report_shows_each_member_s_worst_distance_and_the_rule(validated_run: Path) -> None:

@@ -30,10 +30,12 @@ from bipedevo.config import Config
 from bipedevo.evolution import scenarios
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
+from bipedevo.store import individual_id
 
 # a walked episode: the whole of it, at least four alternating steps and 10 cm from the start
 # (assess/run_summary.py's "walks", over the whole episode: stepping in place is not walking)
 WALKED_STEPS, WALKED_DISTANCE = 4, 0.1
+WALKED = f"the whole episode, ≥ {WALKED_STEPS} steps, ≥ {WALKED_DISTANCE * 100:g} cm"
 
 
 def validation_config(config: Config) -> Config:
@@ -75,10 +77,6 @@ def choose(walked_episodes: Sequence[int], mean_distance: Sequence[float]) -> in
     )
 
 
-def robot_id(member: dict[str, Any]) -> str:
-    return f"{member['phase']}:{member['generation']}:{member['idx']}"
-
-
 def validate_front(
     config: Config, members: list[dict[str, Any]], bits: np.ndarray, threads: int
 ) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -89,18 +87,17 @@ def validate_front(
     chosen = choose(found["walked"].tolist(), found["mean_distance"].tolist())
     record = {
         "rule": (
-            f"the front member that walks (the whole episode, >= {WALKED_STEPS} steps and "
-            f">= {WALKED_DISTANCE} m) in the most validation episodes; ties: the longer mean "
-            "distance, then the best f_movability"
+            f"the front member that walks ({WALKED}) in the most validation episodes; ties: the "
+            "longer mean distance, then the best f_movability"
         ),
         "episodes": {
             "nominal": 1,
             "evolved_on": config.robustness.episodes,
             "fresh": config.robustness.validation_episodes,
         },
-        "movability_choice": robot_id(members[0]),
+        "movability_choice": individual_id(members[0]),
         "members": [
-            {"robot": robot_id(m), "walked": int(w), "mean_distance": float(d)}
+            {"robot": individual_id(m), "walked": int(w), "mean_distance": float(d)}
             for m, w, d in zip(members, found["walked"], found["mean_distance"], strict=True)
         ],
     }

@@ -28,7 +28,7 @@ from bipedevo.simulation.morphology import Morphology, to_mjcf
 from bipedevo.simulation.numpy_loop import EpisodeStepper
 from bipedevo.simulation.readout import observation_names
 from bipedevo.simulation.results import InitialState, RolloutResult
-from bipedevo.store import RunStore, StoreError
+from bipedevo.store import RunStore, StoreError, individual_id
 
 CONTROLLER_FILE, ROBOT_FILE = "controller.json", "robot.xml"
 # a walker shipped with the package: the quick preset's seed-0 preferred robot (model A, the
@@ -207,7 +207,7 @@ def from_run(run_dir: str | Path, individual: str | None = None) -> EvolvedRobot
     bits = genome.from_hex(row["genome"], Blueprint(config).layout.total_bits)
     doc = controller_document(config, bits, row)
     xml = to_mjcf(Morphology(**doc["body"]), config.sim)
-    name = f"{Path(run_dir).name} {row['phase']}:{row['generation']}:{row['idx']}"
+    name = f"{Path(run_dir).name} {individual_id(row)}"
     return EvolvedRobot.from_document(doc, xml, name)
 
 

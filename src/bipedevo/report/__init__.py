@@ -46,9 +46,9 @@ def write_report(
         if robustness:
             from bipedevo.assess.robustness import assess
             from bipedevo.interop.robot import load_robot
+            from bipedevo.store import individual_id
 
-            row = run.robot.row  # the robot the report shows, finished run or not
-            shown = f"{row['phase']}:{row['generation']}:{row['idx']}"
+            shown = individual_id(run.robot.row)  # the robot the report shows, finished run or not
             images["robustness"] = figures.robustness(
                 assess(load_robot(directory, shown)), out / "robustness.png"
             )

@@ -10,7 +10,9 @@ from typing import Any
 
 from bipedevo import config as config_mod
 from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evolution.validation import WALKED
 from bipedevo.report.data import RunData
+from bipedevo.store import individual_id
 
 STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }
@@ -67,7 +69,7 @@ def _front_table(run: RunData) -> str:
         cot = m.get("cost_of_transport")  # None: the robot went nowhere
         mark = " ★" if m["genome"] == pref.get("genome") else ""
         cells = [
-            f"{m['phase']}:{m['generation']}:{m['idx']}{mark}",
+            f"{individual_id(m)}{mark}",
             _num(m["shank_length"]),
             _num(m["thigh_length"]),
             _num(m["efficiency"]),
@@ -78,14 +80,14 @@ def _front_table(run: RunData) -> str:
             html.escape(m["status"]),
         ]
         if validation:
-            v = checked.get(f"{m['phase']}:{m['generation']}:{m['idx']}", {})
+            v = checked.get(individual_id(m), {})
             cells += [_num(v.get("walked")), _num(v.get("mean_distance"))]
         rows.append("<tr>" + "".join(f'<td class="n">{c}</td>' for c in cells) + "</tr>")
     if validation:
         episodes = validation["episodes"]
         total = episodes["nominal"] + episodes["evolved_on"] + episodes["fresh"]
         rule = (
-            f"the front member that walks (the whole episode, ≥ 4 steps, ≥ 10 cm) in the most of {total} "
+            f"the front member that walks ({html.escape(WALKED)}) in the most of {total} "
             f"validation episodes: its nominal one, the {episodes['evolved_on']} perturbed ones it "
             f"evolved on and {episodes['fresh']} fresh ones (robustness.preferred = 'validated'; "
             "the paper's rule, the best f_movability, would have chosen "

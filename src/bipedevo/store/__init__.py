@@ -14,6 +14,7 @@ from bipedevo.store.directory import (
     atomic_write,
     deterministic_dump,
     engine_versions,
+    individual_id,
     run_id,
 )
 from bipedevo.store.errors import StoreError
@@ -30,5 +31,6 @@ __all__ = [
     "atomic_write",
     "deterministic_dump",
     "engine_versions",
+    "individual_id",
     "run_id",
 ]

@@ -19,7 +19,7 @@ import io
 import json
 import os
 import sqlite3
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -115,13 +115,20 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
 }
 
 
+def individual_id(row: Mapping[str, Any]) -> str:
+    """The name 'PHASE:GENERATION:IDX' of an individuals row (or a summary.json member), the one
+    every command's --robot / --individual takes (interop/robot.py's find_individual reads it)."""
+    return f"{row['phase']}:{row['generation']}:{row['idx']}"
+
+
 def run_id(config: Config) -> str:
     """A name for the run derived from what decides its results: the config less the evaluator
     section (where and on how many workers it runs changes nothing), so reruns match row for row."""
     content = config_mod.to_dict(config)
     content.pop("evaluator", None)
     rb = content.get("robustness", {})
-    if rb.get("episodes", 0) == 0 and rb.get("preferred", "movability") == "movability":
+    neutral_rule = LATER_KEYS[("robustness", "preferred")]  # the one key that acts with K = 0
+    if rb.get("episodes", 0) == 0 and rb.get("preferred", neutral_rule) == neutral_rule:
         content.pop("robustness", None)  # off: the section changes nothing
     for (*tables, key), neutral in LATER_KEYS.items():
         table = content
