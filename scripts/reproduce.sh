@@ -113,7 +113,13 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-balance" --q
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-k6" --quiet \
     --set robustness.episodes=6 --set 'robustness.timesteps="cycled"' --set robustness.floor_step=0.005 \
     --set 'robustness.combine="worst-in-phase-2"' --set 'robustness.pushes="alternating"'
-for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6; do
+# one perturbation per episode, as in the suite, the preferred robot chosen by validation
+# (docs/results.md, "One perturbation per episode"; `timesteps` is the K = 6 sweep's, unused by "one")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-one" --quiet \
+    --set robustness.episodes=9 --set 'robustness.factors="one"' --set robustness.floor_step=0.005 \
+    --set 'robustness.timesteps="cycled"' --set 'robustness.combine="worst-in-phase-2"' \
+    --set 'robustness.pushes="alternating"' --set 'robustness.preferred="validated"'
+for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one; do
   for seed in 0 1 2 3 4; do
     python scripts/touch_check.py "$runs/$sweep/seed-$seed"
     python scripts/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"
@@ -124,7 +130,7 @@ absolute=(--set 'sim.step_length="absolute"')
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet "${absolute[@]}"
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-signed" --quiet
 for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 \
-    quick-oscillator-hard quick-oscillator-signed; do
+    quick-robust-one quick-oscillator-hard quick-oscillator-signed; do
   for seed in 0 1 2 3 4; do
     bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
   done

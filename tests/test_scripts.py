@@ -1,18 +1,25 @@
 """The scripts: phase2_again.py (phase 2 again from a run's phase 1 is the phase 2 of the run with
-the other setting, bit for bit: docs/results.md, the oscillator at the paper's budget) and
-touch_check.py (the episode with the touch rule at every physics step)."""
+the other setting, bit for bit: docs/results.md, the oscillator at the paper's budget),
+touch_check.py (the episode with the touch rule at every physics step), validated_preferred.py
+(a finished run's validated choice) and walk_rates.py (episodes walked, evolved on and fresh)."""
 
 from __future__ import annotations
 
+import dataclasses
+import importlib.util
 import json
 import sqlite3
 import subprocess
 import sys
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
 from bipedevo import config
+from bipedevo.evolution import genome, scenarios, validation
+from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 from bipedevo.runner import run
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -118,3 +125,30 @@ def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> 
     assert row["movability_choice"]["robot"] == summary["validation"]["movability_choice"]
     for choice in ("validated_choice", "movability_choice"):
         assert 0.0 <= row[choice]["worst"] <= row[choice]["score"] <= 1.0
+
+
+def _script(name: str) -> ModuleType:
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> None:
+    # the shipped walker (23 steps, 2.04 m) under one-factor episodes: two it "evolved on", six fresh
+    robot = load_robot(EXAMPLE_WALKER)
+    rb = dataclasses.replace(robot.config.robustness, episodes=2, factors="one", validation_episodes=6)
+    cfg = dataclasses.replace(robot.config, robustness=rb)
+    bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
+    (row,) = _script("walk_rates").rates(cfg, bits, 6, 1)
+    expected = validation.validate(cfg, bits, 1)["walked"][0]
+    assert row["evolved_on"]["episodes"] == 3 and row["fresh"]["episodes"] == 6
+    assert row["evolved_on"]["walked"] + row["fresh"]["walked"] == expected
+    assert row["evolved_on"]["walked"] >= 1  # its nominal episode at least
+    # the fresh episodes are the cycle's 2..7 (push backward, link masses, ..., delay); the walker
+    # keeps its gait under each but the delay (docs/robustness.md: a delay ends it at once)
+    split = row["by_perturbation"]
+    assert list(split) == scenarios.factors(cfg)[2:8]
+    assert all(v["episodes"] == 1 for v in split.values())
+    assert split["delay"]["walked"] == 0 and split["link masses"]["walked"] == 1

@@ -346,6 +346,11 @@ class RobustnessConfig:
     # a step up in the floor, U(0, h) m high, U(0.1, 0.5) m ahead of the robot's start in the
     # direction its nominal episode went (0: a flat floor, as before the key came)
     floor_step: float = field(default=0.0, metadata=_range(0.0, 0.05))
+    # what one perturbed episode perturbs: "all" the quantities above at once, or "one": episode
+    # i perturbs the i-th of them in turn (timestep, push forward, push backward, masses, ...,
+    # floor step; evolution/scenarios.py's factors()) and keeps the rest nominal, as the
+    # robustness suite does; K >= their number covers each
+    factors: Literal["all", "one"] = "all"
     # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
     # "movability", the paper's (its best f_movability), or "validated": the member that walks
     # (the whole episode, >= 4 steps, >= 10 cm) in the most of its nominal episode, the run's own
@@ -358,6 +363,11 @@ class RobustnessConfig:
         d = self.finest_timestep_divisor
         if d & (d - 1):
             raise ConfigError(f"robustness.finest_timestep_divisor = {d} must be a power of two")
+        ranges = (self.mass, self.upper_body_mass, self.friction, self.torque_limit, self.push, self.noise)
+        if self.factors == "one" and d == 1 and self.delay == 0 and self.floor_step == 0 and not any(ranges):
+            raise ConfigError(
+                'robustness.factors = "one" needs at least one quantity with a range above 0 to perturb'
+            )
 
 
 @dataclass(frozen=True)

@@ -190,3 +190,52 @@ def test_worst_in_phase_2_takes_the_mean_distance_and_the_worst_of_phase_2s_obje
     assert got["efficiency"].tolist() == [1.0, 4.0] and got["movability"].tolist() == [0.5, 1.0]
     assert scenarios.combine(runs, "mean")["movability"].tolist() == [1.75, 1.5]
     assert scenarios.combine(runs, "worst")["distance"].tolist() == [1.0, 0.0]
+
+
+def test_one_factor_episodes_perturb_each_quantity_in_turn_and_keep_the_rest_nominal() -> None:
+    drawn = scenarios.scenarios(_config(5, episodes=18, floor_step=0.005))
+    one = scenarios.scenarios(_config(5, episodes=18, floor_step=0.005, factors="one"))
+    kinds = scenarios.factors(_config(episodes=1, floor_step=0.005, factors="one"))
+    assert kinds == [
+        "timestep", "push forward", "push backward", "link masses", "friction", "torque limit",
+        "sensor noise", "delay", "floor step",
+    ]  # fmt: skip
+    nominal = scenarios.NOMINAL
+    field_of = {
+        "timestep": "timestep_divisor", "push forward": "push_impulse", "push backward": "push_impulse",
+        "link masses": "mass", "friction": "friction", "torque limit": "torque_limit",
+        "sensor noise": "noise", "delay": "delay", "floor step": "floor_step",
+    }  # fmt: skip
+    for i, (d, s) in enumerate(zip(drawn, one, strict=True)):
+        kind = kinds[i % len(kinds)]
+        changed = {k for k, v in nominal.items() if getattr(s, k) != v}
+        assert changed == {field_of[kind]}, (i, kind, changed)
+        # the drawn value where one was drawn, and nothing else drawn differently
+        if kind in ("link masses", "friction", "torque limit", "sensor noise", "floor step"):
+            assert getattr(s, field_of[kind]) == getattr(d, field_of[kind])
+        drawn_alike = ("push_time", "noise_seed", "floor_step_ahead")
+        assert [getattr(s, k) for k in drawn_alike] == [getattr(d, k) for k in drawn_alike]
+    assert [s.timestep_divisor for s in one[0::9]] == [4, 2]  # finest first over its episodes
+    assert one[1].push_impulse == abs(drawn[1].push_impulse)
+    assert one[2].push_impulse == -abs(drawn[2].push_impulse)
+    assert one[7].delay == 1
+    full = scenarios.scenarios(_config(5, episodes=3, factors="one", pushes="alternating", push=0.04))
+    assert [s.push_impulse for s in full[1:3]] == [0.04, -0.04]
+
+
+def test_one_factor_episodes_name_only_the_quantities_the_config_perturbs() -> None:
+    assert "floor step" not in scenarios.factors(_config(episodes=1, factors="one"))
+    model_b = _config(preset="quick-oscillator", episodes=1, factors="one")
+    assert "upper body mass" in scenarios.factors(model_b)
+    nothing = {
+        "mass": 0.0, "friction": 0.0, "torque_limit": 0.0, "push": 0.0, "noise": 0.0, "delay": 0,
+        "finest_timestep_divisor": 1, "factors": "one",
+    }  # fmt: skip
+    with pytest.raises(ConfigError, match="at least one quantity"):
+        _config(episodes=1, upper_body_mass=0.0, **nothing)
+    with pytest.raises(ConfigError, match="at least one quantity"):  # model A has no upper body
+        scenarios.factors(_config(episodes=1, upper_body_mass=0.1, **nothing))
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    same = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "factors": "all"}})
+    one = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "factors": "one"}})
+    assert run_id(before) == run_id(same) != run_id(one)

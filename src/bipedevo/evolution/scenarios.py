@@ -8,7 +8,8 @@ nothing but its genes, so that elites keep their values across generations, a re
 goes on exactly, and a result is bit-identical at any worker count and on Ray. Each scenario
 draws every quantity of the robustness suite: link and upper-body masses, floor friction,
 torque limit, timestep, a push, sensor noise, a delay, and with `robustness.floor_step` a step
-up in the floor (in the direction each robot's nominal episode went: a model of its own).
+up in the floor (in the direction each robot's nominal episode went: a model of its own); with
+`robustness.factors = "one"` an episode perturbs one of them, in turn, as the suite does.
 """
 
 from __future__ import annotations
@@ -16,12 +17,13 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
 
 from bipedevo import engine
-from bipedevo.config import Config, SimConfig
+from bipedevo.config import Config, ConfigError, SimConfig
 from bipedevo.evolution import objectives
 from bipedevo.evolution.phenotype import Blueprint, Phenotypes
 from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model, stepped_model
@@ -32,6 +34,18 @@ from bipedevo.simulation.results import RolloutResult
 # the scenarios' own stream of the run's seed: drawing them takes nothing from the GA's generator
 SCENARIO_STREAM = 0x5CE7A210
 FLOOR_STEP_AHEAD = (0.1, 0.5)  # m: where a drawn floor step begins, from the robot's start
+# a Scenario's quantities at the values that perturb nothing (a one-factor episode's others)
+NOMINAL: dict[str, Any] = {
+    "mass": 1.0,
+    "upper_body_mass": 1.0,
+    "friction": 1.0,
+    "torque_limit": 1.0,
+    "timestep_divisor": 1,
+    "push_impulse": 0.0,
+    "noise": 0.0,
+    "delay": 0,
+    "floor_step": 0.0,
+}
 
 
 @dataclass(frozen=True)
@@ -71,6 +85,7 @@ def scenarios(config: Config) -> list[Scenario]:
     rng = np.random.default_rng([config.seed, SCENARIO_STREAM])
     divisors = [2**k for k in range(rb.finest_timestep_divisor.bit_length())]
     cycle = divisors[1:][::-1] + divisors[:1]  # finest first: the nominal episode has the run's own
+    kinds = factors(config) if rb.factors == "one" and rb.episodes > 0 else []
     out = []
     for i in range(rb.episodes):
         upper = rng.uniform(1 - rb.upper_body_mass, 1 + rb.upper_body_mass)
@@ -93,8 +108,55 @@ def scenarios(config: Config) -> list[Scenario]:
         if rb.floor_step > 0:  # drawn only then: runs from before the key draw what they drew
             height, ahead = rng.uniform(0.0, rb.floor_step), rng.uniform(*FLOOR_STEP_AHEAD)
             s = dataclasses.replace(s, floor_step=float(height), floor_step_ahead=float(ahead))
+        if kinds:  # drawn all the same, so that "one" keeps the stream "all" draws
+            s = one_factor(s, kinds[i % len(kinds)], i // len(kinds), config)
         out.append(s)
     return out
+
+
+def factors(config: Config) -> list[str]:
+    """The quantities a `robustness.factors = "one"` episode can perturb, in the order episodes
+    take them: those the config perturbs at all (a range of 0 perturbs nothing)."""
+    rb = config.robustness
+    candidates = {
+        "timestep": rb.finest_timestep_divisor > 1,
+        "push forward": rb.push > 0,
+        "push backward": rb.push > 0,
+        "link masses": rb.mass > 0,
+        "upper body mass": rb.upper_body_mass > 0 and config.body.model == "B",
+        "friction": rb.friction > 0,
+        "torque limit": rb.torque_limit > 0,
+        "sensor noise": rb.noise > 0,
+        "delay": rb.delay > 0,
+        "floor step": rb.floor_step > 0,
+    }
+    kinds = [name for name, on in candidates.items() if on]
+    if not kinds:
+        raise ConfigError('robustness.factors = "one" needs at least one quantity with a range above 0')
+    return kinds
+
+
+def one_factor(s: Scenario, kind: str, occurrence: int, config: Config) -> Scenario:
+    """Scenario s with every quantity nominal but `kind`, its `occurrence`-th episode: the drawn
+    value where one was drawn; the timestep's divisors finest first over its episodes (÷ 1 is
+    no perturbation); the push forward or backward, of the drawn strength or with "alternating"
+    pushes the full one; the full delay (0..d may draw none)."""
+    rb = config.robustness
+    divisors = [2**k for k in range(1, rb.finest_timestep_divisor.bit_length())][::-1]
+    strength = rb.push if rb.pushes == "alternating" else abs(s.push_impulse)
+    kept: tuple[str, Any] = {
+        "timestep": ("timestep_divisor", divisors[occurrence % len(divisors)] if divisors else 1),
+        "push forward": ("push_impulse", strength),
+        "push backward": ("push_impulse", -strength),
+        "link masses": ("mass", s.mass),
+        "upper body mass": ("upper_body_mass", s.upper_body_mass),
+        "friction": ("friction", s.friction),
+        "torque limit": ("torque_limit", s.torque_limit),
+        "sensor noise": ("noise", s.noise),
+        "delay": ("delay", rb.delay),
+        "floor step": ("floor_step", s.floor_step),
+    }[kind]
+    return dataclasses.replace(s, **{**NOMINAL, kept[0]: kept[1]})
 
 
 def _episode(

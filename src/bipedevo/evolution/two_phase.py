@@ -370,9 +370,10 @@ class Evolution:
         summary = summarize(self.store, state)
         if self.config.robustness.preferred == "validated" and summary["front"]:
             slots = [m["slot"] for m in summary["front"]]
-            ev = self.config.evaluator
+            # a local evaluator's threads (a resume's --workers included); Ray's: every core here
+            threads = int(getattr(self.evaluator, "threads", 0))
             summary["preferred"], summary["validation"] = validation.validate_front(
-                self.config, summary["front"], state.bits[slots], ev.workers if ev.kind == "local" else 0
+                self.config, summary["front"], state.bits[slots], threads
             )
         return summary
 

@@ -112,6 +112,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("controller", "network", "inputs"): "paper",
     ("robustness", "preferred"): "movability",
     ("robustness", "validation_episodes"): 24,
+    ("robustness", "factors"): "all",
 }
 
 
