@@ -57,7 +57,8 @@ def rechoose(run_dir: Path, episodes: int, workers: int) -> dict[str, Any]:
     total = Blueprint(config).layout.total_bits
     bits = np.stack([genome.from_hex(m["genome"], total) for m in summary["front"]])
     chosen, record = validation.validate_front(config, summary["front"], bits, workers)
-    paper, validated = individual_id(summary["preferred"]), individual_id(chosen)
+    # the paper's choice heads the front (sorted by its rule), whichever rule the run itself took
+    paper, validated = individual_id(summary["front"][0]), individual_id(chosen)
     paper_suite = _suite(run_dir, paper)  # the suite once where both rules choose the same robot
     return {
         "run": str(run_dir),

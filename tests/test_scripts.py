@@ -125,6 +125,20 @@ def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> 
     assert row["movability_choice"]["robot"] == summary["validation"]["movability_choice"]
     for choice in ("validated_choice", "movability_choice"):
         assert 0.0 <= row[choice]["worst"] <= row[choice]["score"] <= 1.0
+    # on a validated run, whose preferred robot need not head the front (here: made the last
+    # member's), the paper's choice is still the front's first
+    summary_file = tmp_path / "validated" / "summary.json"
+    summary["preferred"] = summary["front"][-1]
+    summary_file.write_text(json.dumps(summary))
+    again = subprocess.run(
+        [*command[:-1], str(tmp_path / "validated"), "--episodes", "3", "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    (same,) = json.loads(again.stdout)
+    assert same["movability_choice"]["robot"] == row["movability_choice"]["robot"]
+    assert same["validated_choice"]["robot"] == row["validated_choice"]["robot"]
 
 
 def _script(name: str) -> ModuleType:
