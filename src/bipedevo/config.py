@@ -363,11 +363,28 @@ class RobustnessConfig:
         d = self.finest_timestep_divisor
         if d & (d - 1):
             raise ConfigError(f"robustness.finest_timestep_divisor = {d} must be a power of two")
-        ranges = (self.mass, self.upper_body_mass, self.friction, self.torque_limit, self.push, self.noise)
-        if self.factors == "one" and d == 1 and self.delay == 0 and self.floor_step == 0 and not any(ranges):
-            raise ConfigError(
-                'robustness.factors = "one" needs at least one quantity with a range above 0 to perturb'
-            )
+        if self.factors == "one" and not self.perturbed_kinds("B"):  # any model: its upper body counts
+            raise ConfigError(NOTHING_TO_PERTURB)
+
+    def perturbed_kinds(self, model: str) -> list[str]:
+        """What a `factors = "one"` episode of a robot of body `model` can perturb, in the order
+        episodes take them: the quantities whose range is above 0."""
+        candidates = {
+            "timestep": self.finest_timestep_divisor > 1,
+            "push forward": self.push > 0,
+            "push backward": self.push > 0,
+            "link masses": self.mass > 0,
+            "upper body mass": self.upper_body_mass > 0 and model == "B",
+            "friction": self.friction > 0,
+            "torque limit": self.torque_limit > 0,
+            "sensor noise": self.noise > 0,
+            "delay": self.delay > 0,
+            "floor step": self.floor_step > 0,
+        }
+        return [name for name, on in candidates.items() if on]
+
+
+NOTHING_TO_PERTURB = 'robustness.factors = "one" needs at least one quantity with a range above 0 to perturb'
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 from bipedevo import engine
-from bipedevo.config import Config, ConfigError, SimConfig
+from bipedevo.config import NOTHING_TO_PERTURB, Config, ConfigError, SimConfig
 from bipedevo.evolution import objectives
 from bipedevo.evolution.phenotype import Blueprint, Phenotypes
 from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model, stepped_model
@@ -115,24 +115,11 @@ def scenarios(config: Config) -> list[Scenario]:
 
 
 def factors(config: Config) -> list[str]:
-    """The quantities a `robustness.factors = "one"` episode can perturb, in the order episodes
-    take them: those the config perturbs at all (a range of 0 perturbs nothing)."""
-    rb = config.robustness
-    candidates = {
-        "timestep": rb.finest_timestep_divisor > 1,
-        "push forward": rb.push > 0,
-        "push backward": rb.push > 0,
-        "link masses": rb.mass > 0,
-        "upper body mass": rb.upper_body_mass > 0 and config.body.model == "B",
-        "friction": rb.friction > 0,
-        "torque limit": rb.torque_limit > 0,
-        "sensor noise": rb.noise > 0,
-        "delay": rb.delay > 0,
-        "floor step": rb.floor_step > 0,
-    }
-    kinds = [name for name, on in candidates.items() if on]
-    if not kinds:
-        raise ConfigError('robustness.factors = "one" needs at least one quantity with a range above 0')
+    """The quantities a `robustness.factors = "one"` episode of this config's robots can perturb,
+    in the order episodes take them (RobustnessConfig.perturbed_kinds)."""
+    kinds = config.robustness.perturbed_kinds(config.body.model)
+    if not kinds:  # the config's own check passes a model-A config that perturbs its upper body only
+        raise ConfigError(NOTHING_TO_PERTURB)
     return kinds
 
 
