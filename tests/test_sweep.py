@@ -111,3 +111,13 @@ def test_the_report_of_a_sweep_shows_the_seeds_side_by_side(swept, tmp_path: Pat
         assert (tmp_path / "rep" / f"seed-{seed}" / "report.html").exists()
         assert f"seed {seed}" in page
     assert page.count("<img") >= 2 * len(result["seeds"])  # gait and joints of every seed at least
+
+
+def test_a_sweep_whose_phase_1_is_nominal_is_each_seeds_own_run_bit_for_bit(tmp_path: Path) -> None:
+    cfg = tiny(robustness={"episodes": 1, "factors": "one", "phase1": False})
+    result = sweep(cfg, [3, 4], tmp_path / "s")
+    alone = tmp_path / "alone-4"
+    run(dataclasses.replace(cfg, seed=4), alone)
+    assert deterministic_dump(seed_dir(tmp_path / "s", 4)) == deterministic_dump(alone)
+    # phase 1's nominal generations share one batch; phase 2's perturbed ones one batch a seed
+    assert result["lockstep"]["batches"] == cfg.phase1.generations + 2 * cfg.phase2.generations

@@ -351,6 +351,17 @@ class RobustnessConfig:
     # floor step; evolution/scenarios.py's factors()) and keeps the rest nominal, as the
     # robustness suite does; K >= their number covers each
     factors: Literal["all", "one"] = "all"
+    # the value a one-factor episode gives its quantity: "drawn" from the range above, or
+    # "bounds": the range's end, as the suite tests it (masses and friction low in a kind's
+    # first episode and high in its second, the torque limit low, the full noise, delay,
+    # push and floor step); only what is drawn within an episode stays drawn: the push's
+    # time, the step's place, the noise's values
+    magnitudes: Literal["drawn", "bounds"] = "drawn"
+    # whether phase 1 evaluates under perturbation too; false: phase 1 evaluates the nominal
+    # episode only, as the paper (and as a run without [robustness]: the same phase 1, bit
+    # for bit), and phase 2 under perturbation. Phase 1 is 100 of the quick preset's 140
+    # generations, so a run costs (10 000 + 3 802 (K + 1)) episodes instead of 13 802 (K + 1)
+    phase1: bool = True
     # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
     # "movability", the paper's (its best f_movability), or "validated": the member that walks
     # (the whole episode, >= 4 steps, >= 10 cm) in the most of its nominal episode, the run's own
@@ -365,6 +376,11 @@ class RobustnessConfig:
             raise ConfigError(f"robustness.finest_timestep_divisor = {d} must be a power of two")
         if self.factors == "one" and not self.perturbed_kinds("B"):  # any model: its upper body counts
             raise ConfigError(NOTHING_TO_PERTURB)
+        if self.magnitudes == "bounds" and self.factors != "one":
+            raise ConfigError(
+                'robustness.magnitudes = "bounds" needs robustness.factors = "one": every quantity at '
+                "the end of its range at once is not an episode the suite asks a robot to walk"
+            )
 
     def perturbed_kinds(self, model: str) -> list[str]:
         """What a `factors = "one"` episode of a robot of body `model` can perturb, in the order
@@ -398,6 +414,13 @@ class Config:
     phase2: Phase2Config = Phase2Config()
     robustness: RobustnessConfig = RobustnessConfig()
     evaluator: EvaluatorConfig = EvaluatorConfig()
+
+    def evaluated_in(self, phase: int) -> Config:
+        """The config a generation of `phase` is simulated under: this one, or with
+        `robustness.phase1 = false` phase 1's without its perturbed episodes."""
+        if phase == 1 and not self.robustness.phase1 and self.robustness.episodes > 0:
+            return dataclasses.replace(self, robustness=dataclasses.replace(self.robustness, episodes=0))
+        return self
 
 
 T = TypeVar("T")

@@ -120,3 +120,25 @@ def test_failed_simulations_are_counted(tmp_path: Path) -> None:
     row = store.query("SELECT failed, evaluations FROM generations")[0]
     assert row["evaluations"] == cfg.phase1.population and row["failed"] >= 0
     assert state.evaluations == cfg.phase1.population
+
+
+def test_robust_phase_2_only_keeps_the_plain_runs_phase_1_bit_for_bit(tmp_path: Path) -> None:
+    robust = {"robustness": {"episodes": 2, "factors": "one"}}
+    plain = run(tiny(), tmp_path / "plain")
+    run(tiny(**robust), tmp_path / "both")
+    phase2_only = run(tiny(robustness={**robust["robustness"], "phase1": False}), tmp_path / "p2")
+
+    def phase1(name: str) -> list[tuple]:
+        rows = RunStore(tmp_path / name).query(
+            "SELECT generation, idx, genome, distance, efficiency, movability FROM individuals "
+            "WHERE phase = 1"
+        )
+        return [tuple(r) for r in rows]
+
+    assert phase1("p2") == phase1("plain") != phase1("both")
+    assert phase2_only["phase1_best"] == plain["phase1_best"]
+    # phase 2 starts from the same chromosomes as the plain run and evaluates them perturbed
+    start = "SELECT genome, distance FROM individuals WHERE phase = 2 AND generation = 0 ORDER BY idx"
+    plain_start, p2_start = (RunStore(tmp_path / n).query(start) for n in ("plain", "p2"))
+    assert [r["genome"] for r in plain_start] == [r["genome"] for r in p2_start]
+    assert [r["distance"] for r in plain_start] != [r["distance"] for r in p2_start]

@@ -28,7 +28,7 @@ class Lockstep:
         self.shared, self.configs = shared, configs
         self._cv = threading.Condition()
         self._live = set(range(len(configs)))
-        self._asked: dict[int, np.ndarray] = {}
+        self._asked: dict[int, tuple[np.ndarray, Config]] = {}
         self._answers: dict[int, Evaluation] = {}
         self._failure: BaseException | None = None
         self.batches = 0  # calls of the shared evaluator
@@ -44,9 +44,10 @@ class Lockstep:
             self._maybe_evaluate()
             self._cv.notify_all()
 
-    def ask(self, i: int, bits: np.ndarray) -> Evaluation:
+    def ask(self, i: int, bits: np.ndarray, config: Config | None = None) -> Evaluation:
+        """Run i's generation bits, simulated under its config or (a phase's) config."""
         with self._cv:
-            self._asked[i] = bits
+            self._asked[i] = (bits, config or self.configs[i])
             self._maybe_evaluate()
             while i not in self._answers and self._failure is None:
                 self._cv.wait()
@@ -59,15 +60,17 @@ class Lockstep:
         if not self._asked or not self._live <= set(self._asked):
             return
         order = sorted(self._asked)
-        parts = [self._asked.pop(i) for i in order]
+        asked = [self._asked.pop(i) for i in order]
+        parts, configs = [bits for bits, _ in asked], [config for _, config in asked]
         try:
-            if any(self.configs[i].robustness.episodes > 0 for i in order):
+            if any(c.robustness.episodes > 0 for c in configs):
                 # each seed perturbs its episodes its own way: one batch per seat
-                for i, bits in zip(order, parts, strict=True):
-                    self._answers[i] = self.shared.evaluate(bits, self.configs[i])
+                for i, bits, config in zip(order, parts, configs, strict=True):
+                    self._answers[i] = self.shared.evaluate(bits, config)
                     self.batches += 1
             else:
-                ev = self.shared.evaluate(np.concatenate(parts))
+                # every seat's nominal episode: the seeds' configs differ in nothing it depends on
+                ev = self.shared.evaluate(np.concatenate(parts), configs[0])
                 self.batches += 1
                 start = 0
                 for i, bits in zip(order, parts, strict=True):
@@ -90,9 +93,10 @@ class Seat:
         self.table, self.i = table, i
 
     def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
-        if config is not None and config != self.table.configs[self.i]:
-            raise ValueError("a sweep's seat evaluates under its own run's config only")
-        return self.table.ask(self.i, bits)
+        own = self.table.configs[self.i]
+        if config is not None and config not in (own, own.evaluated_in(1)):
+            raise ValueError("a sweep's seat evaluates under its own run's config (or its phase 1's) only")
+        return self.table.ask(self.i, bits, config)
 
     def close(self) -> None:
         self.table.leave(self.i)

@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 from bipedevo import engine
-from bipedevo.config import NOTHING_TO_PERTURB, Config, ConfigError, SimConfig
+from bipedevo.config import NOTHING_TO_PERTURB, Config, ConfigError, RobustnessConfig, SimConfig
 from bipedevo.evolution import objectives
 from bipedevo.evolution.phenotype import Blueprint, Phenotypes
 from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model, stepped_model
@@ -125,25 +125,50 @@ def factors(config: Config) -> list[str]:
 
 def one_factor(s: Scenario, kind: str, occurrence: int, config: Config) -> Scenario:
     """Scenario s with every quantity nominal but `kind`, its `occurrence`-th episode: the drawn
-    value where one was drawn; the timestep's divisors finest first over its episodes (÷ 1 is
-    no perturbation); the push forward or backward, of the drawn strength or with "alternating"
-    pushes the full one; the full delay (0..d may draw none)."""
+    value where one was drawn, or with `magnitudes = "bounds"` its range's end (_bound); the
+    timestep's divisors finest first over its episodes (÷ 1 is no perturbation); the push
+    forward or backward, of the drawn strength or with "alternating" pushes the full one; the
+    full delay (0..d may draw none)."""
     rb = config.robustness
     divisors = [2**k for k in range(1, rb.finest_timestep_divisor.bit_length())][::-1]
-    strength = rb.push if rb.pushes == "alternating" else abs(s.push_impulse)
-    kept: tuple[str, Any] = {
-        "timestep": ("timestep_divisor", divisors[occurrence % len(divisors)] if divisors else 1),
-        "push forward": ("push_impulse", strength),
-        "push backward": ("push_impulse", -strength),
-        "link masses": ("mass", s.mass),
-        "upper body mass": ("upper_body_mass", s.upper_body_mass),
-        "friction": ("friction", s.friction),
-        "torque limit": ("torque_limit", s.torque_limit),
-        "sensor noise": ("noise", s.noise),
-        "delay": ("delay", rb.delay),
-        "floor step": ("floor_step", s.floor_step),
-    }[kind]
-    return dataclasses.replace(s, **{**NOMINAL, kept[0]: kept[1]})
+    if kind == "timestep":
+        value: dict[str, Any] = {"timestep_divisor": divisors[occurrence % len(divisors)] if divisors else 1}
+    elif rb.magnitudes == "bounds":
+        value = _bound(kind, occurrence, rb)
+    else:
+        strength = rb.push if rb.pushes == "alternating" else abs(s.push_impulse)
+        drawn: dict[str, dict[str, Any]] = {
+            "push forward": {"push_impulse": strength},
+            "push backward": {"push_impulse": -strength},
+            "link masses": {"mass": s.mass},
+            "upper body mass": {"upper_body_mass": s.upper_body_mass},
+            "friction": {"friction": s.friction},
+            "torque limit": {"torque_limit": s.torque_limit},
+            "sensor noise": {"noise": s.noise},
+            "delay": {"delay": rb.delay},
+            "floor step": {"floor_step": s.floor_step},
+        }
+        value = drawn[kind]
+    return dataclasses.replace(s, **{**NOMINAL, **value})
+
+
+def _bound(kind: str, occurrence: int, rb: RobustnessConfig) -> dict[str, Any]:
+    """kind's quantity at the end of its range in its `occurrence`-th episode: where the suite
+    tests both ends, the low one first and the high one next (friction -30 % is where our
+    walkers slip: the harder end leads when K covers a kind once)."""
+    side = -1.0 if occurrence % 2 == 0 else 1.0
+    bounds: dict[str, dict[str, Any]] = {
+        "push forward": {"push_impulse": rb.push},
+        "push backward": {"push_impulse": -rb.push},
+        "link masses": {"mass": 1.0 + side * rb.mass},
+        "upper body mass": {"upper_body_mass": 1.0 + side * rb.upper_body_mass},
+        "friction": {"friction": 1.0 + side * rb.friction},
+        "torque limit": {"torque_limit": 1.0 - rb.torque_limit},
+        "sensor noise": {"noise": rb.noise},
+        "delay": {"delay": rb.delay},
+        "floor step": {"floor_step": rb.floor_step},
+    }
+    return bounds[kind]
 
 
 def _episode(

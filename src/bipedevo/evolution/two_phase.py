@@ -236,7 +236,8 @@ class Evolution:
     ) -> EvolutionState:
         """Evaluate new_bits, form the population, write its rows, checkpoint."""
         t0 = time.perf_counter()
-        ev = self.evaluator.evaluate(new_bits)
+        under = self.config.evaluated_in(phase)  # phase 1 of `robustness.phase1 = false`: nominal
+        ev = self.evaluator.evaluate(new_bits, None if under is self.config else under)
         new_obj = _objective_matrix(ev)
         offset = 0 if carried is None or survival else len(carried[0])
         rows = self._individual_rows(phase, generation, new_bits, ev, offset)

@@ -113,6 +113,8 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "preferred"): "movability",
     ("robustness", "validation_episodes"): 24,
     ("robustness", "factors"): "all",
+    ("robustness", "magnitudes"): "drawn",
+    ("robustness", "phase1"): True,
 }
 
 
