@@ -119,7 +119,13 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-one" --quiet
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set robustness.floor_step=0.005 \
     --set 'robustness.timesteps="cycled"' --set 'robustness.combine="worst-in-phase-2"' \
     --set 'robustness.pushes="alternating"' --set 'robustness.preferred="validated"'
-for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one; do
+# each perturbation at the end of its range, 18 episodes (each kind twice), in phase 2 only
+# (docs/results.md, "At the ends of the ranges, in phase 2")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds" --quiet \
+    --set robustness.episodes=18 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
+    --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
+    --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"'
+for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one quick-robust-bounds; do
   for seed in 0 1 2 3 4; do
     python scripts/touch_check.py "$runs/$sweep/seed-$seed"
     python scripts/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"

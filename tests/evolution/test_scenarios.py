@@ -239,3 +239,39 @@ def test_one_factor_episodes_name_only_the_quantities_the_config_perturbs() -> N
     same = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "factors": "all"}})
     one = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "factors": "one"}})
     assert run_id(before) == run_id(same) != run_id(one)
+
+
+def test_bounded_one_factor_episodes_take_each_quantity_to_the_end_of_its_range() -> None:
+    keys = {"floor_step": 0.005, "factors": "one", "push": 0.04, "noise": 0.02, "delay": 2}
+    drawn = scenarios.scenarios(_config(5, episodes=18, **keys))
+    bounds = scenarios.scenarios(_config(5, episodes=18, magnitudes="bounds", **keys))
+    rb = _config(episodes=1, magnitudes="bounds", **keys).robustness
+    first, second = bounds[:9], bounds[9:]
+    assert [s.push_impulse for s in first[1:3]] == [0.04, -0.04] == [s.push_impulse for s in second[1:3]]
+    assert (first[3].mass, second[3].mass) == (1 - rb.mass, 1 + rb.mass)  # low first, then high
+    assert (first[4].friction, second[4].friction) == (1 - rb.friction, 1 + rb.friction)
+    assert first[5].torque_limit == second[5].torque_limit == 1 - rb.torque_limit
+    assert first[6].noise == 0.02 and first[7].delay == 2 and first[8].floor_step == 0.005
+    assert [s.timestep_divisor for s in (first[0], second[0])] == [4, 2]
+    for d, b in zip(drawn, bounds, strict=True):
+        # one quantity perturbed, as with drawn values; what is drawn within an episode stays
+        assert sum(getattr(b, k) != v for k, v in scenarios.NOMINAL.items()) == 1
+        assert (b.push_time, b.noise_seed, b.floor_step_ahead) == (
+            d.push_time,
+            d.noise_seed,
+            d.floor_step_ahead,
+        )
+    with pytest.raises(ConfigError, match=r'needs robustness\.factors = "one"'):
+        _config(episodes=1, magnitudes="bounds")
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "factors": "one"}})
+    neutral = config_mod.load(
+        preset="quick",
+        overrides={"robustness": {"episodes": 2, "factors": "one", "magnitudes": "drawn", "phase1": True}},
+    )
+    assert run_id(before) == run_id(neutral)
+    assert (
+        config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "phase1": False}})
+        .evaluated_in(1)
+        .robustness.episodes
+        == 0
+    )
