@@ -45,14 +45,13 @@ QUANTITIES = (
 )
 
 
-def _split(fresh: list[scenarios.Scenario], walked: np.ndarray, kinds: list[str], k: int) -> dict[str, Any]:
-    """The fresh episodes' walk rate by what they perturbed: by kind for one-factor episodes
-    (the i-th fresh one is the run's (K + i)-th: the cycle goes on), else by the halves of each
-    drawn quantity."""
-    if kinds:
+def _split(fresh: list[scenarios.Scenario], walked: np.ndarray) -> dict[str, Any]:
+    """The fresh episodes' walk rate by what they perturbed: by kind for one-factor episodes,
+    else by the halves of each drawn quantity."""
+    if fresh and fresh[0].kind != "all":
         by_kind: dict[str, list[bool]] = {}
-        for i, w in enumerate(walked):
-            by_kind.setdefault(kinds[(k + i) % len(kinds)], []).append(bool(w))
+        for s, w in zip(fresh, walked, strict=True):
+            by_kind.setdefault(s.kind, []).append(bool(w))
         return {name: {"walked": sum(v), "episodes": len(v)} for name, v in by_kind.items()}
     rows = {}
     for name in QUANTITIES:
@@ -76,12 +75,11 @@ def rates(config: Config, bits: np.ndarray, fresh: int, workers: int) -> list[di
     nominal, perturbed = scenarios.episodes(vconfig, bits, workers)
     walked = np.stack([validation.walked(r) for r in (nominal, *perturbed)])  # episodes x robots
     fresh_drawn = scenarios.scenarios(vconfig)[k:]
-    kinds = scenarios.factors(vconfig) if config.robustness.factors == "one" else []
     return [
         {
             "evolved_on": {"walked": int(walked[: 1 + k, j].sum()), "episodes": 1 + k},
             "fresh": {"walked": int(walked[1 + k :, j].sum()), "episodes": fresh},
-            "by_perturbation": _split(fresh_drawn, walked[1 + k :, j], kinds, k),
+            "by_perturbation": _split(fresh_drawn, walked[1 + k :, j]),
         }
         for j in range(len(bits))
     ]

@@ -208,6 +208,7 @@ def test_one_factor_episodes_perturb_each_quantity_in_turn_and_keep_the_rest_nom
     }  # fmt: skip
     for i, (d, s) in enumerate(zip(drawn, one, strict=True)):
         kind = kinds[i % len(kinds)]
+        assert (s.kind, d.kind) == (kind, "all")
         changed = {k for k, v in nominal.items() if getattr(s, k) != v}
         assert changed == {field_of[kind]}, (i, kind, changed)
         # the drawn value where one was drawn, and nothing else drawn differently

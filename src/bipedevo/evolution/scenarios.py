@@ -64,6 +64,7 @@ class Scenario:
     noise_seed: int
     floor_step: float = 0.0  # m high; 0: a flat floor
     floor_step_ahead: float = 0.0  # m from the robot's start, in the direction it went
+    kind: str = "all"  # what the episode perturbs: "all" drawn quantities, or one factors() names
 
     def describe(self) -> str:
         return (
@@ -149,7 +150,7 @@ def one_factor(s: Scenario, kind: str, occurrence: int, config: Config) -> Scena
             "floor step": {"floor_step": s.floor_step},
         }
         value = drawn[kind]
-    return dataclasses.replace(s, **{**NOMINAL, **value})
+    return dataclasses.replace(s, **{**NOMINAL, **value}, kind=kind)
 
 
 def _bound(kind: str, occurrence: int, rb: RobustnessConfig) -> dict[str, Any]:
