@@ -28,7 +28,6 @@ from mujoco import batch as mjbatch
 
 from bipedevo import config as config_mod
 from bipedevo import engine
-from bipedevo.evolution import genome
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.simulation.morphology import compile_model
 from bipedevo.simulation.readout import Readout
@@ -67,7 +66,7 @@ def measure(run_dir: Path, phase: int, generation: int, repeats: int, threads: i
         )
     ]
     bp = Blueprint(cfg)
-    bits = np.stack([genome.from_hex(str(r["genome"]), bp.layout.total_bits) for r in rows])
+    bits = bp.chromosomes(rows)
     ph = bp.decode(bits)
     models = [compile_model(m, cfg.sim) for m in ph.morphologies]
 

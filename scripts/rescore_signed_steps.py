@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo.evolution import genome, objectives
+from bipedevo.evolution import objectives
 from bipedevo.evolution.evaluators import simulate
 from bipedevo.evolution.phenotype import Blueprint
 
@@ -34,7 +34,7 @@ def main() -> None:
     cfg = dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, loop="python"))
     signed_cfg = dataclasses.replace(cfg, sim=dataclasses.replace(cfg.sim, step_length="signed"))
     front = json.loads((run_dir / "summary.json").read_text())["front"]
-    bits = np.stack([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in front])
+    bits = Blueprint(cfg).chromosomes(front)
     base = simulate(cfg, bits, threads=0)
     off = max(abs(float(base.distance[i]) - row["distance"]) for i, row in enumerate(front))
     res = simulate(signed_cfg, bits, threads=0)

@@ -19,10 +19,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from bipedevo.assess.robustness import assess
-from bipedevo.evolution import genome, validation
+from bipedevo.evolution import validation
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import from_run
 from bipedevo.store import RunStore, individual_id
@@ -54,8 +52,7 @@ def rechoose(run_dir: Path, episodes: int, workers: int) -> dict[str, Any]:
         raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
     rb = dataclasses.replace(config.robustness, preferred="validated", validation_episodes=episodes)
     config = dataclasses.replace(config, robustness=rb)
-    total = Blueprint(config).layout.total_bits
-    bits = np.stack([genome.from_hex(m["genome"], total) for m in summary["front"]])
+    bits = Blueprint(config).chromosomes(summary["front"])
     chosen, record = validation.validate_front(config, summary["front"], bits, workers)
     # the paper's choice heads the front (sorted by its rule), whichever rule the run itself took
     paper, validated = individual_id(summary["front"][0]), individual_id(chosen)

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo.config import Config
-from bipedevo.evolution import genome, scenarios, validation
+from bipedevo.evolution import scenarios, validation
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import find_individual
 from bipedevo.store import RunStore, individual_id
@@ -92,9 +92,7 @@ def walk_rates(run_dir: Path, robots: list[str | None], fresh: int, workers: int
         rows = [find_individual(store, robot) for robot in robots]
     finally:
         store.close()
-    total = Blueprint(config).layout.total_bits
-    bits = np.stack([genome.from_hex(r["genome"], total) for r in rows])
-    found = rates(config, bits, fresh, workers)
+    found = rates(config, Blueprint(config).chromosomes(rows), fresh, workers)
     return [{"run": str(run_dir), "robot": individual_id(r), **f} for r, f in zip(rows, found, strict=True)]
 
 

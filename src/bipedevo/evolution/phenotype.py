@@ -9,6 +9,7 @@ parameters (and, for the oscillator, its neurons' initial states).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -16,7 +17,7 @@ import numpy as np
 
 from bipedevo.config import Config, ConfigError
 from bipedevo.controllers import Controller, make_controller
-from bipedevo.evolution.genome import GenomeField, GenomeLayout
+from bipedevo.evolution.genome import GenomeField, GenomeLayout, from_hex
 from bipedevo.simulation.morphology import Morphology
 from bipedevo.simulation.results import InitialState
 
@@ -111,6 +112,11 @@ class Blueprint:
         ]
         self.layout = GenomeLayout(fields, g.encoding)
         self.joints = joints
+
+    def chromosomes(self, rows: Iterable[Mapping[str, Any]]) -> np.ndarray:
+        """The bits of a run's individuals rows or summary.json members (their "genome" hex), a
+        chromosome per row, in order."""
+        return np.stack([from_hex(str(r["genome"]), self.layout.total_bits) for r in rows])
 
     def decode(self, bits: np.ndarray) -> Phenotypes:
         genes = self.layout.decode(bits)
