@@ -125,7 +125,13 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds" --qu
     --set robustness.episodes=18 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"'
-for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one quick-robust-bounds; do
+# the bounds alone: nine one-factor episodes at the ends of their ranges, in both phases
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-k9" --quiet \
+    --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
+    --set 'robustness.combine="worst-in-phase-2"' --set robustness.floor_step=0.005 \
+    --set 'robustness.preferred="validated"'
+for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one \
+    quick-robust-bounds quick-robust-bounds-k9; do
   for seed in 0 1 2 3 4; do
     python scripts/touch_check.py "$runs/$sweep/seed-$seed"
     python scripts/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"
