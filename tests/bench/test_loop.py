@@ -20,7 +20,8 @@ def test_the_walkers_sit_at_random_rows() -> None:
     from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 
     cfg = load(preset="quick", overrides={"sim": {"episode_seconds": 1.0}})
-    gen = _generation(cfg, 20, 4, seed=0)
+    gen, placed = _generation(cfg, 20, 4, seed=0)
+    assert placed == 4
     walker = load_robot(EXAMPLE_WALKER).params.w_out[0]
     rows = [i for i in range(20) if np.array_equal(gen.params.w_out[i], walker)]
     assert len(rows) == 4

@@ -48,12 +48,13 @@ def walkers_fit(cfg: Config) -> bool:
     )
 
 
-def _generation(cfg: Config, nsim: int, walkers: int, seed: int) -> Phenotypes:
-    """nsim random robots of cfg; with the shipped walker in `walkers` random rows where it fits."""
+def _generation(cfg: Config, nsim: int, walkers: int, seed: int) -> tuple[Phenotypes, int]:
+    """nsim random robots of cfg, with the shipped walker in `walkers` random rows where it fits;
+    and how many rows hold it (0 where it does not fit)."""
     bp = Blueprint(cfg)
     ph = bp.decode(bp.layout.random(nsim, np.random.default_rng(seed)))
     if walkers <= 0 or not walkers_fit(cfg):
-        return ph
+        return ph, 0
     walker = load_robot(EXAMPLE_WALKER)
     # at random places, as selection leaves them in a generation
     rows = np.sort(np.random.default_rng(seed + 1).choice(nsim, size=walkers, replace=False))
@@ -67,12 +68,13 @@ def _generation(cfg: Config, nsim: int, walkers: int, seed: int) -> Phenotypes:
     morphs = list(ph.morphologies)
     for r in rows:
         morphs[r] = walker.morph
-    return dataclasses.replace(
+    placed = dataclasses.replace(
         ph,
         morphologies=morphs,
         initial=InitialState(**fields),
         params=dataclasses.replace(params, w_hidden=w_hidden, w_out=w_out),
     )
+    return placed, walkers
 
 
 def _timed(fn: Any) -> tuple[float, Any]:
@@ -99,7 +101,7 @@ def bench_loop(
     python = dataclasses.replace(base.sim, loop="python")
     compiled = dataclasses.replace(base.sim, loop="compiled")
     bp = Blueprint(base)
-    gen = _generation(base, nsim, walkers, seed)
+    gen, placed = _generation(base, nsim, walkers, seed)
     models = [compile_model(m, base.sim) for m in gen.morphologies]
 
     def run(sim: config_mod.SimConfig, terminate: bool, trace: bool = False) -> Any:
@@ -137,7 +139,7 @@ def bench_loop(
         "preset": preset,
         "nsim": nsim,
         "overrides": overrides or {},
-        "walkers": walkers if walkers_fit(base) else 0,
+        "walkers": placed,
         "threads": threads or os.cpu_count(),
         "sim_seconds": seconds,
         "repeats": repeats,
