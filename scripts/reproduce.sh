@@ -125,6 +125,8 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds" --qu
     --set robustness.episodes=18 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"'
+# when a push stops the one-factor walkers (docs/results.md, "When a push stops a walker")
+python scripts/push_scan.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
 # the bounds alone: nine one-factor episodes at the ends of their ranges, in both phases
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-k9" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \

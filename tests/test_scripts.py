@@ -1,7 +1,8 @@
 """The scripts: phase2_again.py (phase 2 again from a run's phase 1 is the phase 2 of the run with
 the other setting, bit for bit: docs/results.md, the oscillator at the paper's budget),
 touch_check.py (the episode with the touch rule at every physics step), validated_preferred.py
-(a finished run's validated choice) and walk_rates.py (episodes walked, evolved on and fresh)."""
+(a finished run's validated choice), walk_rates.py (episodes walked, evolved on and fresh) and
+push_scan.py (the suite's push at every time of a grid)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ import sys
 from pathlib import Path
 from types import ModuleType
 
+import numpy as np
 import pytest
 
 from bipedevo import config
@@ -166,3 +168,14 @@ def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> No
     assert list(split) == scenarios.factors(cfg)[2:8]
     assert all(v["episodes"] == 1 for v in split.values())
     assert split["delay"]["walked"] == 0 and split["link masses"]["walked"] == 1
+
+
+def test_push_scan_at_the_suites_times_is_the_suites_push_rows() -> None:
+    from bipedevo.assess.robustness import assess
+
+    robot = load_robot(EXAMPLE_WALKER)
+    found = _script("push_scan").scan(robot, [0.05, -0.05], np.array([1.0, 2.0]))
+    suite = {p["name"]: p["distance_kept"] for p in assess(robot)["perturbations"]}
+    for impulse, direction in (("+0.05", "forward"), ("-0.05", "backward")):
+        assert found["kept"][impulse] == [suite[f"push {direction} 0.05 N·s at {t} s"] for t in (1, 2)]
+    assert found["times"] == [1.0, 2.0] and found["nominal_distance"] > 1.5  # the 2.04 m walker
