@@ -1,0 +1,31 @@
+"""A sweep's table: each seat evaluates under its own run's config (or its phase 1's), and
+gets what its run alone would get."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from bipedevo.evolution import objectives
+from bipedevo.evolution.evaluators import LocalEvaluator
+from bipedevo.evolution.lockstep import Lockstep
+from bipedevo.evolution.phenotype import Blueprint
+from tests.helpers import tiny
+
+
+def test_a_seat_evaluates_its_phase_1_nominal_and_refuses_another_runs_config() -> None:
+    cfg = tiny(robustness={"episodes": 2, "factors": "one", "phase1": False})
+    bits = Blueprint(cfg).layout.random(6, np.random.default_rng(1))
+    seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
+    distances = []
+    for under in (cfg, cfg.evaluated_in(1)):
+        got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
+        for name in objectives.NAMES:
+            assert np.array_equal(got.objectives[name], alone.objectives[name])
+        distances.append(got.objectives["distance"])
+    assert not np.array_equal(*distances)  # the seat simulated under the config it was given
+    assert cfg.evaluated_in(1).robustness.episodes == 0 and cfg.evaluated_in(2) is cfg
+    with pytest.raises(ValueError, match="its own run's config"):
+        seat.evaluate(bits, dataclasses.replace(cfg, seed=cfg.seed + 1))
