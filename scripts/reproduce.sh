@@ -125,7 +125,9 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds" --qu
     --set robustness.episodes=18 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"'
-# when a push stops the one-factor walkers (docs/results.md, "When a push stops a walker")
+# the suite over the one-factor fronts, and when a push stops their walkers
+# (docs/results.md, "One perturbation per episode" and "When a push stops a walker")
+python scripts/front_robustness.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
 python scripts/push_scan.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
 # the bounds alone: nine one-factor episodes at the ends of their ranges, in both phases
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-k9" --quiet \

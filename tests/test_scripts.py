@@ -1,8 +1,9 @@
 """The scripts: phase2_again.py (phase 2 again from a run's phase 1 is the phase 2 of the run with
 the other setting, bit for bit: docs/results.md, the oscillator at the paper's budget),
 touch_check.py (the episode with the touch rule at every physics step), validated_preferred.py
-(a finished run's validated choice), walk_rates.py (episodes walked, evolved on and fresh) and
-push_scan.py (the suite's push at every time of a grid)."""
+(a finished run's validated choice), walk_rates.py (episodes walked, evolved on and fresh),
+push_scan.py (the suite's push at every time of a grid) and front_robustness.py (the suite
+over a run's final front)."""
 
 from __future__ import annotations
 
@@ -179,3 +180,22 @@ def test_push_scan_at_the_suites_times_is_the_suites_push_rows() -> None:
     for impulse, direction in (("+0.05", "forward"), ("-0.05", "backward")):
         assert found["kept"][impulse] == [suite[f"push {direction} 0.05 N·s at {t} s"] for t in (1, 2)]
     assert found["times"] == [1.0, 2.0] and found["nominal_distance"] > 1.5  # the 2.04 m walker
+
+
+def test_front_robustness_is_the_suite_of_each_front_member(tmp_path: Path) -> None:
+    from bipedevo.assess.robustness import assess
+    from bipedevo.interop.robot import from_run
+
+    cfg = config.load(preset="quick", overrides={**SMALL, "sim": {"episode_seconds": 1.0}})
+    run(cfg, tmp_path / "r")
+    script = _script("front_robustness")
+    every = script.front_robustness(tmp_path / "r", every_member=True)
+    front = json.loads((tmp_path / "r" / "summary.json").read_text())["front"]
+    assert every["front"] == every["assessed"] == len(front) >= 1
+    first = every["members"][0]
+    suite = assess(from_run(tmp_path / "r", first["robot"]))
+    assert first["below_half"] == [p["name"] for p in suite["perturbations"] if p["distance_kept"] < 0.5]
+    assert every["fewest_below_half"] == min(len(m["below_half"]) for m in every["members"])
+    assert every["none_below_half"] == [m["robot"] for m in every["members"] if not m["below_half"]]
+    walkers = script.front_robustness(tmp_path / "r", every_member=False)
+    assert walkers["assessed"] == sum(script.walks_whole(m) for m in front)
