@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.assess.robustness import Perturbation, run_perturbed
+from bipedevo.assess.robustness import Perturbation, fraction_kept, run_perturbed
 from bipedevo.interop.robot import EvolvedRobot, load_robot
 
 KEPT = 0.5  # the line: a perturbation below half the distance stops the robot
@@ -35,8 +35,7 @@ def scan(robot: EvolvedRobot, impulses: list[float], times: np.ndarray) -> dict[
         row = []
         for t in times:
             r = run_perturbed(robot, Perturbation(f"push {impulse:+g} at {t:g} s", push=(float(t), impulse)))
-            distance = float(r.distance[0])
-            row.append(min(1.0, distance / nominal) if nominal > 0 else float(distance >= nominal))
+            row.append(fraction_kept(float(r.distance[0]), nominal))
         kept[f"{impulse:+g}"] = row
     return {"nominal_distance": nominal, "times": [float(t) for t in times], "kept": kept}
 

@@ -114,7 +114,9 @@ def run_perturbed(
     )
 
 
-def _kept(value: float, nominal: float) -> float:
+def fraction_kept(value: float, nominal: float) -> float:
+    """What a perturbed episode keeps of the nominal one's value, capped at 1 (nominal <= 0: 1 if
+    it did no worse, else 0)."""
     if nominal <= 0:
         return 1.0 if value >= nominal else 0.0
     return min(1.0, value / nominal)
@@ -130,12 +132,12 @@ def assess(robot: EvolvedRobot, seed: int = 0) -> dict[str, Any]:
     kept: list[float] = []
     for p in suite(robot.morph.model):
         r = run_perturbed(robot, p, seed, step_at, direction)
-        kept.append(_kept(float(r.distance[0]), distance))
+        kept.append(fraction_kept(float(r.distance[0]), distance))
         rows.append(
             {
                 "name": p.name,
                 "distance_kept": kept[-1],
-                "steps_kept": _kept(float(len(r.step_lengths[0])), float(steps)),
+                "steps_kept": fraction_kept(float(len(r.step_lengths[0])), float(steps)),
                 "status": Status(int(r.status[0])).label,
                 "end_time": float(r.end_time[0]),
             }
