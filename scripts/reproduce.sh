@@ -134,8 +134,14 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-k9" -
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set 'robustness.combine="worst-in-phase-2"' --set robustness.floor_step=0.005 \
     --set 'robustness.preferred="validated"'
+python scripts/front_robustness.py "$runs"/quick-robust-bounds-k9/seed-{0,1,2,3,4}
+# the same, with each kind twice (18 episodes) in phase 2: phase 1 is the sweep above's, bit for bit
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-p2k18" --quiet \
+    --set robustness.episodes=9 --set robustness.phase2_episodes=18 --set 'robustness.factors="one"' \
+    --set 'robustness.magnitudes="bounds"' --set 'robustness.combine="worst-in-phase-2"' \
+    --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"'
 for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one \
-    quick-robust-bounds quick-robust-bounds-k9; do
+    quick-robust-bounds quick-robust-bounds-k9 quick-robust-bounds-p2k18; do
   for seed in 0 1 2 3 4; do
     python scripts/touch_check.py "$runs/$sweep/seed-$seed"
     python scripts/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"

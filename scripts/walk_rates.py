@@ -69,7 +69,7 @@ def _split(fresh: list[scenarios.Scenario], walked: np.ndarray) -> dict[str, Any
 def rates(config: Config, bits: np.ndarray, fresh: int, workers: int) -> list[dict[str, Any]]:
     """Each chromosome's episodes walked among those the run's config evolves on and among
     `fresh` ones after them, and the fresh ones' split by what they perturbed."""
-    k = config.robustness.episodes
+    k = config.evaluated_in(2).robustness.episodes  # the front's: phase 2's episodes
     rb = dataclasses.replace(config.robustness, validation_episodes=fresh)
     vconfig = validation.validation_config(dataclasses.replace(config, robustness=rb))
     nominal, perturbed = scenarios.episodes(vconfig, bits, workers)

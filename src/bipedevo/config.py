@@ -362,6 +362,12 @@ class RobustnessConfig:
     # for bit), and phase 2 under perturbation. Phase 1 is 100 of the quick preset's 140
     # generations, so a run costs (10 000 + 3 802 (K + 1)) episodes instead of 13 802 (K + 1)
     phase1: bool = True
+    # phase 2's perturbed episodes where it should have more than phase 1 (0: `episodes`, the
+    # same as phase 1): its first `episodes` are phase 1's, the same draws, and the rest are
+    # drawn after them (with `factors = "one"`, K = 18 takes each kind twice: two push times
+    # each way, two places of the floor step). Phase 1 is 100 of the quick preset's 140
+    # generations: phase 2's worst case then covers more episodes for a fraction of their cost
+    phase2_episodes: int = field(default=0, metadata=_range(0, 64))
     # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
     # "movability", the paper's (its best f_movability), or "validated": the member that walks
     # (the whole episode, >= 4 steps, >= 10 cm) in the most of its nominal episode, the run's own
@@ -376,6 +382,12 @@ class RobustnessConfig:
             raise ConfigError(f"robustness.finest_timestep_divisor = {d} must be a power of two")
         if self.factors == "one" and not self.perturbed_kinds("B"):  # any model: its upper body counts
             raise ConfigError(NOTHING_TO_PERTURB)
+        if self.phase2_episodes and not 0 < self.episodes <= self.phase2_episodes:
+            raise ConfigError(
+                f"robustness.phase2_episodes = {self.phase2_episodes} needs robustness.episodes "
+                f"between 1 and it (it is {self.episodes}): phase 2 evaluates phase 1's episodes and "
+                "more (0 keeps phase 2 at robustness.episodes)"
+            )
         if self.magnitudes == "bounds" and self.factors != "one":
             raise ConfigError(
                 'robustness.magnitudes = "bounds" needs robustness.factors = "one": every quantity at '
@@ -417,9 +429,15 @@ class Config:
 
     def evaluated_in(self, phase: int) -> Config:
         """The config a generation of `phase` is simulated under: this one, or with
-        `robustness.phase1 = false` phase 1's without its perturbed episodes."""
-        if phase == 1 and not self.robustness.phase1 and self.robustness.episodes > 0:
-            return dataclasses.replace(self, robustness=dataclasses.replace(self.robustness, episodes=0))
+        `robustness.phase1 = false` phase 1's without its perturbed episodes, or with
+        `robustness.phase2_episodes` phase 2's with that many."""
+        rb = self.robustness
+        if phase == 1 and not rb.phase1 and rb.episodes > 0:
+            nominal = dataclasses.replace(rb, episodes=0, phase2_episodes=0)
+            return dataclasses.replace(self, robustness=nominal)
+        if phase == 2 and rb.phase2_episodes > 0:
+            more = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)
+            return dataclasses.replace(self, robustness=more)
         return self
 
 

@@ -1,4 +1,4 @@
-"""A sweep's table: each seat evaluates under its own run's config (or its phase 1's), and
+"""A sweep's table: each seat evaluates under its own run's config (or one phase's), and
 gets what its run alone would get."""
 
 from __future__ import annotations
@@ -29,3 +29,14 @@ def test_a_seat_evaluates_its_phase_1_nominal_and_refuses_another_runs_config() 
     assert cfg.evaluated_in(1).robustness.episodes == 0 and cfg.evaluated_in(2) is cfg
     with pytest.raises(ValueError, match="its own run's config"):
         seat.evaluate(bits, dataclasses.replace(cfg, seed=cfg.seed + 1))
+
+
+def test_a_seat_evaluates_its_phase_2_s_extra_episodes() -> None:
+    cfg = tiny(robustness={"episodes": 1, "factors": "one", "phase2_episodes": 3})
+    bits = Blueprint(cfg).layout.random(4, np.random.default_rng(2))
+    seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
+    phase2 = cfg.evaluated_in(2)
+    got, alone = seat.evaluate(bits, phase2), LocalEvaluator(phase2, 1).evaluate(bits)
+    for name in objectives.NAMES:
+        assert np.array_equal(got.objectives[name], alone.objectives[name])
+    assert not np.array_equal(got.objectives["distance"], seat.evaluate(bits).objectives["distance"])

@@ -276,3 +276,18 @@ def test_bounded_one_factor_episodes_take_each_quantity_to_the_end_of_its_range(
         .robustness.episodes
         == 0
     )
+
+
+def test_phase_2_s_extra_episodes_continue_phase_1_s_and_need_phase_1_s_to_be_fewer() -> None:
+    cfg = _config(episodes=3, factors="one", magnitudes="bounds", phase2_episodes=7)
+    phase1, phase2 = cfg.evaluated_in(1), cfg.evaluated_in(2)
+    assert phase1 is cfg and phase2.robustness.episodes == 7 and phase2.robustness.phase2_episodes == 0
+    first, more = scenarios.scenarios(phase1), scenarios.scenarios(phase2)
+    assert len(first) == 3 and len(more) == 7 and more[:3] == first
+    assert _config(episodes=3, phase2_episodes=3).evaluated_in(2).robustness.episodes == 3
+    for wrong in ({"episodes": 4, "phase2_episodes": 3}, {"episodes": 0, "phase2_episodes": 3}):
+        with pytest.raises(ConfigError, match=r"robustness\.phase2_episodes = 3 needs robustness\.episodes"):
+            _config(**wrong)
+    neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "phase2_episodes": 0}})
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    assert run_id(before) == run_id(neutral) and neutral.evaluated_in(2) is neutral

@@ -142,3 +142,26 @@ def test_robust_phase_2_only_keeps_the_plain_runs_phase_1_bit_for_bit(tmp_path: 
     plain_start, p2_start = (RunStore(tmp_path / n).query(start) for n in ("plain", "p2"))
     assert [r["genome"] for r in plain_start] == [r["genome"] for r in p2_start]
     assert [r["distance"] for r in plain_start] != [r["distance"] for r in p2_start]
+
+
+def test_more_episodes_in_phase_2_keep_phase_1_and_evaluate_phase_2_over_them_all(tmp_path: Path) -> None:
+    robust = {"episodes": 2, "factors": "one", "preferred": "validated", "validation_episodes": 2}
+    both = run(tiny(robustness=robust), tmp_path / "both")
+    more = run(tiny(robustness={**robust, "phase2_episodes": 5}), tmp_path / "more")
+
+    def rows(name: str, phase: int) -> list[tuple]:
+        query = (
+            "SELECT generation, idx, genome, distance, efficiency, movability FROM individuals "
+            "WHERE phase = ?"
+        )
+        return [tuple(r) for r in RunStore(tmp_path / name).query(query, (phase,))]
+
+    assert rows("more", 1) == rows("both", 1)  # phase 1: K = 2, bit for bit
+    assert more["phase1_best"] == both["phase1_best"]
+    # phase 2 starts from the same chromosomes and evaluates them over 5 + 1 episodes
+    start_both, start_more = ([r for r in rows(n, 2) if r[0] == 0] for n in ("both", "more"))
+    assert [r[2] for r in start_both] == [r[2] for r in start_more]
+    assert [r[4:] for r in start_both] != [r[4:] for r in start_more]
+    # the validation replays the episodes phase 2 evolved on, and its fresh ones come after them
+    assert more["validation"]["episodes"] == {"nominal": 1, "evolved_on": 5, "fresh": 2}
+    assert both["validation"]["episodes"]["evolved_on"] == 2

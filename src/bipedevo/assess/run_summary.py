@@ -48,7 +48,8 @@ def summarize_run(directory: str | Path) -> dict[str, Any]:
         "evaluations": summary.get("evaluations"),
         "wall_seconds": timing.get("wall_seconds"),
         "evaluations_per_second": timing.get("evaluations_per_second"),
-        "robustness_episodes": config.robustness.episodes,
+        # phase 2's: the preferred robot's objectives are combined over them
+        "robustness_episodes": config.evaluated_in(2).robustness.episodes,
     }
     if summary.get("robustness"):
         out["robustness"] = summary["robustness"]

@@ -39,8 +39,9 @@ WALKED = f"the whole episode, ≥ {WALKED_STEPS} steps, ≥ {WALKED_DISTANCE * 1
 
 
 def validation_config(config: Config) -> Config:
-    """The config whose scenarios are the run's K perturbed episodes and the V drawn after them."""
-    rb = config.robustness
+    """The config whose scenarios are the K perturbed episodes the run's front evolved on (phase
+    2's) and the V drawn after them."""
+    rb = config.evaluated_in(2).robustness
     return dataclasses.replace(
         config, robustness=dataclasses.replace(rb, episodes=rb.episodes + rb.validation_episodes)
     )
@@ -92,7 +93,7 @@ def validate_front(
         ),
         "episodes": {
             "nominal": 1,
-            "evolved_on": config.robustness.episodes,
+            "evolved_on": config.evaluated_in(2).robustness.episodes,
             "fresh": config.robustness.validation_episodes,
         },
         "movability_choice": individual_id(members[0]),

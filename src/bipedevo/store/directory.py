@@ -115,6 +115,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "factors"): "all",
     ("robustness", "magnitudes"): "drawn",
     ("robustness", "phase1"): True,
+    ("robustness", "phase2_episodes"): 0,
 }
 
 
