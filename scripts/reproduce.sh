@@ -128,13 +128,15 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds" --qu
 # the suite over the one-factor fronts, and when a push stops their walkers
 # (docs/results.md, "One perturbation per episode" and "When a push stops a walker")
 python scripts/front_robustness.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
-python scripts/push_scan.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
+python scripts/perturbation_scan.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
 # the bounds alone: nine one-factor episodes at the ends of their ranges, in both phases
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-k9" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set 'robustness.combine="worst-in-phase-2"' --set robustness.floor_step=0.005 \
     --set 'robustness.preferred="validated"'
 python scripts/front_robustness.py "$runs"/quick-robust-bounds-k9/seed-{0,1,2,3,4}
+python scripts/perturbation_scan.py --floor-step "$runs"/quick-robust-bounds-k9/seed-{0,1,2,3,4} \
+    "$runs"/quick-robust-one/seed-{0,1,2,3,4}
 # the same, with each kind twice (18 episodes) in phase 2: phase 1 is the sweep above's, bit for bit
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-p2k18" --quiet \
     --set robustness.episodes=9 --set robustness.phase2_episodes=18 --set 'robustness.factors="one"' \

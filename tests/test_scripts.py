@@ -2,8 +2,8 @@
 the other setting, bit for bit: docs/results.md, the oscillator at the paper's budget),
 touch_check.py (the episode with the touch rule at every physics step), validated_preferred.py
 (a finished run's validated choice), walk_rates.py (episodes walked, evolved on and fresh),
-push_scan.py (the suite's push at every time of a grid) and front_robustness.py (the suite
-over a run's final front)."""
+perturbation_scan.py (the suite's push at every time of a grid, its floor step at every place)
+and front_robustness.py (the suite over a run's final front)."""
 
 from __future__ import annotations
 
@@ -171,15 +171,26 @@ def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> No
     assert split["delay"]["walked"] == 0 and split["link masses"]["walked"] == 1
 
 
-def test_push_scan_at_the_suites_times_is_the_suites_push_rows() -> None:
+def test_a_push_scan_at_the_suites_times_is_the_suites_push_rows() -> None:
     from bipedevo.assess.robustness import assess
 
     robot = load_robot(EXAMPLE_WALKER)
-    found = _script("push_scan").scan(robot, [0.05, -0.05], np.array([1.0, 2.0]))
+    found = _script("perturbation_scan").scan(robot, [0.05, -0.05], np.array([1.0, 2.0]))
     suite = {p["name"]: p["distance_kept"] for p in assess(robot)["perturbations"]}
     for impulse, direction in (("+0.05", "forward"), ("-0.05", "backward")):
         assert found["kept"][impulse] == [suite[f"push {direction} 0.05 N·s at {t} s"] for t in (1, 2)]
     assert found["times"] == [1.0, 2.0] and found["nominal_distance"] > 1.5  # the 2.04 m walker
+
+
+def test_a_step_scan_at_the_suites_place_is_the_suites_floor_step_row() -> None:
+    from bipedevo.assess.robustness import STEP_AHEAD, assess
+
+    robot = load_robot(EXAMPLE_WALKER)
+    found = _script("perturbation_scan").step_scan(robot, np.array([0.1, STEP_AHEAD]))
+    suite = {p["name"]: p["distance_kept"] for p in assess(robot)["perturbations"]}
+    assert found["kept"]["floor step"][1] == suite["a 5 mm step in the floor"]
+    assert found["aheads"] == [0.1, STEP_AHEAD] and found["nominal_distance"] > 1.5
+    assert all(0.0 <= k <= 1.0 for k in found["kept"]["floor step"])
 
 
 def test_front_robustness_is_the_suite_of_each_front_member(tmp_path: Path) -> None:

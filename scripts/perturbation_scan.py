@@ -1,0 +1,108 @@
+"""When a push stops a robot, and where a floor step does: one of the suite's perturbations
+(bipedevo robustness) over a grid of its times or places.
+
+    python scripts/perturbation_scan.py TARGET [TARGET ...] [--robot ID] [--json]
+        [--impulse P ...] [--times START STOP STEP]     # pushes (the default)
+        [--floor-step --ahead START STOP STEP]          # the floor step
+
+TARGET is what `bipedevo robustness` takes (a run directory, its preferred robot or --robot ID,
+or an export directory). Pushes: for each impulse (N·s, forward > 0; default 0.05 and -0.05)
+the episode is re-simulated with that push at each time of the grid (default 0.5 to 3.0 s every
+0.125 s, evaluation under perturbation's push window). The floor step: the suite's 5 mm step
+beginning at each distance of the grid ahead of the robot's start, in the direction it walks
+(default 0.1 to 0.5 m every 0.025 m, where evaluation under perturbation draws it; the suite's
+is 0.3 m). Printed: the distance each keeps, as the suite counts it (capped at 1), one character
+a time, `#` kept >= 0.5, `.` less. The suite tests two push times and one step place; this shows
+whether a robot's failures belong to the push or step, or to when and where it came.
+docs/results.md, "When a push stops a walker" and "At the ends of the ranges, in both phases",
+come from here. Nothing changes on disk.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bipedevo.assess.robustness import STEP_HEIGHT, Perturbation, fraction_kept, run_perturbed
+from bipedevo.interop.robot import EvolvedRobot, load_robot
+
+KEPT = 0.5  # the issue's line: a perturbation below half the distance stops the robot
+
+
+def scan(robot: EvolvedRobot, impulses: list[float], times: np.ndarray) -> dict[str, Any]:
+    """Distance kept (against the nominal episode, capped at 1) for each impulse at each time."""
+    nominal = float(run_perturbed(robot, Perturbation("nominal")).distance[0])
+    kept: dict[str, list[float]] = {}
+    for impulse in impulses:
+        row = []
+        for t in times:
+            r = run_perturbed(robot, Perturbation(f"push {impulse:+g} at {t:g} s", push=(float(t), impulse)))
+            row.append(fraction_kept(float(r.distance[0]), nominal))
+        kept[f"{impulse:+g}"] = row
+    return {"nominal_distance": nominal, "times": [float(t) for t in times], "kept": kept}
+
+
+def step_scan(robot: EvolvedRobot, aheads: np.ndarray) -> dict[str, Any]:
+    """Distance kept with the suite's floor step beginning each distance ahead (m) of the start,
+    in the direction the nominal episode went (as the suite places it)."""
+    nominal = run_perturbed(robot, Perturbation("nominal"))
+    distance, start = float(nominal.distance[0]), float(nominal.com_start[0])
+    direction = 1.0 if nominal.com_end[0] >= start else -1.0
+    step = Perturbation(f"a {STEP_HEIGHT * 1000:g} mm step in the floor", floor_step=True)
+    kept = []
+    for a in aheads:
+        r = run_perturbed(robot, step, 0, start + direction * a, direction)
+        kept.append(fraction_kept(float(r.distance[0]), distance))
+    return {"nominal_distance": distance, "aheads": [float(a) for a in aheads], "kept": {"floor step": kept}}
+
+
+def grid(parser: argparse.ArgumentParser, name: str, start: float, stop: float, step: float) -> np.ndarray:
+    if step <= 0 or stop < start or start < 0:
+        parser.error(f"--{name} needs 0 <= START <= STOP and STEP > 0")
+    return np.round(np.arange(start, stop + step / 2, step), 6)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("targets", nargs="+", type=Path)
+    parser.add_argument("--robot", help="PHASE:GENERATION:IDX of a run (default: its preferred robot)")
+    parser.add_argument(
+        "--impulse", type=float, action="append", help="N·s, forward > 0 (repeatable; default ±0.05)"
+    )
+    parser.add_argument(
+        "--times", type=float, nargs=3, default=(0.5, 3.0, 0.125), metavar=("START", "STOP", "STEP")
+    )
+    parser.add_argument("--floor-step", action="store_true", help="scan the floor step's place, not pushes")
+    parser.add_argument(
+        "--ahead", type=float, nargs=3, default=(0.1, 0.5, 0.025), metavar=("START", "STOP", "STEP")
+    )
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    if args.floor_step:
+        aheads = grid(parser, "ahead", *args.ahead)
+        rows = [{"target": str(t), **step_scan(load_robot(t, args.robot), aheads)} for t in args.targets]
+        where = f"a {STEP_HEIGHT * 1000:g} mm step {args.ahead[0]:g}..{args.ahead[1]:g} m ahead"
+        over = "places"
+    else:
+        times = grid(parser, "times", *args.times)
+        impulses = args.impulse or [0.05, -0.05]
+        rows = [{"target": str(t), **scan(load_robot(t, args.robot), impulses, times)} for t in args.targets]
+        where, over = f"pushes at {args.times[0]:g}..{args.times[1]:g} s", "times"
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return
+    for row in rows:
+        print(f"{row['target']} (nominal {row['nominal_distance']:.2f} m), {where}:")
+        for what, kept in row["kept"].items():
+            marks = "".join("#" if k >= KEPT else "." for k in kept)
+            share = float(np.mean(np.array(kept) >= KEPT))
+            label = what if over == "places" else f"{what:>6} N·s"
+            print(f"  {label}  {marks}  kept >= {KEPT} at {share:.0%} of the {over}")
+
+
+if __name__ == "__main__":
+    main()
