@@ -84,7 +84,7 @@ def scenarios(config: Config) -> list[Scenario]:
     """The run's perturbed episodes: the same list for a config wherever it is evaluated."""
     rb = config.robustness
     rng = np.random.default_rng([config.seed, SCENARIO_STREAM])
-    divisors = [2**k for k in range(rb.finest_timestep_divisor.bit_length())]
+    divisors = timestep_divisors(rb)
     cycle = divisors[1:][::-1] + divisors[:1]  # finest first: the nominal episode has the run's own
     kinds = factors(config) if rb.factors == "one" and rb.episodes > 0 else []
     out = []
@@ -126,50 +126,52 @@ def factors(config: Config) -> list[str]:
 
 def one_factor(s: Scenario, kind: str, occurrence: int, config: Config) -> Scenario:
     """Scenario s with every quantity nominal but `kind`, its `occurrence`-th episode: the drawn
-    value where one was drawn, or with `magnitudes = "bounds"` its range's end (_bound); the
+    value where one was drawn, or with `magnitudes = "bounds"` its range's end (FACTORS); the
     timestep's divisors finest first over its episodes (÷ 1 is no perturbation); the push
     forward or backward, of the drawn strength or with "alternating" pushes the full one; the
     full delay (0..d may draw none)."""
     rb = config.robustness
-    divisors = [2**k for k in range(1, rb.finest_timestep_divisor.bit_length())][::-1]
     if kind == "timestep":
-        value: dict[str, Any] = {"timestep_divisor": divisors[occurrence % len(divisors)] if divisors else 1}
-    elif rb.magnitudes == "bounds":
-        value = _bound(kind, occurrence, rb)
+        finer = timestep_divisors(rb)[1:][::-1]
+        value: dict[str, Any] = {"timestep_divisor": finer[occurrence % len(finer)] if finer else 1}
     else:
-        strength = rb.push if rb.pushes == "alternating" else abs(s.push_impulse)
-        drawn: dict[str, dict[str, Any]] = {
-            "push forward": {"push_impulse": strength},
-            "push backward": {"push_impulse": -strength},
-            "link masses": {"mass": s.mass},
-            "upper body mass": {"upper_body_mass": s.upper_body_mass},
-            "friction": {"friction": s.friction},
-            "torque limit": {"torque_limit": s.torque_limit},
-            "sensor noise": {"noise": s.noise},
-            "delay": {"delay": rb.delay},
-            "floor step": {"floor_step": s.floor_step},
-        }
-        value = drawn[kind]
+        # where the suite tests both ends, the low one in a kind's first episode and the high one
+        # in its next (friction -30 % is where our walkers slip: the harder end leads when K
+        # covers a kind once)
+        name, drawn, bound = FACTORS[kind]
+        side = -1.0 if occurrence % 2 == 0 else 1.0
+        value = {name: bound(rb, side) if rb.magnitudes == "bounds" else drawn(s, rb)}
     return dataclasses.replace(s, **{**NOMINAL, **value}, kind=kind)
 
 
-def _bound(kind: str, occurrence: int, rb: RobustnessConfig) -> dict[str, Any]:
-    """kind's quantity at the end of its range in its `occurrence`-th episode: where the suite
-    tests both ends, the low one first and the high one next (friction -30 % is where our
-    walkers slip: the harder end leads when K covers a kind once)."""
-    side = -1.0 if occurrence % 2 == 0 else 1.0
-    bounds: dict[str, dict[str, Any]] = {
-        "push forward": {"push_impulse": rb.push},
-        "push backward": {"push_impulse": -rb.push},
-        "link masses": {"mass": 1.0 + side * rb.mass},
-        "upper body mass": {"upper_body_mass": 1.0 + side * rb.upper_body_mass},
-        "friction": {"friction": 1.0 + side * rb.friction},
-        "torque limit": {"torque_limit": 1.0 - rb.torque_limit},
-        "sensor noise": {"noise": rb.noise},
-        "delay": {"delay": rb.delay},
-        "floor step": {"floor_step": rb.floor_step},
-    }
-    return bounds[kind]
+def timestep_divisors(rb: RobustnessConfig) -> list[int]:
+    """The timestep's divisors an episode can take, 1 (the run's own step) first."""
+    return [2**k for k in range(rb.finest_timestep_divisor.bit_length())]
+
+
+def _push_strength(s: Scenario, rb: RobustnessConfig) -> float:
+    return rb.push if rb.pushes == "alternating" else abs(s.push_impulse)
+
+
+Drawn = Callable[[Scenario, RobustnessConfig], Any]
+Bound = Callable[[RobustnessConfig, float], Any]
+# each one-factor kind but the timestep: the Scenario field it sets, its value drawn (from the
+# episode's draws), and its value at the end of its range on a side (-1: low, +1: high)
+FACTORS: dict[str, tuple[str, Drawn, Bound]] = {
+    "push forward": ("push_impulse", lambda s, rb: _push_strength(s, rb), lambda rb, side: rb.push),
+    "push backward": ("push_impulse", lambda s, rb: -_push_strength(s, rb), lambda rb, side: -rb.push),
+    "link masses": ("mass", lambda s, rb: s.mass, lambda rb, side: 1.0 + side * rb.mass),
+    "upper body mass": (
+        "upper_body_mass",
+        lambda s, rb: s.upper_body_mass,
+        lambda rb, side: 1.0 + side * rb.upper_body_mass,
+    ),
+    "friction": ("friction", lambda s, rb: s.friction, lambda rb, side: 1.0 + side * rb.friction),
+    "torque limit": ("torque_limit", lambda s, rb: s.torque_limit, lambda rb, side: 1.0 - rb.torque_limit),
+    "sensor noise": ("noise", lambda s, rb: s.noise, lambda rb, side: rb.noise),
+    "delay": ("delay", lambda s, rb: rb.delay, lambda rb, side: rb.delay),
+    "floor step": ("floor_step", lambda s, rb: s.floor_step, lambda rb, side: rb.floor_step),
+}
 
 
 def _episode(
