@@ -15,6 +15,7 @@ the phase 2 of `bipedevo run` with the run's settings and KEY=VALUE (the replay 
 on the source run's own phase 2: its generation 0 must be the chromosomes the replayed generator
 draws). --fresh-stream draws phase 2's stream afresh from [seed, 2] instead (the first A/B did).
 Prints the generations' best distance and movability as it goes and the preferred robot at the end.
+OUT_DIR holds phase 2's rows only (phase 1's stay in RUN_DIR; its summary has no phase-1 best).
 docs/results.md, "The oscillator at the paper's budget on the hard floor".
 """
 
