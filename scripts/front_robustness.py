@@ -18,11 +18,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-from bipedevo.assess.robustness import assess
+from bipedevo.assess.robustness import KEPT_LINE, assess
 from bipedevo.interop.robot import from_run
 from bipedevo.store import RunStore, individual_id
-
-KEPT = 0.5  # below half its distance a perturbation stops the robot (issue 12's line)
 
 
 def walks_whole(member: dict[str, Any]) -> bool:
@@ -42,7 +40,7 @@ def suite_rows(run_dir: Path, members: list[dict[str, Any]]) -> list[dict[str, A
                 "steps": result["nominal"]["steps"],
                 "distance": result["nominal"]["distance"],
                 "score": result["score"],
-                "below_half": [p["name"] for p in result["perturbations"] if p["distance_kept"] < KEPT],
+                "below_half": [p["name"] for p in result["perturbations"] if p["distance_kept"] < KEPT_LINE],
             }
         )
     return rows
@@ -83,12 +81,12 @@ def main() -> None:
     for res in results:
         print(
             f"{res['run']}: {res['assessed']} of {res['front']} front members assessed; fewest below "
-            f"{KEPT}: {res['fewest_below_half']}; none below: {', '.join(res['none_below_half']) or '-'}"
+            f"{KEPT_LINE}: {res['fewest_below_half']}; none below: {', '.join(res['none_below_half']) or '-'}"
         )
         for r in sorted(res["members"], key=lambda r: len(r["below_half"])):
             print(
                 f"  {r['robot']}: {r['steps']} steps, {r['distance']:.2f} m, score {r['score']:.2f}, "
-                f"{len(r['below_half'])} below {KEPT} {r['below_half']}"
+                f"{len(r['below_half'])} below {KEPT_LINE} {r['below_half']}"
             )
 
 

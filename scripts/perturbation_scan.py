@@ -27,10 +27,9 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.assess.robustness import STEP_HEIGHT, Perturbation, fraction_kept, run_perturbed
+from bipedevo.assess.robustness import KEPT_LINE, STEP_HEIGHT, Perturbation, fraction_kept, run_perturbed
 from bipedevo.interop.robot import EvolvedRobot, load_robot
-
-KEPT = 0.5  # the issue's line: a perturbation below half the distance stops the robot
+from bipedevo.simulation.disturbance import step_place
 
 
 def scan(robot: EvolvedRobot, impulses: list[float], times: np.ndarray) -> dict[str, Any]:
@@ -50,12 +49,11 @@ def step_scan(robot: EvolvedRobot, aheads: np.ndarray) -> dict[str, Any]:
     """Distance kept with the suite's floor step beginning each distance ahead (m) of the start,
     in the direction the nominal episode went (as the suite places it)."""
     nominal = run_perturbed(robot, Perturbation("nominal"))
-    distance, start = float(nominal.distance[0]), float(nominal.com_start[0])
-    direction = 1.0 if nominal.com_end[0] >= start else -1.0
+    distance, start, end = float(nominal.distance[0]), float(nominal.com_start[0]), float(nominal.com_end[0])
     step = Perturbation(f"a {STEP_HEIGHT * 1000:g} mm step in the floor", floor_step=True)
     kept = []
     for a in aheads:
-        r = run_perturbed(robot, step, 0, start + direction * a, direction)
+        r = run_perturbed(robot, step, 0, *step_place(start, end, float(a)))
         kept.append(fraction_kept(float(r.distance[0]), distance))
     return {"nominal_distance": distance, "aheads": [float(a) for a in aheads], "kept": {"floor step": kept}}
 
@@ -98,10 +96,10 @@ def main() -> None:
     for row in rows:
         print(f"{row['target']} (nominal {row['nominal_distance']:.2f} m), {where}:")
         for what, kept in row["kept"].items():
-            marks = "".join("#" if k >= KEPT else "." for k in kept)
-            share = float(np.mean(np.array(kept) >= KEPT))
+            marks = "".join("#" if k >= KEPT_LINE else "." for k in kept)
+            share = float(np.mean(np.array(kept) >= KEPT_LINE))
             label = what if over == "places" else f"{what:>6} N·s"
-            print(f"  {label}  {marks}  kept >= {KEPT} at {share:.0%} of the {over}")
+            print(f"  {label}  {marks}  kept >= {KEPT_LINE} at {share:.0%} of the {over}")
 
 
 if __name__ == "__main__":

@@ -24,12 +24,20 @@ import mujoco
 from bipedevo import engine
 from bipedevo.config import SimConfig
 from bipedevo.interop.robot import EvolvedRobot
-from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model, stepped_model
+from bipedevo.simulation.disturbance import (
+    Disturbance,
+    noise_table,
+    perturbed_model,
+    step_place,
+    stepped_model,
+)
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
 
 NOISE = 0.01  # standard deviation of the noise on every controller input (rad, rad/s, body weights, m, m/s)
 STEP_HEIGHT, STEP_AHEAD = 0.005, 0.3  # the floor step: 5 mm high, 0.3 m ahead in the walking direction
+# issue 12's line: a perturbation that leaves a robot less than half its distance stops it
+KEPT_LINE = 0.5
 
 
 @dataclass(frozen=True)
@@ -126,8 +134,7 @@ def assess(robot: EvolvedRobot, seed: int = 0) -> dict[str, Any]:
     """The suite's results for robot: each perturbation's distance and steps kept, the score."""
     nominal = run_perturbed(robot, Perturbation("nominal"), seed)
     distance, steps = float(nominal.distance[0]), len(nominal.step_lengths[0])
-    direction = 1.0 if nominal.com_end[0] >= nominal.com_start[0] else -1.0
-    step_at = float(nominal.com_start[0]) + direction * STEP_AHEAD
+    step_at, direction = step_place(float(nominal.com_start[0]), float(nominal.com_end[0]), STEP_AHEAD)
     rows: list[dict[str, Any]] = []
     kept: list[float] = []
     for p in suite(robot.morph.model):

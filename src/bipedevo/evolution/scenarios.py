@@ -26,7 +26,13 @@ from bipedevo import engine
 from bipedevo.config import NOTHING_TO_PERTURB, Config, ConfigError, RobustnessConfig, SimConfig
 from bipedevo.evolution import objectives
 from bipedevo.evolution.phenotype import Blueprint, Phenotypes
-from bipedevo.simulation.disturbance import Disturbance, noise_table, perturbed_model, stepped_model
+from bipedevo.simulation.disturbance import (
+    Disturbance,
+    noise_table,
+    perturbed_model,
+    step_place,
+    stepped_model,
+)
 from bipedevo.simulation.morphology import to_mjcf
 from bipedevo.simulation.numpy_loop import compile_batch
 from bipedevo.simulation.results import RolloutResult
@@ -158,7 +164,7 @@ Bound = Callable[[RobustnessConfig, float], Any]
 # each one-factor kind but the timestep: the Scenario field it sets, its value drawn (from the
 # episode's draws), and its value at the end of its range on a side (-1: low, +1: high)
 FACTORS: dict[str, tuple[str, Drawn, Bound]] = {
-    "push forward": ("push_impulse", lambda s, rb: _push_strength(s, rb), lambda rb, side: rb.push),
+    "push forward": ("push_impulse", _push_strength, lambda rb, side: rb.push),
     "push backward": ("push_impulse", lambda s, rb: -_push_strength(s, rb), lambda rb, side: -rb.push),
     "link masses": ("mass", lambda s, rb: s.mass, lambda rb, side: 1.0 + side * rb.mass),
     "upper body mass": (
@@ -212,9 +218,8 @@ def _stepped(xmls: Sequence[str], nominal: RolloutResult, s: Scenario) -> list[m
     suite's floor step has."""
     out = []
     for i, xml in enumerate(xmls):
-        start = float(nominal.com_start[i])
-        direction = 1.0 if nominal.com_end[i] >= start else -1.0
-        out.append(stepped_model(xml, start + direction * s.floor_step_ahead, direction, s.floor_step))
+        at, direction = step_place(float(nominal.com_start[i]), float(nominal.com_end[i]), s.floor_step_ahead)
+        out.append(stepped_model(xml, at, direction, s.floor_step))
     return out
 
 

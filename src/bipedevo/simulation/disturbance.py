@@ -80,6 +80,14 @@ def perturbed_model(
     return out
 
 
+def step_place(start: float, end: float, ahead: float) -> tuple[float, float]:
+    """Where a floor step `ahead` m in front of a robot begins and which way it rises (+1 or -1):
+    in the direction the robot's nominal episode went from `start` to `end` (robots walk either
+    way; standing still counts as forward)."""
+    direction = 1.0 if end >= start else -1.0
+    return start + direction * ahead, direction
+
+
 def stepped_model(xml: str, start: float, direction: float, height: float) -> mujoco.MjModel:
     """The robot of MJCF text xml on a floor with a step up: a box `height` high from x = start
     on, toward `direction` (+1 or -1). The step counts as floor for the contact rules: the
