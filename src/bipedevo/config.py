@@ -375,6 +375,18 @@ class RobustnessConfig:
     # robustness suite (bipedevo robustness) is never seen by the choice
     preferred: Literal["movability", "validated"] = "movability"
     validation_episodes: int = field(default=24, metadata=_range(1, 64))
+    # when the perturbed episodes are drawn: "never" again (once for the run: every generation
+    # sees the same K), or "generation": each generation draws K of its own, and the members it
+    # carries over (phase 1's elites, phase 2's parents) are evaluated again on them beside its
+    # children, so that selection compares every member on the same episodes. K fixed episodes
+    # can be fitted (a gait that passes its one floor step's place and fails 2 cm beside it);
+    # new ones each generation cannot. Costs the carried members' evaluations again (phase 2:
+    # twice its episodes)
+    redraw: Literal["never", "generation"] = "never"
+    # which draw of the scenario stream an evaluation uses: 0, the run's own; others, another
+    # draw of the same distribution. With redraw = "generation" the GA sets it for each
+    # generation (Config.evaluated_in), so it is refused there
+    draw: int = field(default=0, metadata=_range(0, 2**31 - 1))
 
     def _check(self) -> None:
         d = self.finest_timestep_divisor
@@ -387,6 +399,11 @@ class RobustnessConfig:
                 f"robustness.phase2_episodes = {self.phase2_episodes} needs robustness.episodes "
                 f"between 1 and it (it is {self.episodes}): phase 2 evaluates phase 1's episodes and "
                 "more (0 keeps phase 2 at robustness.episodes)"
+            )
+        if self.draw and self.redraw == "generation":
+            raise ConfigError(
+                f'robustness.draw = {self.draw} with robustness.redraw = "generation": each '
+                "generation takes its own draw, so a draw of the run's is not used (leave it 0)"
             )
         if self.magnitudes == "bounds" and self.factors != "one":
             raise ConfigError(
@@ -427,18 +444,34 @@ class Config:
     robustness: RobustnessConfig = RobustnessConfig()
     evaluator: EvaluatorConfig = EvaluatorConfig()
 
-    def evaluated_in(self, phase: int) -> Config:
-        """The config a generation of `phase` is simulated under: this one, or with
-        `robustness.phase1 = false` phase 1's without its perturbed episodes, or with
-        `robustness.phase2_episodes` phase 2's with that many."""
+    def evaluated_in(self, phase: int, generation: int | None = None) -> Config:
+        """The config generation `generation` of `phase` is simulated under (None: the phase's
+        last, whose members the phase ends with): this one, or with `robustness.phase1 = false`
+        phase 1's without its perturbed episodes, or with `robustness.phase2_episodes` phase 2's
+        with that many, and with `robustness.redraw = "generation"` the generation's own draw."""
         rb = self.robustness
         if phase == 1 and not rb.phase1 and rb.episodes > 0:
             nominal = dataclasses.replace(rb, episodes=0, phase2_episodes=0)
             return dataclasses.replace(self, robustness=nominal)
         if phase == 2 and rb.phase2_episodes > 0:
-            more = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)
-            return dataclasses.replace(self, robustness=more)
-        return self
+            rb = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)
+        if rb.redraw == "generation" and rb.episodes > 0:
+            if generation is None:
+                generation = (self.phase1 if phase == 1 else self.phase2).generations - 1
+            rb = dataclasses.replace(rb, draw=generation_draw(phase, generation))
+        return self if rb is self.robustness else dataclasses.replace(self, robustness=rb)
+
+    def undrawn(self) -> Config:
+        """This config with the scenario stream's own draw: what a phase's generations share."""
+        if self.robustness.draw == 0:
+            return self
+        return dataclasses.replace(self, robustness=dataclasses.replace(self.robustness, draw=0))
+
+
+def generation_draw(phase: int, generation: int) -> int:
+    """The draw of the scenario stream generation `generation` of `phase` takes under
+    `robustness.redraw = "generation"`: never 0, the run's fixed one."""
+    return phase * 1_000_000 + generation
 
 
 T = TypeVar("T")

@@ -40,3 +40,16 @@ def test_a_seat_evaluates_its_phase_2_s_extra_episodes() -> None:
     for name in objectives.NAMES:
         assert np.array_equal(got.objectives[name], alone.objectives[name])
     assert not np.array_equal(got.objectives["distance"], seat.evaluate(bits).objectives["distance"])
+
+
+def test_a_seat_evaluates_each_generation_s_draw_of_a_redrawn_run_and_no_other_draw() -> None:
+    cfg = tiny(robustness={"episodes": 2, "factors": "one", "redraw": "generation"})
+    bits = Blueprint(cfg).layout.random(4, np.random.default_rng(3))
+    seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
+    for under in (cfg.evaluated_in(1, 2), cfg.evaluated_in(2, 0)):
+        got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
+        for name in objectives.NAMES:
+            assert np.array_equal(got.objectives[name], alone.objectives[name])
+    other_run = tiny(robustness={"episodes": 2, "factors": "one", "redraw": "generation"}, seed=cfg.seed + 1)
+    with pytest.raises(ValueError, match="its own run's config"):
+        seat.evaluate(bits, other_run.evaluated_in(1, 2))

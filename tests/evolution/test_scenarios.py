@@ -291,3 +291,33 @@ def test_phase_2_s_extra_episodes_continue_phase_1_s_and_need_phase_1_s_to_be_fe
     neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "phase2_episodes": 0}})
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
     assert run_id(before) == run_id(neutral) and neutral.evaluated_in(2) is neutral
+
+
+def test_a_redrawn_run_takes_a_draw_of_its_own_in_each_generation_and_draw_0_is_the_run_s() -> None:
+    cfg = _config(episodes=4, factors="one", magnitudes="bounds", floor_step=0.005, redraw="generation")
+    fixed = scenarios.scenarios(_config(episodes=4, factors="one", magnitudes="bounds", floor_step=0.005))
+    assert scenarios.scenarios(cfg) == fixed  # the run's own config draws what a fixed run draws
+    lists = {
+        (phase, g): scenarios.scenarios(cfg.evaluated_in(phase, g)) for phase in (1, 2) for g in (0, 1, 5)
+    }
+    places = {(key, s.push_time, s.floor_step_ahead) for key, drawn in lists.items() for s in drawn}
+    # every generation draws anew: no two generations (or phases) share a push time or step place
+    assert len({(t, a) for _, t, a in places}) == len(places) == 6 * 4
+    for drawn in lists.values():  # each draw is of the same kinds, at the same bounds
+        assert [s.kind for s in drawn] == [s.kind for s in fixed]
+        assert [s.push_impulse for s in drawn] == [s.push_impulse for s in fixed]
+    assert cfg.evaluated_in(2, 1) == cfg.evaluated_in(2, 1)  # the same generation: the same draw
+    assert cfg.evaluated_in(2).robustness.draw == config_mod.generation_draw(2, cfg.phase2.generations - 1)
+    assert cfg.evaluated_in(2, 3).undrawn() == cfg
+    # phase 1 on the nominal episode only draws nothing to redraw
+    nominal_first = _config(episodes=4, redraw="generation", phase1=False)
+    assert nominal_first.evaluated_in(1, 3).robustness.episodes == 0
+    with pytest.raises(ConfigError, match=r"robustness\.draw = 3 with robustness\.redraw"):
+        _config(episodes=4, redraw="generation", draw=3)
+    other = _config(episodes=4, draw=3)  # another fixed draw of the same distribution
+    assert scenarios.scenarios(other) != scenarios.scenarios(_config(episodes=4))
+    neutral = config_mod.load(
+        preset="quick", overrides={"robustness": {"episodes": 2, "redraw": "never", "draw": 0}}
+    )
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    assert run_id(before) == run_id(neutral) and neutral.evaluated_in(2) is neutral

@@ -6,8 +6,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bipedevo.evolution import operators
+from bipedevo.evolution import genome, operators
 from bipedevo.evolution.evaluators import LocalEvaluator
+from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.two_phase import Evolution, phase2_seeds
 from bipedevo.runner import run
 from bipedevo.store import RunStore, deterministic_dump
@@ -165,3 +166,48 @@ def test_more_episodes_in_phase_2_keep_phase_1_and_evaluate_phase_2_over_them_al
     # the validation replays the episodes phase 2 evolved on, and its fresh ones come after them
     assert more["validation"]["episodes"] == {"nominal": 1, "evolved_on": 5, "fresh": 2}
     assert both["validation"]["episodes"]["evolved_on"] == 2
+
+
+def test_a_redrawn_run_evaluates_every_member_of_a_generation_on_that_generation_s_episodes(
+    tmp_path: Path,
+) -> None:
+    robust = {"episodes": 2, "factors": "one", "redraw": "generation", "preferred": "validated"}
+    cfg = tiny(robustness={**robust, "validation_episodes": 2})
+    one = run(cfg, tmp_path / "one", workers=1)
+    two = run(cfg, tmp_path / "two", workers=2)
+    assert one == two and deterministic_dump(tmp_path / "one") == deterministic_dump(tmp_path / "two")
+    store = RunStore(tmp_path / "one")
+    p1, p2 = cfg.phase1, cfg.phase2
+    counts = {
+        (r["phase"], r["generation"]): r["n"]
+        for r in store.query(
+            "SELECT phase, generation, COUNT(*) AS n FROM individuals GROUP BY phase, generation"
+        )
+    }
+    # phase 1's elites and phase 2's parents are evaluated again beside the children
+    assert counts == {
+        **{(1, g): p1.population for g in range(p1.generations)},
+        (2, 0): p2.population,
+        **{(2, g): 2 * p2.population for g in range(1, p2.generations)},
+    }
+    members = store.query(
+        "SELECT p.phase, p.generation, p.src_generation, d.genome, d.distance, d.efficiency, d.movability "
+        "FROM population p JOIN individuals d ON d.phase = p.phase AND d.generation = p.src_generation "
+        "AND d.idx = p.src_idx ORDER BY p.phase, p.generation, p.slot"
+    )
+    assert all(m["src_generation"] == m["generation"] for m in members)  # nobody keeps an old value
+    # a member's objectives are those of its genes on its generation's episodes, which differ
+    # from generation to generation (the same chromosome scores differently in two of them)
+    evaluator = LocalEvaluator(cfg, workers=1)
+    scores: dict[str, set[tuple[float, float, float]]] = {}
+    for phase, generation in ((1, 1), (2, 2)):
+        rows = [m for m in members if (m["phase"], m["generation"]) == (phase, generation)]
+        bits = np.array([genome.from_hex(m["genome"], Blueprint(cfg).layout.total_bits) for m in rows])
+        ev = evaluator.evaluate(bits, cfg.evaluated_in(phase, generation))
+        for name in ("distance", "efficiency", "movability"):
+            np.testing.assert_array_equal(ev.objectives[name], [m[name] for m in rows])
+    for m in members:
+        scores.setdefault(m["genome"], set()).add((m["distance"], m["efficiency"], m["movability"]))
+    assert any(len(s) > 1 for s in scores.values())
+    # the validation replays the front's episodes: those of phase 2's last generation
+    assert one["validation"]["episodes"] == {"nominal": 1, "evolved_on": 2, "fresh": 2}

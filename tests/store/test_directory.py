@@ -63,8 +63,14 @@ def test_a_directory_holding_a_run_is_refused_without_force(tmp_path: Path, caps
     run(cfg, tmp_path / "r", force=True)
 
 
-def test_resume_after_rows_newer_than_the_checkpoint_matches_an_uninterrupted_run(tmp_path: Path) -> None:
-    cfg = tiny()
+# redrawn: each generation's episodes come from its number, so a resumed run draws the same ones
+@pytest.mark.parametrize(
+    "robustness", [{}, {"episodes": 1, "factors": "one", "redraw": "generation"}], ids=["paper", "redrawn"]
+)
+def test_resume_after_rows_newer_than_the_checkpoint_matches_an_uninterrupted_run(
+    tmp_path: Path, robustness: dict
+) -> None:
+    cfg = tiny(robustness=robustness)
     run(cfg, tmp_path / "whole")
     # a run killed after writing generation k's rows but before its checkpoint
     store = RunStore(tmp_path / "cut")

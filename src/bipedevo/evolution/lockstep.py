@@ -94,7 +94,8 @@ class Seat:
 
     def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
         own = self.table.configs[self.i]
-        if config is not None and config not in (own, own.evaluated_in(1), own.evaluated_in(2)):
+        ours = (own, own.evaluated_in(1).undrawn(), own.evaluated_in(2).undrawn())
+        if config is not None and config.undrawn() not in ours:
             raise ValueError("a sweep's seat evaluates under its own run's config (or one phase's) only")
         return self.table.ask(self.i, bits, config)
 

@@ -89,7 +89,8 @@ class Scenario:
 def scenarios(config: Config) -> list[Scenario]:
     """The run's perturbed episodes: the same list for a config wherever it is evaluated."""
     rb = config.robustness
-    rng = np.random.default_rng([config.seed, SCENARIO_STREAM])
+    # draw 0 is the run's fixed list; another (a generation's under redraw) a stream of its own
+    rng = np.random.default_rng([config.seed, SCENARIO_STREAM, *([rb.draw] if rb.draw else [])])
     divisors = timestep_divisors(rb)
     cycle = divisors[1:][::-1] + divisors[:1]  # finest first: the nominal episode has the run's own
     kinds = factors(config) if rb.factors == "one" and rb.episodes > 0 else []

@@ -236,7 +236,12 @@ class Evolution:
     ) -> EvolutionState:
         """Evaluate new_bits, form the population, write its rows, checkpoint."""
         t0 = time.perf_counter()
-        under = self.config.evaluated_in(phase)  # phase 1 of `robustness.phase1 = false`: nominal
+        # phase 1 of `robustness.phase1 = false`: nominal; with redraw, the generation's episodes
+        under = self.config.evaluated_in(phase, generation)
+        if carried is not None and under.robustness.draw:
+            # the carried members' objectives are of another generation's episodes: evaluated
+            # again on this one's beside the children, as rows of this generation
+            new_bits, carried = np.concatenate([carried[0], new_bits]), None
         ev = self.evaluator.evaluate(new_bits, None if under is self.config else under)
         new_obj = _objective_matrix(ev)
         offset = 0 if carried is None or survival else len(carried[0])
@@ -248,9 +253,9 @@ class Evolution:
             bits = np.concatenate([carried[0], new_bits])
             obj = np.concatenate([carried[1], new_obj])
             src = np.concatenate([carried[2], new_src])
-            if survival:
-                keep = operators.survive_phase2(obj[:, 1:], self.config.phase2.population, rng)
-                bits, obj, src = bits[keep], obj[keep], src[keep]
+        if survival:
+            keep = operators.survive_phase2(obj[:, 1:], self.config.phase2.population, rng)
+            bits, obj, src = bits[keep], obj[keep], src[keep]
         rank = operators.rank_and_crowding(obj[:, 1:])[0] if phase == 2 else None
         evaluations += len(new_bits)
         wall = time.perf_counter() - t0

@@ -116,6 +116,8 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "magnitudes"): "drawn",
     ("robustness", "phase1"): True,
     ("robustness", "phase2_episodes"): 0,
+    ("robustness", "redraw"): "never",
+    ("robustness", "draw"): 0,
 }
 
 
