@@ -40,7 +40,7 @@ WALKED = f"the whole episode, ≥ {WALKED_STEPS} steps, ≥ {WALKED_DISTANCE * 1
 
 def validation_config(config: Config) -> Config:
     """The config whose scenarios are the K perturbed episodes the run's front evolved on (phase
-    2's) and the V drawn after them."""
+    2's; with `redraw = "generation"`, its last generation's draw) and the V drawn after them."""
     rb = config.evaluated_in(2).robustness
     return dataclasses.replace(
         config, robustness=dataclasses.replace(rb, episodes=rb.episodes + rb.validation_episodes)
