@@ -211,3 +211,13 @@ def test_a_redrawn_run_evaluates_every_member_of_a_generation_on_that_generation
     assert any(len(s) > 1 for s in scores.values())
     # the validation replays the front's episodes: those of phase 2's last generation
     assert one["validation"]["episodes"] == {"nominal": 1, "evolved_on": 2, "fresh": 2}
+    # another fixed draw is a run like any fixed one: its carried members keep their values
+    run(tiny(robustness={**robust, "redraw": "never", "draw": 3}), tmp_path / "other-draw")
+    fixed = RunStore(tmp_path / "other-draw").query(
+        "SELECT phase, generation, COUNT(*) AS n FROM individuals GROUP BY phase, generation"
+    )
+    assert {(r["phase"], r["generation"]): r["n"] for r in fixed} == {
+        (1, 0): p1.population,
+        **{(1, g): p1.population - p1.elites for g in range(1, p1.generations)},
+        **{(2, g): p2.population for g in range(p2.generations)},
+    }
