@@ -360,7 +360,7 @@ class RobustnessConfig:
     # whether phase 1 evaluates under perturbation too; false: phase 1 evaluates the nominal
     # episode only, as the paper (and as a run without [robustness]: the same phase 1, bit
     # for bit), and phase 2 under perturbation. Phase 1 is 100 of the quick preset's 140
-    # generations, so a run costs (10 000 + 3 802 (K + 1)) episodes instead of 13 802 (K + 1)
+    # generations, so a run costs (9 802 + 4 000 (K + 1)) episodes instead of 13 802 (K + 1)
     phase1: bool = True
     # phase 2's perturbed episodes where it should have more than phase 1 (0: `episodes`, the
     # same as phase 1): its first `episodes` are phase 1's, the same draws, and the rest are
