@@ -411,6 +411,12 @@ class RobustnessConfig:
                 "the end of its range at once is not an episode the suite asks a robot to walk"
             )
 
+    @property
+    def redrawn(self) -> bool:
+        """Whether each generation draws its own perturbed episodes: redraw = "generation" and
+        there are episodes to draw (phase 1 of `phase1 = false` has none)."""
+        return self.redraw == "generation" and self.episodes > 0
+
     def perturbed_kinds(self, model: str) -> list[str]:
         """What a `factors = "one"` episode of a robot of body `model` can perturb, in the order
         episodes take them: the quantities whose range is above 0."""
@@ -455,7 +461,7 @@ class Config:
             return dataclasses.replace(self, robustness=nominal)
         if phase == 2 and rb.phase2_episodes > 0:
             rb = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)
-        if rb.redraw == "generation" and rb.episodes > 0:
+        if rb.redrawn:
             if generation is None:
                 generation = (self.phase1 if phase == 1 else self.phase2).generations - 1
             rb = dataclasses.replace(rb, draw=generation_draw(phase, generation))

@@ -238,8 +238,7 @@ class Evolution:
         t0 = time.perf_counter()
         # phase 1 of `robustness.phase1 = false`: nominal; with redraw, the generation's episodes
         under = self.config.evaluated_in(phase, generation)
-        redrawn = under.robustness.redraw == "generation" and under.robustness.episodes > 0
-        if carried is not None and redrawn:
+        if carried is not None and under.robustness.redrawn:
             # the carried members' objectives are of another generation's episodes: evaluated
             # again on this one's beside the children, as rows of this generation
             new_bits, carried = np.concatenate([carried[0], new_bits]), None
