@@ -153,11 +153,18 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-redraw-p2" -
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
     --set 'robustness.redraw="generation"'
+# the same fixed episodes, a fall costing phase 2's objectives the time it was down
+# (docs/results.md, "When a fall costs its time")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-falls-p2" --quiet \
+    --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
+    --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
+    --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
+    --set 'robustness.falls="scaled"'
 python scripts/front_robustness.py "$runs"/quick-robust-bounds-k9-p2/seed-{0,1,2,3,4} \
-    "$runs"/quick-robust-redraw-p2/seed-{0,1,2,3,4}
+    "$runs"/quick-robust-redraw-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4}
 for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one \
     quick-robust-bounds quick-robust-bounds-k9 quick-robust-bounds-p2k18 quick-robust-bounds-k9-p2 \
-    quick-robust-redraw-p2; do
+    quick-robust-redraw-p2 quick-robust-falls-p2; do
   for seed in 0 1 2 3 4; do
     python scripts/touch_check.py "$runs/$sweep/seed-$seed"
     python scripts/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"

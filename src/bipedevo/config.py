@@ -387,6 +387,13 @@ class RobustnessConfig:
     # draw of the same distribution. With redraw = "generation" the GA sets it for each
     # generation (Config.evaluated_in), so it is refused there
     draw: int = field(default=0, metadata=_range(0, 2**31 - 1))
+    # what a fall costs phase 2's objectives in an episode: "kept", the paper's (a robot that fell
+    # or left the floor keeps the objectives of what it did until then), or "scaled": its
+    # efficiency and movability in that episode times the fraction of the episode it stayed up
+    # (a departure from eq. 5-6, docs/paper.md). Kept, a robot that steps regularly and falls
+    # at 4 s loses little to one that walks on, and one that falls early spends less torque, so
+    # its f_efficiency rises: the worst case over pushed episodes then rewards falling
+    falls: Literal["kept", "scaled"] = "kept"
 
     def _check(self) -> None:
         d = self.finest_timestep_divisor
@@ -404,6 +411,11 @@ class RobustnessConfig:
             raise ConfigError(
                 f'robustness.draw = {self.draw} with robustness.redraw = "generation": each '
                 "generation takes its own draw, so a draw of the run's is not used (leave it 0)"
+            )
+        if self.falls == "scaled" and self.episodes == 0:
+            raise ConfigError(
+                'robustness.falls = "scaled" acts on robust evaluation only: set robustness.episodes '
+                "above 0 (the paper's nominal evaluation keeps a fallen robot's objectives)"
             )
         if self.magnitudes == "bounds" and self.factors != "one":
             raise ConfigError(

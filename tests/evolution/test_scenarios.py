@@ -16,6 +16,7 @@ from bipedevo.evolution.evaluators import LocalEvaluator, simulate
 from bipedevo.evolution.lockstep import Lockstep
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import EXAMPLE_WALKER, EvolvedRobot
+from bipedevo.simulation.status import Status
 from bipedevo.store.directory import run_id
 
 SHORT = {"sim": {"episode_seconds": 1.0}}
@@ -321,3 +322,37 @@ def test_a_redrawn_run_takes_a_draw_of_its_own_in_each_generation_and_draw_0_is_
     )
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
     assert run_id(before) == run_id(neutral) and neutral.evaluated_in(2) is neutral
+
+
+def test_scaled_falls_take_phase_2_s_objectives_times_the_time_up_in_each_episode() -> None:
+    kept = _config(episodes=3, factors="one", magnitudes="bounds", combine="worst")
+    scaled = dataclasses.replace(kept, robustness=dataclasses.replace(kept.robustness, falls="scaled"))
+    bits = Blueprint(kept).layout.random(30, np.random.default_rng(5))
+    nominal, perturbed = scenarios.episodes(kept, bits, 1)
+    runs = (nominal, *perturbed)
+    up = [np.where(r.status == Status.TIME_LIMIT, 1.0, r.end_time / kept.sim.episode_seconds) for r in runs]
+    values = [objectives.evaluate(r) for r in runs]
+    _, got = scenarios.simulate(scaled, bits, 1)
+    _, paper = scenarios.simulate(kept, bits, 1)
+    for name in ("efficiency", "movability"):
+        expected = np.min([v[name] * u for v, u in zip(values, up, strict=True)], axis=0)
+        np.testing.assert_array_equal(got[name], expected)
+    np.testing.assert_array_equal(
+        got["distance"], paper["distance"]
+    )  # phase 1's objective: a fall counts already
+    fell_early = up[0] < 0.5
+    assert fell_early.sum() >= 5  # random robots: most fall within the (1 s) episode
+    # kept, a robot that falls at once spends little torque and scores a high f_efficiency
+    assert (got["efficiency"][fell_early] < 0.5 * paper["efficiency"][fell_early]).all()
+    # a robot up the whole of every episode keeps its objectives
+    whole = np.all([u == 1.0 for u in up], axis=0)
+    np.testing.assert_array_equal(got["efficiency"][whole], paper["efficiency"][whole])
+
+
+def test_scaled_falls_need_robust_evaluation_and_kept_keeps_an_earlier_run_id() -> None:
+    with pytest.raises(ConfigError, match=r'robustness\.falls = "scaled" acts on robust evaluation only'):
+        _config(falls="scaled")
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "falls": "kept"}})
+    scaled = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "falls": "scaled"}})
+    assert run_id(before) == run_id(neutral) != run_id(scaled)

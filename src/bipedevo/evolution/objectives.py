@@ -3,7 +3,8 @@
 All three are maximised. A numerically failed simulation (Status.UNSTABLE) is
 not a measurement of a gait: it gets FAILED_OBJECTIVES, stated here and only
 here. Robots that fell or left the floor keep the objectives of what they did
-until then, as in the paper, where such a robot's simulation simply ends.
+until then, as in the paper, where such a robot's simulation simply ends
+(robust evaluation's `falls = "scaled"` departs from it: scaled_by_time_up).
 """
 
 from __future__ import annotations
@@ -52,6 +53,18 @@ def evaluate(result: RolloutResult) -> dict[str, np.ndarray]:
     for name, value in FAILED_OBJECTIVES.items():
         values[name] = np.where(failed, value, values[name])
     return values
+
+
+def scaled_by_time_up(
+    values: dict[str, np.ndarray], result: RolloutResult, episode_seconds: float
+) -> dict[str, np.ndarray]:
+    """Phase 2's objectives (efficiency, movability) times the fraction of the episode each robot
+    stayed up: 1 for a robot that ran the whole episode, end_time / episode for one that fell or
+    left the floor (robustness.falls = "scaled", a departure from eq. 5-6). Distance, phase 1's
+    objective, already counts a fall."""
+    whole = np.asarray(result.status) == int(Status.TIME_LIMIT)
+    up = np.where(whole, 1.0, np.clip(np.asarray(result.end_time, float) / episode_seconds, 0.0, 1.0))
+    return {**values, "efficiency": values["efficiency"] * up, "movability": values["movability"] * up}
 
 
 def cost_of_transport(

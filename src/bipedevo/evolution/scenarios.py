@@ -249,6 +249,12 @@ def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutRes
     shows) and the objectives combined over it and the perturbed ones."""
     nominal, perturbed = episodes(config, bits, threads)
     runs = [objectives.evaluate(r) for r in (nominal, *perturbed)]
+    if config.robustness.falls == "scaled":
+        seconds = config.sim.episode_seconds
+        runs = [
+            objectives.scaled_by_time_up(v, r, seconds)
+            for v, r in zip(runs, (nominal, *perturbed), strict=True)
+        ]
     return nominal, combine(runs, config.robustness.combine)
 
 

@@ -118,6 +118,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "phase2_episodes"): 0,
     ("robustness", "redraw"): "never",
     ("robustness", "draw"): 0,
+    ("robustness", "falls"): "kept",
 }
 
 
