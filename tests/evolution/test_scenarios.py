@@ -337,9 +337,8 @@ def test_scaled_falls_take_phase_2_s_objectives_times_the_time_up_in_each_episod
     for name in ("efficiency", "movability"):
         expected = np.min([v[name] * u for v, u in zip(values, up, strict=True)], axis=0)
         np.testing.assert_array_equal(got[name], expected)
-    np.testing.assert_array_equal(
-        got["distance"], paper["distance"]
-    )  # phase 1's objective: a fall counts already
+    # distance, phase 1's objective, counts a fall already: unchanged
+    np.testing.assert_array_equal(got["distance"], paper["distance"])
     fell_early = up[0] < 0.5
     assert fell_early.sum() >= 5  # random robots: most fall within the (1 s) episode
     # kept, a robot that falls at once spends little torque and scores a high f_efficiency

@@ -248,13 +248,11 @@ def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutRes
     """The nominal episode of every chromosome (what the run's records describe, what a replay
     shows) and the objectives combined over it and the perturbed ones."""
     nominal, perturbed = episodes(config, bits, threads)
-    runs = [objectives.evaluate(r) for r in (nominal, *perturbed)]
+    everyone = (nominal, *perturbed)
+    runs = [objectives.evaluate(r) for r in everyone]
     if config.robustness.falls == "scaled":
         seconds = config.sim.episode_seconds
-        runs = [
-            objectives.scaled_by_time_up(v, r, seconds)
-            for v, r in zip(runs, (nominal, *perturbed), strict=True)
-        ]
+        runs = [objectives.scaled_by_time_up(v, r, seconds) for v, r in zip(runs, everyone, strict=True)]
     return nominal, combine(runs, config.robustness.combine)
 
 
