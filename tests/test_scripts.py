@@ -2,8 +2,9 @@
 the other setting, bit for bit: docs/results.md, the oscillator at the paper's budget),
 touch_check.py (the episode with the touch rule at every physics step), validated_preferred.py
 (a finished run's validated choice), walk_rates.py (episodes walked, evolved on and fresh),
-perturbation_scan.py (the suite's push at every time of a grid, its floor step at every place)
-and front_robustness.py (the suite over a run's final front)."""
+perturbation_scan.py (the suite's push at every time of a grid, its floor step at every place),
+front_robustness.py (the suite over a run's final front) and front_push_grid.py (a front under the
+full push at every time of a grid and the floor step at every place, in one batch)."""
 
 from __future__ import annotations
 
@@ -210,3 +211,24 @@ def test_front_robustness_is_the_suite_of_each_front_member(tmp_path: Path) -> N
     assert every["none_below_half"] == [m["robot"] for m in every["members"] if not m["below_half"]]
     walkers = script.front_robustness(tmp_path / "r", every_member=False)
     assert walkers["assessed"] == sum(script.walks_whole(m) for m in front)
+
+
+def test_a_front_grid_at_the_suites_times_and_place_is_the_suites_rows() -> None:
+    from bipedevo.assess.robustness import STEP_AHEAD, assess
+
+    script = _script("front_push_grid")
+    robot = load_robot(EXAMPLE_WALKER)
+    bits = genome.from_hex(robot.doc["genome"], Blueprint(robot.config).layout.total_bits)[None, :]
+    these = script.grid_scenarios(0.05, np.array([1.0, 2.0]), 0.005, np.array([STEP_AHEAD]))
+    assert [s.kind for s in these] == ["push forward", "push backward"] * 2 + ["floor step"]
+    base, whole, kept = script.kept_on_grid(robot.config, bits, these, 1)
+    suite = {p["name"]: p["distance_kept"] for p in assess(robot)["perturbations"]}
+    names = [f"push {d} 0.05 N·s at {t} s" for t in (1, 2) for d in ("forward", "backward")]
+    assert kept[:, 0].tolist() == [suite[n] for n in [*names, "a 5 mm step in the floor"]]
+    assert bool(whole[0]) and base[0] > 1.5  # the 2.04 m walker, 23 steps
+
+
+def test_the_front_grid_is_offset_from_the_suites_times() -> None:
+    grid = _script("front_push_grid").offset_grid(0.5, 3.0, 20)
+    assert grid[0] == pytest.approx(0.5625) and grid[-1] == pytest.approx(2.9375)
+    assert np.min(np.abs(grid[:, None] - np.array([1.0, 2.0]))) == pytest.approx(0.0625)

@@ -226,16 +226,18 @@ def _stepped(xmls: Sequence[str], nominal: RolloutResult, s: Scenario) -> list[m
     return out
 
 
-def episodes(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, list[RolloutResult]]:
-    """The nominal episode of every chromosome and, in the order scenarios() draws them, its
-    perturbed ones."""
+def episodes(
+    config: Config, bits: np.ndarray, threads: int, these: Sequence[Scenario] | None = None
+) -> tuple[RolloutResult, list[RolloutResult]]:
+    """The nominal episode of every chromosome and, in the order scenarios() draws them (or in
+    the order of `these`, a list of scenarios laid out by hand), its perturbed ones."""
     bp = Blueprint(config)
     ph = bp.decode(bits)  # once: every episode runs the same robots
     models = compile_batch(ph.morphologies, config.sim)
     nominal = _episode(bp, ph, models, config.sim, threads, None)
     perturbed = []
     xmls: list[str] = []  # the robots' MJCF, written once for every scenario with a floor step
-    for s in scenarios(config):
+    for s in scenarios(config) if these is None else these:
         episode_models = models
         if s.floor_step > 0:
             xmls = xmls or [to_mjcf(m, config.sim) for m in ph.morphologies]

@@ -1,0 +1,147 @@
+"""A run's final front under the full push at every phase of the gait: would a choice that sees
+pushes at many times prefer a walker that passes the suite?
+
+    python scripts/front_push_grid.py RUN [RUN ...] [--times N] [--places M] [--workers W] [--json]
+
+For each run directory, each member of its final front (summary.json) that walks its nominal
+episode whole (>= 4 alternating steps) is re-simulated, all members in one batch, with the full
+push of the run's phase-2 range (robustness.push, forward and backward) at N times evenly spaced
+over the push window, and with the full floor step (robustness.floor_step) at M places evenly
+spaced where evaluation draws it. The grids are offset by half a spacing, so that with the
+defaults (0.125 s, 0.05 m) none of them is the suite's own 1 s, 2 s or 0.3 m: the suite stays
+held out. Each episode counts as kept where the robot keeps at least half its nominal distance,
+the suite's line. The grid's choice: the member that keeps the most, ties to the longer nominal
+distance. docs/results.md, "Pushes and steps only", comes from here; nothing changes on disk.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bipedevo.assess.robustness import KEPT_LINE
+from bipedevo.config import Config
+from bipedevo.evolution import scenarios
+from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.simulation.status import Status
+from bipedevo.store import RunStore, individual_id
+
+UNPERTURBED = scenarios.Scenario(**{**scenarios.NOMINAL, "push_time": 0.0, "noise_seed": 0})
+
+
+def offset_grid(lo: float, hi: float, n: int) -> np.ndarray:
+    """n points evenly spaced in [lo, hi], each in the middle of its 1/n of the range."""
+    return lo + (np.arange(n) + 0.5) * (hi - lo) / n
+
+
+def grid_scenarios(
+    push: float, times: np.ndarray, floor_step: float, aheads: np.ndarray
+) -> list[scenarios.Scenario]:
+    """The push forward and backward at each time (in that order, time by time), then the floor
+    step at each place; nothing else perturbed."""
+    out = [
+        dataclasses.replace(UNPERTURBED, push_time=float(t), push_impulse=sign * push, kind=kind)
+        for t in times
+        for sign, kind in ((1.0, "push forward"), (-1.0, "push backward"))
+    ]
+    out += [
+        dataclasses.replace(UNPERTURBED, floor_step=floor_step, floor_step_ahead=float(a), kind="floor step")
+        for a in aheads
+    ]
+    return out
+
+
+def kept_on_grid(
+    config: Config, bits: np.ndarray, these: list[scenarios.Scenario], workers: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each robot's nominal distance, whether it walked its nominal episode whole, and its
+    distance kept (capped at 1, as the suite counts it) in each of these: (episodes, robots)."""
+    nominal, perturbed = scenarios.episodes(config, bits, workers, these)
+    steps = np.array([len(s) for s in nominal.step_lengths])
+    whole = (np.asarray(nominal.status) == int(Status.TIME_LIMIT)) & (steps >= 4)
+    base = np.asarray(nominal.distance, dtype=float)
+    kept = np.array([np.minimum(np.asarray(r.distance) / np.maximum(base, 1e-12), 1.0) for r in perturbed])
+    return base, whole, kept
+
+
+def front_push_grid(run_dir: Path, n_times: int, n_places: int, workers: int) -> dict[str, Any]:
+    store = RunStore(run_dir, readonly=True)
+    try:
+        config, summary = store.load_config(), store.read_summary()
+    finally:
+        store.close()
+    if not summary or not summary.get("front"):
+        raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
+    rb = config.robustness
+    if rb.push <= 0 or rb.floor_step <= 0:
+        raise SystemExit(f"{run_dir}: a grid needs robustness.push and robustness.floor_step above 0")
+    members = [m for m in summary["front"] if m["status"] == "time_limit" and m["n_steps"] >= 4]
+    preferred = individual_id(summary["preferred"])
+    if not members:
+        return {
+            "run": str(run_dir),
+            "front": len(summary["front"]),
+            "members": [],
+            "grid_choice": None,
+            "preferred": preferred,
+        }
+    times = offset_grid(*rb.push_window, n_times)
+    aheads = offset_grid(*scenarios.FLOOR_STEP_AHEAD, n_places)
+    these = grid_scenarios(rb.push, times, rb.floor_step, aheads)
+    base, whole, kept = kept_on_grid(config, Blueprint(config).chromosomes(members), these, workers)
+    ok = kept >= KEPT_LINE
+    rows = []
+    for j, member in enumerate(members):
+        rows.append(
+            {
+                "robot": individual_id(member),
+                "distance": float(base[j]),
+                "walks": bool(whole[j]),
+                "forward": "".join("#" if k else "." for k in ok[0 : 2 * n_times : 2, j]),
+                "backward": "".join("#" if k else "." for k in ok[1 : 2 * n_times : 2, j]),
+                "floor_step": "".join("#" if k else "." for k in ok[2 * n_times :, j]),
+                "kept": int(ok[:, j].sum()),
+            }
+        )
+    choice = max(range(len(rows)), key=lambda j: (rows[j]["kept"], rows[j]["distance"], -j))
+    return {
+        "run": str(run_dir),
+        "front": len(summary["front"]),
+        "episodes": len(these),
+        "times": times.tolist(),
+        "aheads": aheads.tolist(),
+        "members": rows,
+        "grid_choice": rows[choice]["robot"],
+        "preferred": preferred,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("runs", nargs="+", type=Path)
+    parser.add_argument("--times", type=int, default=20, help="push times each way (default 20)")
+    parser.add_argument("--places", type=int, default=8, help="floor-step places (default 8)")
+    parser.add_argument("--workers", type=int, default=0, help="simulation threads (0: every core)")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    results = [front_push_grid(r, args.times, args.places, args.workers) for r in args.runs]
+    if args.json:
+        print(json.dumps(results, indent=2))
+        return
+    for res in results:
+        head = f"{res['run']}: front {res['front']}, preferred {res['preferred']}"
+        print(f"{head}, grid's choice {res['grid_choice']}")
+        for m in res["members"]:
+            print(
+                f"  {m['robot']:>9} {m['distance']:.2f} m  forward {m['forward']}  backward {m['backward']}"
+                f"  step {m['floor_step']}  kept {m['kept']}/{len(res['times']) * 2 + len(res['aheads'])}"
+            )
+
+
+if __name__ == "__main__":
+    main()
