@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.assess.robustness import KEPT_LINE
+from bipedevo.assess.robustness import KEPT_LINE, fraction_kept
 from bipedevo.config import Config
 from bipedevo.evolution import scenarios
 from bipedevo.evolution.phenotype import Blueprint
@@ -60,12 +60,14 @@ def kept_on_grid(
     config: Config, bits: np.ndarray, these: list[scenarios.Scenario], workers: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each robot's nominal distance, whether it walked its nominal episode whole, and its
-    distance kept (capped at 1, as the suite counts it) in each of these: (episodes, robots)."""
+    distance kept (the suite's fraction_kept: capped at 1) in each of these: (episodes, robots)."""
     nominal, perturbed = scenarios.episodes(config, bits, workers, these)
     steps = np.array([len(s) for s in nominal.step_lengths])
     whole = (np.asarray(nominal.status) == int(Status.TIME_LIMIT)) & (steps >= 4)
     base = np.asarray(nominal.distance, dtype=float)
-    kept = np.array([np.minimum(np.asarray(r.distance) / np.maximum(base, 1e-12), 1.0) for r in perturbed])
+    kept = np.array(
+        [[fraction_kept(float(d), b) for d, b in zip(r.distance, base, strict=True)] for r in perturbed]
+    )
     return base, whole, kept
 
 
