@@ -1,13 +1,14 @@
 """A run's final front under the full push at every phase of the gait: would a choice that sees
 pushes at many times prefer a walker that passes the suite?
 
-    python scripts/front_push_grid.py RUN [RUN ...] [--times N] [--places M] [--workers W] [--json]
+    python scripts/front_push_grid.py RUN [RUN ...] [--times N] [--places M] [--push P]
+        [--workers W] [--json]
 
 For each run directory, each member of its final front (summary.json) that walks its nominal
 episode whole (>= 4 alternating steps) is re-simulated, all members in one batch, with the full
-push of the run's phase-2 range (robustness.push, forward and backward) at N times evenly spaced
-over the push window, and with the full floor step (robustness.floor_step) at M places evenly
-spaced where evaluation draws it. The grids are offset by half a spacing, so that with the
+push of the run's phase-2 range (robustness.push; --push P N·s instead) forward and backward at
+N times evenly spaced over the push window, and with the full floor step (robustness.floor_step)
+at M places evenly spaced where evaluation draws it. The grids are offset by half a spacing, so that with the
 defaults (0.125 s, 0.05 m) none of them is the suite's own 1 s, 2 s or 0.3 m: the suite stays
 held out. Each episode counts as kept where the robot keeps at least half its nominal distance,
 the suite's line. The grid's choice: the member that keeps the most, ties to the longer nominal
@@ -71,7 +72,10 @@ def kept_on_grid(
     return base, whole, kept
 
 
-def front_push_grid(run_dir: Path, n_times: int, n_places: int, workers: int) -> dict[str, Any]:
+def front_push_grid(
+    run_dir: Path, n_times: int, n_places: int, workers: int, push: float | None = None
+) -> dict[str, Any]:
+    """The grid's results for run_dir's front walkers; push (N·s) in place of the run's full push."""
     store = RunStore(run_dir, readonly=True)
     try:
         config, summary = store.load_config(), store.read_summary()
@@ -80,8 +84,9 @@ def front_push_grid(run_dir: Path, n_times: int, n_places: int, workers: int) ->
     if not summary or not summary.get("front"):
         raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
     rb = config.robustness
-    if rb.push <= 0 or rb.floor_step <= 0:
-        raise SystemExit(f"{run_dir}: a grid needs robustness.push and robustness.floor_step above 0")
+    push = rb.push if push is None else push
+    if push <= 0 or rb.floor_step <= 0:
+        raise SystemExit(f"{run_dir}: a grid needs a push and robustness.floor_step above 0")
     members = [m for m in summary["front"] if m["status"] == "time_limit" and m["n_steps"] >= 4]
     preferred = individual_id(summary["preferred"])
     if not members:
@@ -94,7 +99,7 @@ def front_push_grid(run_dir: Path, n_times: int, n_places: int, workers: int) ->
         }
     times = offset_grid(*rb.push_window, n_times)
     aheads = offset_grid(*scenarios.FLOOR_STEP_AHEAD, n_places)
-    these = grid_scenarios(rb.push, times, rb.floor_step, aheads)
+    these = grid_scenarios(push, times, rb.floor_step, aheads)
     base, whole, kept = kept_on_grid(config, Blueprint(config).chromosomes(members), these, workers)
     ok = kept >= KEPT_LINE
     rows = []
@@ -114,6 +119,7 @@ def front_push_grid(run_dir: Path, n_times: int, n_places: int, workers: int) ->
     return {
         "run": str(run_dir),
         "front": len(summary["front"]),
+        "push": push,
         "episodes": len(these),
         "times": times.tolist(),
         "aheads": aheads.tolist(),
@@ -129,9 +135,10 @@ def main() -> None:
     parser.add_argument("--times", type=int, default=20, help="push times each way (default 20)")
     parser.add_argument("--places", type=int, default=8, help="floor-step places (default 8)")
     parser.add_argument("--workers", type=int, default=0, help="simulation threads (0: every core)")
+    parser.add_argument("--push", type=float, help="the impulse (N·s; default the run's robustness.push)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    results = [front_push_grid(r, args.times, args.places, args.workers) for r in args.runs]
+    results = [front_push_grid(r, args.times, args.places, args.workers, args.push) for r in args.runs]
     if args.json:
         print(json.dumps(results, indent=2))
         return

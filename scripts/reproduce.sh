@@ -174,6 +174,9 @@ python scripts/front_robustness.py "$runs"/quick-robust-bounds-k9-p2/seed-{0,1,2
     "$runs"/quick-robust-pushes-p2/seed-{0,1,2,3,4}
 python scripts/front_push_grid.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-pushes-p2/seed-{0,1,2,3,4}
+for push in 0.02 0.03 0.04; do
+  python scripts/front_push_grid.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} --push "$push"
+done
 for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one \
     quick-robust-bounds quick-robust-bounds-k9 quick-robust-bounds-p2k18 quick-robust-bounds-k9-p2 \
     quick-robust-redraw-p2 quick-robust-falls-p2 quick-robust-pushes-p2; do
