@@ -29,6 +29,7 @@ from bipedevo.assess.robustness import KEPT_LINE, fraction_kept
 from bipedevo.config import Config
 from bipedevo.evolution import scenarios
 from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evolution.validation import WALKED_STEPS
 from bipedevo.simulation.status import Status
 from bipedevo.store import RunStore, individual_id
 
@@ -64,7 +65,7 @@ def kept_on_grid(
     distance kept (the suite's fraction_kept: capped at 1) in each of these: (episodes, robots)."""
     nominal, perturbed = scenarios.episodes(config, bits, workers, these)
     steps = np.array([len(s) for s in nominal.step_lengths])
-    whole = (np.asarray(nominal.status) == int(Status.TIME_LIMIT)) & (steps >= 4)
+    whole = (np.asarray(nominal.status) == int(Status.TIME_LIMIT)) & (steps >= WALKED_STEPS)
     base = np.asarray(nominal.distance, dtype=float)
     kept = np.array(
         [[fraction_kept(float(d), b) for d, b in zip(r.distance, base, strict=True)] for r in perturbed]
@@ -87,7 +88,8 @@ def front_push_grid(
     push = rb.push if push is None else push
     if push <= 0 or rb.floor_step <= 0:
         raise SystemExit(f"{run_dir}: a grid needs a push and robustness.floor_step above 0")
-    members = [m for m in summary["front"] if m["status"] == "time_limit" and m["n_steps"] >= 4]
+    # the front's whole-episode steppers by their records, as front_robustness.py's walks_whole
+    members = [m for m in summary["front"] if m["status"] == "time_limit" and m["n_steps"] >= WALKED_STEPS]
     preferred = individual_id(summary["preferred"])
     if not members:
         return {
@@ -148,7 +150,7 @@ def main() -> None:
         for m in res["members"]:
             print(
                 f"  {m['robot']:>9} {m['distance']:.2f} m  forward {m['forward']}  backward {m['backward']}"
-                f"  step {m['floor_step']}  kept {m['kept']}/{len(res['times']) * 2 + len(res['aheads'])}"
+                f"  step {m['floor_step']}  kept {m['kept']}/{res['episodes']}"
             )
 
 
