@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo.assess.robustness import KEPT_LINE, fraction_kept
+from bipedevo.assess.run_summary import walks_whole
 from bipedevo.config import Config
 from bipedevo.evolution import scenarios
 from bipedevo.evolution.phenotype import Blueprint
@@ -88,8 +89,7 @@ def front_push_grid(
     push = rb.push if push is None else push
     if push <= 0 or rb.floor_step <= 0:
         raise SystemExit(f"{run_dir}: a grid needs a push and robustness.floor_step above 0")
-    # the front's whole-episode steppers by their records, as front_robustness.py's walks_whole
-    members = [m for m in summary["front"] if m["status"] == "time_limit" and m["n_steps"] >= WALKED_STEPS]
+    members = [m for m in summary["front"] if walks_whole(m["n_steps"], m["status"])]
     preferred = individual_id(summary["preferred"])
     if not members:
         return {

@@ -19,13 +19,9 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo.assess.robustness import KEPT_LINE, assess
+from bipedevo.assess.run_summary import walks_whole
 from bipedevo.interop.robot import from_run
 from bipedevo.store import RunStore, individual_id
-
-
-def walks_whole(member: dict[str, Any]) -> bool:
-    """The nominal episode ran its whole length with at least 4 alternating steps."""
-    return member["status"] == "time_limit" and member["n_steps"] >= 4
 
 
 def suite_rows(run_dir: Path, members: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -55,7 +51,7 @@ def front_robustness(run_dir: Path, every_member: bool) -> dict[str, Any]:
     if not summary or not summary.get("front"):
         raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
     front = summary["front"]
-    members = front if every_member else [m for m in front if walks_whole(m)]
+    members = front if every_member else [m for m in front if walks_whole(m["n_steps"], m["status"])]
     rows = suite_rows(run_dir, members)
     fewest = min((len(r["below_half"]) for r in rows), default=None)
     return {

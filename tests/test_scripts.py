@@ -210,7 +210,8 @@ def test_front_robustness_is_the_suite_of_each_front_member(tmp_path: Path) -> N
     assert every["fewest_below_half"] == min(len(m["below_half"]) for m in every["members"])
     assert every["none_below_half"] == [m["robot"] for m in every["members"] if not m["below_half"]]
     walkers = script.front_robustness(tmp_path / "r", every_member=False)
-    assert walkers["assessed"] == sum(script.walks_whole(m) for m in front)
+    # the whole nominal episode with at least 4 steps, counted here by hand
+    assert walkers["assessed"] == sum(m["status"] == "time_limit" and m["n_steps"] >= 4 for m in front)
 
 
 def test_a_front_grid_at_the_suites_times_and_place_is_the_suites_rows() -> None:

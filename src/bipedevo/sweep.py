@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo import config as config_mod
+from bipedevo.assess.run_summary import walks_whole
 from bipedevo.config import Config, ConfigError
 from bipedevo.evolution.lockstep import Lockstep
 from bipedevo.evolution.two_phase import GenerationReport
@@ -211,12 +212,8 @@ def summarize_sweep(
         k: _median_range([float(r[k]) for r in rows if r[k] is not None])
         for k in (*AGGREGATED, "phase1_walkers")
     }
-
-    def walks(steps: int | None, status: str | None) -> bool:  # >= 4 steps, the whole episode
-        return (steps or 0) >= 4 and status == "time_limit"
-
-    aggregate["seeds_walking"] = sum(walks(r["n_steps"], r["status"]) for r in rows)
+    aggregate["seeds_walking"] = sum(walks_whole(r["n_steps"], r["status"]) for r in rows)
     aggregate["seeds_phase1_best_walking"] = sum(
-        walks(r["phase1_best_steps"], r["phase1_best_status"]) for r in rows
+        walks_whole(r["phase1_best_steps"], r["phase1_best_status"]) for r in rows
     )
     return {"sweep": str(directory), "seeds": seeds, "table": rows, "aggregate": aggregate}

@@ -27,6 +27,13 @@ def _walks(row: Any) -> bool:
     )
 
 
+def walks_whole(n_steps: int | None, status: str | None) -> bool:
+    """A record's nominal episode (a front member's, a sweep row's) ran its whole length with at
+    least WALKING_STEPS alternating steps: the walker the sweep's `seeds_walking` and the
+    robustness scripts count (None, a record with no such episode, is no walker)."""
+    return status == "time_limit" and (n_steps or 0) >= WALKING_STEPS
+
+
 def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:
     if len(x) < 3 or np.ptp(x) == 0 or np.ptp(y) == 0:
         return None
