@@ -28,10 +28,8 @@ import numpy as np
 from bipedevo.assess.robustness import KEPT_LINE, fraction_kept
 from bipedevo.assess.run_summary import walks_whole
 from bipedevo.config import Config
-from bipedevo.evolution import scenarios
+from bipedevo.evolution import scenarios, validation
 from bipedevo.evolution.phenotype import Blueprint
-from bipedevo.evolution.validation import WALKED_STEPS
-from bipedevo.simulation.status import Status
 from bipedevo.store import RunStore, individual_id
 
 UNPERTURBED = scenarios.Scenario(**{**scenarios.NOMINAL, "push_time": 0.0, "noise_seed": 0})
@@ -65,8 +63,7 @@ def kept_on_grid(
     """Each robot's nominal distance, whether it walked its nominal episode whole, and its
     distance kept (the suite's fraction_kept: capped at 1) in each of these: (episodes, robots)."""
     nominal, perturbed = scenarios.episodes(config, bits, workers, these)
-    steps = np.array([len(s) for s in nominal.step_lengths])
-    whole = (np.asarray(nominal.status) == int(Status.TIME_LIMIT)) & (steps >= WALKED_STEPS)
+    whole = validation.walked_whole(nominal)
     base = np.asarray(nominal.distance, dtype=float)
     kept = np.array(
         [[fraction_kept(float(d), b) for d, b in zip(r.distance, base, strict=True)] for r in perturbed]

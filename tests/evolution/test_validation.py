@@ -69,6 +69,9 @@ def test_the_episodes_walked_are_counted_episode_by_episode_and_the_walker_is_ch
     distance = np.array([r.distance for r in results])
     walked = ((status == Status.TIME_LIMIT) & (steps >= 4) & (distance >= 0.1)).sum(axis=0)
     assert found["walked"].tolist() == walked.tolist()
+    # walked_whole is the same test without the distance: every robot that stepped through each
+    whole = (status == Status.TIME_LIMIT) & (steps >= 4)
+    assert [validation.walked_whole(r).tolist() for r in results] == whole.tolist()
     assert np.allclose(found["mean_distance"], np.mean([r.distance for r in results], axis=0))
     assert found["walked"][2] >= 1 and found["walked"].max() == found["walked"][2]  # the walker
     assert validation.choose(found["walked"].tolist(), found["mean_distance"].tolist()) == 2

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evolution.validation import WALKED_STEPS
 from bipedevo.store import RunStore
 
 # "steps": at least four alternating steps (left, right, left, right) before the episode ends;
@@ -29,9 +30,10 @@ def _walks(row: Any) -> bool:
 
 def walks_whole(n_steps: int | None, status: str | None) -> bool:
     """A record's nominal episode (a front member's, a sweep row's) ran its whole length with at
-    least WALKING_STEPS alternating steps: the walker the sweep's `seeds_walking` and the
-    robustness scripts count (None, a record with no such episode, is no walker)."""
-    return status == "time_limit" and (n_steps or 0) >= WALKING_STEPS
+    least WALKED_STEPS alternating steps, validation.walked_whole's test on a record: the walker
+    the sweep's `seeds_walking` and the robustness scripts count (None, a record with no such
+    episode, is no walker)."""
+    return status == "time_limit" and (n_steps or 0) >= WALKED_STEPS
 
 
 def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:

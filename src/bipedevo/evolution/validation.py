@@ -47,12 +47,17 @@ def validation_config(config: Config) -> Config:
     )
 
 
+def walked_whole(result: RolloutResult) -> np.ndarray:
+    """Which robots of an episode stepped through it: the whole episode, at least WALKED_STEPS
+    steps, however far they went."""
+    steps = np.array([len(s) for s in result.step_lengths])
+    return (np.asarray(result.status) == int(Status.TIME_LIMIT)) & (steps >= WALKED_STEPS)
+
+
 def walked(result: RolloutResult) -> np.ndarray:
     """Which robots of an episode walked it: the whole episode, at least WALKED_STEPS steps and
     WALKED_DISTANCE m."""
-    steps = np.array([len(s) for s in result.step_lengths])
-    whole = result.status == int(Status.TIME_LIMIT)
-    return whole & (steps >= WALKED_STEPS) & (np.asarray(result.distance) >= WALKED_DISTANCE)
+    return walked_whole(result) & (np.asarray(result.distance) >= WALKED_DISTANCE)
 
 
 def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, np.ndarray]:
