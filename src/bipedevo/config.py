@@ -336,6 +336,12 @@ class RobustnessConfig:
     # in even episodes and backward in odd ones (at its drawn time), so that K >= 2 sees the
     # strongest push both ways: a uniform draw of a few episodes seldom does
     pushes: Literal["drawn", "alternating"] = "drawn"
+    # how many pushes an episode's push is: 1, or a train of n, evenly over push_window (the
+    # window cut into n equal parts, one push in each at the same place, the first part's at the
+    # drawn time moved into it), each of the episode's impulse. One episode then pushes a gait
+    # at n phases of its step: fixed episodes hold one push time each, and a walker can be
+    # fitted to it (docs/results.md, "Pushes and steps only")
+    push_count: int = field(default=1, metadata=_range(1, 16))
     noise: float = field(default=0.01, metadata=_range(0.0, 1.0))  # sensor noise sd in [0, n]
     delay: int = field(default=1, metadata=_range(0, 10))  # control periods of delay in 0..d
     # the timestep is divided by a power of two up to this (1: the run's timestep only)

@@ -126,6 +126,43 @@ def test_alternating_pushes_are_the_full_impulse_both_ways_and_change_nothing_el
         assert dataclasses.replace(a, push_impulse=d.push_impulse) == d
 
 
+def test_a_push_train_spreads_its_pushes_over_the_window_and_changes_nothing_else() -> None:
+    single = scenarios.scenarios(_config(5, episodes=6))
+    trains = scenarios.scenarios(_config(5, episodes=6, push_count=3))
+    start, end = _config(episodes=1).robustness.push_window
+    every = (end - start) / 3
+    for s, t in zip(single, trains, strict=True):
+        times = t.push_times()
+        assert len(times) == 3 and np.allclose(np.diff(times), every)
+        # the drawn time keeps its place, in the first third of the window
+        assert np.isclose((times[0] - start) * 3, s.push_time - start)
+        assert start <= times[0] <= start + every and times[-1] <= end + 1e-12
+        assert dataclasses.replace(t, push_time=s.push_time, push_count=1, push_every=0.0) == s
+    assert single[0].push_times() == (single[0].push_time,)
+    assert "and 2 more every 0.833 s" in trains[0].describe()
+    with pytest.raises(ConfigError, match=r"robustness\.push_count"):
+        _config(episodes=1, push_count=0)
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_count": 1}})
+    three = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_count": 3}})
+    assert run_id(before) == run_id(neutral) != run_id(three)
+
+
+def test_a_push_train_reaches_the_episode_beyond_its_first_push() -> None:
+    rb = {"episodes": 2, "factors": "one", "magnitudes": "bounds", "push_count": 3}
+    # no termination: every robot, up or down, is simulated through every push of the train
+    sim = {"episode_seconds": 3.0, "terminate": False}
+    cfg = config_mod.load(preset="quick", overrides={"robustness": rb, "sim": sim})
+    bits = Blueprint(cfg).layout.random(6, np.random.default_rng(4))
+    forward = scenarios.scenarios(cfg)[1]  # the one-factor cycle's second kind
+    assert forward.kind == "push forward" and forward.push_count == 3
+    first_only = dataclasses.replace(forward, push_count=1)
+    _, (train,) = scenarios.episodes(cfg, bits, 2, [forward])
+    _, (alone,) = scenarios.episodes(cfg, bits, 2, [first_only])
+    # the same episode up to the second push, which moves every robot on
+    assert np.all(np.abs(train.com_end - alone.com_end) > 1e-4)
+
+
 def test_a_drawn_floor_step_is_drawn_after_the_rest_and_in_its_range() -> None:
     flat = scenarios.scenarios(_config(5, episodes=8))
     stepped = scenarios.scenarios(_config(5, episodes=8, floor_step=0.005))

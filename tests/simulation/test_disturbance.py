@@ -69,7 +69,7 @@ def _random(preset: str, n: int, seed: int, loop: str, disturbance: Disturbance,
 def test_both_loops_apply_noise_delay_and_push_alike(preset: str) -> None:
     columns = 2 * (3 if preset == "quick" else 4) + 7
     noise = np.random.default_rng(1).normal(0.0, 0.01, (200, columns))
-    disturbance = Disturbance(noise=noise, delay=1, push_time=0.3, push_impulse=0.02)
+    disturbance = Disturbance(noise=noise, delay=1, push_times=(0.3,), push_impulse=0.02)
     reference = _random(preset, 60, 4, "python", disturbance)
     compiled = _random(preset, 60, 4, "compiled", disturbance)
     assert np.array_equal(reference.status, compiled.status)
@@ -89,7 +89,7 @@ def test_a_push_moves_the_robot_by_its_impulse() -> None:
     ph = bp.decode(bp.layout.random(1, np.random.default_rng(0)))
     runs = {}
     for impulse in (0.0, 0.01):
-        disturbance = Disturbance(push_time=0.05, push_impulse=impulse)
+        disturbance = Disturbance(push_times=(0.05,), push_impulse=impulse)
         for loop in ("python", "compiled"):
             sim = dataclasses.replace(cfg.sim, loop=loop)
             models = compile_batch(ph.morphologies, sim)
@@ -110,3 +110,46 @@ def test_a_push_moves_the_robot_by_its_impulse() -> None:
         mass = float(runs[0.0, loop].mass[0])
         # pushed at 0.05 s, for 0.05 s more (less what the feet's friction takes back)
         assert 0.3 * 0.01 / mass * 0.05 < moved < 1.2 * 0.01 / mass * 0.05
+
+
+def test_a_train_of_pushes_gives_each_its_impulse_in_both_loops() -> None:
+    # two pushes of J N·s add 2 J / m to the free-floating robot's momentum where one adds J / m,
+    # and both loops apply them at the same steps
+    cfg = config_mod.load(preset="quick", overrides={"sim": {"episode_seconds": 0.1, "terminate": False}})
+    bp = Blueprint(cfg)
+    ph = bp.decode(bp.layout.random(1, np.random.default_rng(0)))
+    ends = {}
+    for times in ((), (0.05,), (0.05, 0.07)):
+        for loop in ("python", "compiled"):
+            sim = dataclasses.replace(cfg.sim, loop=loop)
+            result = engine.rollout_models(
+                compile_batch(ph.morphologies, sim),
+                ph.initial,
+                bp.controller,
+                ph.params,
+                ph.controller_state,
+                sim,
+                1,
+                True,
+                False,
+                Disturbance(push_times=times, push_impulse=0.01),
+            )
+            ends[times, loop] = float(result.com_end[0])
+    for loop in ("python", "compiled"):
+        one = ends[(0.05,), loop] - ends[(), loop]
+        two = ends[(0.05, 0.07), loop] - ends[(), loop]
+        # the second push comes 0.02 s later, so it has 0.02 s less to move the robot: 0.05 s
+        # against 0.03 s of 0.01 / m m/s each, less what friction takes back
+        assert one > 0 and 1.3 * one < two < 1.9 * one, (loop, one, two)
+    for times in ((0.05,), (0.05, 0.07)):
+        assert abs(ends[times, "python"] - ends[times, "compiled"]) < 1e-9
+
+
+def test_push_steps_and_the_compiled_loops_mask_agree() -> None:
+    d = Disturbance(push_times=(0.05, 0.5, 0.05), push_impulse=0.01)
+    assert d.push_steps(0.005).tolist() == [10, 100]
+    mask = d.push_mask(0.005, 50)  # a push after the last control step is none
+    assert mask.shape == (50,) and np.flatnonzero(mask).tolist() == [10]
+    assert Disturbance().push_mask(0.005, 50).shape == (0,)
+    with pytest.raises(ValueError, match="push time"):
+        Disturbance(push_times=(-0.1,)).check(200, 13)

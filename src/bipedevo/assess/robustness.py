@@ -96,8 +96,8 @@ def _model(
 def disturbance(p: Perturbation, sim: SimConfig, actuated: int, seed: int) -> Disturbance:
     """What the loop adds for p: its push, its delay, and noise drawn from a generator seeded by seed."""
     noise = noise_table(seed, NOISE, sim.control_steps, actuated) if p.noise else None
-    push_time, impulse = p.push if p.push is not None else (None, 0.0)
-    return Disturbance(noise=noise, delay=p.delay, push_time=push_time, push_impulse=impulse)
+    times, impulse = ((p.push[0],), p.push[1]) if p.push is not None else ((), 0.0)
+    return Disturbance(noise=noise, delay=p.delay, push_times=times, push_impulse=impulse)
 
 
 def run_perturbed(

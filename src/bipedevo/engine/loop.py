@@ -95,7 +95,7 @@ def _episodes(
     timing: np.ndarray,  # float64: control dt, flight tolerance, max speed, touch margin, push force
     noise: np.ndarray,  # (control steps, observation columns) added to the observations, or (0, 0)
     held: np.ndarray,  # (delay, nu): the torques on their way to the motors
-    push_step: int,  # the control step that carries the push; -1 for none
+    push_on: np.ndarray,  # int8 (control steps,): 1 where the step carries a push; (0,) for none
     options: np.ndarray,  # int64: substeps, control steps, terminate, trace, touch at every physics step
     kind: int,
     flags: np.ndarray,
@@ -197,8 +197,8 @@ def _episodes(
                 break
             for j in range(nu):
                 ctrl[j] = min(max(torque[j], -limit[i]), limit[i])
-            if push_step >= 0:
-                xfrc_applied[root, 0] = push_force if k == push_step else 0.0
+            if push_on.shape[0] > 0:
+                xfrc_applied[root, 0] = push_force if push_on[k] != 0 else 0.0
             touched = False  # sim.touch_check = "physics_step": seen between two control steps
             for sub in range(substeps):
                 native.mj_step(model, data)
@@ -340,7 +340,7 @@ def rollout_models(
         np.array([sim.control_dt, sim.flight_tolerance, sim.max_speed, sim.touch_margin, push_force]),
         np.zeros((0, 0)) if disturbance.noise is None else np.ascontiguousarray(disturbance.noise, float),
         np.zeros((disturbance.delay, m0.nu)),
-        disturbance.push_step(sim.control_dt),
+        disturbance.push_mask(sim.control_dt, sim.control_steps),
         np.array(
             [
                 sim.substeps,

@@ -73,13 +73,22 @@ class Scenario:
     floor_step: float = 0.0  # m high; 0: a flat floor
     floor_step_ahead: float = 0.0  # m from the robot's start, in the direction it went
     kind: str = "all"  # what the episode perturbs: "all" drawn quantities, or one factors() names
+    push_count: int = 1  # pushes of push_impulse: the first at push_time, one every push_every s
+    push_every: float = 0.0  # s between two pushes of a train (robustness.push_count > 1)
+
+    def push_times(self) -> tuple[float, ...]:
+        """When each of the episode's pushes starts."""
+        return tuple(self.push_time + j * self.push_every for j in range(self.push_count))
 
     def describe(self) -> str:
+        train = (
+            f" and {self.push_count - 1} more every {self.push_every:.3f} s" if self.push_count > 1 else ""
+        )
         return (
             f"masses x{self.mass:.3f} (upper body x{self.upper_body_mass:.3f}), friction "
             f"x{self.friction:.3f}, torque limit x{self.torque_limit:.3f}, timestep / "
-            f"{self.timestep_divisor}, push {self.push_impulse:+.4f} N·s at {self.push_time:.2f} s, "
-            f"noise {self.noise:.4f}, delay {self.delay}"
+            f"{self.timestep_divisor}, push {self.push_impulse:+.4f} N·s at {self.push_time:.2f} s"
+            f"{train}, noise {self.noise:.4f}, delay {self.delay}"
             + (
                 f", a {self.floor_step * 1000:.2f} mm floor step {self.floor_step_ahead:.3f} m ahead"
                 if self.floor_step > 0
@@ -115,6 +124,8 @@ def scenarios(config: Config) -> list[Scenario]:
             s = dataclasses.replace(s, timestep_divisor=cycle[i % len(cycle)])
         if rb.pushes == "alternating":  # likewise: only the impulse's value changes
             s = dataclasses.replace(s, push_impulse=rb.push if i % 2 == 0 else -rb.push)
+        if rb.push_count > 1:  # no draw of its own: the drawn time becomes the train's first
+            s = push_train(s, rb)
         if rb.floor_step > 0:  # drawn only then: runs from before the key draw what they drew
             height, ahead = rng.uniform(0.0, rb.floor_step), rng.uniform(*FLOOR_STEP_AHEAD)
             s = dataclasses.replace(s, floor_step=float(height), floor_step_ahead=float(ahead))
@@ -122,6 +133,18 @@ def scenarios(config: Config) -> list[Scenario]:
             s = one_factor(s, kinds[i % len(kinds)], i // len(kinds), config)
         out.append(s)
     return out
+
+
+def push_train(s: Scenario, rb: RobustnessConfig) -> Scenario:
+    """Scenario s with `rb.push_count` pushes evenly over the push window in place of one: the
+    window cut into push_count equal parts, the drawn time moved to the same place in the first
+    part, and one push in each of the others after it, one part's length apart. The pushes then
+    cover the window (a gait's phases at each of them differ, as its period is not the spacing),
+    and the draw is the one-push run's: the same stream, the same other quantities."""
+    start, end = rb.push_window
+    every = (end - start) / rb.push_count
+    first = start + (s.push_time - start) / rb.push_count
+    return dataclasses.replace(s, push_time=first, push_count=rb.push_count, push_every=every)
 
 
 def factors(config: Config) -> list[str]:
@@ -201,7 +224,7 @@ def _episode(
             for m in models
         ]
         noise = noise_table(s.noise_seed, s.noise, sim.control_steps, models[0].nu)
-        disturbance = Disturbance(noise, s.delay, s.push_time, s.push_impulse)
+        disturbance = Disturbance(noise, s.delay, s.push_times(), s.push_impulse)
     return engine.rollout_models(
         models,
         ph.initial,

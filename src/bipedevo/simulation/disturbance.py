@@ -24,16 +24,31 @@ class Disturbance:
 
     noise: np.ndarray | None = None  # (control steps, observation columns), added to each observation
     delay: int = 0  # control periods between the sensors and the motors (the motors idle meanwhile)
-    push_time: float | None = None  # s: when the push starts
-    push_impulse: float = 0.0  # N·s forward on the root body, spread over one control period
+    # s: when each push starts (none: no push); every one is push_impulse N·s forward on the root
+    # body, spread over one control period
+    push_times: tuple[float, ...] = ()
+    push_impulse: float = 0.0
 
-    def push_step(self, control_dt: float) -> int:
-        """The control step that carries the push; -1 for none."""
-        return -1 if self.push_time is None else round(self.push_time / control_dt)
+    def push_steps(self, control_dt: float) -> np.ndarray:
+        """The control steps that carry a push, in order (int64; empty for none)."""
+        return np.unique(np.array([round(t / control_dt) for t in self.push_times], np.int64))
+
+    def push_mask(self, control_dt: float, control_steps: int) -> np.ndarray:
+        """Whether each control step carries a push (int8, a row per control step), or an empty
+        array where no step does: the compiled loop's form of push_steps()."""
+        steps = self.push_steps(control_dt)
+        steps = steps[steps < control_steps]
+        if steps.size == 0:
+            return np.zeros(0, np.int8)
+        mask = np.zeros(control_steps, np.int8)
+        mask[steps] = 1
+        return mask
 
     def check(self, control_steps: int, observation_columns: int) -> None:
         if self.delay < 0:
             raise ValueError(f"a delay of {self.delay} control periods: it must be 0 or more")
+        if any(t < 0 for t in self.push_times):
+            raise ValueError(f"pushes at {self.push_times} s: every push time must be 0 or more")
         if self.noise is not None and (
             self.noise.ndim != 2
             or self.noise.shape[0] < control_steps

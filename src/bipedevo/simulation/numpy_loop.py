@@ -92,8 +92,10 @@ def rollout_models(
     episode = EpisodeStepper(models, initial, sim, threads, trace, terminate)
     state = controller_state
     noise, delay = disturbance.noise, disturbance.delay
-    push_step = disturbance.push_step(sim.control_dt)
-    push = episode.b.bind("xfrc_applied") if push_step >= 0 else None
+    push_steps = {int(k) for k in disturbance.push_steps(sim.control_dt)}
+    # the steps at which the force changes: each push's, and the one after it (off again)
+    push_edges = push_steps | {k + 1 for k in push_steps}
+    push = episode.b.bind("xfrc_applied") if push_steps else None
     push_force = disturbance.push_impulse / sim.control_dt
     disturbance.check(sim.control_steps, observation_width(len(episode.out.qadr)))
     held: list[np.ndarray] = []
@@ -104,8 +106,8 @@ def rollout_models(
                 obs = obs + noise[k]
             torque, state = act(obs, state)
             torque = delayed(torque, held, delay)
-            if push is not None and k in (push_step, push_step + 1):  # on for one control period
-                push[:, ROOT_BODY_ID, 0] = push_force if k == push_step else 0.0
+            if push is not None and k in push_edges:  # each push on for one control period
+                push[:, ROOT_BODY_ID, 0] = push_force if k in push_steps else 0.0
             if not episode.step(torque):
                 break
     return episode.result()

@@ -119,6 +119,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "redraw"): "never",
     ("robustness", "draw"): 0,
     ("robustness", "falls"): "kept",
+    ("robustness", "push_count"): 1,
 }
 
 
