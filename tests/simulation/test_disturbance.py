@@ -14,6 +14,7 @@ from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.simulation.disturbance import Disturbance, delayed, perturbed_model
 from bipedevo.simulation.morphology import Morphology, compile_model
 from bipedevo.simulation.numpy_loop import compile_batch
+from bipedevo.simulation.results import RolloutResult
 
 
 def test_perturbed_model_scales_a_copy_and_leaves_the_cached_model_alone() -> None:
@@ -82,29 +83,25 @@ def test_both_loops_apply_noise_delay_and_push_alike(preset: str) -> None:
     assert not np.allclose(calm.com_end, compiled.com_end)
 
 
-def test_a_push_moves_the_robot_by_its_impulse() -> None:
-    # a forward push of J N·s on a robot of mass m adds J / m to its centre of mass's speed
+def _one_robot_pushed(loop: str, disturbance: Disturbance) -> RolloutResult:
+    """A random quick robot's first 0.1 s on either loop, never ended by the rules."""
     cfg = config_mod.load(preset="quick", overrides={"sim": {"episode_seconds": 0.1, "terminate": False}})
     bp = Blueprint(cfg)
     ph = bp.decode(bp.layout.random(1, np.random.default_rng(0)))
-    runs = {}
-    for impulse in (0.0, 0.01):
-        disturbance = Disturbance(push_times=(0.05,), push_impulse=impulse)
-        for loop in ("python", "compiled"):
-            sim = dataclasses.replace(cfg.sim, loop=loop)
-            models = compile_batch(ph.morphologies, sim)
-            runs[impulse, loop] = engine.rollout_models(
-                models,
-                ph.initial,
-                bp.controller,
-                ph.params,
-                ph.controller_state,
-                sim,
-                1,
-                True,
-                False,
-                disturbance,
-            )
+    sim = dataclasses.replace(cfg.sim, loop=loop)
+    models = compile_batch(ph.morphologies, sim)
+    return engine.rollout_models(
+        models, ph.initial, bp.controller, ph.params, ph.controller_state, sim, 1, True, False, disturbance
+    )
+
+
+def test_a_push_moves_the_robot_by_its_impulse() -> None:
+    # a forward push of J N·s on a robot of mass m adds J / m to its centre of mass's speed
+    runs = {
+        (impulse, loop): _one_robot_pushed(loop, Disturbance(push_times=(0.05,), push_impulse=impulse))
+        for impulse in (0.0, 0.01)
+        for loop in ("python", "compiled")
+    }
     for loop in ("python", "compiled"):
         moved = runs[0.01, loop].com_end[0] - runs[0.0, loop].com_end[0]
         mass = float(runs[0.0, loop].mass[0])
@@ -115,26 +112,13 @@ def test_a_push_moves_the_robot_by_its_impulse() -> None:
 def test_a_train_of_pushes_gives_each_its_impulse_in_both_loops() -> None:
     # two pushes of J N·s add 2 J / m to the free-floating robot's momentum where one adds J / m,
     # and both loops apply them at the same steps
-    cfg = config_mod.load(preset="quick", overrides={"sim": {"episode_seconds": 0.1, "terminate": False}})
-    bp = Blueprint(cfg)
-    ph = bp.decode(bp.layout.random(1, np.random.default_rng(0)))
-    ends = {}
-    for times in ((), (0.05,), (0.05, 0.07)):
-        for loop in ("python", "compiled"):
-            sim = dataclasses.replace(cfg.sim, loop=loop)
-            result = engine.rollout_models(
-                compile_batch(ph.morphologies, sim),
-                ph.initial,
-                bp.controller,
-                ph.params,
-                ph.controller_state,
-                sim,
-                1,
-                True,
-                False,
-                Disturbance(push_times=times, push_impulse=0.01),
-            )
-            ends[times, loop] = float(result.com_end[0])
+    ends = {
+        (times, loop): float(
+            _one_robot_pushed(loop, Disturbance(push_times=times, push_impulse=0.01)).com_end[0]
+        )
+        for times in ((), (0.05,), (0.05, 0.07))
+        for loop in ("python", "compiled")
+    }
     for loop in ("python", "compiled"):
         one = ends[(0.05,), loop] - ends[(), loop]
         two = ends[(0.05, 0.07), loop] - ends[(), loop]
