@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -47,8 +45,18 @@ def test_a_noise_table_of_the_wrong_shape_is_refused() -> None:
         Disturbance(delay=-1).check(200, 13)
 
 
-def _random(preset: str, n: int, seed: int, loop: str, disturbance: Disturbance, seconds: float = 1.0):
-    cfg = config_mod.load(preset=preset, overrides={"sim": {"loop": loop, "episode_seconds": seconds}})
+def _random(
+    preset: str,
+    n: int,
+    seed: int,
+    loop: str,
+    disturbance: Disturbance,
+    seconds: float = 1.0,
+    terminate: bool = True,
+) -> RolloutResult:
+    """n random robots of a preset on either loop; terminate False: never ended by the rules."""
+    sim = {"loop": loop, "episode_seconds": seconds, "terminate": terminate}
+    cfg = config_mod.load(preset=preset, overrides={"sim": sim})
     bp = Blueprint(cfg)
     ph = bp.decode(bp.layout.random(n, np.random.default_rng(seed)))
     models = compile_batch(ph.morphologies, cfg.sim)
@@ -61,7 +69,7 @@ def _random(preset: str, n: int, seed: int, loop: str, disturbance: Disturbance,
         cfg.sim,
         2,
         False,
-        True,
+        terminate,
         disturbance,
     )
 
@@ -83,22 +91,15 @@ def test_both_loops_apply_noise_delay_and_push_alike(preset: str) -> None:
     assert not np.allclose(calm.com_end, compiled.com_end)
 
 
-def _one_robot_pushed(loop: str, disturbance: Disturbance) -> RolloutResult:
-    """A random quick robot's first 0.1 s on either loop, never ended by the rules."""
-    cfg = config_mod.load(preset="quick", overrides={"sim": {"episode_seconds": 0.1, "terminate": False}})
-    bp = Blueprint(cfg)
-    ph = bp.decode(bp.layout.random(1, np.random.default_rng(0)))
-    sim = dataclasses.replace(cfg.sim, loop=loop)
-    models = compile_batch(ph.morphologies, sim)
-    return engine.rollout_models(
-        models, ph.initial, bp.controller, ph.params, ph.controller_state, sim, 1, True, False, disturbance
-    )
+def _pushed(loop: str, disturbance: Disturbance) -> RolloutResult:
+    """One random quick robot's first 0.1 s, never ended by the rules: a push's whole effect."""
+    return _random("quick", 1, 0, loop, disturbance, seconds=0.1, terminate=False)
 
 
 def test_a_push_moves_the_robot_by_its_impulse() -> None:
     # a forward push of J N·s on a robot of mass m adds J / m to its centre of mass's speed
     runs = {
-        (impulse, loop): _one_robot_pushed(loop, Disturbance(push_times=(0.05,), push_impulse=impulse))
+        (impulse, loop): _pushed(loop, Disturbance(push_times=(0.05,), push_impulse=impulse))
         for impulse in (0.0, 0.01)
         for loop in ("python", "compiled")
     }
@@ -113,9 +114,7 @@ def test_a_train_of_pushes_gives_each_its_impulse_in_both_loops() -> None:
     # two pushes of J N·s add 2 J / m to the free-floating robot's momentum where one adds J / m,
     # and both loops apply them at the same steps
     ends = {
-        (times, loop): float(
-            _one_robot_pushed(loop, Disturbance(push_times=times, push_impulse=0.01)).com_end[0]
-        )
+        (times, loop): float(_pushed(loop, Disturbance(push_times=times, push_impulse=0.01)).com_end[0])
         for times in ((), (0.05,), (0.05, 0.07))
         for loop in ("python", "compiled")
     }
