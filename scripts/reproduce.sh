@@ -202,6 +202,12 @@ for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust
     python scripts/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"
   done
 done
+# the validated choice counting the distance kept, on the falls sweep's fronts
+# (docs/results.md, "Counting the distance kept")
+for episodes in 24 64; do
+  python scripts/validated_preferred.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} --criterion kept \
+      --episodes "$episodes" --json > "$runs/quick-robust-falls-p2.kept$episodes.json"
+done
 # the oscillator presets scored absolute step lengths until they took signed ones (docs/paper.md, "a step")
 absolute=(--set 'sim.step_length="absolute"')
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet "${absolute[@]}"

@@ -1,6 +1,6 @@
 """A finished run's preferred robot chosen again by validation, and both robots under the suite.
 
-    python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--json]
+    python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept] [--json]
 
 For each run directory: its final front re-simulated over the validation episodes that
 `robustness.preferred = "validated"` would have given it (its nominal episode, its own
@@ -43,14 +43,16 @@ def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
     }
 
 
-def rechoose(run_dir: Path, episodes: int, workers: int) -> dict[str, Any]:
+def rechoose(run_dir: Path, episodes: int, workers: int, criterion: str = "walked") -> dict[str, Any]:
     store = RunStore(run_dir, readonly=True)
     config = store.load_config()
     summary = store.read_summary()
     store.close()
     if not summary or not summary.get("front"):
         raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
-    rb = dataclasses.replace(config.robustness, preferred="validated", validation_episodes=episodes)
+    rb = dataclasses.replace(
+        config.robustness, preferred="validated", validation_episodes=episodes, validation_criterion=criterion
+    )
     config = dataclasses.replace(config, robustness=rb)
     bits = Blueprint(config).chromosomes(summary["front"])
     chosen, record = validation.validate_front(config, summary["front"], bits, workers)
@@ -78,10 +80,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="+", type=Path)
     parser.add_argument("--episodes", type=int, default=24, help="fresh validation episodes (default 24)")
+    parser.add_argument(
+        "--criterion",
+        choices=("walked", "kept"),
+        default="walked",
+        help="what a validation episode counts (robustness.validation_criterion; default walked)",
+    )
     parser.add_argument("--workers", type=int, default=0, help="threads (0: every core)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    rows = [rechoose(r, args.episodes, args.workers) for r in args.runs]
+    rows = [rechoose(r, args.episodes, args.workers, args.criterion) for r in args.runs]
     if args.json:
         print(json.dumps(rows, indent=2))
         return

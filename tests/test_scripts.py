@@ -143,6 +143,21 @@ def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> 
     (same,) = json.loads(again.stdout)
     assert same["movability_choice"]["robot"] == row["movability_choice"]["robot"]
     assert same["validated_choice"]["robot"] == row["validated_choice"]["robot"]
+    # by the distance kept: the same episodes' counts, the choice the rule makes from them
+    by_kept = subprocess.run(
+        [*command, "--episodes", "3", "--criterion", "kept", "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    (kept,) = json.loads(by_kept.stdout)
+    members = kept["validation"]["members"]
+    assert kept["validation"]["criterion"] == "kept"
+    assert members == row["validation"]["members"]
+    chosen = validation.choose(
+        [m["walked"] for m in members], [m["mean_distance"] for m in members], [m["kept"] for m in members]
+    )
+    assert kept["validated_choice"]["robot"] == members[chosen]["robot"]
 
 
 def _script(name: str) -> ModuleType:

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from bipedevo import config as config_mod
+from bipedevo.assess.robustness import KEPT_LINE
 from bipedevo.config import ConfigError
 from bipedevo.evolution import genome, scenarios, validation
 from bipedevo.evolution.phenotype import Blueprint
@@ -46,6 +47,15 @@ def test_the_choice_is_the_most_episodes_walked_then_the_mean_distance_then_the_
         validation.choose([], [])
 
 
+def test_by_the_episodes_kept_the_choice_is_the_most_kept_then_walked_then_the_mean_distance() -> None:
+    walked, distance = [5, 5, 4, 6], [1.0, 2.0, 3.0, 0.5]
+    assert validation.choose(walked, distance) == 3  # by walked alone: the one that walked 6
+    assert validation.choose(walked, distance, [2, 3, 3, 1]) == 1  # kept 3 and walked 5
+    assert validation.choose(walked, distance, [3, 3, 1, 1]) == 1  # kept 3, walked 5: the longer
+    assert validation.choose([0, 0], [0.3, 0.9], [0, 0]) == 0  # nobody walks: the paper's choice
+    assert validation.KEPT_FRACTION == KEPT_LINE  # the suite's line, which the target puts at 0.5
+
+
 def _walker_and_others(n: int) -> tuple[config_mod.Config, np.ndarray]:
     """The shipped walker's chromosome (the quick preset's seed 0, 5 s episodes) among n random ones."""
     doc = json.loads((EXAMPLE_WALKER / "controller.json").read_text())
@@ -73,6 +83,14 @@ def test_the_episodes_walked_are_counted_episode_by_episode_and_the_walker_is_ch
     whole = (status == Status.TIME_LIMIT) & (steps >= 4)
     assert [validation.walked_whole(r).tolist() for r in results] == whole.tolist()
     assert np.allclose(found["mean_distance"], np.mean([r.distance for r in results], axis=0))
+    # kept: walked and at least half the nominal distance; the nominal episode keeps itself
+    kept = (walked_each := (status == Status.TIME_LIMIT) & (steps >= 4) & (distance >= 0.1)) & (
+        distance >= 0.5 * distance[0]
+    )
+    assert found["kept"].tolist() == kept.sum(axis=0).tolist()
+    assert np.all(found["kept"] <= found["walked"]) and found["kept"][2] >= 1
+    assert [validation.kept(r, results[0]).tolist() for r in results] == kept.tolist()
+    assert validation.kept(results[0], results[0]).tolist() == walked_each[0].tolist()
     assert found["walked"][2] >= 1 and found["walked"].max() == found["walked"][2]  # the walker
     assert validation.choose(found["walked"].tolist(), found["mean_distance"].tolist()) == 2
     # the same at one thread and for the walker alone
@@ -118,6 +136,30 @@ def test_the_same_run_with_the_paper_s_rule_has_the_same_front(validated_run: Pa
 def test_the_report_shows_each_member_s_worst_distance_and_the_rule(validated_run: Path) -> None:
     table = html._front_table(load(validated_run))
     assert "validation episodes walked" in table and "would have chosen" in table
+    assert "keeping" not in table  # the kept count is shown where the choice counted it
+
+
+def test_a_run_validated_by_the_distance_kept_chooses_by_it_from_the_same_front(
+    validated_run: Path, tmp_path: Path
+) -> None:
+    run(tiny(robustness={**VALIDATED, "validation_criterion": "kept"}), tmp_path / "k", workers=2)
+    by_walked = json.loads((validated_run / "summary.json").read_text())
+    by_kept = json.loads((tmp_path / "k" / "summary.json").read_text())
+    assert by_kept["front"] == by_walked["front"]
+    record = by_kept["validation"]
+    assert record["criterion"] == "kept" and by_walked["validation"]["criterion"] == "walked"
+    members = record["members"]
+    # the same episodes: the same counts, whichever of them the choice goes by
+    assert [(m["walked"], m["kept"]) for m in members] == [
+        (m["walked"], m["kept"]) for m in by_walked["validation"]["members"]
+    ]
+    assert all(0 <= m["kept"] <= m["walked"] for m in members)
+    chosen = validation.choose(
+        [m["walked"] for m in members], [m["mean_distance"] for m in members], [m["kept"] for m in members]
+    )
+    assert individual_id(by_kept["preferred"]) == members[chosen]["robot"]
+    table = html._front_table(load(tmp_path / "k"))
+    assert "of them keeping ≥ half the distance" in table and "keeps its walk" in table
 
 
 def test_a_sweep_validates_each_seed_as_its_own_run_does(tmp_path: Path) -> None:
@@ -141,3 +183,12 @@ def test_the_rule_s_keys_at_their_defaults_keep_the_run_id() -> None:
         config_mod.load(preset="quick", overrides={"robustness": {"preferred": "best"}})
     with pytest.raises(ConfigError, match=r"robustness\.validation_episodes"):
         config_mod.load(preset="quick", overrides={"robustness": {"validation_episodes": 0}})
+    walked = config_mod.load(
+        preset="quick", overrides={"robustness": {"preferred": "validated", "validation_criterion": "walked"}}
+    )
+    by_kept = config_mod.load(
+        preset="quick", overrides={"robustness": {"preferred": "validated", "validation_criterion": "kept"}}
+    )
+    assert run_id(walked) == run_id(other) != run_id(by_kept)
+    with pytest.raises(ConfigError, match=r"robustness\.validation_criterion"):
+        config_mod.load(preset="quick", overrides={"robustness": {"validation_criterion": "distance"}})

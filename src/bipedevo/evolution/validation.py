@@ -8,7 +8,11 @@ than evolution saw and prefers the one that walks (the whole episode, at least f
 10 cm) in the most of them; ties go to the longer mean distance over them,
 then to the paper's order. Counting walked episodes, not distances: a robot that lunges forward
 and falls covers as much ground in a second as a walker in three, and a robot that stands
-still is unaffected by a push but does not walk.
+still is unaffected by a push but does not walk. With `validation_criterion = "kept"` an
+episode counts where the robot walked it and kept at least half its nominal distance, the
+threshold the robustness suite's target puts on each perturbation: a walker pushed back that
+steps on and covers a tenth of its way walked, and kept nothing (ties then go to the episodes
+walked, then as before).
 
 The validation episodes are the run's scenario stream continued (evolution/scenarios.py):
 drawn with `episodes = K + V`, the first K are the run's own perturbed episodes, bit for bit,
@@ -36,6 +40,10 @@ from bipedevo.store import individual_id
 # (assess/run_summary.py's "walks", over the whole episode: stepping in place is not walking)
 WALKED_STEPS, WALKED_DISTANCE = 4, 0.1
 WALKED = f"the whole episode, ≥ {WALKED_STEPS} steps, ≥ {WALKED_DISTANCE * 100:g} cm"
+# the fraction of its nominal distance a "kept" episode keeps: the suite's KEPT_LINE, the target's
+# threshold on each perturbation (assess/robustness.py, a later stage than this one)
+KEPT_FRACTION = 0.5
+KEPT = f"walked and ≥ {KEPT_FRACTION:g} of its nominal distance kept"
 
 
 def validation_config(config: Config) -> Config:
@@ -60,26 +68,43 @@ def walked(result: RolloutResult) -> np.ndarray:
     return walked_whole(result) & (np.asarray(result.distance) >= WALKED_DISTANCE)
 
 
+def kept(result: RolloutResult, nominal: RolloutResult) -> np.ndarray:
+    """Which robots walked an episode and kept at least KEPT_FRACTION of their distance in the
+    nominal one (a nominal distance <= 0: no less than it, as the suite's fraction_kept)."""
+    distance, own = np.asarray(result.distance), np.asarray(nominal.distance)
+    keeps = np.where(own > 0, distance >= KEPT_FRACTION * own, distance >= own)
+    return walked(result) & keeps
+
+
 def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, np.ndarray]:
-    """Each robot's episodes walked and mean distance (m) over its validation episodes."""
+    """Each robot's episodes walked, episodes kept and mean distance (m) over its validation
+    episodes."""
     nominal, perturbed = scenarios.episodes(validation_config(config), bits, threads)
     everyone = (nominal, *perturbed)
     return {
         "walked": np.sum([walked(r) for r in everyone], axis=0).astype(int),
+        "kept": np.sum([kept(r, nominal) for r in everyone], axis=0).astype(int),
         "mean_distance": np.mean([r.distance for r in everyone], axis=0),
     }
 
 
-def choose(walked_episodes: Sequence[int], mean_distance: Sequence[float]) -> int:
-    """The index of the member that walked the most episodes, ties to the longer mean distance,
-    then to the earlier member (the front comes sorted by the paper's rule: best f_movability,
-    then f_efficiency, then slot). A front in which nobody walked any keeps the paper's choice."""
+def choose(
+    walked_episodes: Sequence[int],
+    mean_distance: Sequence[float],
+    kept_episodes: Sequence[int] | None = None,
+) -> int:
+    """The index of the member that walked the most episodes (given kept_episodes: that kept the
+    most, ties to the most walked), ties to the longer mean distance, then to the earlier member
+    (the front comes sorted by the paper's rule: best f_movability, then f_efficiency, then
+    slot). A front in which nobody walked any keeps the paper's choice."""
     if len(walked_episodes) == 0:
         raise ValueError("an empty front has no preferred solution")
     if max(walked_episodes) == 0:
         return 0
+    first = walked_episodes if kept_episodes is None else kept_episodes
     return max(
-        range(len(walked_episodes)), key=lambda j: (int(walked_episodes[j]), float(mean_distance[j]), -j)
+        range(len(walked_episodes)),
+        key=lambda j: (int(first[j]), int(walked_episodes[j]), float(mean_distance[j]), -j),
     )
 
 
@@ -90,12 +115,19 @@ def validate_front(
     chromosomes bits) and summary.json's record of the choice: the rule, the episodes, the
     paper's own choice and every member's episodes walked and mean distance."""
     found = validate(config, bits, threads)
-    chosen = choose(found["walked"].tolist(), found["mean_distance"].tolist())
+    by_kept = config.robustness.validation_criterion == "kept"
+    kept_episodes = found["kept"].tolist() if by_kept else None
+    chosen = choose(found["walked"].tolist(), found["mean_distance"].tolist(), kept_episodes)
+    rule = (
+        f"the front member that keeps its walk ({KEPT}) in the most validation episodes; ties: "
+        "the most walked, then the longer mean distance, then the best f_movability"
+        if by_kept
+        else f"the front member that walks ({WALKED}) in the most validation episodes; ties: the "
+        "longer mean distance, then the best f_movability"
+    )
     record = {
-        "rule": (
-            f"the front member that walks ({WALKED}) in the most validation episodes; ties: the "
-            "longer mean distance, then the best f_movability"
-        ),
+        "rule": rule,
+        "criterion": config.robustness.validation_criterion,
         "episodes": {
             "nominal": 1,
             "evolved_on": config.evaluated_in(2).robustness.episodes,
@@ -103,8 +135,10 @@ def validate_front(
         },
         "movability_choice": individual_id(members[0]),
         "members": [
-            {"robot": individual_id(m), "walked": int(w), "mean_distance": float(d)}
-            for m, w, d in zip(members, found["walked"], found["mean_distance"], strict=True)
+            {"robot": individual_id(m), "walked": int(w), "kept": int(k), "mean_distance": float(d)}
+            for m, w, k, d in zip(
+                members, found["walked"], found["kept"], found["mean_distance"], strict=True
+            )
         ],
     }
     return members[chosen], record

@@ -10,7 +10,7 @@ from typing import Any
 
 from bipedevo import config as config_mod
 from bipedevo.evolution.phenotype import Blueprint
-from bipedevo.evolution.validation import WALKED
+from bipedevo.evolution.validation import KEPT, WALKED
 from bipedevo.report.data import RunData
 from bipedevo.store import individual_id
 
@@ -61,8 +61,12 @@ def _front_table(run: RunData) -> str:
     )
     validation = (run.summary or {}).get("validation")
     checked = {v["robot"]: v for v in validation["members"]} if validation else {}
+    # "kept" counts: recorded since robustness.validation_criterion came (older runs: walked only)
+    by_kept = validation is not None and validation.get("criterion") == "kept"
     if validation:
-        head += ("validation episodes walked", "their mean distance (m)")
+        head += ("validation episodes walked",)
+        head += ("of them keeping ≥ half the distance",) if by_kept else ()
+        head += ("their mean distance (m)",)
     rows = []
     pref = (run.summary or {}).get("preferred") or {}
     for m in front:
@@ -81,13 +85,16 @@ def _front_table(run: RunData) -> str:
         ]
         if validation:
             v = checked.get(individual_id(m), {})
-            cells += [_num(v.get("walked")), _num(v.get("mean_distance"))]
+            cells += [_num(v.get("walked"))]
+            cells += [_num(v.get("kept"))] if by_kept else []
+            cells += [_num(v.get("mean_distance"))]
         rows.append("<tr>" + "".join(f'<td class="n">{c}</td>' for c in cells) + "</tr>")
     if validation:
         episodes = validation["episodes"]
         total = episodes["nominal"] + episodes["evolved_on"] + episodes["fresh"]
+        counted = f"keeps its walk ({html.escape(KEPT)})" if by_kept else f"walks ({html.escape(WALKED)})"
         rule = (
-            f"the front member that walks ({html.escape(WALKED)}) in the most of {total} "
+            f"the front member that {counted} in the most of {total} "
             f"validation episodes: its nominal one, the {episodes['evolved_on']} perturbed ones it "
             f"evolved on and {episodes['fresh']} fresh ones (robustness.preferred = 'validated'; "
             "the paper's rule, the best f_movability, would have chosen "
