@@ -383,9 +383,9 @@ class RobustnessConfig:
     validation_episodes: int = field(default=24, metadata=_range(1, 64))
     # what a validation episode counts for the validated choice: "walked" (the whole episode,
     # >= 4 steps, >= 10 cm), or "kept": walked and at least half the robot's nominal distance
-    # kept, the suite's own threshold on each perturbation. A walker pushed back that walks on
-    # but covers a tenth of its way is "walked" and fails the suite (docs/results.md, "Counting
-    # the distance kept")
+    # kept, the suite's own threshold on each perturbation, for walkers that walk on through a
+    # push with less than half their way (on the falls sweep's fronts it chooses the same
+    # robots: the walkers a push stops fall; docs/results.md, "Counting the distance kept")
     validation_criterion: Literal["walked", "kept"] = "walked"
     # when the perturbed episodes are drawn: "never" again (once for the run: every generation
     # sees the same K), or "generation": each generation draws K of its own, and the members it
