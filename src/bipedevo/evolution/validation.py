@@ -12,7 +12,8 @@ still is unaffected by a push but does not walk. With `validation_criterion = "k
 episode counts where the robot walked it and kept at least half its nominal distance, the
 threshold the robustness suite's target puts on each perturbation: a walker pushed back that
 steps on and covers a tenth of its way walked, and kept nothing (ties then go to the episodes
-walked, then as before).
+walked, then as before). Measured on the falls sweep's fronts it chooses the same robots: the
+walkers a push stops fall (docs/results.md, "Counting the distance kept").
 
 The validation episodes are the run's scenario stream continued (evolution/scenarios.py):
 drawn with `episodes = K + V`, the first K are the run's own perturbed episodes, bit for bit,
@@ -113,7 +114,7 @@ def validate_front(
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     """The preferred member of the front (members, sorted by the paper's rule, and their
     chromosomes bits) and summary.json's record of the choice: the rule, the episodes, the
-    paper's own choice and every member's episodes walked and mean distance."""
+    paper's own choice and every member's episodes walked, episodes kept and mean distance."""
     found = validate(config, bits, threads)
     by_kept = config.robustness.validation_criterion == "kept"
     kept_episodes = found["kept"].tolist() if by_kept else None
