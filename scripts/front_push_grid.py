@@ -25,11 +25,11 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.assess.robustness import KEPT_LINE, fraction_kept
 from bipedevo.assess.run_summary import walks_whole
 from bipedevo.config import Config
 from bipedevo.evolution import scenarios, validation
 from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
 from bipedevo.store import RunStore, individual_id
 
 UNPERTURBED = scenarios.Scenario(**{**scenarios.NOMINAL, "push_time": 0.0, "noise_seed": 0})

@@ -18,9 +18,10 @@ import json
 from pathlib import Path
 from typing import Any
 
-from bipedevo.assess.robustness import KEPT_LINE, assess
+from bipedevo.assess.robustness import assess
 from bipedevo.assess.run_summary import walks_whole
 from bipedevo.interop.robot import from_run
+from bipedevo.simulation.kept import KEPT_LINE
 from bipedevo.store import RunStore, individual_id
 
 

@@ -27,9 +27,10 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.assess.robustness import KEPT_LINE, STEP_HEIGHT, Perturbation, fraction_kept, run_perturbed
+from bipedevo.assess.robustness import STEP_HEIGHT, Perturbation, run_perturbed
 from bipedevo.interop.robot import EvolvedRobot, load_robot
 from bipedevo.simulation.disturbance import step_place
+from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
 
 
 def scan(robot: EvolvedRobot, impulses: list[float], times: np.ndarray) -> dict[str, Any]:

@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 from bipedevo import config as config_mod
-from bipedevo.assess.robustness import KEPT_LINE
 from bipedevo.config import ConfigError
 from bipedevo.evolution import genome, scenarios, validation
 from bipedevo.evolution.phenotype import Blueprint
@@ -53,7 +52,6 @@ def test_by_the_episodes_kept_the_choice_is_the_most_kept_then_walked_then_the_m
     assert validation.choose(walked, distance, [2, 3, 3, 1]) == 1  # kept 3 and walked 5
     assert validation.choose(walked, distance, [3, 3, 1, 1]) == 1  # kept 3, walked 5: the longer
     assert validation.choose([0, 0], [0.3, 0.9], [0, 0]) == 0  # nobody walks: the paper's choice
-    assert validation.KEPT_FRACTION == KEPT_LINE  # the suite's line, which the target puts at 0.5
 
 
 def _walker_and_others(n: int) -> tuple[config_mod.Config, np.ndarray]:

@@ -31,13 +31,12 @@ from bipedevo.simulation.disturbance import (
     step_place,
     stepped_model,
 )
+from bipedevo.simulation.kept import fraction_kept
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
 
 NOISE = 0.01  # standard deviation of the noise on every controller input (rad, rad/s, body weights, m, m/s)
 STEP_HEIGHT, STEP_AHEAD = 0.005, 0.3  # the floor step: 5 mm high, 0.3 m ahead in the walking direction
-# issue 12's line: a perturbation that leaves a robot less than half its distance stops it
-KEPT_LINE = 0.5
 
 
 @dataclass(frozen=True)
@@ -120,14 +119,6 @@ def run_perturbed(
         sim.terminate,
         disturbance(p, sim, model.nu, seed),
     )
-
-
-def fraction_kept(value: float, nominal: float) -> float:
-    """What a perturbed episode keeps of the nominal one's value, capped at 1 (nominal <= 0: 1 if
-    it did no worse, else 0)."""
-    if nominal <= 0:
-        return 1.0 if value >= nominal else 0.0
-    return min(1.0, value / nominal)
 
 
 def assess(robot: EvolvedRobot, seed: int = 0) -> dict[str, Any]:

@@ -33,6 +33,7 @@ import numpy as np
 
 from bipedevo.config import Config
 from bipedevo.evolution import scenarios
+from bipedevo.simulation.kept import KEPT_LINE, keeps_line
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
 from bipedevo.store import individual_id
@@ -41,10 +42,9 @@ from bipedevo.store import individual_id
 # (assess/run_summary.py's "walks", over the whole episode: stepping in place is not walking)
 WALKED_STEPS, WALKED_DISTANCE = 4, 0.1
 WALKED = f"the whole episode, ≥ {WALKED_STEPS} steps, ≥ {WALKED_DISTANCE * 100:g} cm"
-# the fraction of its nominal distance a "kept" episode keeps: the suite's KEPT_LINE, the target's
-# threshold on each perturbation (assess/robustness.py, a later stage than this one)
-KEPT_FRACTION = 0.5
-KEPT = f"walked and ≥ {KEPT_FRACTION:g} of its nominal distance kept"
+# a "kept" episode keeps at least the suite's KEPT_LINE of its nominal distance: the target's
+# threshold on each perturbation (simulation/kept.py, shared with assess/robustness.py)
+KEPT = f"walked and ≥ {KEPT_LINE:g} of its nominal distance kept"
 
 
 def validation_config(config: Config) -> Config:
@@ -70,11 +70,9 @@ def walked(result: RolloutResult) -> np.ndarray:
 
 
 def kept(result: RolloutResult, nominal: RolloutResult) -> np.ndarray:
-    """Which robots walked an episode and kept at least KEPT_FRACTION of their distance in the
-    nominal one (a nominal distance <= 0: no less than it, as the suite's fraction_kept)."""
-    distance, own = np.asarray(result.distance), np.asarray(nominal.distance)
-    keeps = np.where(own > 0, distance >= KEPT_FRACTION * own, distance >= own)
-    return walked(result) & keeps
+    """Which robots walked an episode and kept at least KEPT_LINE of their distance in the
+    nominal one (the suite's fraction_kept(...) >= KEPT_LINE)."""
+    return walked(result) & keeps_line(result.distance, nominal.distance)
 
 
 def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, np.ndarray]:
