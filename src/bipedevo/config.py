@@ -183,6 +183,13 @@ class NetworkConfig:
     # the hip, the d and v of SIMBICON's balance feedback, so that a push is felt before the
     # joints or feet feel it (docs/controllers.md)
     inputs: Literal["paper", "paper+balance"] = "paper"
+    # foot placement (SIMBICON's balance feedback) as a direct path beside the hidden layers:
+    # the swing hip's activation gains g_d d + g_v v, d the hip's distance ahead of the stance
+    # feet and v its forward speed, both in leg lengths (per second), each hip weighted by the
+    # other foot's share of the floor force; g_d, g_v evolved in +-placement_range; +2 genes
+    # (docs/controllers.md)
+    placement: bool = False
+    placement_range: float = field(default=4.0, metadata=_range(0.0, 1000.0, open_lo=True))
 
 
 @dataclass(frozen=True)

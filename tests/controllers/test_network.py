@@ -133,3 +133,68 @@ def test_balance_inputs_read_the_speed_and_the_feet_and_the_paper_inputs_do_not(
             assert (not np.allclose(before, after)) == reads, (net.cfg.inputs, column)
     # each read in leg lengths (per second)
     assert balance.obs_scale[-3:].tolist() == [1 / morph.leg_length] * 3
+
+
+def _placement_network(model: str, inputs: str = "paper") -> tuple[MirroredNetwork, Morphology]:
+    morph = Morphology(model, 0.14, torque_limit=1.0 if model == "A" else 2.0)
+    return MirroredNetwork(NetworkConfig(hidden=4, inputs=inputs, placement=True), morph), morph
+
+
+@pytest.mark.parametrize(("model", "inputs"), [("A", "paper"), ("B", "paper"), ("A", "paper+balance")])
+def test_foot_placement_keeps_the_mirror_exact(model: str, inputs: str, rng) -> None:
+    net, morph = _placement_network(model, inputs)
+    params = _random_params(net, 64, rng, morph.torque_limit)
+    obs = _random_obs(64, len(morph.actuated_joints), rng)
+    obs[:8, [len(morph.actuated_joints), len(morph.actuated_joints) + 1]] = 0.0  # a few in flight
+    perm, sign, tau_perm, tau_sign = mirror_maps(morph)
+    torque, _ = net.act(params, obs, net.init_state(params), 0.005)
+    mirrored, _ = net.act(params, obs[:, perm] * sign, net.init_state(params), 0.005)
+    np.testing.assert_array_equal(mirrored, torque[:, tau_perm] * tau_sign)
+    assert params.placement is not None and not np.allclose(net.placement_activation(params, obs), 0.0)
+
+
+def test_foot_placement_adds_the_hand_computed_feedback_to_the_swing_hip_only() -> None:
+    net, morph = _placement_network("A")
+    names = observation_names(morph.actuated_joints)
+    genes = {f.name: np.zeros((1, *f.shape)) for f in net.genome_fields()}
+    genes["placement_d"], genes["placement_v"] = np.array([2.0]), np.array([-1.5])
+    params = net.params(genes, np.array([1.0]))
+    obs = np.zeros((1, len(names)))
+    leg = morph.leg_length
+    obs[0, names.index("ext1_left_foot")], obs[0, names.index("ext2_right_foot")] = 0.75, 0.25
+    obs[0, names.index("root_forward_speed")] = 0.5 * leg
+    obs[0, names.index("left_foot_x_from_hip")] = -0.2 * leg  # the hip 0.2 leg lengths ahead of it
+    obs[0, names.index("right_foot_x_from_hip")] = 0.4 * leg
+    # d = -(0.75 * -0.2 + 0.25 * 0.4) = 0.05, v = 0.5: feedback 2 * 0.05 - 1.5 * 0.5 = -0.65, and
+    # model A's hip (the right thigh against the left) weighs it 0.75 - 0.25
+    expected = 0.5 * -0.65
+    np.testing.assert_allclose(net.placement_activation(params, obs), [[0.0, expected, 0.0]], atol=1e-15)
+    torque, _ = net.act(params, obs, net.init_state(params), 0.005)  # every weight 0: a is the path's
+    np.testing.assert_allclose(torque, [[0.0, math.tanh(0.5 * expected), 0.0]], atol=1e-15)
+    obs[0, [names.index("ext1_left_foot"), names.index("ext2_right_foot")]] = 0.0  # in flight: nothing
+    assert net.placement_activation(params, obs).tolist() == [[0.0, 0.0, 0.0]]
+    # model B: each hip takes the other foot's share
+    net_b, morph_b = _placement_network("B")
+    names_b = observation_names(morph_b.actuated_joints)
+    genes_b = {f.name: np.zeros((1, *f.shape)) for f in net_b.genome_fields()}
+    genes_b["placement_v"] = np.array([1.0])
+    obs_b = np.zeros((1, len(names_b)))
+    obs_b[0, names_b.index("ext1_left_foot")] = 1.0  # left stance
+    obs_b[0, names_b.index("root_forward_speed")] = morph_b.leg_length
+    got = net_b.placement_activation(net_b.params(genes_b, np.array([2.0])), obs_b)
+    assert got.tolist() == [[0.0, 0.0, 1.0, 0.0]]  # the right hip swings its leg forward
+
+
+def test_foot_placement_is_two_genes_and_survives_the_export_format(rng) -> None:
+    plain = MirroredNetwork(NetworkConfig(hidden=3, weight_bits=5), Morphology("A", 0.14))
+    net = MirroredNetwork(NetworkConfig(hidden=3, weight_bits=5, placement=True), Morphology("A", 0.14))
+    bits = [sum(f.total_bits for f in n.genome_fields()) for n in (plain, net)]
+    assert bits[1] - bits[0] == 2 * 5
+    assert [f.name for f in net.genome_fields()][-2:] == ["placement_d", "placement_v"]
+    assert all((f.low, f.high) == (-4.0, 4.0) for f in net.genome_fields()[-2:])
+    params = _random_params(net, 3, rng, 1.0)
+    back = net.from_json(net.to_json(params, 2))
+    assert back.placement is not None and params.placement is not None
+    assert back.placement.tolist() == params.placement[2:3].tolist()
+    assert "placement" not in plain.to_json(_random_params(plain, 1, rng, 1.0), 0)
+    assert params.take(np.array([1])).placement.tolist() == params.placement[1:2].tolist()

@@ -35,6 +35,14 @@ VARIANTS = {
         "quick",
         {"body": {"model": "B", "torque_limit": 2.0}, "controller": {"network": {"inputs": "paper+balance"}}},
     ),
+    "network with foot placement (model A)": ("quick", {"controller": {"network": {"placement": True}}}),
+    "network with balance inputs and foot placement (model B)": (
+        "quick",
+        {
+            "body": {"model": "B", "torque_limit": 2.0},
+            "controller": {"network": {"inputs": "paper+balance", "placement": True}},
+        },
+    ),
     "torque oscillator (model B)": ("quick-oscillator", {}),
     "oscillator, absolute thighs": (
         "quick-oscillator",

@@ -12,6 +12,17 @@ foot after a push, which the paper's inputs show only once the push has moved
 the joints or the feet. Exchanging the legs keeps the speed and exchanges the
 feet.
 
+With placement = true (off by default) a direct path beside the hidden layers
+adds SIMBICON's foot placement to the hips' activations: each hip, weighted by
+the other foot's share of the floor force (its leg swings while the other
+stands), gains g_d d + g_v v, d the hip's distance ahead of the stance feet and
+v its forward speed, both in leg lengths (per second), g_d and g_v evolved. On
+model A's single hip (the right thigh against the left) this is
+(share_left - share_right) (g_d d + g_v v): a robot pushed forward reaches
+further with whichever leg swings. The network could learn this from the
+balance inputs, but a 3-neuron sigmoid layer rarely does (docs/results.md);
+the path hands evolution the two gains directly.
+
 Two hidden layers of sigmoid neurons run in parallel. Hidden layer 1 sees the
 state x; hidden layer 2 applies the same weights to the mirrored state M x,
 the legs exchanged (Fig. 4). The output layer's weights from hidden layer 2 are
@@ -39,6 +50,19 @@ from bipedevo.simulation.morphology import Morphology
 from bipedevo.simulation.readout import observation_names
 
 ANGLE_SCALE = 2.0 / math.pi
+# what the placement path reads: the feet's floor forces (for the stance shares), the hip's
+# forward speed and each foot's distance ahead of the hip
+PLACEMENT_READS = (
+    "ext1_left_foot",
+    "ext2_right_foot",
+    "root_forward_speed",
+    "left_foot_x_from_hip",
+    "right_foot_x_from_hip",
+)
+# each hip's weight on (the left foot's share, the right foot's): a hip swings its leg forward
+# while the other foot stands; model A's one hip is the right thigh against the left, so the
+# left foot's stance swings it forward (+) and the right foot's backward (-)
+HIP_SHARE_WEIGHTS = {"hip": (1.0, -1.0), "left_hip": (0.0, 1.0), "right_hip": (1.0, 0.0)}
 
 
 def _sigmoid(a: np.ndarray) -> np.ndarray:
@@ -51,9 +75,11 @@ class NetworkParams:
     w_hidden: np.ndarray  # (n, inputs + 1, hidden): inputs in observation order, then the bias
     w_out: np.ndarray  # (n, hidden, joints): hidden layer 1 -> outputs
     torque_limit: np.ndarray  # (n, 1)
+    placement: np.ndarray | None = None  # (n, 2): g_d, g_v of the foot placement path
 
     def take(self, rows: np.ndarray) -> NetworkParams:
-        return NetworkParams(self.w_hidden[rows], self.w_out[rows], self.torque_limit[rows])
+        placement = None if self.placement is None else self.placement[rows]
+        return NetworkParams(self.w_hidden[rows], self.w_out[rows], self.torque_limit[rows], placement)
 
 
 class MirroredNetwork:
@@ -77,6 +103,11 @@ class MirroredNetwork:
         position = {int(column): i for i, column in enumerate(self.obs_columns)}
         self.obs_perm = np.array([position[int(obs_perm[c])] for c in self.obs_columns], np.int64)
         self.obs_sign = obs_sign[self.obs_columns]
+        # the placement path's reads (observation columns) and each joint's weight on the two
+        # feet's stance shares: a hip moves with the other foot's share, a knee not at all
+        self.placement_columns = np.array([names.index(name) for name in PLACEMENT_READS], np.int64)
+        self.placement_weights = np.array([HIP_SHARE_WEIGHTS.get(joint, (0.0, 0.0)) for joint in self.joints])
+        self.leg_length = morph.leg_length
 
     def genome_fields(self) -> list[GenomeField]:
         c = self.cfg
@@ -98,6 +129,19 @@ class MirroredNetwork:
                 (c.hidden, nj),
                 "hidden layer 1 -> output weights (hidden layer 2's are mirrored)",
             ),
+            *(self._placement_fields() if c.placement else []),
+        ]
+
+    def _placement_fields(self) -> list[GenomeField]:
+        c = self.cfg
+        span = (-c.placement_range, c.placement_range)
+        return [
+            GenomeField(
+                "placement_d", c.weight_bits, *span, (), "swing hip activation per leg length of hip ahead"
+            ),
+            GenomeField(
+                "placement_v", c.weight_bits, *span, (), "swing hip activation per leg length/s of speed"
+            ),
         ]
 
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> NetworkParams:
@@ -105,7 +149,30 @@ class MirroredNetwork:
             np.ascontiguousarray(genes["w_hidden"], float),
             np.ascontiguousarray(genes["w_out"], float),
             np.asarray(torque_limit, float).reshape(-1, 1),
+            self._placement(genes),
         )
+
+    def _placement(self, genes: dict[str, np.ndarray]) -> np.ndarray | None:
+        if not self.cfg.placement:
+            return None
+        return np.stack([genes["placement_d"], genes["placement_v"]], axis=1).astype(float)
+
+    def placement_activation(self, params: NetworkParams, obs: np.ndarray) -> np.ndarray:
+        """(n, joints) what the placement path adds to the output activations (zero in flight)."""
+        assert params.placement is not None
+        reads = obs[:, self.placement_columns]
+        left, right = reads[:, 0], reads[:, 1]
+        total = left + right
+        airborne = total <= 1e-9
+        safe = np.where(airborne, 1.0, total)
+        share_left = np.where(airborne, 0.0, left / safe)
+        share_right = np.where(airborne, 0.0, right / safe)
+        # the hip's distance ahead of the stance feet and its speed, in leg lengths (per second)
+        d = -(share_left * reads[:, 3] + share_right * reads[:, 4]) / self.leg_length
+        v = reads[:, 2] / self.leg_length
+        feedback = params.placement[:, 0] * d + params.placement[:, 1] * v
+        w = self.placement_weights
+        return (share_left[:, None] * w[:, 0] + share_right[:, None] * w[:, 1]) * feedback[:, None]
 
     def init_state(self, params: NetworkParams, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
         return np.zeros((params.w_hidden.shape[0], 0))
@@ -120,6 +187,8 @@ class MirroredNetwork:
         hidden = _sigmoid(matvec(params.w_hidden, both))  # (n, 2, hidden): layer 1, layer 2
         u = matvec(params.w_out, hidden)  # (n, 2, joints)
         a = u[:, 0] + u[:, 1][:, self.tau_perm] * self.tau_sign
+        if params.placement is not None:
+            a = a + self.placement_activation(params, obs)
         # eq. 2-3: tau_max * 2 * (sigmoid(a) - 0.5), computed as tau_max * tanh(a / 2), the same
         # function, whose oddness is exact in floating point: a mirrored hip gets exactly -tau
         torque = params.torque_limit * np.tanh(0.5 * a)
@@ -141,6 +210,17 @@ class MirroredNetwork:
                 "output_sign": self.tau_sign.tolist(),
             },
             "torque_limit": float(params.torque_limit[i, 0]),
+            **({} if params.placement is None else self._placement_json(params.placement[i])),
+        }
+
+    def _placement_json(self, gains: np.ndarray) -> dict[str, Any]:
+        return {
+            "placement": {
+                "gains": gains.tolist(),  # g_d, g_v
+                "reads": list(PLACEMENT_READS),
+                "leg_length": self.leg_length,
+                "share_weights": self.placement_weights.tolist(),  # per output: (left, right) share
+            }
         }
 
     def from_json(self, data: dict[str, Any]) -> NetworkParams:
@@ -148,4 +228,5 @@ class MirroredNetwork:
             np.array([data["w_hidden"]], float),
             np.array([data["w_out"]], float),
             np.array([[data["torque_limit"]]], float),
+            np.array([data["placement"]["gains"]], float) if self.cfg.placement else None,
         )

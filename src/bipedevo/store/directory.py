@@ -121,6 +121,8 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "falls"): "kept",
     ("robustness", "push_count"): 1,
     ("robustness", "validation_criterion"): "walked",
+    ("controller", "network", "placement"): False,
+    ("controller", "network", "placement_range"): 4.0,
 }
 
 
