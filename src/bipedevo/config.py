@@ -187,9 +187,10 @@ class NetworkConfig:
     # the swing hip's activation gains g_d d + g_v v, d the hip's distance ahead of the stance
     # feet and v its forward speed, both in leg lengths (per second), each hip weighted by the
     # other foot's share of the floor force; g_d, g_v evolved in +-placement_range; +2 genes
-    # (docs/controllers.md)
+    # (docs/controllers.md). 0.5: on the quick preset's walkers (1 N·m joints, 0.18 kg) gains
+    # of 0.05-0.1 already move a step, and 5-bit genes over +-0.5 resolve 0.03
     placement: bool = False
-    placement_range: float = field(default=4.0, metadata=_range(0.0, 1000.0, open_lo=True))
+    placement_range: float = field(default=0.5, metadata=_range(0.0, 1000.0, open_lo=True))
 
 
 @dataclass(frozen=True)

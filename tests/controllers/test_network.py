@@ -191,7 +191,7 @@ def test_foot_placement_is_two_genes_and_survives_the_export_format(rng) -> None
     bits = [sum(f.total_bits for f in n.genome_fields()) for n in (plain, net)]
     assert bits[1] - bits[0] == 2 * 5
     assert [f.name for f in net.genome_fields()][-2:] == ["placement_d", "placement_v"]
-    assert all((f.low, f.high) == (-4.0, 4.0) for f in net.genome_fields()[-2:])
+    assert all((f.low, f.high) == (-0.5, 0.5) for f in net.genome_fields()[-2:])
     params = _random_params(net, 3, rng, 1.0)
     back = net.from_json(net.to_json(params, 2))
     assert back.placement is not None and params.placement is not None

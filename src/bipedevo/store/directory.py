@@ -122,7 +122,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "push_count"): 1,
     ("robustness", "validation_criterion"): "walked",
     ("controller", "network", "placement"): False,
-    ("controller", "network", "placement_range"): 4.0,
+    ("controller", "network", "placement_range"): 0.5,
 }
 
 
