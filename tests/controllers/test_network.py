@@ -171,8 +171,14 @@ def test_foot_placement_adds_the_hand_computed_feedback_to_the_swing_hip_only() 
     np.testing.assert_allclose(net.placement_activation(params, obs), [[0.0, expected, 0.0]], atol=1e-15)
     torque, _ = net.act(params, obs, net.init_state(params), 0.005)  # every weight 0: a is the path's
     np.testing.assert_allclose(torque, [[0.0, math.tanh(0.5 * expected), 0.0]], atol=1e-15)
-    obs[0, [names.index("ext1_left_foot"), names.index("ext2_right_foot")]] = 0.0  # in flight: nothing
+    feet = [names.index("ext1_left_foot"), names.index("ext2_right_foot")]
+    obs[0, feet] = 0.0  # in flight: nothing
     assert net.placement_activation(params, obs).tolist() == [[0.0, 0.0, 0.0]]
+    # a light touch counts as its fraction of a quarter body weight, a negative (noisy) reading
+    # as no force: left 0.05, right -0.01 -> shares 0.2, 0; d = -(0.2 * -0.2) = 0.04
+    obs[0, feet] = 0.05, -0.01
+    light = 0.2 * (2.0 * 0.04 - 1.5 * 0.5)
+    np.testing.assert_allclose(net.placement_activation(params, obs), [[0.0, light, 0.0]], atol=1e-15)
     # model B: each hip takes the other foot's share
     net_b, morph_b = _placement_network("B")
     names_b = observation_names(morph_b.actuated_joints)

@@ -77,10 +77,19 @@ def test_the_self_check_passes_here():
     assert verify.problem() is None
 
 
+# random robots with the network's foot placement path are more chaotic (its speed gain feeds
+# back on the motion): an ulp's difference in a torque grew to 2e-9 rad of pose at 0.5 s and 1e-4
+# rad at 1 s (robot 3 of this draw, measured), so they are compared over half a second
+SECONDS = {
+    "network with foot placement (model A)": 0.5,
+    "network with balance inputs and foot placement (model B)": 0.5,
+}
+
+
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_random_robots_end_alike_and_objectives_agree(name):
     preset, overrides = VARIANTS[name]
-    reference, compiled = _both(preset, overrides)
+    reference, compiled = _both(preset, overrides, seconds=SECONDS.get(name, 1.0))
     assert np.array_equal(reference.status, compiled.status)
     assert reference.reason == compiled.reason
     assert np.array_equal(reference.end_time, compiled.end_time)

@@ -39,8 +39,9 @@ def _network(c: dict, order: list[str]):
         if "placement" in c:  # the foot placement path
             p = c["placement"]
             f = obs[[order.index(name) for name in p["reads"]]]
-            total = f[0] + f[1]
-            share = np.array([f[0] / total, f[1] / total]) if total > 1e-9 else np.zeros(2)
+            left, right = max(f[0], 0.0), max(f[1], 0.0)
+            total = max(left + right, p["stance_force"])
+            share = np.array([left / total, right / total])
             d = -(share[0] * f[3] + share[1] * f[4]) / p["leg_length"]
             v = f[2] / p["leg_length"]
             g_d, g_v = p["gains"]

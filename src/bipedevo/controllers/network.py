@@ -63,6 +63,11 @@ PLACEMENT_READS = (
 # while the other foot stands; model A's one hip is the right thigh against the left, so the
 # left foot's stance swings it forward (+) and the right foot's backward (-)
 HIP_SHARE_WEIGHTS = {"hip": (1.0, -1.0), "left_hip": (0.0, 1.0), "right_hip": (1.0, 0.0)}
+# the floor force (body weights) from which the feet's stance shares are their fractions of it;
+# below it the shares fade with the force, to 0 in flight. A share that jumped to 1 at the first
+# micronewton, or read noise on an unloaded foot's sensor as a stance, would switch the feedback
+# on and off with the chatter of a landing (and a negative noisy reading is no force)
+STANCE_FORCE = 0.25
 
 
 def _sigmoid(a: np.ndarray) -> np.ndarray:
@@ -158,15 +163,14 @@ class MirroredNetwork:
         return np.stack([genes["placement_d"], genes["placement_v"]], axis=1).astype(float)
 
     def placement_activation(self, params: NetworkParams, obs: np.ndarray) -> np.ndarray:
-        """(n, joints) what the placement path adds to the output activations (zero in flight)."""
+        """(n, joints) what the placement path adds to the output activations (zero in flight).
+        Each foot's stance share: its force (>= 0) over the feet's total, or over STANCE_FORCE
+        body weights where they carry less."""
         assert params.placement is not None
         reads = obs[:, self.placement_columns]
-        left, right = reads[:, 0], reads[:, 1]
-        total = left + right
-        airborne = total <= 1e-9
-        safe = np.where(airborne, 1.0, total)
-        share_left = np.where(airborne, 0.0, left / safe)
-        share_right = np.where(airborne, 0.0, right / safe)
+        left, right = np.maximum(reads[:, 0], 0.0), np.maximum(reads[:, 1], 0.0)
+        stance_total = np.maximum(left + right, STANCE_FORCE)
+        share_left, share_right = left / stance_total, right / stance_total
         # the hip's distance ahead of the stance feet and its speed, in leg lengths (per second)
         d = -(share_left * reads[:, 3] + share_right * reads[:, 4]) / self.leg_length
         v = reads[:, 2] / self.leg_length
@@ -219,6 +223,7 @@ class MirroredNetwork:
                 "gains": gains.tolist(),  # g_d, g_v
                 "reads": list(PLACEMENT_READS),
                 "leg_length": self.leg_length,
+                "stance_force": STANCE_FORCE,
                 "share_weights": self.placement_weights.tolist(),  # per output: (left, right) share
             }
         }

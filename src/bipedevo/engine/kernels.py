@@ -19,7 +19,7 @@ from typing import Any
 import numba
 import numpy as np
 
-from bipedevo.controllers.network import MirroredNetwork, NetworkParams
+from bipedevo.controllers.network import STANCE_FORCE, MirroredNetwork, NetworkParams
 from bipedevo.controllers.oscillator import (
     _MIRROR,
     _OTHER_FOOT,
@@ -174,10 +174,9 @@ def network_act(
         u2[o] = s2
     feedback, share_l, share_r = 0.0, 0.0, 0.0
     if placement.shape[0] > 0:  # MirroredNetwork.placement_activation, in its order
-        left, right = obs[placement_columns[0]], obs[placement_columns[1]]
-        total = left + right
-        if total > 1e-9:
-            share_l, share_r = left / total, right / total
+        left, right = max(obs[placement_columns[0]], 0.0), max(obs[placement_columns[1]], 0.0)
+        stance_total = max(left + right, STANCE_FORCE)
+        share_l, share_r = left / stance_total, right / stance_total
         d = -(share_l * obs[placement_columns[3]] + share_r * obs[placement_columns[4]]) / leg_length[0]
         v = obs[placement_columns[2]] / leg_length[0]
         feedback = placement[i, 0] * d + placement[i, 1] * v
