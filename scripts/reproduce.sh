@@ -200,6 +200,15 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-falls-placem
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
     --set 'robustness.falls="scaled"' --set controller.network.placement=true
 python scripts/perturbation_scan.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} --floor-step
+# the same as the falls sweep, a 0.07 N·s full push in evolution (the suite's stays 0.05)
+# (docs/results.md, "A 0.07 N·s push in evolution")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-push7-p2" --quiet \
+    --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
+    --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
+    --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
+    --set 'robustness.falls="scaled"' --set robustness.push=0.07
+python scripts/perturbation_scan.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} --floor-step
+python scripts/front_push_grid.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} --push 0.05
 for flags in "--episodes 64" "--criterion kept"; do
   # shellcheck disable=SC2086  # two words of flags each
   python scripts/validated_preferred.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} $flags
@@ -208,7 +217,7 @@ python scripts/front_robustness.py "$runs"/quick-robust-bounds-k9-p2/seed-{0,1,2
     "$runs"/quick-robust-redraw-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-pushes-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-twopush-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-train3-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-step8-p2/seed-{0,1,2,3,4} \
-    "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4}
+    "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4}
 python scripts/front_push_grid.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-pushes-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-twopush-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-train3-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4}
@@ -218,7 +227,7 @@ done
 for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one \
     quick-robust-bounds quick-robust-bounds-k9 quick-robust-bounds-p2k18 quick-robust-bounds-k9-p2 \
     quick-robust-redraw-p2 quick-robust-falls-p2 quick-robust-pushes-p2 quick-robust-twopush-p2 \
-    quick-robust-train3-p2 quick-robust-step8-p2 quick-robust-falls-placement-p2; do
+    quick-robust-train3-p2 quick-robust-step8-p2 quick-robust-falls-placement-p2 quick-robust-push7-p2; do
   for seed in 0 1 2 3 4; do
     python scripts/touch_check.py "$runs/$sweep/seed-$seed"
     python scripts/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"
