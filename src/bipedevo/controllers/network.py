@@ -45,6 +45,7 @@ import numpy as np
 
 from bipedevo.config import NetworkConfig
 from bipedevo.controllers.base import matvec, mirror_maps
+from bipedevo.controllers.servo import placement_feedback
 from bipedevo.evolution.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
 from bipedevo.simulation.readout import observation_names
@@ -170,13 +171,11 @@ class MirroredNetwork:
         reads = obs[:, self.placement_columns]
         left, right = np.maximum(reads[:, 0], 0.0), np.maximum(reads[:, 1], 0.0)
         stance_total = np.maximum(left + right, STANCE_FORCE)
-        share_left, share_right = left / stance_total, right / stance_total
+        share = np.stack([left / stance_total, right / stance_total], axis=1)
         # the hip's distance ahead of the stance feet and its speed, in leg lengths (per second)
-        d = -(share_left * reads[:, 3] + share_right * reads[:, 4]) / self.leg_length
-        v = reads[:, 2] / self.leg_length
-        feedback = params.placement[:, 0] * d + params.placement[:, 1] * v
+        feedback = placement_feedback(params.placement, share, reads[:, 3:5], reads[:, 2], self.leg_length)
         w = self.placement_weights
-        return (share_left[:, None] * w[:, 0] + share_right[:, None] * w[:, 1]) * feedback[:, None]
+        return (share[:, :1] * w[:, 0] + share[:, 1:] * w[:, 1]) * feedback[:, None]
 
     def init_state(self, params: NetworkParams, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
         return np.zeros((params.w_hidden.shape[0], 0))

@@ -121,6 +121,22 @@ def _sigmoid(a: float) -> float:
     return 0.5 + 0.5 * math.tanh(0.5 * a)
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _placement_feedback(
+    g_d: float,
+    g_v: float,
+    share_l: float,
+    share_r: float,
+    x_l: float,
+    x_r: float,
+    speed: float,
+    length: float,
+) -> float:
+    """servo.placement_feedback for one robot: c_d d + c_v v in units of length (1: metres)."""
+    d = -(share_l * x_l + share_r * x_r) / length
+    return g_d * d + g_v * (speed / length)
+
+
 @numba.njit(cache=True, nogil=True)
 def network_act(
     i: int,
@@ -177,9 +193,10 @@ def network_act(
         left, right = max(obs[placement_columns[0]], 0.0), max(obs[placement_columns[1]], 0.0)
         stance_total = max(left + right, STANCE_FORCE)
         share_l, share_r = left / stance_total, right / stance_total
-        d = -(share_l * obs[placement_columns[3]] + share_r * obs[placement_columns[4]]) / leg_length[0]
-        v = obs[placement_columns[2]] / leg_length[0]
-        feedback = placement[i, 0] * d + placement[i, 1] * v
+        x_l, x_r, speed = obs[placement_columns[3]], obs[placement_columns[4]], obs[placement_columns[2]]
+        feedback = _placement_feedback(
+            placement[i, 0], placement[i, 1], share_l, share_r, x_l, x_r, speed, leg_length[0]
+        )
     for o in range(nj):
         a = u1[o] + u2[tau_perm[o]] * tau_sign[o]
         if placement.shape[0] > 0:
@@ -349,8 +366,10 @@ def oscillator_act(
         if servo:
             target = bias[i, j] + amplitude[i, j] * output
             if with_placement:
-                d = -(share_l * obs[_LEFT_FOOT_X] + share_r * obs[_RIGHT_FOOT_X])
-                offset = placement[i, 0] * d + placement[i, 1] * obs[_SPEED]
+                x_l, x_r, speed = obs[_LEFT_FOOT_X], obs[_RIGHT_FOOT_X], obs[_SPEED]
+                offset = _placement_feedback(
+                    placement[i, 0], placement[i, 1], share_l, share_r, x_l, x_r, speed, 1.0
+                )
                 target = target + offset * (1.0 if j == 1 or j == 2 else 0.0)
             angle, rate = obs[j], obs[_RATES + j]
             if absolute and (j == 1 or j == 2):
