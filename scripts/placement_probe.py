@@ -25,18 +25,17 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.assess.robustness import Perturbation, run_perturbed
+from bipedevo.assess.robustness import Perturbation, run_perturbed, suite
 from bipedevo.controllers.network import MirroredNetwork
 from bipedevo.interop.robot import EvolvedRobot, load_robot
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
 from bipedevo.simulation.status import Status
 
 GAINS = (-0.4, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.4)
-PUSHES = tuple(
-    Perturbation(f"push {'forward' if i > 0 else 'backward'} {abs(i)} N·s at {t:g} s", push=(t, i))
-    for i in (0.05, -0.05)
-    for t in (1.0, 2.0)
-)
+# the suite's full pushes (its strongest impulse, both ways, at both times); the pushes are the
+# same for both bodies
+_IMPULSES = [(p, abs(p.push[1])) for p in suite("A") if p.push is not None]
+PUSHES = tuple(p for p, impulse in _IMPULSES if impulse == max(i for _, i in _IMPULSES))
 MIN_STEPS = 8
 
 
@@ -81,8 +80,12 @@ def main() -> None:
     args = parser.parse_args()
     out = {}
     for target in args.targets:
-        rows = probe(load_robot(target), tuple(args.gains))
-        without = next(r for r in rows if r["g_d"] == 0.0 and r["g_v"] == 0.0)
+        robot = load_robot(target)
+        rows = probe(robot, tuple(args.gains))
+        # gains (0, 0) add exactly nothing: the robot as it evolved (tests/test_scripts.py); run
+        # on its own only where the grid does not hold it
+        zero = [r for r in rows if r["g_d"] == 0.0 and r["g_v"] == 0.0]
+        without = zero[0] if zero else probe(robot, (0.0,))[0]
         walking = [r for r in rows if r["walks"]]
         out[target] = {
             "without": without,
