@@ -12,13 +12,14 @@ at M places evenly spaced where evaluation draws it. The grids are offset by hal
 defaults (0.125 s, 0.05 m) none of them is the suite's own 1 s, 2 s or 0.3 m: the suite stays
 held out. Each episode counts as kept where the robot keeps at least half its nominal distance,
 the suite's line. The grid's choice: the member that keeps the most, ties to the longer nominal
-distance. docs/results.md, "Pushes and steps only", comes from here; nothing changes on disk.
+distance. The grid is evolution/scenarios.py's, the one `robustness.validation_pushes` and
+`validation_steps` add to the validated choice. docs/results.md, "Pushes and steps only", comes
+from here; nothing changes on disk.
 """
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 from pathlib import Path
 from typing import Any
@@ -31,30 +32,6 @@ from bipedevo.evolution import scenarios, validation
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
 from bipedevo.store import RunStore, individual_id
-
-UNPERTURBED = scenarios.Scenario(**{**scenarios.NOMINAL, "push_time": 0.0, "noise_seed": 0})
-
-
-def offset_grid(lo: float, hi: float, n: int) -> np.ndarray:
-    """n points evenly spaced in [lo, hi], each in the middle of its 1/n of the range."""
-    return lo + (np.arange(n) + 0.5) * (hi - lo) / n
-
-
-def grid_scenarios(
-    push: float, times: np.ndarray, floor_step: float, aheads: np.ndarray
-) -> list[scenarios.Scenario]:
-    """The push forward and backward at each time (in that order, time by time), then the floor
-    step at each place; nothing else perturbed."""
-    out = [
-        dataclasses.replace(UNPERTURBED, push_time=float(t), push_impulse=sign * push, kind=kind)
-        for t in times
-        for sign, kind in ((1.0, "push forward"), (-1.0, "push backward"))
-    ]
-    out += [
-        dataclasses.replace(UNPERTURBED, floor_step=floor_step, floor_step_ahead=float(a), kind="floor step")
-        for a in aheads
-    ]
-    return out
 
 
 def kept_on_grid(
@@ -96,9 +73,9 @@ def front_push_grid(
             "grid_choice": None,
             "preferred": preferred,
         }
-    times = offset_grid(*rb.push_window, n_times)
-    aheads = offset_grid(*scenarios.FLOOR_STEP_AHEAD, n_places)
-    these = grid_scenarios(push, times, rb.floor_step, aheads)
+    times = scenarios.offset_grid(*rb.push_window, n_times)
+    aheads = scenarios.offset_grid(*scenarios.FLOOR_STEP_AHEAD, n_places)
+    these = scenarios.grid_scenarios(push, times, rb.floor_step, aheads)
     base, whole, kept = kept_on_grid(config, Blueprint(config).chromosomes(members), these, workers)
     ok = kept >= KEPT_LINE
     rows = []

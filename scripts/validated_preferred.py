@@ -1,6 +1,7 @@
 """A finished run's preferred robot chosen again by validation, and both robots under the suite.
 
-    python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept] [--json]
+    python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept]
+        [--pushes N] [--steps M] [--json]
 
 For each run directory: its final front re-simulated over the validation episodes that
 `robustness.preferred = "validated"` would have given it (its nominal episode, its own
@@ -19,6 +20,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from bipedevo import config as config_mod
 from bipedevo.assess.robustness import assess
 from bipedevo.evolution import validation
 from bipedevo.evolution.phenotype import Blueprint
@@ -43,7 +45,9 @@ def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
     }
 
 
-def rechoose(run_dir: Path, episodes: int, workers: int, criterion: str = "walked") -> dict[str, Any]:
+def rechoose(
+    run_dir: Path, episodes: int, workers: int, criterion: str = "walked", pushes: int = 0, steps: int = 0
+) -> dict[str, Any]:
     store = RunStore(run_dir, readonly=True)
     config = store.load_config()
     summary = store.read_summary()
@@ -51,9 +55,18 @@ def rechoose(run_dir: Path, episodes: int, workers: int, criterion: str = "walke
     if not summary or not summary.get("front"):
         raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
     rb = dataclasses.replace(
-        config.robustness, preferred="validated", validation_episodes=episodes, validation_criterion=criterion
+        config.robustness,
+        preferred="validated",
+        validation_episodes=episodes,
+        validation_criterion=criterion,
+        validation_pushes=pushes,
+        validation_steps=steps,
     )
-    config = dataclasses.replace(config, robustness=rb)
+    # through the checked loader: a grid on a run with no push or floor step is refused, as in a config
+    try:
+        config = config_mod.loads(config_mod.dumps(dataclasses.replace(config, robustness=rb)))
+    except config_mod.ConfigError as err:
+        raise SystemExit(f"{run_dir}: {err}") from None
     bits = Blueprint(config).chromosomes(summary["front"])
     chosen, record = validation.validate_front(config, summary["front"], bits, workers)
     # the paper's choice heads the front (sorted by its rule), whichever rule the run itself took
@@ -86,10 +99,14 @@ def main() -> None:
         default="walked",
         help="what a validation episode counts (robustness.validation_criterion; default walked)",
     )
+    grid = "the validation grid's"
+    parser.add_argument("--pushes", type=int, default=0, help=f"{grid} push times each way (default 0)")
+    parser.add_argument("--steps", type=int, default=0, help=f"{grid} floor-step places (default 0)")
     parser.add_argument("--workers", type=int, default=0, help="threads (0: every core)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    rows = [rechoose(r, args.episodes, args.workers, args.criterion) for r in args.runs]
+    on_grid = (args.pushes, args.steps)
+    rows = [rechoose(r, args.episodes, args.workers, args.criterion, *on_grid) for r in args.runs]
     if args.json:
         print(json.dumps(rows, indent=2))
         return

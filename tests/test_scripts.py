@@ -159,6 +159,22 @@ def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> 
         [m["walked"] for m in members], [m["mean_distance"] for m in members], [m["kept"] for m in members]
     )
     assert kept["validated_choice"]["robot"] == members[chosen]["robot"]
+    # a grid: the pushes count beside the drawn episodes; floor-step places on a run without a
+    # floor step are refused by the config's own check, with its message
+    gridded = subprocess.run(
+        [*command, "--episodes", "3", "--pushes", "2", "--json"], capture_output=True, text=True, check=True
+    )
+    (grid,) = json.loads(gridded.stdout)
+    assert grid["validation"]["episodes"] == {
+        **row["validation"]["episodes"],
+        "grid_pushes": 4,
+        "grid_steps": 0,
+    }
+    assert all(
+        g["walked"] >= m["walked"] for g, m in zip(grid["validation"]["members"], members, strict=True)
+    )
+    refused = subprocess.run([*command, "--steps", "2", "--json"], capture_output=True, text=True)
+    assert refused.returncode != 0 and "robustness.validation_steps = 2 needs a floor step" in refused.stderr
 
 
 def _script(name: str) -> ModuleType:
@@ -236,7 +252,7 @@ def test_a_front_grid_at_the_suites_times_and_place_is_the_suites_rows() -> None
     script = _script("front_push_grid")
     robot = load_robot(EXAMPLE_WALKER)
     bits = genome.from_hex(robot.doc["genome"], Blueprint(robot.config).layout.total_bits)[None, :]
-    these = script.grid_scenarios(0.05, np.array([1.0, 2.0]), 0.005, np.array([STEP_AHEAD]))
+    these = scenarios.grid_scenarios(0.05, np.array([1.0, 2.0]), 0.005, np.array([STEP_AHEAD]))
     assert [s.kind for s in these] == ["push forward", "push backward"] * 2 + ["floor step"]
     base, whole, kept = script.kept_on_grid(robot.config, bits, these, 1)
     suite = {p["name"]: p["distance_kept"] for p in assess(robot)["perturbations"]}
@@ -246,7 +262,7 @@ def test_a_front_grid_at_the_suites_times_and_place_is_the_suites_rows() -> None
 
 
 def test_the_front_grid_is_offset_from_the_suites_times() -> None:
-    grid = _script("front_push_grid").offset_grid(0.5, 3.0, 20)
+    grid = scenarios.offset_grid(0.5, 3.0, 20)
     assert grid[0] == pytest.approx(0.5625) and grid[-1] == pytest.approx(2.9375)
     assert np.min(np.abs(grid[:, None] - np.array([1.0, 2.0]))) == pytest.approx(0.0625)
 

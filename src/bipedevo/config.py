@@ -395,6 +395,13 @@ class RobustnessConfig:
     # push with less than half their way (on the falls sweep's fronts it chooses the same
     # robots: the walkers a push stops fall; docs/results.md, "Counting the distance kept")
     validation_criterion: Literal["walked", "kept"] = "walked"
+    # a grid of episodes the validated choice counts beside the drawn ones: the full push
+    # (`push`) forward and backward at `validation_pushes` times evenly over the push window, and
+    # the full floor step (`floor_step`) at `validation_steps` places (0: none, as before the keys
+    # came). A drawn episode sees a push at one phase of a gait; the grid at every phase, held
+    # out from the suite's 1 s, 2 s and 0.3 m (docs/results.md, "A choice over a grid")
+    validation_pushes: int = field(default=0, metadata=_range(0, 64))
+    validation_steps: int = field(default=0, metadata=_range(0, 64))
     # when the perturbed episodes are drawn: "never" again (once for the run: every generation
     # sees the same K), or "generation": each generation draws K of its own, and the members it
     # carries over (phase 1's elites, phase 2's parents) are evaluated again on them beside its
@@ -437,10 +444,36 @@ class RobustnessConfig:
                 'robustness.falls = "scaled" acts on robust evaluation only: set robustness.episodes '
                 "above 0 (the paper's nominal evaluation keeps a fallen robot's objectives)"
             )
+        self._check_grid()
         if self.magnitudes == "bounds" and self.factors != "one":
             raise ConfigError(
                 'robustness.magnitudes = "bounds" needs robustness.factors = "one": every quantity at '
                 "the end of its range at once is not an episode the suite asks a robot to walk"
+            )
+
+    def _check_grid(self) -> None:
+        grid = {"validation_pushes": self.validation_pushes, "validation_steps": self.validation_steps}
+        for key, n in grid.items():
+            if n and self.preferred != "validated":
+                raise ConfigError(
+                    f"robustness.{key} = {n} acts on the validated choice only: set "
+                    f'robustness.preferred = "validated" (it is "{self.preferred}")'
+                )
+        if self.validation_pushes and self.push <= 0:
+            raise ConfigError(
+                f"robustness.validation_pushes = {self.validation_pushes} needs a push to lay over "
+                "the window: robustness.push is 0"
+            )
+        if self.validation_steps and self.floor_step <= 0:
+            raise ConfigError(
+                f"robustness.validation_steps = {self.validation_steps} needs a floor step: "
+                "robustness.floor_step is 0"
+            )
+        if self.validation_steps % 2:
+            raise ConfigError(
+                f"robustness.validation_steps = {self.validation_steps} must be even: an odd count puts its "
+                "middle place 0.3 m ahead, where the robustness suite's floor step is, and the choice "
+                "would see the test"
             )
 
     @property

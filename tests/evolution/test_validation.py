@@ -190,3 +190,100 @@ def test_the_rule_s_keys_at_their_defaults_keep_the_run_id() -> None:
     assert run_id(walked) == run_id(other) != run_id(by_kept)
     with pytest.raises(ConfigError, match=r"robustness\.validation_criterion"):
         config_mod.load(preset="quick", overrides={"robustness": {"validation_criterion": "distance"}})
+
+
+GRID = {**VALIDATED, "validation_pushes": 3, "validation_steps": 2, "floor_step": 0.005, "push": 0.04}
+
+
+def test_the_grid_is_the_full_push_both_ways_at_even_times_then_the_full_step_at_even_places() -> None:
+    cfg = tiny(robustness={**GRID, "push_window": [0.5, 2.0]})
+    grid = scenarios.validation_grid(cfg.robustness)
+    assert [s.kind for s in grid] == ["push forward", "push backward"] * 3 + ["floor step"] * 2
+    assert [s.push_time for s in grid[:6]] == pytest.approx([0.75, 0.75, 1.25, 1.25, 1.75, 1.75])
+    assert [s.push_impulse for s in grid[:6]] == [0.04, -0.04] * 3
+    assert [s.floor_step_ahead for s in grid[6:]] == pytest.approx([0.2, 0.4])  # between the suite's 0.3
+    assert all(s.floor_step == 0.005 and s.push_impulse == 0.0 for s in grid[6:])
+    # nothing else perturbed: every other quantity at scenarios.NOMINAL's value
+    for s in grid:
+        rest = {k: v for k, v in scenarios.NOMINAL.items() if k not in ("push_impulse", "floor_step")}
+        assert {k: getattr(s, k) for k in rest} == rest and s.push_count == 1
+    # the validation's episodes: the run's own and the fresh ones, then the grid
+    drawn = scenarios.scenarios(validation.validation_config(cfg))
+    assert validation.validation_scenarios(cfg) == drawn + grid and len(drawn) == 4
+    assert scenarios.validation_grid(tiny(robustness=VALIDATED).robustness) == []
+
+
+def test_over_the_default_window_no_grid_push_is_at_the_suite_s_times() -> None:
+    for n in range(1, 65):
+        times = scenarios.offset_grid(0.5, 3.0, n)
+        assert np.min(np.abs(times[:, None] - np.array([1.0, 2.0]))) > 1e-3
+    for n in range(2, 65, 2):
+        assert np.min(np.abs(scenarios.offset_grid(*scenarios.FLOOR_STEP_AHEAD, n) - 0.3)) > 1e-3
+
+
+def test_a_run_validated_over_a_grid_counts_it_and_keeps_the_front(
+    validated_run: Path, tmp_path: Path
+) -> None:
+    cfg = tiny(robustness=GRID)
+    run(cfg, tmp_path / "g", workers=2)
+    summary = json.loads((tmp_path / "g" / "summary.json").read_text())
+    record = summary["validation"]
+    assert record["episodes"] == {
+        "nominal": 1,
+        "evolved_on": 1,
+        "fresh": 3,
+        "grid_pushes": 6,
+        "grid_steps": 2,
+    }
+    members = record["members"]
+    assert all(0 <= m["kept"] <= m["walked"] <= 13 for m in members)
+    chosen = validation.choose([m["walked"] for m in members], [m["mean_distance"] for m in members])
+    assert individual_id(summary["preferred"]) == members[chosen]["robot"]
+    # the grid's counts, episode by episode: those of the validation without it, plus the grid's
+    bits = Blueprint(cfg).chromosomes(summary["front"])
+    _, on_grid = scenarios.episodes(cfg, bits, 1, scenarios.validation_grid(cfg.robustness))
+    plain = validation.validate(
+        tiny(robustness={**GRID, "validation_pushes": 0, "validation_steps": 0}), bits, 1
+    )
+    walked_on_grid = np.sum([validation.walked(r) for r in on_grid], axis=0)
+    assert [m["walked"] for m in members] == (plain["walked"] + walked_on_grid).tolist()
+    # the grid acts on the choice alone: the same front as without it
+    without = tiny(robustness={**GRID, "validation_pushes": 0, "validation_steps": 0})
+    run(without, tmp_path / "w", workers=1)
+    assert json.loads((tmp_path / "w" / "summary.json").read_text())["front"] == summary["front"]
+    assert (
+        "grid_pushes"
+        not in json.loads((tmp_path / "w" / "summary.json").read_text())["validation"]["episodes"]
+    )
+    assert "6 full pushes over the push window and 2 floor-step places" in html._front_table(
+        load(tmp_path / "g")
+    )
+
+
+def test_the_grid_s_keys_are_refused_where_they_cannot_act() -> None:
+    quick = {"episodes": 1, "floor_step": 0.005}
+    with pytest.raises(
+        ConfigError, match=r"robustness\.validation_pushes = 4 acts on the validated choice only"
+    ):
+        config_mod.load(preset="quick", overrides={"robustness": {**quick, "validation_pushes": 4}})
+    with pytest.raises(
+        ConfigError, match=r"robustness\.validation_pushes = 4 needs a push.*robustness\.push is 0"
+    ):
+        config_mod.load(
+            preset="quick", overrides={"robustness": {**GRID, "validation_pushes": 4, "push": 0.0}}
+        )
+    with pytest.raises(ConfigError, match=r"robustness\.validation_steps = 2 needs a floor step"):
+        config_mod.load(preset="quick", overrides={"robustness": {**GRID, "floor_step": 0.0}})
+    with pytest.raises(ConfigError, match=r"robustness\.validation_steps = 3 must be even.*0\.3 m ahead"):
+        config_mod.load(preset="quick", overrides={"robustness": {**GRID, "validation_steps": 3}})
+    with pytest.raises(ConfigError, match=r"robustness\.validation_pushes = 65 is out of range"):
+        config_mod.load(preset="quick", overrides={"robustness": {**GRID, "validation_pushes": 65}})
+    validated = config_mod.load(preset="quick", overrides={"robustness": VALIDATED})
+    zero = config_mod.load(
+        preset="quick", overrides={"robustness": {**VALIDATED, "validation_pushes": 0, "validation_steps": 0}}
+    )
+    gridded = config_mod.load(preset="quick", overrides={"robustness": GRID})
+    assert run_id(validated) == run_id(zero)
+    assert run_id(gridded) != run_id(
+        config_mod.load(preset="quick", overrides={"robustness": {**GRID, "validation_steps": 4}})
+    )

@@ -135,6 +135,44 @@ def scenarios(config: Config) -> list[Scenario]:
     return out
 
 
+# a scenario that perturbs nothing: what a grid episode (below) starts from
+UNPERTURBED = Scenario(**{**NOMINAL, "push_time": 0.0, "noise_seed": 0})
+
+
+def offset_grid(lo: float, hi: float, n: int) -> np.ndarray:
+    """n points evenly spaced in [lo, hi], each in the middle of its 1/n of the range: over the
+    default push window (0.5, 3.0) s no n puts one at 1 s or 2 s, and over FLOOR_STEP_AHEAD no
+    even n at 0.3 m, the robustness suite's push times and floor-step place."""
+    return lo + (np.arange(n) + 0.5) * (hi - lo) / n
+
+
+def grid_scenarios(push: float, times: np.ndarray, floor_step: float, aheads: np.ndarray) -> list[Scenario]:
+    """The push of `push` N·s forward and backward at each time (in that order, time by time),
+    then the floor step `floor_step` m high at each place ahead; nothing else perturbed."""
+    out = [
+        dataclasses.replace(UNPERTURBED, push_time=float(t), push_impulse=sign * push, kind=kind)
+        for t in times
+        for sign, kind in ((1.0, "push forward"), (-1.0, "push backward"))
+    ]
+    out += [
+        dataclasses.replace(UNPERTURBED, floor_step=floor_step, floor_step_ahead=float(a), kind="floor step")
+        for a in aheads
+    ]
+    return out
+
+
+def validation_grid(rb: RobustnessConfig) -> list[Scenario]:
+    """The validated choice's grid (`validation_pushes`, `validation_steps`): the full push of
+    the run's range (robustness.push) forward and backward at validation_pushes times evenly over
+    the push window, and the full floor step (robustness.floor_step) at validation_steps places
+    evenly over FLOOR_STEP_AHEAD. Fixed episodes draw a push's time and a step's place once, and a
+    gait can pass at those and fail between them (docs/results.md, "How hard a push the walkers
+    take at every phase"); the grid looks at every phase."""
+    times = offset_grid(*rb.push_window, rb.validation_pushes) if rb.validation_pushes else np.zeros(0)
+    aheads = offset_grid(*FLOOR_STEP_AHEAD, rb.validation_steps) if rb.validation_steps else np.zeros(0)
+    return grid_scenarios(rb.push, times, rb.floor_step, aheads)
+
+
 def push_train(s: Scenario, rb: RobustnessConfig) -> Scenario:
     """Scenario s with `rb.push_count` pushes evenly over the push window in place of one: the
     window cut into push_count equal parts, the drawn time moved to the same place in the first

@@ -17,10 +17,15 @@ walkers a push stops fall (docs/results.md, "Counting the distance kept").
 
 The validation episodes are the run's scenario stream continued (evolution/scenarios.py):
 drawn with `episodes = K + V`, the first K are the run's own perturbed episodes, bit for bit,
-and the V after them are fresh draws of the same distribution; the count is over the nominal
-episode, the K and the V. The robustness suite (assess/robustness.py: one perturbation at a
-time, fixed pushes at 1 s and 2 s, a 5 mm floor step) is seen by neither evolution nor this
-choice: it stays a held-out test of whichever robot is chosen.
+and the V after them are fresh draws of the same distribution; with `validation_pushes` and
+`validation_steps` a grid follows them: the full push forward and backward at evenly spaced times
+over the push window, and the full floor step at evenly spaced places (scenarios.validation_grid),
+so that the count sees a push at every phase of a gait, which a few drawn times do not. The count
+is over the nominal episode, the K, the V and the grid.
+
+The robustness suite (assess/robustness.py: one perturbation at a time, fixed pushes at 1 s and
+2 s, a 5 mm floor step 0.3 m ahead) is seen by neither evolution nor this choice (the grid's
+times and places lie between the suite's): it stays a held-out test of whichever robot is chosen.
 """
 
 from __future__ import annotations
@@ -31,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.config import Config
+from bipedevo.config import Config, RobustnessConfig
 from bipedevo.evolution import scenarios
 from bipedevo.simulation.kept import KEPT_LINE, keeps_line
 from bipedevo.simulation.results import RolloutResult
@@ -75,10 +80,21 @@ def kept(result: RolloutResult, nominal: RolloutResult) -> np.ndarray:
     return walked(result) & keeps_line(result.distance, nominal.distance)
 
 
+def validation_scenarios(config: Config) -> list[scenarios.Scenario]:
+    """The validation's perturbed episodes: the run's K and V drawn after them, then the grid
+    (`validation_pushes`, `validation_steps`; scenarios.validation_grid)."""
+    return scenarios.scenarios(validation_config(config)) + scenarios.validation_grid(config.robustness)
+
+
+def grid_on(rb: RobustnessConfig) -> bool:
+    """Whether the validation counts a grid (a summary.json from before the keys has none)."""
+    return rb.validation_pushes + rb.validation_steps > 0
+
+
 def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, np.ndarray]:
     """Each robot's episodes walked, episodes kept and mean distance (m) over its validation
     episodes."""
-    nominal, perturbed = scenarios.episodes(validation_config(config), bits, threads)
+    nominal, perturbed = scenarios.episodes(config, bits, threads, validation_scenarios(config))
     everyone = (nominal, *perturbed)
     return {
         "walked": np.sum([walked(r) for r in everyone], axis=0).astype(int),
@@ -124,6 +140,8 @@ def validate_front(
         else f"the front member that walks ({WALKED}) in the most validation episodes; ties: the "
         "longer mean distance, then the best f_movability"
     )
+    rb = config.robustness
+    grid = {"grid_pushes": 2 * rb.validation_pushes, "grid_steps": rb.validation_steps} if grid_on(rb) else {}
     record = {
         "rule": rule,
         "criterion": config.robustness.validation_criterion,
@@ -131,6 +149,7 @@ def validate_front(
             "nominal": 1,
             "evolved_on": config.evaluated_in(2).robustness.episodes,
             "fresh": config.robustness.validation_episodes,
+            **grid,
         },
         "movability_choice": individual_id(members[0]),
         "members": [

@@ -91,12 +91,14 @@ def _front_table(run: RunData) -> str:
         rows.append("<tr>" + "".join(f'<td class="n">{c}</td>' for c in cells) + "</tr>")
     if validation:
         episodes = validation["episodes"]
-        total = episodes["nominal"] + episodes["evolved_on"] + episodes["fresh"]
+        pushes, steps = episodes.get("grid_pushes", 0), episodes.get("grid_steps", 0)
+        total = episodes["nominal"] + episodes["evolved_on"] + episodes["fresh"] + pushes + steps
         counted = f"keeps its walk ({html.escape(KEPT)})" if by_kept else f"walks ({html.escape(WALKED)})"
+        grid = f", {pushes} full pushes over the push window and {steps} floor-step places" if pushes + steps else ""
         rule = (
             f"the front member that {counted} in the most of {total} "
             f"validation episodes: its nominal one, the {episodes['evolved_on']} perturbed ones it "
-            f"evolved on and {episodes['fresh']} fresh ones (robustness.preferred = 'validated'; "
+            f"evolved on, {episodes['fresh']} fresh ones{grid} (robustness.preferred = 'validated'; "
             "the paper's rule, the best f_movability, would have chosen "
             f"{html.escape(validation['movability_choice'])})"
         )
