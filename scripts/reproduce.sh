@@ -209,6 +209,12 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-push7-p2" --
     --set 'robustness.falls="scaled"' --set robustness.push=0.07
 python scripts/perturbation_scan.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} --floor-step
 python scripts/front_push_grid.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} --push 0.05
+# the same fronts chosen over a grid besides the validation episodes: the run's 0.07 N·s push,
+# then 0.05 N·s (docs/results.md, "A choice over a grid")
+for push in 0 0.05; do
+  python scripts/validated_preferred.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} \
+      --criterion kept --pushes 20 --steps 8 --push "$push"
+done
 for flags in "--episodes 64" "--criterion kept"; do
   # shellcheck disable=SC2086  # two words of flags each
   python scripts/validated_preferred.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} $flags

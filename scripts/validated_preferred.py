@@ -1,7 +1,7 @@
 """A finished run's preferred robot chosen again by validation, and both robots under the suite.
 
     python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept]
-        [--pushes N] [--steps M] [--json]
+        [--pushes N] [--steps M] [--push P] [--json]
 
 For each run directory: its final front re-simulated over the validation episodes that
 `robustness.preferred = "validated"` would have given it (its nominal episode, its own
@@ -46,7 +46,13 @@ def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
 
 
 def rechoose(
-    run_dir: Path, episodes: int, workers: int, criterion: str = "walked", pushes: int = 0, steps: int = 0
+    run_dir: Path,
+    episodes: int,
+    workers: int,
+    criterion: str = "walked",
+    pushes: int = 0,
+    steps: int = 0,
+    push: float = 0.0,
 ) -> dict[str, Any]:
     store = RunStore(run_dir, readonly=True)
     config = store.load_config()
@@ -61,6 +67,7 @@ def rechoose(
         validation_criterion=criterion,
         validation_pushes=pushes,
         validation_steps=steps,
+        validation_push=push,
     )
     # through the checked loader: a grid on a run with no push or floor step is refused, as in a config
     try:
@@ -102,10 +109,11 @@ def main() -> None:
     grid = "the validation grid's"
     parser.add_argument("--pushes", type=int, default=0, help=f"{grid} push times each way (default 0)")
     parser.add_argument("--steps", type=int, default=0, help=f"{grid} floor-step places (default 0)")
+    parser.add_argument("--push", type=float, default=0.0, help=f"{grid} push, N·s (default: the run's)")
     parser.add_argument("--workers", type=int, default=0, help="threads (0: every core)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    on_grid = (args.pushes, args.steps)
+    on_grid = (args.pushes, args.steps, args.push)
     rows = [rechoose(r, args.episodes, args.workers, args.criterion, *on_grid) for r in args.runs]
     if args.json:
         print(json.dumps(rows, indent=2))

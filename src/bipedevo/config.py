@@ -401,6 +401,9 @@ class RobustnessConfig:
     # came). A drawn episode sees a push at one phase of a gait; the grid at every phase, held
     # out from the suite's 1 s, 2 s and 0.3 m (docs/results.md, "A choice over a grid")
     validation_pushes: int = field(default=0, metadata=_range(0, 64))
+    # the grid's push, N·s (0: `push`, the full push of evolution's range): evolution may push
+    # harder than the robot is asked to take, and the choice then tests what it is asked
+    validation_push: float = field(default=0.0, metadata=_range(0.0, 10.0))
     validation_steps: int = field(default=0, metadata=_range(0, 64))
     # when the perturbed episodes are drawn: "never" again (once for the run: every generation
     # sees the same K), or "generation": each generation draws K of its own, and the members it
@@ -459,10 +462,15 @@ class RobustnessConfig:
                     f"robustness.{key} = {n} acts on the validated choice only: set "
                     f'robustness.preferred = "validated" (it is "{self.preferred}")'
                 )
-        if self.validation_pushes and self.push <= 0:
+        if self.validation_push and not self.validation_pushes:
+            raise ConfigError(
+                f"robustness.validation_push = {self.validation_push} is the grid's push: set "
+                "robustness.validation_pushes above 0 (it is 0)"
+            )
+        if self.validation_pushes and self.grid_push <= 0:
             raise ConfigError(
                 f"robustness.validation_pushes = {self.validation_pushes} needs a push to lay over "
-                "the window: robustness.push is 0"
+                "the window: robustness.push and robustness.validation_push are 0"
             )
         if self.validation_steps and self.floor_step <= 0:
             raise ConfigError(
@@ -475,6 +483,11 @@ class RobustnessConfig:
                 "middle place 0.3 m ahead, where the robustness suite's floor step is, and the choice "
                 "would see the test"
             )
+
+    @property
+    def grid_push(self) -> float:
+        """The validation grid's push, N·s: validation_push, or where it is 0 the full push."""
+        return self.validation_push or self.push
 
     @property
     def redrawn(self) -> bool:

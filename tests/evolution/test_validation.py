@@ -255,9 +255,14 @@ def test_a_run_validated_over_a_grid_counts_it_and_keeps_the_front(
         "grid_pushes"
         not in json.loads((tmp_path / "w" / "summary.json").read_text())["validation"]["episodes"]
     )
-    assert "6 full pushes over the push window and 2 floor-step places" in html._front_table(
-        load(tmp_path / "g")
-    )
+    assert record["grid_push"] == 0.04
+    table = html._front_table(load(tmp_path / "g"))
+    assert "6 pushes of 0.04 N·s over the push window and 2 floor-step places" in table
+    # the grid's own push: the same draws, its pushes of validation_push
+    harder = tiny(robustness={**GRID, "validation_push": 0.06})
+    drawn = scenarios.scenarios(validation.validation_config(cfg))
+    assert scenarios.scenarios(validation.validation_config(harder)) == drawn
+    assert [s.push_impulse for s in scenarios.validation_grid(harder.robustness)[:6]] == [0.06, -0.06] * 3
 
 
 def test_the_grid_s_keys_are_refused_where_they_cannot_act() -> None:
@@ -267,11 +272,16 @@ def test_the_grid_s_keys_are_refused_where_they_cannot_act() -> None:
     ):
         config_mod.load(preset="quick", overrides={"robustness": {**quick, "validation_pushes": 4}})
     with pytest.raises(
-        ConfigError, match=r"robustness\.validation_pushes = 4 needs a push.*robustness\.push is 0"
+        ConfigError, match=r"robustness\.validation_pushes = 4 needs a push.*robustness\.push and"
     ):
         config_mod.load(
             preset="quick", overrides={"robustness": {**GRID, "validation_pushes": 4, "push": 0.0}}
         )
+    lone = {**GRID, "validation_pushes": 0, "validation_push": 0.05}
+    with pytest.raises(ConfigError, match=r"robustness\.validation_push = 0\.05 is the grid's push"):
+        config_mod.load(preset="quick", overrides={"robustness": lone})
+    only_grid = {**GRID, "validation_pushes": 4, "push": 0.0, "validation_push": 0.05}
+    assert config_mod.load(preset="quick", overrides={"robustness": only_grid}).robustness.grid_push == 0.05
     with pytest.raises(ConfigError, match=r"robustness\.validation_steps = 2 needs a floor step"):
         config_mod.load(preset="quick", overrides={"robustness": {**GRID, "floor_step": 0.0}})
     with pytest.raises(ConfigError, match=r"robustness\.validation_steps = 3 must be even.*0\.3 m ahead"):

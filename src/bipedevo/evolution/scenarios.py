@@ -163,14 +163,15 @@ def grid_scenarios(push: float, times: np.ndarray, floor_step: float, aheads: np
 
 def validation_grid(rb: RobustnessConfig) -> list[Scenario]:
     """The validated choice's grid (`validation_pushes`, `validation_steps`): the full push of
-    the run's range (robustness.push) forward and backward at validation_pushes times evenly over
-    the push window, and the full floor step (robustness.floor_step) at validation_steps places
-    evenly over FLOOR_STEP_AHEAD. Fixed episodes draw a push's time and a step's place once, and a
-    gait can pass at those and fail between them (docs/results.md, "How hard a push the walkers
-    take at every phase"); the grid looks at every phase."""
+    the run's range (robustness.push; robustness.validation_push where set) forward and backward
+    at validation_pushes times evenly over the push window, and the full floor step
+    (robustness.floor_step) at validation_steps places evenly over FLOOR_STEP_AHEAD. Fixed
+    episodes draw a push's time and a step's place once, and a gait can pass at those and fail
+    between them (docs/results.md, "How hard a push the walkers take at every phase"); the grid
+    looks at every phase."""
     times = offset_grid(*rb.push_window, rb.validation_pushes) if rb.validation_pushes else np.zeros(0)
     aheads = offset_grid(*FLOOR_STEP_AHEAD, rb.validation_steps) if rb.validation_steps else np.zeros(0)
-    return grid_scenarios(rb.push, times, rb.floor_step, aheads)
+    return grid_scenarios(rb.grid_push, times, rb.floor_step, aheads)
 
 
 def push_train(s: Scenario, rb: RobustnessConfig) -> Scenario:

@@ -151,6 +151,7 @@ def validate_front(
             "fresh": config.robustness.validation_episodes,
             **grid,
         },
+        **({"grid_push": rb.grid_push} if rb.validation_pushes else {}),  # N·s
         "movability_choice": individual_id(members[0]),
         "members": [
             {"robot": individual_id(m), "walked": int(w), "kept": int(k), "mean_distance": float(d)}

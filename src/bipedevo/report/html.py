@@ -93,8 +93,13 @@ def _front_table(run: RunData) -> str:
         episodes = validation["episodes"]
         pushes, steps = episodes.get("grid_pushes", 0), episodes.get("grid_steps", 0)
         total = episodes["nominal"] + episodes["evolved_on"] + episodes["fresh"] + pushes + steps
+        push = f" of {validation['grid_push']:g} N·s" if pushes else ""
         counted = f"keeps its walk ({html.escape(KEPT)})" if by_kept else f"walks ({html.escape(WALKED)})"
-        grid = f", {pushes} full pushes over the push window and {steps} floor-step places" if pushes + steps else ""
+        grid = (
+            f", {pushes} pushes{push} over the push window and {steps} floor-step places"
+            if pushes + steps
+            else ""
+        )
         rule = (
             f"the front member that {counted} in the most of {total} "
             f"validation episodes: its nominal one, the {episodes['evolved_on']} perturbed ones it "

@@ -122,6 +122,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "push_count"): 1,
     ("robustness", "validation_criterion"): "walked",
     ("robustness", "validation_pushes"): 0,
+    ("robustness", "validation_push"): 0.0,
     ("robustness", "validation_steps"): 0,
     ("controller", "network", "placement"): False,
     ("controller", "network", "placement_range"): 0.5,
