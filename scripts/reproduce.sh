@@ -215,6 +215,7 @@ for push in 0 0.05; do
   python scripts/validated_preferred.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} \
       --criterion kept --pushes 20 --steps 8 --push "$push"
 done
+python scripts/validated_preferred.py "$runs"/quick-robust-falls-p2/seed-{2,3} --criterion kept --pushes 20 --steps 8
 for flags in "--episodes 64" "--criterion kept"; do
   # shellcheck disable=SC2086  # two words of flags each
   python scripts/validated_preferred.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} $flags
