@@ -169,8 +169,8 @@ def validation_grid(rb: RobustnessConfig) -> list[Scenario]:
     episodes draw a push's time and a step's place once, and a gait can pass at those and fail
     between them (docs/results.md, "How hard a push the walkers take at every phase"); the grid
     looks at every phase."""
-    times = offset_grid(*rb.push_window, rb.validation_pushes) if rb.validation_pushes else np.zeros(0)
-    aheads = offset_grid(*FLOOR_STEP_AHEAD, rb.validation_steps) if rb.validation_steps else np.zeros(0)
+    times = offset_grid(*rb.push_window, rb.validation_pushes)  # n = 0: empty
+    aheads = offset_grid(*FLOOR_STEP_AHEAD, rb.validation_steps)
     return grid_scenarios(rb.grid_push, times, rb.floor_step, aheads)
 
 
