@@ -258,6 +258,11 @@ def test_a_run_validated_over_a_grid_counts_it_and_keeps_the_front(
     assert record["grid_push"] == 0.04
     table = html._front_table(load(tmp_path / "g"))
     assert "6 pushes of 0.04 N·s over the push window and 2 floor-step places" in table
+    pushes_only = load(tmp_path / "g")
+    assert pushes_only.summary is not None
+    pushes_only.summary["validation"]["episodes"]["grid_steps"] = 0  # the text names what the grid holds
+    table = html._front_table(pushes_only)
+    assert "6 pushes of 0.04 N·s over the push window (robustness" in table and "floor-step" not in table
     # the grid's own push: the same draws, its pushes of validation_push
     harder = tiny(robustness={**GRID, "validation_push": 0.06})
     drawn = scenarios.scenarios(validation.validation_config(cfg))

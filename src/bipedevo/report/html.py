@@ -95,11 +95,9 @@ def _front_table(run: RunData) -> str:
         total = episodes["nominal"] + episodes["evolved_on"] + episodes["fresh"] + pushes + steps
         push = f" of {validation['grid_push']:g} N·s" if pushes else ""
         counted = f"keeps its walk ({html.escape(KEPT)})" if by_kept else f"walks ({html.escape(WALKED)})"
-        grid = (
-            f", {pushes} pushes{push} over the push window and {steps} floor-step places"
-            if pushes + steps
-            else ""
-        )
+        parts = [f"{pushes} pushes{push} over the push window"] if pushes else []
+        parts += [f"{steps} floor-step places"] if steps else []
+        grid = ", " + " and ".join(parts) if parts else ""  # only what the grid holds
         rule = (
             f"the front member that {counted} in the most of {total} "
             f"validation episodes: its nominal one, the {episodes['evolved_on']} perturbed ones it "
