@@ -5,7 +5,8 @@ touch_check.py (the episode with the touch rule at every physics step), validate
 perturbation_scan.py (the suite's push at every time of a grid, its floor step at every place),
 front_robustness.py (the suite over a run's final front) and front_push_grid.py (a front under the
 full push at every time of a grid and the floor step at every place, in one batch) and
-placement_probe.py (a robot's full pushes with the network's foot placement path added)."""
+placement_probe.py (a robot's full pushes with the network's foot placement path added) and
+foot_drag.py (a front's foot drag beside the floor step at every place)."""
 
 from __future__ import annotations
 
@@ -277,3 +278,36 @@ def test_the_placement_probe_at_zero_gains_is_the_suites_push_rows_and_gains_mov
     assert (zero["g_d"], zero["g_v"]) == (0.0, 0.0) and zero["walks"] and zero["steps"] == 23
     assert zero["kept"] == {name: suite[name] for name in zero["kept"]}  # the path at 0 changes nothing
     assert len(rows) == 4 and any(r["kept"] != zero["kept"] for r in rows[1:])
+
+
+def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Path) -> None:
+    from bipedevo.assess.robustness import assess
+
+    script = _script("foot_drag")
+    robot = load_robot(EXAMPLE_WALKER)
+    drag, nominal = script.drag_of(robot)
+    assert drag == pytest.approx(0.447, abs=0.005)  # tests/assess/test_gait_metrics.py's walker
+    # one place of the offset grid is the middle of 0.1-0.5 m: the suite's own 0.3 m
+    suite = {p["name"]: p["distance_kept"] for p in assess(robot)["perturbations"]}
+    assert script.places_kept(robot, nominal, 1) == int(suite["a 5 mm step in the floor"] >= 0.5)
+    assert 0 <= script.places_kept(robot, nominal, 4) <= 4
+    # its swings: 22 of at least 100 ms (a step's), each 17-19 cm forward, its foot 6-10 mm up at
+    # most: one or two millimetres above the suite's step (which it passes at 94 % of its places,
+    # docs/results.md, "Feet that drag")
+    found = script.flights(robot)
+    assert [f["time"] for f in found] == sorted(f["time"] for f in found)
+    swings = [f for f in found if f["duration"] >= robot.sim.min_swing_time - 1e-9]
+    assert len(swings) == 22
+    assert all(0.17 < f["forward"] < 0.19 and 0.006 < f["peak"] < 0.010 for f in swings)
+    cfg = config.load(preset="quick", overrides={**SMALL, "sim": {"episode_seconds": 1.0}})
+    run(cfg, tmp_path / "r")
+    result = script.foot_drag_of_run(tmp_path / "r", 2)
+    front = json.loads((tmp_path / "r" / "summary.json").read_text())["front"]
+    assert len(result["front_walkers"]) == sum(
+        m["status"] == "time_limit" and m["n_steps"] >= 4 for m in front
+    )
+    rows = sqlite3.connect(tmp_path / "r" / "run.sqlite").execute(
+        "SELECT DISTINCT genome FROM individuals WHERE phase = 1 AND generation = 3 "
+        "AND status = 'time_limit' AND n_steps >= 4"
+    )
+    assert result["phase1_walkers"] == len(rows.fetchall())

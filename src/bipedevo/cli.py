@@ -342,7 +342,10 @@ def cmd_robustness(args: argparse.Namespace) -> int:
         print(json.dumps(result, indent=2))
         return 0
     n = result["nominal"]
-    print(f"nominal: {n['distance']:.3f} m, {n['steps']} steps, {n['status']} at {n['end_time']:.2f} s")
+    print(
+        f"nominal: {n['distance']:.3f} m, {n['steps']} steps, {n['status']} at {n['end_time']:.2f} s; "
+        f"the feet drag (< 5 mm up) {n['foot_drag']:.0%} of their way"
+    )
     for row in result["perturbations"]:
         print(
             f"{row['name']:>34}: distance {row['distance_kept']:6.1%}, steps {row['steps_kept']:6.1%}, "

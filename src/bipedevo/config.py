@@ -360,6 +360,12 @@ class RobustnessConfig:
     # a step up in the floor, U(0, h) m high, U(0.1, 0.5) m ahead of the robot's start in the
     # direction its nominal episode went (0: a flat floor, as before the key came)
     floor_step: float = field(default=0.0, metadata=_range(0.0, 0.05))
+    # how many rises an episode's floor step has: 1, one step up; n, a staircase of n rises of
+    # the episode's height, one in each of n equal parts of the 0.1-0.5 m ahead (the first part's
+    # at the drawn place moved into it, the others drawn after the episode's other draws). One
+    # step tests a gait at one place, which a fixed episode lets evolution fit; a walker that
+    # drags a foot along the floor trips on one of n (docs/results.md, "Feet that drag")
+    floor_rises: int = field(default=1, metadata=_range(1, 16))
     # what one perturbed episode perturbs: "all" the quantities above at once, or "one": episode
     # i perturbs the i-th of them in turn (timestep, push forward, push backward, masses, ...,
     # floor step; evolution/scenarios.py's factors()) and keeps the rest nominal, as the
@@ -376,6 +382,13 @@ class RobustnessConfig:
     # for bit), and phase 2 under perturbation. Phase 1 is 100 of the quick preset's 140
     # generations, so a run costs (9 802 + 4 000 (K + 1)) episodes instead of 13 802 (K + 1)
     phase1: bool = True
+    # with phase1 = false, phase 1 evaluates this many floor-step episodes beside the nominal one
+    # (0: the nominal only, the paper's phase 1): the floor step (`floor_step`, `floor_rises`)
+    # and nothing else perturbed, drawn from the scenario stream as phase 2's are (full height
+    # with magnitudes = "bounds"), and its distance is the mean over them. Phase 1 decides the
+    # gait a run's walkers have (phase 2 starts from its walkers); a gait that drags its feet
+    # is then out before phase 2. Costs phase 1 (1 + n) times its nominal episodes
+    phase1_floor_steps: int = field(default=0, metadata=_range(0, 64))
     # phase 2's perturbed episodes where it should have more than phase 1 (0: `episodes`, the
     # same as phase 1): its first `episodes` are phase 1's, the same draws, and the rest are
     # drawn after them (with `factors = "one"`, K = 18 takes each kind twice: two push times
@@ -411,8 +424,10 @@ class RobustnessConfig:
     # children, so that selection compares every member on the same episodes. K fixed episodes
     # can be fitted (a gait that passes its one floor step's place and fails 2 cm beside it);
     # new ones each generation cannot. Costs the carried members' evaluations again (phase 2:
-    # twice its episodes)
-    redraw: Literal["never", "generation"] = "never"
+    # twice its episodes). "phase1": phase 1's episodes drawn anew each generation (its two
+    # elites evaluated again, next to nothing) and phase 2's fixed: phase 1 then cannot fit its
+    # floor steps' places (`phase1_floor_steps`), and phase 2 keeps the fixed episodes
+    redraw: Literal["never", "generation", "phase1"] = "never"
     # which draw of the scenario stream an evaluation uses: 0, the run's own; others, another
     # draw of the same distribution. With redraw = "generation" the GA sets it for each
     # generation (Config.evaluated_in), so it is refused there
@@ -437,9 +452,9 @@ class RobustnessConfig:
                 f"between 1 and it (it is {self.episodes}): phase 2 evaluates phase 1's episodes and "
                 "more (0 keeps phase 2 at robustness.episodes)"
             )
-        if self.draw and self.redraw == "generation":
+        if self.draw and self.redraw != "never":
             raise ConfigError(
-                f'robustness.draw = {self.draw} with robustness.redraw = "generation": each '
+                f'robustness.draw = {self.draw} with robustness.redraw = "{self.redraw}": each '
                 "generation takes its own draw, so a draw of the run's is not used (leave it 0)"
             )
         if self.falls == "scaled" and self.episodes == 0:
@@ -448,6 +463,7 @@ class RobustnessConfig:
                 "above 0 (the paper's nominal evaluation keeps a fallen robot's objectives)"
             )
         self._check_grid()
+        self._check_phase1_floor_steps()
         if self.magnitudes == "bounds" and self.factors != "one":
             raise ConfigError(
                 'robustness.magnitudes = "bounds" needs robustness.factors = "one": every quantity at '
@@ -483,6 +499,54 @@ class RobustnessConfig:
                 "middle place 0.3 m ahead, where the robustness suite's floor step is, and the choice "
                 "would see the test"
             )
+
+    def _check_phase1_floor_steps(self) -> None:
+        n = self.phase1_floor_steps
+        if n and (self.phase1 or self.episodes == 0):
+            raise ConfigError(
+                f"robustness.phase1_floor_steps = {n} is phase 1's episodes where phase 2 has its own: "
+                "set robustness.phase1 = false and robustness.episodes above 0 (with phase1 = true "
+                "phase 1 evaluates every episode already)"
+            )
+        if n and self.floor_step <= 0:
+            raise ConfigError(
+                f"robustness.phase1_floor_steps = {n} needs a floor step: robustness.floor_step is 0"
+            )
+        if self.redraw == "phase1" and not (self.episodes and (self.phase1 or n)):
+            raise ConfigError(
+                'robustness.redraw = "phase1" draws phase 1\'s perturbed episodes anew each generation: '
+                "phase 1 has none (set robustness.episodes above 0 with robustness.phase1 = true, or "
+                "robustness.phase1_floor_steps above 0)"
+            )
+        if self.floor_rises > 1 and self.floor_step <= 0:
+            raise ConfigError(
+                f"robustness.floor_rises = {self.floor_rises} is the floor step's rises: "
+                "robustness.floor_step is 0"
+            )
+
+    def floor_steps_only(self) -> RobustnessConfig:
+        """Phase 1's evaluation under `phase1_floor_steps`: that many episodes that perturb the
+        floor step alone (every other range at 0, one factor), evaluated in phase 1."""
+        return dataclasses.replace(
+            self,
+            episodes=self.phase1_floor_steps,
+            phase1=True,
+            phase1_floor_steps=0,
+            phase2_episodes=0,
+            factors="one",
+            mass=0.0,
+            upper_body_mass=0.0,
+            friction=0.0,
+            torque_limit=0.0,
+            push=0.0,
+            push_count=1,
+            noise=0.0,
+            delay=0,
+            finest_timestep_divisor=1,
+            validation_pushes=0,
+            validation_push=0.0,
+            validation_steps=0,
+        )
 
     @property
     def grid_push(self) -> float:
@@ -531,14 +595,21 @@ class Config:
     def evaluated_in(self, phase: int, generation: int | None = None) -> Config:
         """The config generation `generation` of `phase` is simulated under (None: the phase's
         last, whose members the phase ends with): this one, or with `robustness.phase1 = false`
-        phase 1's without its perturbed episodes, or with `robustness.phase2_episodes` phase 2's
-        with that many, and with `robustness.redraw = "generation"` the generation's own draw."""
+        phase 1's without its perturbed episodes (with `phase1_floor_steps`, with its floor-step
+        episodes only), or with `robustness.phase2_episodes` phase 2's
+        with that many, and with `robustness.redraw = "generation"` the generation's own draw
+        (with "phase1", in phase 1 only)."""
         rb = self.robustness
         if phase == 1 and not rb.phase1 and rb.episodes > 0:
-            nominal = dataclasses.replace(rb, episodes=0, phase2_episodes=0)
-            return dataclasses.replace(self, robustness=nominal)
+            if rb.phase1_floor_steps:
+                rb = rb.floor_steps_only()  # and drawn anew by generation below, as phase 2's
+            else:
+                nominal = dataclasses.replace(rb, episodes=0, phase2_episodes=0)
+                return dataclasses.replace(self, robustness=nominal)
         if phase == 2 and rb.phase2_episodes > 0:
             rb = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)
+        if phase == 1 and rb.redraw == "phase1":
+            rb = dataclasses.replace(rb, redraw="generation")  # phase 1's own: drawn by generation
         if rb.redrawn:
             if generation is None:
                 generation = (self.phase1 if phase == 1 else self.phase2).generations - 1

@@ -69,6 +69,7 @@ def preferred_robustness(store: RunStore, preferred: dict[str, Any]) -> dict[str
         # on; the nominal episode's own are these
         "nominal_distance": result["nominal"]["distance"],
         "nominal_steps": result["nominal"]["steps"],
+        "foot_drag": result["nominal"]["foot_drag"],
     }
 
 

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from bipedevo.assess.gait_metrics import characterize, of_robot
+from bipedevo.assess.gait_metrics import DRAG_HEIGHT, characterize, foot_drag, of_robot
 from bipedevo.cli import main
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 
@@ -36,3 +36,18 @@ def test_gait_command_prints_json(capsys):
     assert main(["gait", "example", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["steps"] == 23 and set(out["joint_ranges"]) == {"left_knee", "hip", "right_knee"}
+
+
+def test_the_shipped_walkers_feet_drag_45_percent_of_their_way_and_none_when_lifted():
+    robot = load_robot(EXAMPLE_WALKER)
+    model, result = robot.model(), robot.rollout(trace=True)
+    assert of_robot(robot)["foot_drag"] == pytest.approx(0.447, abs=0.005)
+    assert foot_drag(model, result, robot.sim) == pytest.approx(0.447, abs=0.005)
+    # the same motion with the whole robot twice the drag height higher: its feet never come so low
+    assert result.trace is not None
+    result.trace.qpos[..., 1] += 2 * DRAG_HEIGHT  # the root's height (slide z)
+    assert foot_drag(model, result, robot.sim) == 0.0
+    result.trace.qpos[..., 1] -= 12 * DRAG_HEIGHT  # and 5 cm down: every move a foot makes drags
+    assert foot_drag(model, result, robot.sim) == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="traced rollout"):
+        foot_drag(model, robot.rollout(), robot.sim)

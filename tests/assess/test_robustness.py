@@ -80,5 +80,6 @@ def test_a_finished_runs_summary_holds_its_preferred_robots_score(tmp_path):
     assert saved["robustness"]["score"] == want["score"] and saved["robustness"]["worst"] == want["worst"]
     assert saved["robustness"]["nominal_distance"] == want["nominal"]["distance"]
     assert saved["robustness"]["nominal_steps"] == want["nominal"]["steps"]
+    assert saved["robustness"]["foot_drag"] == want["nominal"]["foot_drag"]
     # without perturbed episodes the preferred robot's objectives are its nominal episode's
     assert saved["robustness"]["nominal_distance"] == pytest.approx(pref["distance"])

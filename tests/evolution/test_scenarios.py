@@ -392,3 +392,85 @@ def test_scaled_falls_need_robust_evaluation_and_kept_keeps_an_earlier_run_id() 
     neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "falls": "kept"}})
     scaled = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "falls": "scaled"}})
     assert run_id(before) == run_id(neutral) != run_id(scaled)
+
+
+def test_a_staircase_puts_one_rise_in_each_part_and_one_rise_draws_what_it_drew() -> None:
+    one = scenarios.scenarios(_config(episodes=6, floor_step=0.005))
+    assert one == scenarios.scenarios(_config(episodes=6, floor_step=0.005, floor_rises=1))
+    stairs = scenarios.scenarios(_config(episodes=6, floor_step=0.005, floor_rises=4))
+    lo, hi = scenarios.FLOOR_STEP_AHEAD
+    part = (hi - lo) / 4
+    for s in stairs:
+        places = (s.floor_step_ahead, *s.floor_step_more)
+        assert len(places) == 4 and s.describe().count("m ahead") == 4
+        for j, place in enumerate(places):  # one in each quarter of the range, in order
+            assert lo + j * part <= place <= lo + (j + 1) * part
+    # the first episode draws every quantity before its rises: all but the places alike
+    first_alike = dataclasses.replace(stairs[0], floor_step_ahead=one[0].floor_step_ahead, floor_step_more=())
+    assert first_alike == one[0]
+    assert stairs[0].floor_step_ahead == pytest.approx(lo + (one[0].floor_step_ahead - lo) / 4)
+    with pytest.raises(ConfigError, match=r"robustness\.floor_rises = 2 is the floor step's rises"):
+        _config(episodes=1, floor_rises=2)
+
+
+def test_phase_1_s_floor_steps_perturb_the_floor_alone_and_leave_phase_2_as_it_was() -> None:
+    keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
+    cfg = _config(**keys, phase1_floor_steps=2, floor_rises=2)
+    phase1 = scenarios.scenarios(cfg.evaluated_in(1))
+    assert len(phase1) == 2 and {s.kind for s in phase1} == {"floor step"}
+    for s in phase1:  # the full step (bounds), two rises, and nothing else perturbed
+        assert s.floor_step == 0.005 and len(s.floor_step_more) == 1
+        assert dataclasses.replace(s, floor_step=0.0, floor_step_ahead=0.0, floor_step_more=()) == (
+            dataclasses.replace(
+                scenarios.UNPERTURBED, kind="floor step", push_time=s.push_time, noise_seed=s.noise_seed
+            )
+        )
+    # phase 2: the run's nine episodes, as without the key
+    without = _config(**keys, floor_rises=2)
+    assert cfg.evaluated_in(2) is cfg and scenarios.scenarios(cfg) == scenarios.scenarios(without)
+    assert without.evaluated_in(1).robustness.episodes == 0  # the paper's phase 1: nominal only
+    assert run_id(_config(**keys, phase1_floor_steps=0, floor_rises=1)) == run_id(_config(**keys))
+    for wrong, message in (
+        ({**keys, "phase1": True}, "set robustness.phase1 = false"),
+        ({**keys, "episodes": 0, "factors": "all", "magnitudes": "drawn"}, "set robustness.phase1 = false"),
+        ({**keys, "floor_step": 0.0}, "needs a floor step"),
+    ):
+        with pytest.raises(ConfigError, match=rf"robustness\.phase1_floor_steps = 1 .*{message}"):
+            _config(**wrong, phase1_floor_steps=1)
+
+
+def test_phase_1_s_floor_steps_lower_a_walker_s_distance_by_its_step_episodes() -> None:
+    # the shipped walker (2.04 m) on a two-rise staircase: it climbs it, a little less far
+    robot = EvolvedRobot.from_document(*_example())
+    keys = {"episodes": 1, "factors": "one", "phase1": False, "floor_step": 0.005}
+    doc = {
+        **config_mod.to_dict(robot.config),
+        "robustness": {**keys, "phase1_floor_steps": 1, "floor_rises": 2},
+    }
+    cfg = config_mod.from_dict(config_mod.Config, doc, "config")
+    bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
+    phase1 = cfg.evaluated_in(1)
+    nominal, (stairs,) = scenarios.episodes(phase1, bits, 1)
+    _, combined = scenarios.simulate(phase1, bits, 1)
+    assert nominal.distance[0] == pytest.approx(2.040, abs=1e-3)
+    assert 0.5 * nominal.distance[0] < stairs.distance[0] < nominal.distance[0]
+    assert combined["distance"][0] == pytest.approx((nominal.distance[0] + stairs.distance[0]) / 2)
+
+
+def test_redraw_phase1_draws_phase_1_s_episodes_by_generation_and_keeps_phase_2_s_fixed() -> None:
+    keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
+    cfg = _config(**keys, phase1_floor_steps=1, floor_rises=2, redraw="phase1")
+    fixed = _config(**keys, phase1_floor_steps=1, floor_rises=2)
+    phase1 = [scenarios.scenarios(cfg.evaluated_in(1, g)) for g in (0, 1, 2)]
+    assert len({s[0].floor_step_ahead for s in phase1}) == 3  # a staircase of its own each generation
+    assert all(s[0].kind == "floor step" and s[0].floor_step == 0.005 for s in phase1)
+    assert cfg.evaluated_in(1, 0).robustness.redrawn and not cfg.evaluated_in(2, 0).robustness.redrawn
+    # phase 2: the run's fixed episodes, the same in every generation and as without the key
+    assert scenarios.scenarios(cfg.evaluated_in(2, 5)) == scenarios.scenarios(fixed.evaluated_in(2, 5))
+    assert scenarios.scenarios(cfg.evaluated_in(2, 0)) == scenarios.scenarios(cfg.evaluated_in(2, 7))
+    with pytest.raises(
+        ConfigError, match=r'robustness\.redraw = "phase1" draws phase 1\'s .* phase 1 has none'
+    ):
+        _config(**keys, redraw="phase1")
+    with pytest.raises(ConfigError, match=r'robustness\.draw = 3 with robustness\.redraw = "phase1"'):
+        _config(**keys, phase1_floor_steps=1, redraw="phase1", draw=3)

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bipedevo.evolution import genome, operators
+from bipedevo.evolution import genome, operators, scenarios
 from bipedevo.evolution.evaluators import LocalEvaluator
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.two_phase import Evolution, phase2_seeds
@@ -143,6 +143,44 @@ def test_robust_phase_2_only_keeps_the_plain_runs_phase_1_bit_for_bit(tmp_path: 
     plain_start, p2_start = (RunStore(tmp_path / n).query(start) for n in ("plain", "p2"))
     assert [r["genome"] for r in plain_start] == [r["genome"] for r in p2_start]
     assert [r["distance"] for r in plain_start] != [r["distance"] for r in p2_start]
+
+
+def test_phase_1_s_floor_steps_change_phase_1_s_selection_and_keep_its_first_population(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # the steps within a few cm: tiny's 1 s robots of a few generations seldom go 10 cm
+    monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))
+    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005}
+    p2 = run(tiny(robustness=robust), tmp_path / "p2")
+    stepped = run(
+        tiny(robustness={**robust, "phase1_floor_steps": 1, "floor_rises": 2}), tmp_path / "stepped"
+    )
+    query = "SELECT genome, distance FROM individuals WHERE phase = 1 AND generation = 0 ORDER BY idx"
+    before, after = (RunStore(tmp_path / n).query(query) for n in ("p2", "stepped"))
+    # the same first population, its distance now the mean over the nominal and the stepped episode
+    assert [r["genome"] for r in before] == [r["genome"] for r in after]
+    assert [r["distance"] for r in before] != [r["distance"] for r in after]
+    assert p2["phase1_best"] != stepped["phase1_best"]
+    cfg = tiny(robustness={**robust, "phase1_floor_steps": 1, "floor_rises": 2})
+    bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in after])
+    _, combined = scenarios.simulate(cfg.evaluated_in(1, 0), bits, 1)
+    assert [r["distance"] for r in after] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
+
+
+def test_redraw_phase1_evaluates_phase_1_s_elites_again_and_phase_2_s_parents_not(tmp_path: Path) -> None:
+    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005, "phase1_floor_steps": 1}
+    counts = {}
+    for redraw in ("never", "phase1", "generation"):
+        run(tiny(robustness={**robust, "redraw": redraw}), tmp_path / redraw)
+        rows = RunStore(tmp_path / redraw).query(
+            "SELECT phase, evaluations FROM generations ORDER BY phase, generation"
+        )
+        totals = [r["evaluations"] for r in rows]
+        counts[redraw] = [b - a for a, b in zip([0, *totals], totals, strict=False)]
+    # tiny: 12 a generation in phase 1 (2 elites carried), phase 2 12 children of 12 parents
+    assert counts["never"] == [12, 10, 10, 10, 12, 12, 12]
+    assert counts["phase1"] == [12, 12, 12, 12, 12, 12, 12]  # the elites again, the parents not
+    assert counts["generation"] == [12, 12, 12, 12, 12, 24, 24]
 
 
 def test_more_episodes_in_phase_2_keep_phase_1_and_evaluate_phase_2_over_them_all(tmp_path: Path) -> None:

@@ -136,3 +136,29 @@ def test_push_steps_and_the_compiled_loops_mask_agree() -> None:
     assert Disturbance().push_mask(0.005, 50).shape == (0,)
     with pytest.raises(ValueError, match="push time"):
         Disturbance(push_times=(-0.1,)).check(200, 13)
+
+
+def _floor_height(model, x: float) -> float:
+    """The floor's height at x, from a ray cast straight down onto the world body's geoms."""
+    import mujoco
+
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    geomid = np.zeros(1, np.int32)
+    start, down = np.array([x, 0.0, 1.0]), np.array([0.0, 0.0, -1.0])
+    # bodyexclude = the robot's root body: only the world's geoms (the floor and its steps) count
+    return 1.0 - mujoco.mj_ray(model, data, start, down, None, 1, 1, geomid)
+
+
+@pytest.mark.parametrize("direction", [1.0, -1.0])
+def test_a_staircase_rises_by_the_step_height_at_each_of_its_places(direction: float) -> None:
+    from bipedevo.simulation.disturbance import stepped_model
+    from bipedevo.simulation.morphology import to_mjcf
+
+    cfg = config_mod.load(preset="quick")
+    xml = to_mjcf(Morphology("A", 0.14), cfg.sim)
+    model = stepped_model(xml, direction * 0.1, direction, 0.005, more=[direction * 0.25, direction * 0.4])
+    heights = [_floor_height(model, direction * x) for x in (0.05, 0.15, 0.3, 0.45, 2.0)]
+    assert heights == pytest.approx([0.0, 0.005, 0.010, 0.015, 0.015], abs=1e-9)
+    one = stepped_model(xml, direction * 0.1, direction, 0.005)
+    assert [_floor_height(one, direction * x) for x in (0.05, 0.3)] == pytest.approx([0.0, 0.005], abs=1e-9)

@@ -2,10 +2,11 @@
 
 From one traced rollout of one robot: its alternating steps, their length and
 period, the speed, each foot's duty factor (the share of the episode it bears
-weight), the share of double support, each actuated joint's range, and the
-cost of transport. `bipedevo gait TARGET` prints them for a run's preferred
-robot or an export; docs/results.md sets the network's walker on model A beside
-the oscillator's on model B with them (claim 4).
+weight), the share of double support, each actuated joint's range, the cost of
+transport, and how much of its way a foot drags along the floor. `bipedevo gait
+TARGET` prints them for a run's preferred robot or an export; docs/results.md
+sets the network's walker on model A beside the oscillator's on model B with
+them (claim 4), and finds with the last why walkers fail a floor step.
 """
 
 from __future__ import annotations
@@ -13,11 +14,13 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import mujoco
 import numpy as np
 
 from bipedevo.config import SimConfig
 from bipedevo.evolution.objectives import cost_of_transport
 from bipedevo.interop.robot import EvolvedRobot
+from bipedevo.simulation.morphology import FOOT_GEOMS
 from bipedevo.simulation.readout import actuated_joint_ids
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
@@ -67,8 +70,41 @@ def characterize(
     }
 
 
+# a foot whose lowest point is nearer the floor than this drags: the robustness suite's floor
+# step (assess/robustness.py's STEP_HEIGHT) catches it wherever the step's edge is
+DRAG_HEIGHT = 0.005  # m
+
+
+def foot_drag(model: mujoco.MjModel, result: RolloutResult, sim: SimConfig, i: int = 0) -> float:
+    """The share of the feet's forward travel (in the direction robot i went) that they make
+    with their lowest point within DRAG_HEIGHT of the floor (a flat floor at z = 0, the nominal
+    episode's): 0 for feet that lift off and set down in place, near 1 for feet that slide or
+    skim forward. A 5 mm step stops a walker whose edge one of its feet meets so low; on the
+    fronts of docs/results.md ("Feet that drag") the walkers with a share of 0.03-0.04 pass it
+    at 6-8 of 8 places and those of 0.40-0.98 at 0-5. result must carry a trace."""
+    if result.trace is None:
+        raise ValueError("foot_drag() needs a traced rollout (rollout(..., trace=True))")
+    steps_run = round(float(result.end_time[i]) / sim.control_dt)
+    feet = [model.geom(name).id for name in FOOT_GEOMS]
+    reach = model.geom_size[feet, 0]  # a foot sphere's radius: its lowest point below its centre
+    data = mujoco.MjData(model)
+    x, low = np.zeros((steps_run, 2)), np.zeros((steps_run, 2), bool)
+    for k in range(steps_run):
+        data.qpos[:] = result.trace.qpos[i, k]
+        mujoco.mj_kinematics(model, data)
+        x[k] = data.geom_xpos[feet, 0]
+        low[k] = data.geom_xpos[feet, 2] - reach < DRAG_HEIGHT
+    direction = 1.0 if result.com_end[i] >= result.com_start[i] else -1.0
+    ahead = np.clip(direction * np.diff(x, axis=0), 0.0, None)  # forward travel per control step
+    travel = float(ahead.sum())
+    # a control step's travel drags when the foot is low at both its ends
+    dragged = float((ahead * (low[1:] & low[:-1])).sum())
+    return dragged / travel if travel > 0 else math.nan
+
+
 def of_robot(robot: EvolvedRobot) -> dict[str, Any]:
     """The gait of an evolved robot (a run's individual or an export), from a traced replay."""
     model = robot.model()
     columns = [int(model.jnt_qposadr[j]) for j in actuated_joint_ids(model)]
-    return characterize(robot.rollout(trace=True), robot.sim, columns)
+    result = robot.rollout(trace=True)
+    return {**characterize(result, robot.sim, columns), "foot_drag": foot_drag(model, result, robot.sim)}

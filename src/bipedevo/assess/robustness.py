@@ -22,6 +22,7 @@ from typing import Any
 import mujoco
 
 from bipedevo import engine
+from bipedevo.assess.gait_metrics import foot_drag
 from bipedevo.config import SimConfig
 from bipedevo.interop.robot import EvolvedRobot
 from bipedevo.simulation.disturbance import (
@@ -146,6 +147,8 @@ def assess(robot: EvolvedRobot, seed: int = 0) -> dict[str, Any]:
             "steps": steps,
             "status": Status(int(nominal.status[0])).label,
             "end_time": float(nominal.end_time[0]),
+            # why a floor step stops it, when one does: the feet drag where its edge may be
+            "foot_drag": foot_drag(robot.model(), robot.rollout(trace=True), robot.sim),
         },
         "perturbations": rows,
         "score": statistics.median(kept) if kept else math.nan,

@@ -10,7 +10,8 @@ goes on exactly, and a result is bit-identical at any worker count and on Ray. W
 generation's number (`robustness.draw`, Config.evaluated_in), which keeps all three. Each scenario
 draws every quantity of the robustness suite: link and upper-body masses, floor friction,
 torque limit, timestep, a push, sensor noise, a delay, and with `robustness.floor_step` a step
-up in the floor (in the direction each robot's nominal episode went: a model of its own); with
+up in the floor (in the direction each robot's nominal episode went: a model of its own; with
+`robustness.floor_rises` a staircase); with
 `robustness.factors = "one"` an episode perturbs one of them, in turn, as the suite does.
 """
 
@@ -72,6 +73,7 @@ class Scenario:
     noise_seed: int
     floor_step: float = 0.0  # m high; 0: a flat floor
     floor_step_ahead: float = 0.0  # m from the robot's start, in the direction it went
+    floor_step_more: tuple[float, ...] = ()  # m ahead: a staircase's further rises (robustness.floor_rises)
     kind: str = "all"  # what the episode perturbs: "all" drawn quantities, or one factors() names
     push_count: int = 1  # pushes of push_impulse: the first at push_time, one every push_every s
     push_every: float = 0.0  # s between two pushes of a train (robustness.push_count > 1)
@@ -91,6 +93,7 @@ class Scenario:
             f"{train}, noise {self.noise:.4f}, delay {self.delay}"
             + (
                 f", a {self.floor_step * 1000:.2f} mm floor step {self.floor_step_ahead:.3f} m ahead"
+                + "".join(f", another {a:.3f} m ahead" for a in self.floor_step_more)
                 if self.floor_step > 0
                 else ""
             )
@@ -129,6 +132,8 @@ def scenarios(config: Config) -> list[Scenario]:
         if rb.floor_step > 0:  # drawn only then: runs from before the key draw what they drew
             height, ahead = rng.uniform(0.0, rb.floor_step), rng.uniform(*FLOOR_STEP_AHEAD)
             s = dataclasses.replace(s, floor_step=float(height), floor_step_ahead=float(ahead))
+            if rb.floor_rises > 1:  # its draws after the episode's others: one rise draws as before
+                s = staircase(s, rb.floor_rises, rng)
         if kinds:  # drawn all the same, so that "one" keeps the stream "all" draws
             s = one_factor(s, kinds[i % len(kinds)], i // len(kinds), config)
         out.append(s)
@@ -184,6 +189,18 @@ def push_train(s: Scenario, rb: RobustnessConfig) -> Scenario:
     every = (end - start) / rb.push_count
     first = start + (s.push_time - start) / rb.push_count
     return dataclasses.replace(s, push_time=first, push_count=rb.push_count, push_every=every)
+
+
+def staircase(s: Scenario, rises: int, rng: np.random.Generator) -> Scenario:
+    """Scenario s with its floor step a staircase of `rises` rises: FLOOR_STEP_AHEAD cut into
+    that many equal parts, the drawn place moved to the same place in the first part and a
+    place drawn in each of the others (uniformly: evenly spaced rises would meet a gait whose
+    stride is their spacing at one phase of its step, as one step does)."""
+    lo, hi = FLOOR_STEP_AHEAD
+    part = (hi - lo) / rises
+    first = lo + (s.floor_step_ahead - lo) / rises
+    more = tuple(float(lo + (j + rng.uniform()) * part) for j in range(1, rises))
+    return dataclasses.replace(s, floor_step_ahead=first, floor_step_more=more)
 
 
 def factors(config: Config) -> list[str]:
@@ -283,8 +300,10 @@ def _stepped(xmls: Sequence[str], nominal: RolloutResult, s: Scenario) -> list[m
     suite's floor step has."""
     out = []
     for i, xml in enumerate(xmls):
-        at, direction = step_place(float(nominal.com_start[i]), float(nominal.com_end[i]), s.floor_step_ahead)
-        out.append(stepped_model(xml, at, direction, s.floor_step))
+        start, end = float(nominal.com_start[i]), float(nominal.com_end[i])
+        at, direction = step_place(start, end, s.floor_step_ahead)
+        more = [step_place(start, end, ahead)[0] for ahead in s.floor_step_more]
+        out.append(stepped_model(xml, at, direction, s.floor_step, more))
     return out
 
 

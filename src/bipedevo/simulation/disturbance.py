@@ -9,6 +9,7 @@ compiled one) apply a Disturbance alike, so that a perturbed episode runs on eit
 from __future__ import annotations
 
 import copy
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -103,18 +104,24 @@ def step_place(start: float, end: float, ahead: float) -> tuple[float, float]:
     return start + direction * ahead, direction
 
 
-def stepped_model(xml: str, start: float, direction: float, height: float) -> mujoco.MjModel:
+def stepped_model(
+    xml: str, start: float, direction: float, height: float, more: Sequence[float] = ()
+) -> mujoco.MjModel:
     """The robot of MJCF text xml on a floor with a step up: a box `height` high from x = start
-    on, toward `direction` (+1 or -1). The step counts as floor for the contact rules: the
-    sensors that look for the floor look for the world body, which holds both."""
+    on, toward `direction` (+1 or -1); with `more`, a staircase: a further rise of the same
+    height at each of those x (each beyond start, in the same direction). The steps count as
+    floor for the contact rules: the sensors that look for the floor look for the world body,
+    which holds them all."""
     spec = mujoco.MjSpec.from_string(xml)
     length = 50.0  # far beyond any episode's walk
-    spec.worldbody.add_geom(
-        name="floor_step",
-        type=mujoco.mjtGeom.mjGEOM_BOX,
-        size=[length / 2, 0.5, height / 2],
-        pos=[start + direction * length / 2, 0.0, height / 2],
-    )
+    for k, at in enumerate((start, *more)):
+        # rise k sits on the k below it: each box runs from its edge to the end of the floor
+        spec.worldbody.add_geom(
+            name="floor_step" if k == 0 else f"floor_step_{k}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[length / 2, 0.5, height / 2],
+            pos=[at + direction * length / 2, 0.0, height * (k + 0.5)],
+        )
     for sensor in spec.sensors:
         if sensor.refname == "floor":
             sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_BODY, "world"

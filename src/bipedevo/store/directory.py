@@ -124,6 +124,8 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "validation_pushes"): 0,
     ("robustness", "validation_push"): 0.0,
     ("robustness", "validation_steps"): 0,
+    ("robustness", "floor_rises"): 1,
+    ("robustness", "phase1_floor_steps"): 0,
     ("controller", "network", "placement"): False,
     ("controller", "network", "placement_range"): 0.5,
 }
