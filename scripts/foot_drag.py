@@ -2,6 +2,7 @@
 beside where the robustness suite's 5 mm floor step stops them.
 
     python scripts/foot_drag.py RUN [RUN ...] [--places 8] [--json]
+    python scripts/foot_drag.py RUN [RUN ...] --phase1 8   # phase 1's 8 farthest last walkers
     python scripts/foot_drag.py RUN --robot ID     # one robot's flights of each foot
 
 For each run directory: each walker of its final front (summary.json; the whole nominal episode,
@@ -10,7 +11,9 @@ forward travel within DRAG_HEIGHT of the floor) and at how many of `--places` pl
 0.1-0.5 m ahead (offset from the suite's 0.3 m, as the validation grid's) it keeps half its
 distance over the suite's 5 mm step; then the foot drag of phase 1's last generation's walkers
 (distinct chromosomes), which phase 2 starts from. docs/results.md, "Feet that drag", comes from
-here. With --robot, each time a foot of that robot leaves the floor: when, for how long, how
+here. With --phase1 N, phase 1's N farthest distinct walkers of its last generation instead, each
+with its foot drag and places kept (a run whose phase 2 has not finished will do). With --robot,
+each time a foot of that robot leaves the floor: when, for how long, how
 high its lowest point rises and how far it moves (a foot that skims forward at a millimetre or
 two drags). Nothing in the run directory changes.
 """
@@ -57,13 +60,15 @@ def places_kept(robot: EvolvedRobot, nominal: Any, places: int) -> int:
 
 
 def phase1_walkers(run_dir: Path) -> list[str]:
-    """The distinct chromosomes of phase 1's last generation that walk their whole episode."""
+    """The distinct chromosomes of phase 1's last generation that walk their whole episode,
+    farthest first (by the recorded distance: with `phase1_floor_steps`, the mean over phase 1's
+    episodes)."""
     con = sqlite3.connect(f"{run_dir.resolve().as_uri()}/run.sqlite?mode=ro", uri=True)
     try:
         (last,) = con.execute("SELECT MAX(generation) FROM individuals WHERE phase = 1").fetchone()
         rows = con.execute(
             "SELECT generation, idx, genome, n_steps, status FROM individuals "
-            "WHERE phase = 1 AND generation = ? ORDER BY idx",
+            "WHERE phase = 1 AND generation = ? ORDER BY distance DESC, idx",
             (last,),
         ).fetchall()
     finally:
@@ -154,11 +159,30 @@ def flights(robot: EvolvedRobot) -> list[dict[str, Any]]:
     return sorted(out, key=lambda f: f["time"])
 
 
+def phase1_of_run(run_dir: Path, count: int, places: int) -> dict[str, Any]:
+    """Phase 1's `count` farthest distinct walkers of its last generation: each one's nominal
+    distance, foot drag and places kept over the step."""
+    walkers = []
+    for robot_id in phase1_walkers(run_dir)[:count]:
+        robot = from_run(run_dir, robot_id)
+        drag, nominal = drag_of(robot)
+        walkers.append(
+            {
+                "robot": robot_id,
+                "distance": float(nominal.distance[0]),
+                "foot_drag": drag,
+                "places_kept": places_kept(robot, nominal, places),
+            }
+        )
+    return {"run": str(run_dir), "places": places, "phase1_walkers": walkers}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="+", type=Path)
     parser.add_argument("--places", type=int, default=8, help="floor-step places over 0.1-0.5 m ahead")
     parser.add_argument("--robot", help="one robot's flights of each foot (PHASE:GENERATION:IDX)")
+    parser.add_argument("--phase1", type=int, default=0, help="phase 1's N farthest last walkers instead")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     if args.places < 1:
@@ -175,6 +199,19 @@ def main() -> None:
                 f"{f['foot']:>10} off at {f['time']:.3f} s for {f['duration'] * 1000:3.0f} ms: up to "
                 f"{f['peak'] * 1000:5.1f} mm, {f['forward'] * 100:+5.1f} cm"
             )
+        return
+    if args.phase1:
+        found_p1 = [phase1_of_run(r, args.phase1, args.places) for r in args.runs]
+        if args.json:
+            print(json.dumps(found_p1, indent=2))
+            return
+        for res in found_p1:
+            print(f"{res['run']}: phase 1's {len(res['phase1_walkers'])} farthest last walkers")
+            for m in res["phase1_walkers"]:
+                print(
+                    f"  {m['robot']}: {m['distance']:.2f} m, foot drag {m['foot_drag']:.2f}, "
+                    f"the step kept at {m['places_kept']} of {res['places']} places"
+                )
         return
     results = [foot_drag_of_run(r, args.places) for r in args.runs]
     if args.json:

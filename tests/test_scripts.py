@@ -282,6 +282,7 @@ def test_the_placement_probe_at_zero_gains_is_the_suites_push_rows_and_gains_mov
 
 def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Path) -> None:
     from bipedevo.assess.robustness import assess
+    from bipedevo.interop.robot import from_run
 
     script = _script("foot_drag")
     robot = load_robot(EXAMPLE_WALKER)
@@ -310,4 +311,10 @@ def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Pa
         "SELECT DISTINCT genome FROM individuals WHERE phase = 1 AND generation = 3 "
         "AND status = 'time_limit' AND n_steps >= 4"
     )
-    assert result["phase1_walkers"] == len(rows.fetchall())
+    distinct = len(rows.fetchall())
+    assert result["phase1_walkers"] == distinct
+    farthest = script.phase1_of_run(tmp_path / "r", 2, 2)["phase1_walkers"]
+    assert len(farthest) == min(2, distinct) and all(m["robot"].startswith("1:3:") for m in farthest)
+    assert [m["foot_drag"] for m in farthest] == [
+        script.drag_of(from_run(tmp_path / "r", m["robot"]))[0] for m in farthest
+    ]
