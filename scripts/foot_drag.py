@@ -32,13 +32,13 @@ import numpy as np
 
 from bipedevo.assess.gait_metrics import foot_drag
 from bipedevo.assess.robustness import Perturbation, run_perturbed
-from bipedevo.assess.run_summary import walks_whole
+from bipedevo.assess.run_summary import finished_run, walks_whole
 from bipedevo.evolution.scenarios import FLOOR_STEP_AHEAD, offset_grid
 from bipedevo.interop.robot import EvolvedRobot, from_run
 from bipedevo.simulation.disturbance import step_place
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
 from bipedevo.simulation.morphology import FOOT_GEOMS
-from bipedevo.store import RunStore, individual_id
+from bipedevo.store import StoreError, individual_id
 
 STEP = Perturbation("a 5 mm step in the floor", floor_step=True)
 
@@ -83,13 +83,7 @@ def phase1_walkers(run_dir: Path) -> list[str]:
 
 
 def foot_drag_of_run(run_dir: Path, places: int) -> dict[str, Any]:
-    store = RunStore(run_dir, readonly=True)
-    try:
-        summary = store.read_summary()
-    finally:
-        store.close()
-    if not summary or not summary.get("front"):
-        raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
+    _, summary = finished_run(run_dir)
     members = []
     for m in summary["front"]:
         if not walks_whole(m["n_steps"], m["status"]):
@@ -213,7 +207,10 @@ def main() -> None:
                     f"the step kept at {m['places_kept']} of {res['places']} places"
                 )
         return
-    results = [foot_drag_of_run(r, args.places) for r in args.runs]
+    try:
+        results = [foot_drag_of_run(r, args.places) for r in args.runs]
+    except StoreError as exc:
+        raise SystemExit(str(exc)) from None
     if args.json:
         print(json.dumps(results, indent=2))
         return

@@ -26,12 +26,12 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.assess.run_summary import walks_whole
+from bipedevo.assess.run_summary import finished_run, walks_whole
 from bipedevo.config import Config
 from bipedevo.evolution import scenarios, validation
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
-from bipedevo.store import RunStore, individual_id
+from bipedevo.store import StoreError, individual_id
 
 
 def kept_on_grid(
@@ -52,13 +52,7 @@ def front_push_grid(
     run_dir: Path, n_times: int, n_places: int, workers: int, push: float | None = None
 ) -> dict[str, Any]:
     """The grid's results for run_dir's front walkers; push (N·s) in place of the run's full push."""
-    store = RunStore(run_dir, readonly=True)
-    try:
-        config, summary = store.load_config(), store.read_summary()
-    finally:
-        store.close()
-    if not summary or not summary.get("front"):
-        raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
+    config, summary = finished_run(run_dir)
     rb = config.robustness
     push = rb.push if push is None else push
     if push <= 0 or rb.floor_step <= 0:
@@ -114,7 +108,10 @@ def main() -> None:
     parser.add_argument("--push", type=float, help="the impulse (N·s; default the run's robustness.push)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    results = [front_push_grid(r, args.times, args.places, args.workers, args.push) for r in args.runs]
+    try:
+        results = [front_push_grid(r, args.times, args.places, args.workers, args.push) for r in args.runs]
+    except StoreError as exc:
+        raise SystemExit(str(exc)) from None
     if args.json:
         print(json.dumps(results, indent=2))
         return

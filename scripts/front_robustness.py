@@ -19,10 +19,10 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo.assess.robustness import assess
-from bipedevo.assess.run_summary import walks_whole
+from bipedevo.assess.run_summary import finished_run, walks_whole
 from bipedevo.interop.robot import from_run
 from bipedevo.simulation.kept import KEPT_LINE
-from bipedevo.store import RunStore, individual_id
+from bipedevo.store import StoreError, individual_id
 
 
 def suite_rows(run_dir: Path, members: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -44,13 +44,7 @@ def suite_rows(run_dir: Path, members: list[dict[str, Any]]) -> list[dict[str, A
 
 
 def front_robustness(run_dir: Path, every_member: bool) -> dict[str, Any]:
-    store = RunStore(run_dir, readonly=True)
-    try:
-        summary = store.read_summary()
-    finally:
-        store.close()
-    if not summary or not summary.get("front"):
-        raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
+    _, summary = finished_run(run_dir)
     front = summary["front"]
     members = front if every_member else [m for m in front if walks_whole(m["n_steps"], m["status"])]
     rows = suite_rows(run_dir, members)
@@ -71,7 +65,10 @@ def main() -> None:
     parser.add_argument("--all", action="store_true", help="every front member, not only the walkers")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    results = [front_robustness(r, args.all) for r in args.runs]
+    try:
+        results = [front_robustness(r, args.all) for r in args.runs]
+    except StoreError as exc:
+        raise SystemExit(str(exc)) from None
     if args.json:
         print(json.dumps(results, indent=2))
         return

@@ -217,7 +217,7 @@ for push in 0 0.05; do
 done
 python scripts/validated_preferred.py "$runs"/quick-robust-falls-p2/seed-{2,3} --criterion kept --pushes 20 --steps 8
 # feet that drag: the 0.07 N·s sweep's fronts and phase 1 (docs/results.md, "Feet that drag"), then
-# phase 1 selecting on a two-rise staircase too, fixed and drawn anew each generation
+# phase 1 selecting on a two-rise staircase too, fixed (the whole run) and drawn anew each generation
 python scripts/foot_drag.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4}
 python scripts/foot_drag.py "$runs"/quick-robust-push7-p2/seed-0 --robot 2:30:13
 python scripts/foot_drag.py "$runs"/quick-robust-push7-p2/seed-2 --robot 2:28:97
@@ -229,14 +229,21 @@ stairs=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robu
     --set 'robustness.validation_criterion="kept"' --set robustness.validation_pushes=20
     --set robustness.validation_steps=8 --set robustness.validation_push=0.05)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-p1" --quiet "${stairs[@]}"
-bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-p1" --quiet "${stairs[@]}" \
-    --set 'robustness.redraw="phase1"'
-for sweep in quick-robust-stairs-p1 quick-robust-stairs-redraw-p1; do
-  python scripts/foot_drag.py "$runs/$sweep"/seed-{0,1,2,3,4}
-  python scripts/front_robustness.py "$runs/$sweep"/seed-{0,1,2,3,4}
-  for seed in 0 1 2 3 4; do
-    bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
-  done
+python scripts/foot_drag.py "$runs"/quick-robust-stairs-p1/seed-{0,1,2,3,4}
+python scripts/front_robustness.py "$runs"/quick-robust-stairs-p1/seed-{0,1,2,3,4}
+for seed in 0 1 2 3 4; do
+  bipedevo robustness "$runs/quick-robust-stairs-p1/seed-$seed" --json > "$runs/quick-robust-stairs-p1/seed-$seed.robustness.json"
+done
+# phase 1 only (one phase-2 generation), its staircase drawn anew each generation
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-phase1only" --quiet \
+    --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
+    --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
+    --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
+    --set 'robustness.falls="scaled"' --set robustness.push=0.07 \
+    --set robustness.phase1_floor_steps=1 --set robustness.floor_rises=2 --set 'robustness.redraw="phase1"' \
+    --set phase2.generations=1
+for sweep in quick-robust-push7-p2 quick-robust-stairs-p1 quick-robust-stairs-redraw-phase1only; do
+  python scripts/foot_drag.py "$runs/$sweep"/seed-{0,1,2,3,4} --phase1 8
 done
 for flags in "--episodes 64" "--criterion kept"; do
   # shellcheck disable=SC2086  # two words of flags each

@@ -22,10 +22,11 @@ from typing import Any
 
 from bipedevo import config as config_mod
 from bipedevo.assess.robustness import assess
+from bipedevo.assess.run_summary import finished_run
 from bipedevo.evolution import validation
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import from_run
-from bipedevo.store import RunStore, individual_id
+from bipedevo.store import StoreError, individual_id
 
 
 def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
@@ -54,12 +55,7 @@ def rechoose(
     steps: int = 0,
     push: float = 0.0,
 ) -> dict[str, Any]:
-    store = RunStore(run_dir, readonly=True)
-    config = store.load_config()
-    summary = store.read_summary()
-    store.close()
-    if not summary or not summary.get("front"):
-        raise SystemExit(f"{run_dir}: no finished phase 2 (summary.json has no front)")
+    config, summary = finished_run(run_dir)
     rb = dataclasses.replace(
         config.robustness,
         preferred="validated",
@@ -114,7 +110,10 @@ def main() -> None:
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     on_grid = (args.pushes, args.steps, args.push)
-    rows = [rechoose(r, args.episodes, args.workers, args.criterion, *on_grid) for r in args.runs]
+    try:
+        rows = [rechoose(r, args.episodes, args.workers, args.criterion, *on_grid) for r in args.runs]
+    except StoreError as exc:
+        raise SystemExit(str(exc)) from None
     if args.json:
         print(json.dumps(rows, indent=2))
         return

@@ -11,9 +11,10 @@ from typing import Any
 
 import numpy as np
 
+from bipedevo.config import Config
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.validation import WALKED_STEPS
-from bipedevo.store import RunStore
+from bipedevo.store import RunStore, StoreError
 
 # "steps": at least four alternating steps (left, right, left, right) before the episode ends;
 # "walks": that, for at least a second, and at least 10 cm of forward progress
@@ -34,6 +35,19 @@ def walks_whole(n_steps: int | None, status: str | None) -> bool:
     the sweep's `seeds_walking` and the robustness scripts count (None, a record with no such
     episode, is no walker)."""
     return status == "time_limit" and (n_steps or 0) >= WALKED_STEPS
+
+
+def finished_run(run_dir: Path) -> tuple[Config, dict[str, Any]]:
+    """run_dir's config and summary.json, read only, for a run whose phase 2 has finished (what
+    the scripts over a final front read first); a StoreError naming the run otherwise."""
+    store = RunStore(run_dir, readonly=True)
+    try:
+        config, summary = store.load_config(), store.read_summary()
+    finally:
+        store.close()
+    if not summary or not summary.get("front"):
+        raise StoreError(f"{run_dir}: no finished phase 2 (summary.json has no front)")
+    return config, summary
 
 
 def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:
