@@ -385,7 +385,8 @@ class RobustnessConfig:
     # with phase1 = false, phase 1 evaluates this many floor-step episodes beside the nominal one
     # (0: the nominal only, the paper's phase 1): the floor step (`floor_step`, `floor_rises`)
     # and nothing else perturbed, drawn from the scenario stream as phase 2's are (full height
-    # with magnitudes = "bounds"), and its distance is the mean over them. Phase 1 decides the
+    # with magnitudes = "bounds"), and its distance combined over them as `combine` says (the
+    # mean with "mean" or "worst-in-phase-2", the worst with "worst"). Phase 1 decides the
     # gait a run's walkers have (phase 2 starts from its walkers); a gait that drags its feet
     # is then out before phase 2. Costs phase 1 (1 + n) times its nominal episodes
     phase1_floor_steps: int = field(default=0, metadata=_range(0, 64))
