@@ -101,10 +101,16 @@ def disturbance(p: Perturbation, sim: SimConfig, actuated: int, seed: int) -> Di
 
 
 def run_perturbed(
-    robot: EvolvedRobot, p: Perturbation, seed: int = 0, step_at: float = 0.0, direction: float = 1.0
+    robot: EvolvedRobot,
+    p: Perturbation,
+    seed: int = 0,
+    step_at: float = 0.0,
+    direction: float = 1.0,
+    trace: bool = False,
 ) -> RolloutResult:
     """robot's whole episode under p, with the robot's own episode rules (robot.sim); seed: the
-    sensor noise's, step_at and direction: where a floor step begins and which way it goes."""
+    sensor noise's, step_at and direction: where a floor step begins and which way it goes;
+    trace: record it step by step (the same episode)."""
     timestep = robot.sim.timestep / p.timestep_divisor
     sim = dataclasses.replace(robot.sim, timestep=timestep)
     model = _model(robot, p, timestep, step_at, direction)
@@ -116,7 +122,7 @@ def run_perturbed(
         robot.controller_state,
         sim,
         1,
-        False,
+        trace,
         sim.terminate,
         disturbance(p, sim, model.nu, seed),
     )
@@ -124,7 +130,7 @@ def run_perturbed(
 
 def assess(robot: EvolvedRobot, seed: int = 0) -> dict[str, Any]:
     """The suite's results for robot: each perturbation's distance and steps kept, the score."""
-    nominal = run_perturbed(robot, Perturbation("nominal"), seed)
+    nominal = run_perturbed(robot, Perturbation("nominal"), seed, trace=True)  # traced for foot_drag
     distance, steps = float(nominal.distance[0]), len(nominal.step_lengths[0])
     step_at, direction = step_place(float(nominal.com_start[0]), float(nominal.com_end[0]), STEP_AHEAD)
     rows: list[dict[str, Any]] = []
@@ -148,7 +154,7 @@ def assess(robot: EvolvedRobot, seed: int = 0) -> dict[str, Any]:
             "status": Status(int(nominal.status[0])).label,
             "end_time": float(nominal.end_time[0]),
             # why a floor step stops it, when one does: the feet drag where its edge may be
-            "foot_drag": foot_drag(robot.model(), robot.rollout(trace=True), robot.sim),
+            "foot_drag": foot_drag(robot.model(), nominal, robot.sim),
         },
         "perturbations": rows,
         "score": statistics.median(kept) if kept else math.nan,
