@@ -27,10 +27,7 @@ import statistics
 from pathlib import Path
 from typing import Any
 
-import mujoco
-import numpy as np
-
-from bipedevo.assess.gait_metrics import foot_drag
+from bipedevo.assess.gait_metrics import foot_drag, foot_paths
 from bipedevo.assess.robustness import Perturbation, run_perturbed
 from bipedevo.assess.run_summary import finished_run, walks_whole
 from bipedevo.evolution.scenarios import FLOOR_STEP_AHEAD, offset_grid
@@ -82,22 +79,25 @@ def phase1_walkers(run_dir: Path) -> list[str]:
     return out
 
 
+def walker_row(run_dir: Path, robot_id: str, places: int) -> dict[str, Any]:
+    """One walker of run_dir: its nominal distance, foot drag and places kept over the step."""
+    robot = from_run(run_dir, robot_id)
+    drag, nominal = drag_of(robot)
+    return {
+        "robot": robot_id,
+        "distance": float(nominal.distance[0]),
+        "foot_drag": drag,
+        "places_kept": places_kept(robot, nominal, places),
+    }
+
+
 def foot_drag_of_run(run_dir: Path, places: int) -> dict[str, Any]:
     _, summary = finished_run(run_dir)
-    members = []
-    for m in summary["front"]:
-        if not walks_whole(m["n_steps"], m["status"]):
-            continue
-        robot = from_run(run_dir, individual_id(m))
-        drag, nominal = drag_of(robot)
-        members.append(
-            {
-                "robot": individual_id(m),
-                "distance": float(nominal.distance[0]),
-                "foot_drag": drag,
-                "places_kept": places_kept(robot, nominal, places),
-            }
-        )
+    members = [
+        walker_row(run_dir, individual_id(m), places)
+        for m in summary["front"]
+        if walks_whole(m["n_steps"], m["status"])
+    ]
     phase1 = [drag_of(from_run(run_dir, r))[0] for r in phase1_walkers(run_dir)]
     return {
         "run": str(run_dir),
@@ -117,17 +117,9 @@ def flights(robot: EvolvedRobot) -> list[dict[str, Any]]:
     for how long, the highest its lowest point rose and how far it moved forward (m)."""
     result = robot.rollout(trace=True)
     assert result.trace is not None
-    model = robot.model()
-    data = mujoco.MjData(model)
     dt = robot.sim.control_dt
-    steps_run = round(float(result.end_time[0]) / dt)
-    feet = [model.geom(name).id for name in FOOT_GEOMS]
-    x, height = np.zeros((steps_run, 2)), np.zeros((steps_run, 2))
-    for k in range(steps_run):
-        data.qpos[:] = result.trace.qpos[0, k]
-        mujoco.mj_kinematics(model, data)
-        x[k] = data.geom_xpos[feet, 0]
-        height[k] = data.geom_xpos[feet, 2] - model.geom_size[feet, 0]
+    x, height = foot_paths(robot.model(), result, robot.sim)
+    steps_run = len(x)
     direction = 1.0 if result.com_end[0] >= result.com_start[0] else -1.0
     contact = result.trace.foot_contact[0, :steps_run]
     out = []
@@ -156,18 +148,7 @@ def flights(robot: EvolvedRobot) -> list[dict[str, Any]]:
 def phase1_of_run(run_dir: Path, count: int, places: int) -> dict[str, Any]:
     """Phase 1's `count` farthest distinct walkers of its last generation: each one's nominal
     distance, foot drag and places kept over the step."""
-    walkers = []
-    for robot_id in phase1_walkers(run_dir)[:count]:
-        robot = from_run(run_dir, robot_id)
-        drag, nominal = drag_of(robot)
-        walkers.append(
-            {
-                "robot": robot_id,
-                "distance": float(nominal.distance[0]),
-                "foot_drag": drag,
-                "places_kept": places_kept(robot, nominal, places),
-            }
-        )
+    walkers = [walker_row(run_dir, robot_id, places) for robot_id in phase1_walkers(run_dir)[:count]]
     return {"run": str(run_dir), "places": places, "phase1_walkers": walkers}
 
 

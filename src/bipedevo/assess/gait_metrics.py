@@ -75,6 +75,26 @@ def characterize(
 DRAG_HEIGHT = 0.005  # m
 
 
+def foot_paths(
+    model: mujoco.MjModel, result: RolloutResult, sim: SimConfig, i: int = 0
+) -> tuple[np.ndarray, np.ndarray]:
+    """(forward position of each foot's centre, height of its lowest point above z = 0), each
+    (control steps run, 2: left, right), from robot i's traced episode on model."""
+    if result.trace is None:
+        raise ValueError("foot_paths() (and foot_drag()) need a traced rollout (rollout(..., trace=True))")
+    steps_run = round(float(result.end_time[i]) / sim.control_dt)
+    feet = [model.geom(name).id for name in FOOT_GEOMS]
+    reach = model.geom_size[feet, 0]  # a foot sphere's radius: its lowest point below its centre
+    data = mujoco.MjData(model)
+    x, lowest = np.zeros((steps_run, 2)), np.zeros((steps_run, 2))
+    for k in range(steps_run):
+        data.qpos[:] = result.trace.qpos[i, k]
+        mujoco.mj_kinematics(model, data)
+        x[k] = data.geom_xpos[feet, 0]
+        lowest[k] = data.geom_xpos[feet, 2] - reach
+    return x, lowest
+
+
 def foot_drag(model: mujoco.MjModel, result: RolloutResult, sim: SimConfig, i: int = 0) -> float:
     """The share of the feet's forward travel (in the direction robot i went) that they make
     with their lowest point within DRAG_HEIGHT of the floor (a flat floor at z = 0, the nominal
@@ -82,18 +102,8 @@ def foot_drag(model: mujoco.MjModel, result: RolloutResult, sim: SimConfig, i: i
     skim forward. A 5 mm step stops a walker whose edge one of its feet meets so low; on the
     fronts of docs/results.md ("Feet that drag") the walkers with a share of 0.03-0.04 pass it
     at 6-8 of 8 places and those of 0.40-0.98 at 0-5. result must carry a trace."""
-    if result.trace is None:
-        raise ValueError("foot_drag() needs a traced rollout (rollout(..., trace=True))")
-    steps_run = round(float(result.end_time[i]) / sim.control_dt)
-    feet = [model.geom(name).id for name in FOOT_GEOMS]
-    reach = model.geom_size[feet, 0]  # a foot sphere's radius: its lowest point below its centre
-    data = mujoco.MjData(model)
-    x, low = np.zeros((steps_run, 2)), np.zeros((steps_run, 2), bool)
-    for k in range(steps_run):
-        data.qpos[:] = result.trace.qpos[i, k]
-        mujoco.mj_kinematics(model, data)
-        x[k] = data.geom_xpos[feet, 0]
-        low[k] = data.geom_xpos[feet, 2] - reach < DRAG_HEIGHT
+    x, lowest = foot_paths(model, result, sim, i)
+    low = lowest < DRAG_HEIGHT
     direction = 1.0 if result.com_end[i] >= result.com_start[i] else -1.0
     ahead = np.clip(direction * np.diff(x, axis=0), 0.0, None)  # forward travel per control step
     travel = float(ahead.sum())
