@@ -1,7 +1,8 @@
-"""Phase 2 again from a finished run's phase 1, with other settings, into a new run directory: the
+"""Phase 2 again from a run's phase 1, with other settings, into a new run directory: the
 A/B of a phase-2 setting with phase 1 held fixed.
 
-    python scripts/phase2_again.py RUN_DIR OUT_DIR KEY=VALUE [KEY=VALUE ...] [--fresh-stream]
+    python scripts/phase2_again.py RUN_DIR OUT_DIR KEY=VALUE [KEY=VALUE ...]
+        [--fresh-stream | --from-checkpoint]
 
 e.g. `python scripts/phase2_again.py runs/paper-oscillator-seed0 runs/p2-signed-seed0
 'sim.step_length="signed"'`. Phase 1 selects on f_distance alone, so a setting that only moves eq. 5
@@ -14,6 +15,11 @@ stored ones, and phase 2 starts from the replayed generator. OUT_DIR's phase 2 i
 the phase 2 of `bipedevo run` with the run's settings and KEY=VALUE (the replay is checked once more
 on the source run's own phase 2: its generation 0 must be the chromosomes the replayed generator
 draws). --fresh-stream draws phase 2's stream afresh from [seed, 2] instead (the first A/B did).
+--from-checkpoint takes phase 1's last population and generator from RUN_DIR's checkpoint, which
+must be at the end of phase 1 (a run stopped there, e.g. a phase-1 probe killed before its first
+phase-2 generation): the only way where the replay cannot follow phase 1, as with
+`robustness.redraw = "phase1"`, which evaluates the elites again each generation; phase 2 is
+then, bit for bit, the run's with KEY=VALUE as well.
 Prints the generations' best distance and movability as it goes and the preferred robot at the end.
 OUT_DIR holds phase 2's rows only (phase 1's stay in RUN_DIR; its summary has no phase-1 best).
 docs/results.md, "The oscillator at the paper's budget on the hard floor".
@@ -42,7 +48,7 @@ from bipedevo.evolution.two_phase import (
     phase2_seeds,
 )
 from bipedevo.progress import Progress
-from bipedevo.store import RunStore
+from bipedevo.store import RunStore, StoreError, integrity
 
 POPULATION = """
 SELECT i.genome, i.distance, i.efficiency, i.movability, p.src_generation, p.src_idx
@@ -104,6 +110,11 @@ def check_phase2_start(
     """The source run's phase-2 generation 0 past its seeds is what the replayed generator draws."""
     bp, p2 = Blueprint(cfg), cfg.phase2
     probe = generator_at(rng.bit_generator.state)
+    if not con.execute("SELECT 1 FROM individuals WHERE phase = 2 LIMIT 1").fetchall():
+        raise SystemExit(
+            "the source run has no phase 2 to check the replay against (stopped after phase 1?): "
+            "--from-checkpoint takes phase 1 from its checkpoint instead"
+        )
     stored, _ = _stored(con, 2, 0, 0, bp.layout.total_bits)
     seeds = phase2_seeds(last.bits, last.objectives[:, 0], p2.seeds_from_phase1)
     fresh = bp.layout.random(p2.population - len(seeds), probe)
@@ -111,20 +122,53 @@ def check_phase2_start(
         raise SystemExit("replay: the source run's phase 2 did not start from the replayed generator")
 
 
+def checkpoint_at_phase1_end(source: Path, cfg: Config) -> EvolutionState:
+    """The source's checkpoint, refused unless it holds phase 1's last generation, unfinished, and
+    the run directory is whole and this config's (the checks a resume makes, store/integrity.py)."""
+    store = RunStore(source, readonly=True)
+    try:
+        arrays, meta = store.load_checkpoint()
+        state = EvolutionState.from_checkpoint(arrays, meta)
+        integrity.verify_resumable(store, cfg, state.phase, state.generation, meta)
+    except StoreError as exc:
+        raise SystemExit(f"{source}: {exc}") from exc
+    finally:
+        store.close()
+    last = cfg.phase1.generations - 1
+    if (state.phase, state.generation, state.done) != (1, last, False):
+        at = f"phase {state.phase}, generation {state.generation}{' (finished)' if state.done else ''}"
+        raise SystemExit(f"{source}'s checkpoint is at {at}, not at the end of phase 1 (generation {last})")
+    if state.bits.shape != (cfg.phase1.population, Blueprint(cfg).layout.total_bits):
+        raise SystemExit(f"{source}'s checkpoint does not hold a population of this config's chromosomes")
+    return state
+
+
 def main() -> None:
-    args = [a for a in sys.argv[1:] if a != "--fresh-stream"]
-    fresh_stream = len(args) != len(sys.argv) - 1
+    flags = {"--fresh-stream", "--from-checkpoint"}
+    args = [a for a in sys.argv[1:] if a not in flags]
+    fresh_stream, from_checkpoint = ("--fresh-stream" in sys.argv), ("--from-checkpoint" in sys.argv)
+    if fresh_stream and from_checkpoint:
+        raise SystemExit("--fresh-stream and --from-checkpoint: one or the other")
     source, out = Path(args[0]), Path(args[1])
     overrides: dict[str, object] = {}
     for item in args[2:]:
-        overrides.update(config_mod.parse_override(item))
+        overrides = config_mod.merge(overrides, config_mod.parse_override(item))  # two keys of one table
     own = config_mod.load(source / "config.toml")
     cfg = config_mod.load(source / "config.toml", overrides=overrides)
     con = sqlite3.connect(f"file:{(source / 'run.sqlite').resolve()}?mode=ro", uri=True)
-    state = last_population(con, cfg, Blueprint(cfg).layout.total_bits)
+    if from_checkpoint:
+        state = checkpoint_at_phase1_end(source, own)
+        print("phase 1 from the checkpoint: its last population and generator", flush=True)
+    else:
+        state = last_population(con, cfg, Blueprint(cfg).layout.total_bits)
     if fresh_stream:
         state.rng_state = dict(np.random.default_rng([cfg.seed, 2]).bit_generator.state)
-    else:
+    elif not from_checkpoint:
+        if own.evaluated_in(1, 1).robustness.redrawn:
+            raise SystemExit(
+                f"{source} draws phase 1's episodes anew each generation and evaluates its elites again:"
+                " the replay cannot follow it; --from-checkpoint takes phase 1 from a checkpoint at its end"
+            )
         rng = replay_phase1(con, own)
         check_phase2_start(con, own, rng, state)
         state.rng_state = dict(rng.bit_generator.state)

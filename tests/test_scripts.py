@@ -1,5 +1,6 @@
-"""The scripts: phase2_again.py (phase 2 again from a run's phase 1 is the phase 2 of the run with
-the other setting, bit for bit: docs/results.md, the oscillator at the paper's budget),
+"""The scripts: phase2_again.py (phase 2 again from a run's phase 1, replayed or from a checkpoint at
+its end, is the phase 2 of the run with the other setting, bit for bit: docs/results.md, the
+oscillator at the paper's budget),
 touch_check.py (the episode with the touch rule at every physics step), validated_preferred.py
 (a finished run's validated choice), walk_rates.py (episodes walked, evolved on and fresh),
 perturbation_scan.py (the suite's push at every time of a grid, its floor step at every place),
@@ -24,9 +25,12 @@ import pytest
 
 from bipedevo import config
 from bipedevo.evolution import genome, scenarios, validation
+from bipedevo.evolution.evaluators import LocalEvaluator
 from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evolution.two_phase import Evolution
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 from bipedevo.runner import run
+from bipedevo.store import RunStore
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = {
@@ -94,6 +98,36 @@ def test_a_phase1_that_is_not_the_runs_own_is_refused(absolute_run: Path, tmp_pa
     done = _again(copy, tmp_path / "again", 'sim.step_length="signed"')
     assert done.returncode != 0 and "differs from the stored one" in done.stderr
     assert not (tmp_path / "again").exists()
+
+
+def test_phase2_again_from_a_checkpoint_at_phase_1_s_end_is_the_whole_run_s_phase_2(tmp_path: Path) -> None:
+    # redraw = "phase1" evaluates phase 1's elites again each generation, which the replay cannot
+    # follow: a probe stopped after phase 1 gives phase 2 its checkpoint instead
+    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005}
+    short = {**SMALL, "sim": {"episode_seconds": 1.0}}
+    whole = {**short, "robustness": {**robust, "phase1_floor_steps": 1, "redraw": "phase1"}}
+    run(config.load(preset="quick", overrides=whole), tmp_path / "whole")
+    probe_cfg = config.load(
+        preset="quick", overrides={**whole, "phase2": {**SMALL["phase2"], "generations": 1}}
+    )
+    store = RunStore(tmp_path / "probe")
+    store.create(probe_cfg)
+    evolution = Evolution(probe_cfg, LocalEvaluator(probe_cfg), store)
+    state = evolution.start()
+    while state.generation + 1 < probe_cfg.phase1.generations:
+        state = evolution.step(state)  # stopped, as a killed run, before phase 2's first generation
+    store.close()
+    done = _again(tmp_path / "probe", tmp_path / "again", "phase2.generations=3", "--from-checkpoint")
+    assert done.returncode == 0, done.stderr
+    assert "from the checkpoint" in done.stdout
+    rows = _phase2_rows(tmp_path / "again")
+    assert len(rows) == 12 * 3 and rows == _phase2_rows(tmp_path / "whole")
+    # the replay refuses the redrawn run by name, and a checkpoint that is not at phase 1's end
+    replayed = _again(tmp_path / "whole", tmp_path / "replayed", "phase2.generations=2")
+    assert replayed.returncode != 0 and "cannot follow" in replayed.stderr
+    late = _again(tmp_path / "whole", tmp_path / "late", "phase2.generations=2", "--from-checkpoint")
+    assert late.returncode != 0 and "not at the end of phase 1" in late.stderr
+    assert not (tmp_path / "replayed").exists() and not (tmp_path / "late").exists()
 
 
 def test_touch_check_runs_the_episode_with_each_check_at_three_timesteps() -> None:
