@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sqlite3
 import statistics
 from pathlib import Path
 from typing import Any
@@ -35,7 +34,7 @@ from bipedevo.interop.robot import EvolvedRobot, from_run
 from bipedevo.simulation.disturbance import step_place
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
 from bipedevo.simulation.morphology import FOOT_GEOMS
-from bipedevo.store import StoreError, individual_id
+from bipedevo.store import RunStore, StoreError, individual_id
 
 STEP = Perturbation("a 5 mm step in the floor", floor_step=True)
 
@@ -60,16 +59,16 @@ def phase1_walkers(run_dir: Path) -> list[str]:
     """The distinct chromosomes of phase 1's last generation that walk their whole episode,
     farthest first (by the recorded distance: with `phase1_floor_steps`, the mean over phase 1's
     episodes)."""
-    con = sqlite3.connect(f"{run_dir.resolve().as_uri()}/run.sqlite?mode=ro", uri=True)
+    store = RunStore(run_dir, readonly=True)  # a missing or damaged run: a StoreError that names it
     try:
-        (last,) = con.execute("SELECT MAX(generation) FROM individuals WHERE phase = 1").fetchone()
-        rows = con.execute(
+        (last,) = store.query("SELECT MAX(generation) FROM individuals WHERE phase = 1")[0]
+        rows = store.query(
             "SELECT generation, idx, genome, n_steps, status FROM individuals "
             "WHERE phase = 1 AND generation = ? ORDER BY distance DESC, idx",
             (last,),
-        ).fetchall()
+        )
     finally:
-        con.close()
+        store.close()
     seen: set[str] = set()
     out = []
     for generation, idx, chromosome, n_steps, status in rows:
@@ -176,7 +175,10 @@ def main() -> None:
             )
         return
     if args.phase1:
-        found_p1 = [phase1_of_run(r, args.phase1, args.places) for r in args.runs]
+        try:
+            found_p1 = [phase1_of_run(r, args.phase1, args.places) for r in args.runs]
+        except StoreError as exc:
+            raise SystemExit(str(exc)) from None
         if args.json:
             print(json.dumps(found_p1, indent=2))
             return

@@ -30,7 +30,7 @@ from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.two_phase import Evolution
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 from bipedevo.runner import run
-from bipedevo.store import RunStore
+from bipedevo.store import RunStore, StoreError
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = {
@@ -352,3 +352,5 @@ def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Pa
     assert [m["foot_drag"] for m in farthest] == [
         script.drag_of(from_run(tmp_path / "r", m["robot"]))[0] for m in farthest
     ]
+    with pytest.raises(StoreError, match="holds no run history"):  # a run not there: named, not sqlite's
+        script.phase1_of_run(tmp_path / "not-a-run", 2, 2)
