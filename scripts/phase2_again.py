@@ -16,8 +16,8 @@ the phase 2 of `bipedevo run` with the run's settings and KEY=VALUE (the replay 
 on the source run's own phase 2: its generation 0 must be the chromosomes the replayed generator
 draws). --fresh-stream draws phase 2's stream afresh from [seed, 2] instead (the first A/B did).
 --from-checkpoint takes phase 1's last population and generator from RUN_DIR's checkpoint, which
-must be at the end of phase 1 (a run stopped there, e.g. a phase-1 probe killed before its first
-phase-2 generation): the only way where the replay cannot follow phase 1, as with
+must be at the end of phase 1 (a run of phase 1 only, `--set phase2.generations=0`, or one
+stopped before its first phase-2 generation): the only way where the replay cannot follow phase 1, as with
 `robustness.redraw = "phase1"`, which evaluates the elites again each generation; phase 2 is
 then, bit for bit, the run's with KEY=VALUE as well.
 Prints the generations' best distance and movability as it goes and the preferred robot at the end.
@@ -123,8 +123,9 @@ def check_phase2_start(
 
 
 def checkpoint_at_phase1_end(source: Path, cfg: Config) -> EvolutionState:
-    """The source's checkpoint, refused unless it holds phase 1's last generation, unfinished, and
-    the run directory is whole and this config's (the checks a resume makes, store/integrity.py)."""
+    """The source's checkpoint, refused unless it holds phase 1's last generation (unfinished, or
+    finished by a run of phase 1 only) and the run directory is whole and this config's (the
+    checks a resume makes, store/integrity.py)."""
     store = RunStore(source, readonly=True)
     try:
         arrays, meta = store.load_checkpoint()
@@ -135,11 +136,15 @@ def checkpoint_at_phase1_end(source: Path, cfg: Config) -> EvolutionState:
     finally:
         store.close()
     last = cfg.phase1.generations - 1
-    if (state.phase, state.generation, state.done) != (1, last, False):
+    # done there only where the run has no phase 2 (`phase2.generations = 0`): its end saved the
+    # state phase 1 left, the generator untouched
+    done_there = cfg.phase2.generations == 0
+    if (state.phase, state.generation, state.done) != (1, last, done_there):
         at = f"phase {state.phase}, generation {state.generation}{' (finished)' if state.done else ''}"
         raise SystemExit(f"{source}'s checkpoint is at {at}, not at the end of phase 1 (generation {last})")
     if state.bits.shape != (cfg.phase1.population, Blueprint(cfg).layout.total_bits):
         raise SystemExit(f"{source}'s checkpoint does not hold a population of this config's chromosomes")
+    state.done = False  # phase 2 is OUT_DIR's to run
     return state
 
 

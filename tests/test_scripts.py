@@ -117,11 +117,19 @@ def test_phase2_again_from_a_checkpoint_at_phase_1_s_end_is_the_whole_run_s_phas
     while state.generation + 1 < probe_cfg.phase1.generations:
         state = evolution.step(state)  # stopped, as a killed run, before phase 2's first generation
     store.close()
-    done = _again(tmp_path / "probe", tmp_path / "again", "phase2.generations=3", "--from-checkpoint")
-    assert done.returncode == 0, done.stderr
-    assert "from the checkpoint" in done.stdout
-    rows = _phase2_rows(tmp_path / "again")
-    assert len(rows) == 12 * 3 and rows == _phase2_rows(tmp_path / "whole")
+    # and a run of phase 1 only, which finishes there
+    run(
+        config.load(preset="quick", overrides={**whole, "phase2": {**SMALL["phase2"], "generations": 0}}),
+        tmp_path / "phase1-only",
+    )
+    for probe in ("probe", "phase1-only"):
+        done = _again(
+            tmp_path / probe, tmp_path / f"again-{probe}", "phase2.generations=3", "--from-checkpoint"
+        )
+        assert done.returncode == 0, done.stderr
+        assert "from the checkpoint" in done.stdout
+        rows = _phase2_rows(tmp_path / f"again-{probe}")
+        assert len(rows) == 12 * 3 and rows == _phase2_rows(tmp_path / "whole")
     # the replay refuses the redrawn run by name, and a checkpoint that is not at phase 1's end
     replayed = _again(tmp_path / "whole", tmp_path / "replayed", "phase2.generations=2")
     assert replayed.returncode != 0 and "cannot follow" in replayed.stderr
