@@ -245,6 +245,17 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redra
 for sweep in quick-robust-push7-p2 quick-robust-stairs-p1 quick-robust-stairs-redraw-phase1only; do
   python scripts/foot_drag.py "$runs/$sweep"/seed-{0,1,2,3,4} --phase1 8
 done
+# the staircase drawn anew each phase-1 generation, the whole run (computed as its phase 2 from the
+# probe above: python scripts/phase2_again.py PROBE/seed-S OUT/seed-S phase2.generations=40
+# <the four validation keys> --from-checkpoint, the same config and run id)
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-p1" --quiet "${stairs[@]}" \
+    --set 'robustness.redraw="phase1"'
+python scripts/foot_drag.py "$runs"/quick-robust-stairs-redraw-p1/seed-{0,1,2,3,4}
+python scripts/front_robustness.py "$runs"/quick-robust-stairs-redraw-p1/seed-{0,1,2,3,4}
+for seed in 0 1 2 3 4; do
+  bipedevo robustness "$runs/quick-robust-stairs-redraw-p1/seed-$seed" --json \
+      > "$runs/quick-robust-stairs-redraw-p1/seed-$seed.robustness.json"
+done
 for flags in "--episodes 64" "--criterion kept"; do
   # shellcheck disable=SC2086  # two words of flags each
   python scripts/validated_preferred.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} $flags
