@@ -98,10 +98,17 @@ def foot_drag_of_run(run_dir: Path, places: int) -> dict[str, Any]:
         if walks_whole(m["n_steps"], m["status"])
     ]
     phase1 = [drag_of(from_run(run_dir, r))[0] for r in phase1_walkers(run_dir)]
+    # phase2_again.py's runs hold phase 2 only: their phase 1 is the source run's
+    store = RunStore(run_dir, readonly=True)
+    try:
+        has_phase1 = bool(store.query("SELECT 1 FROM individuals WHERE phase = 1 LIMIT 1"))
+    finally:
+        store.close()
     return {
         "run": str(run_dir),
         "places": places,
         "front_walkers": members,
+        "phase1_in_run": has_phase1,
         "phase1_walkers": len(phase1),
         "phase1_foot_drag": {
             "min": min(phase1, default=None),
@@ -200,9 +207,13 @@ def main() -> None:
     for res in results:
         p1 = res["phase1_foot_drag"]
         spread = "-" if p1["median"] is None else f"{p1['min']:.2f} / {p1['median']:.2f} / {p1['max']:.2f}"
-        print(
-            f"{res['run']}: phase 1's last {res['phase1_walkers']} walkers drag (min / median / max) {spread}"
-        )
+        if res["phase1_in_run"]:
+            print(
+                f"{res['run']}: phase 1's last {res['phase1_walkers']} walkers drag "
+                f"(min / median / max) {spread}"
+            )
+        else:
+            print(f"{res['run']}: no phase 1 in this run directory (phase 2 computed from another run's)")
         for m in res["front_walkers"]:
             print(
                 f"  {m['robot']}: {m['distance']:.2f} m, foot drag {m['foot_drag']:.2f}, "

@@ -130,6 +130,9 @@ def test_phase2_again_from_a_checkpoint_at_phase_1_s_end_is_the_whole_run_s_phas
         assert "from the checkpoint" in done.stdout
         rows = _phase2_rows(tmp_path / f"again-{probe}")
         assert len(rows) == 12 * 3 and rows == _phase2_rows(tmp_path / "whole")
+    # its phase 1 is the source's: foot_drag.py says so rather than count no walkers
+    drag = _script("foot_drag").foot_drag_of_run(tmp_path / "again-probe", 1)
+    assert drag["phase1_in_run"] is False and drag["phase1_walkers"] == 0
     # the replay refuses the redrawn run by name, and a checkpoint that is not at phase 1's end
     replayed = _again(tmp_path / "whole", tmp_path / "replayed", "phase2.generations=2")
     assert replayed.returncode != 0 and "cannot follow" in replayed.stderr
@@ -355,6 +358,7 @@ def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Pa
     )
     distinct = len(rows.fetchall())
     assert result["phase1_walkers"] == distinct
+    assert result["phase1_in_run"]
     farthest = script.phase1_of_run(tmp_path / "r", 2, 2)["phase1_walkers"]
     assert len(farthest) == min(2, distinct) and all(m["robot"].startswith("1:3:") for m in farthest)
     assert [m["foot_drag"] for m in farthest] == [
