@@ -256,6 +256,22 @@ for seed in 0 1 2 3 4; do
   bipedevo robustness "$runs/quick-robust-stairs-redraw-p1/seed-$seed" --json \
       > "$runs/quick-robust-stairs-redraw-p1/seed-$seed.robustness.json"
 done
+# a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
+bipedevo sweep --preset quick --seeds 1,3 --out "$runs/quick-robust-stairs4x2-redraw-phase1only" --quiet \
+    --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
+    --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
+    --set robustness.floor_step=0.005 --set 'robustness.falls="scaled"' --set robustness.push=0.07 \
+    --set robustness.phase1_floor_steps=2 --set robustness.floor_rises=4 --set 'robustness.redraw="phase1"' \
+    --set phase2.generations=0
+python scripts/foot_drag.py "$runs"/quick-robust-stairs4x2-redraw-phase1only/seed-{1,3} --phase1 8
+python scripts/phase2_again.py "$runs/quick-robust-stairs4x2-redraw-phase1only/seed-1" \
+    "$runs/quick-robust-stairs4x2-redraw-p1/seed-1" phase2.generations=40 'robustness.preferred="validated"' \
+    'robustness.validation_criterion="kept"' robustness.validation_pushes=20 \
+    robustness.validation_steps=8 robustness.validation_push=0.05 --from-checkpoint
+bipedevo robustness "$runs/quick-robust-stairs4x2-redraw-p1/seed-1" --json \
+    > "$runs/quick-robust-stairs4x2-redraw-p1/seed-1.robustness.json"
+python scripts/front_robustness.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
+python scripts/foot_drag.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
 for flags in "--episodes 64" "--criterion kept"; do
   # shellcheck disable=SC2086  # two words of flags each
   python scripts/validated_preferred.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} $flags
