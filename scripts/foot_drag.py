@@ -55,10 +55,11 @@ def places_kept(robot: EvolvedRobot, nominal: Any, places: int) -> int:
     return kept
 
 
-def phase1_walkers(run_dir: Path) -> list[str]:
+def phase1_walkers(run_dir: Path) -> list[str] | None:
     """The distinct chromosomes of phase 1's last generation that walk their whole episode,
     farthest first (by the recorded distance: with `phase1_floor_steps`, the mean over phase 1's
-    episodes)."""
+    episodes); None where run_dir holds no phase 1 (phase2_again.py's runs: theirs is the source
+    run's)."""
     store = RunStore(run_dir, readonly=True)  # a missing or damaged run: a StoreError that names it
     try:
         (last,) = store.query("SELECT MAX(generation) FROM individuals WHERE phase = 1")[0]
@@ -69,6 +70,8 @@ def phase1_walkers(run_dir: Path) -> list[str]:
         )
     finally:
         store.close()
+    if last is None:
+        return None
     seen: set[str] = set()
     out = []
     for generation, idx, chromosome, n_steps, status in rows:
@@ -97,18 +100,13 @@ def foot_drag_of_run(run_dir: Path, places: int) -> dict[str, Any]:
         for m in summary["front"]
         if walks_whole(m["n_steps"], m["status"])
     ]
-    phase1 = [drag_of(from_run(run_dir, r))[0] for r in phase1_walkers(run_dir)]
-    # phase2_again.py's runs hold phase 2 only: their phase 1 is the source run's
-    store = RunStore(run_dir, readonly=True)
-    try:
-        has_phase1 = bool(store.query("SELECT 1 FROM individuals WHERE phase = 1 LIMIT 1"))
-    finally:
-        store.close()
+    walkers = phase1_walkers(run_dir)
+    phase1 = [drag_of(from_run(run_dir, r))[0] for r in walkers or []]
     return {
         "run": str(run_dir),
         "places": places,
         "front_walkers": members,
-        "phase1_in_run": has_phase1,
+        "phase1_in_run": walkers is not None,
         "phase1_walkers": len(phase1),
         "phase1_foot_drag": {
             "min": min(phase1, default=None),
@@ -154,7 +152,8 @@ def flights(robot: EvolvedRobot) -> list[dict[str, Any]]:
 def phase1_of_run(run_dir: Path, count: int, places: int) -> dict[str, Any]:
     """Phase 1's `count` farthest distinct walkers of its last generation: each one's nominal
     distance, foot drag and places kept over the step."""
-    walkers = [walker_row(run_dir, robot_id, places) for robot_id in phase1_walkers(run_dir)[:count]]
+    farthest = (phase1_walkers(run_dir) or [])[:count]
+    walkers = [walker_row(run_dir, robot_id, places) for robot_id in farthest]
     return {"run": str(run_dir), "places": places, "phase1_walkers": walkers}
 
 
@@ -181,40 +180,31 @@ def main() -> None:
                 f"{f['peak'] * 1000:5.1f} mm, {f['forward'] * 100:+5.1f} cm"
             )
         return
-    if args.phase1:
-        try:
-            found_p1 = [phase1_of_run(r, args.phase1, args.places) for r in args.runs]
-        except StoreError as exc:
-            raise SystemExit(str(exc)) from None
-        if args.json:
-            print(json.dumps(found_p1, indent=2))
-            return
-        for res in found_p1:
-            print(f"{res['run']}: phase 1's {len(res['phase1_walkers'])} farthest last walkers")
-            for m in res["phase1_walkers"]:
-                print(
-                    f"  {m['robot']}: {m['distance']:.2f} m, foot drag {m['foot_drag']:.2f}, "
-                    f"the step kept at {m['places_kept']} of {res['places']} places"
-                )
-        return
     try:
-        results = [foot_drag_of_run(r, args.places) for r in args.runs]
+        if args.phase1:
+            results = [phase1_of_run(r, args.phase1, args.places) for r in args.runs]
+        else:
+            results = [foot_drag_of_run(r, args.places) for r in args.runs]
     except StoreError as exc:
         raise SystemExit(str(exc)) from None
     if args.json:
         print(json.dumps(results, indent=2))
         return
     for res in results:
-        p1 = res["phase1_foot_drag"]
-        spread = "-" if p1["median"] is None else f"{p1['min']:.2f} / {p1['median']:.2f} / {p1['max']:.2f}"
-        if res["phase1_in_run"]:
+        if args.phase1:
+            print(f"{res['run']}: phase 1's {len(res['phase1_walkers'])} farthest last walkers")
+        elif res["phase1_in_run"]:
+            p1 = res["phase1_foot_drag"]
+            spread = (
+                "-" if p1["median"] is None else f"{p1['min']:.2f} / {p1['median']:.2f} / {p1['max']:.2f}"
+            )
             print(
                 f"{res['run']}: phase 1's last {res['phase1_walkers']} walkers drag "
                 f"(min / median / max) {spread}"
             )
         else:
             print(f"{res['run']}: no phase 1 in this run directory (phase 2 computed from another run's)")
-        for m in res["front_walkers"]:
+        for m in res["phase1_walkers"] if args.phase1 else res["front_walkers"]:
             print(
                 f"  {m['robot']}: {m['distance']:.2f} m, foot drag {m['foot_drag']:.2f}, "
                 f"the step kept at {m['places_kept']} of {res['places']} places"
