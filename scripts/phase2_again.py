@@ -148,6 +148,30 @@ def checkpoint_at_phase1_end(source: Path, cfg: Config) -> EvolutionState:
     return state
 
 
+def phase1_from_rows(source: Path, own: Config, cfg: Config, fresh_stream: bool) -> EvolutionState:
+    """Phase 1's last population from the source's rows, with the generator replayed (checked
+    chromosome by chromosome and against the source's own phase 2) or, with fresh_stream, drawn
+    afresh from [seed, 2]."""
+    if not fresh_stream and own.evaluated_in(1, 1).robustness.redrawn:
+        raise SystemExit(
+            f"{source} draws phase 1's episodes anew each generation and evaluates its elites again:"
+            " the replay cannot follow it; --from-checkpoint takes phase 1 from a checkpoint at its end"
+        )
+    con = sqlite3.connect(f"file:{(source / 'run.sqlite').resolve()}?mode=ro", uri=True)
+    try:
+        state = last_population(con, cfg, Blueprint(cfg).layout.total_bits)
+        if fresh_stream:
+            state.rng_state = dict(np.random.default_rng([cfg.seed, 2]).bit_generator.state)
+            return state
+        rng = replay_phase1(con, own)
+        check_phase2_start(con, own, rng, state)
+    finally:
+        con.close()
+    state.rng_state = dict(rng.bit_generator.state)
+    print("phase 1 replayed: every chromosome as stored; the source's phase 2 starts from it", flush=True)
+    return state
+
+
 def main() -> None:
     flags = {"--fresh-stream", "--from-checkpoint"}
     args = [a for a in sys.argv[1:] if a not in flags]
@@ -160,25 +184,11 @@ def main() -> None:
         overrides = config_mod.merge(overrides, config_mod.parse_override(item))  # two keys of one table
     own = config_mod.load(source / "config.toml")
     cfg = config_mod.load(source / "config.toml", overrides=overrides)
-    con = sqlite3.connect(f"file:{(source / 'run.sqlite').resolve()}?mode=ro", uri=True)
     if from_checkpoint:
         state = checkpoint_at_phase1_end(source, own)
         print("phase 1 from the checkpoint: its last population and generator", flush=True)
     else:
-        state = last_population(con, cfg, Blueprint(cfg).layout.total_bits)
-    if fresh_stream:
-        state.rng_state = dict(np.random.default_rng([cfg.seed, 2]).bit_generator.state)
-    elif not from_checkpoint:
-        if own.evaluated_in(1, 1).robustness.redrawn:
-            raise SystemExit(
-                f"{source} draws phase 1's episodes anew each generation and evaluates its elites again:"
-                " the replay cannot follow it; --from-checkpoint takes phase 1 from a checkpoint at its end"
-            )
-        rng = replay_phase1(con, own)
-        check_phase2_start(con, own, rng, state)
-        state.rng_state = dict(rng.bit_generator.state)
-        print("phase 1 replayed: every chromosome as stored; the source's phase 2 starts from it", flush=True)
-    con.close()
+        state = phase1_from_rows(source, own, cfg, fresh_stream)
     store = RunStore(out)
     store.create(cfg)
     evo = Evolution(cfg, LocalEvaluator(cfg), store, Progress("quiet"))
