@@ -152,7 +152,7 @@ def phase1_from_rows(source: Path, own: Config, cfg: Config, fresh_stream: bool)
     """Phase 1's last population from the source's rows, with the generator replayed (checked
     chromosome by chromosome and against the source's own phase 2) or, with fresh_stream, drawn
     afresh from [seed, 2]."""
-    if not fresh_stream and own.evaluated_in(1, 1).robustness.redrawn:
+    if not fresh_stream and own.evaluated_in(1).robustness.redrawn:
         raise SystemExit(
             f"{source} draws phase 1's episodes anew each generation and evaluates its elites again:"
             " the replay cannot follow it; --from-checkpoint takes phase 1 from a checkpoint at its end"

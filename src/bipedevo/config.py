@@ -390,6 +390,13 @@ class RobustnessConfig:
     # gait a run's walkers have (phase 2 starts from its walkers); a gait that drags its feet
     # is then out before phase 2. Costs phase 1 (1 + n) times its nominal episodes
     phase1_floor_steps: int = field(default=0, metadata=_range(0, 64))
+    # the phase-1 generation from which its floor-step episodes count (0: from its first): the
+    # generations before it evaluate the nominal episode alone, the paper's phase 1. A staircase
+    # from generation 0 can leave phase 1 no walker to select (it must find one first, "What
+    # made phase 1 walk"); flat first, phase 1 finds walkers and the staircase then selects
+    # among them those that lift their feet. Needs `phase1_floor_steps` and a `redraw` other
+    # than "never", so that the elites carried over the switch are evaluated again on it
+    phase1_floor_from: int = field(default=0, metadata=_range(0, 100_000))
     # phase 2's perturbed episodes where it should have more than phase 1 (0: `episodes`, the
     # same as phase 1): its first `episodes` are phase 1's, the same draws, and the rest are
     # drawn after them (with `factors = "one"`, K = 18 takes each kind twice: two push times
@@ -519,6 +526,12 @@ class RobustnessConfig:
                 "phase 1 has none (set robustness.episodes above 0 with robustness.phase1 = true, or "
                 "robustness.phase1_floor_steps above 0)"
             )
+        if self.phase1_floor_from and not (n and self.redraw != "never"):
+            raise ConfigError(
+                f"robustness.phase1_floor_from = {self.phase1_floor_from} is where phase 1's floor-step "
+                "episodes begin: set robustness.phase1_floor_steps above 0 and robustness.redraw to "
+                '"phase1" or "generation" (the elites carried over the switch are then evaluated again)'
+            )
         if self.floor_rises > 1 and self.floor_step <= 0:
             raise ConfigError(
                 f"robustness.floor_rises = {self.floor_rises} is the floor step's rises: "
@@ -533,6 +546,7 @@ class RobustnessConfig:
             episodes=self.phase1_floor_steps,
             phase1=True,
             phase1_floor_steps=0,
+            phase1_floor_from=0,
             phase2_episodes=0,
             factors="one",
             mass=0.0,
@@ -593,16 +607,26 @@ class Config:
     robustness: RobustnessConfig = RobustnessConfig()
     evaluator: EvaluatorConfig = EvaluatorConfig()
 
+    def _check(self) -> None:
+        start, generations = self.robustness.phase1_floor_from, self.phase1.generations
+        if start and start >= generations:
+            raise ConfigError(
+                f"robustness.phase1_floor_from = {start} is past phase 1's last generation "
+                f"(phase1.generations = {generations}): its floor-step episodes would never count"
+            )
+
     def evaluated_in(self, phase: int, generation: int | None = None) -> Config:
         """The config generation `generation` of `phase` is simulated under (None: the phase's
         last, whose members the phase ends with): this one, or with `robustness.phase1 = false`
         phase 1's without its perturbed episodes (with `phase1_floor_steps`, with its floor-step
-        episodes only), or with `robustness.phase2_episodes` phase 2's
+        episodes only, from generation `phase1_floor_from` on), or with `robustness.phase2_episodes` phase 2's
         with that many, and with `robustness.redraw = "generation"` the generation's own draw
         (with "phase1", in phase 1 only)."""
         rb = self.robustness
+        if generation is None:
+            generation = (self.phase1 if phase == 1 else self.phase2).generations - 1
         if phase == 1 and not rb.phase1 and rb.episodes > 0:
-            if rb.phase1_floor_steps:
+            if rb.phase1_floor_steps and generation >= rb.phase1_floor_from:
                 rb = rb.floor_steps_only()  # and drawn anew by generation below, as phase 2's
             else:
                 nominal = dataclasses.replace(rb, episodes=0, phase2_episodes=0)
@@ -612,8 +636,6 @@ class Config:
         if phase == 1 and rb.redraw == "phase1":
             rb = dataclasses.replace(rb, redraw="generation")  # phase 1's own: drawn by generation
         if rb.redrawn:
-            if generation is None:
-                generation = (self.phase1 if phase == 1 else self.phase2).generations - 1
             rb = dataclasses.replace(rb, draw=generation_draw(phase, generation))
         return self if rb is self.robustness else dataclasses.replace(self, robustness=rb)
 

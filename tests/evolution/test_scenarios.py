@@ -457,6 +457,34 @@ def test_phase_1_s_floor_steps_lower_a_walker_s_distance_by_its_step_episodes() 
     assert combined["distance"][0] == pytest.approx((nominal.distance[0] + stairs.distance[0]) / 2)
 
 
+def test_phase1_floor_from_keeps_phase_1_flat_until_its_generation() -> None:
+    keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
+    stairs = {**keys, "phase1_floor_steps": 2, "floor_rises": 4, "redraw": "phase1"}
+    cfg = _config(**stairs, phase1_floor_from=3)
+    from_start = _config(**stairs)
+    for g in (0, 2):  # before it: the paper's phase 1, the nominal episode alone
+        assert cfg.evaluated_in(1, g).robustness.episodes == 0
+        assert not cfg.evaluated_in(1, g).robustness.redrawn
+    for g in (3, 7):  # from it: the same staircases as a run with them from its first generation
+        assert cfg.evaluated_in(1, g).robustness.redrawn
+        assert scenarios.scenarios(cfg.evaluated_in(1, g)) == scenarios.scenarios(
+            from_start.evaluated_in(1, g)
+        )
+    last = cfg.phase1.generations - 1  # the phase's end (None) is past the switch
+    assert scenarios.scenarios(cfg.evaluated_in(1)) == scenarios.scenarios(cfg.evaluated_in(1, last))
+    assert scenarios.scenarios(cfg.evaluated_in(2, 0)) == scenarios.scenarios(from_start.evaluated_in(2, 0))
+    assert run_id(_config(**stairs, phase1_floor_from=0)) == run_id(from_start)
+    for wrong, message in (
+        ({**stairs, "phase1_floor_steps": 0, "redraw": "never"}, "set robustness.phase1_floor_steps above 0"),
+        ({**stairs, "redraw": "never"}, 'robustness.redraw to "phase1" or "generation"'),
+    ):
+        with pytest.raises(ConfigError, match=rf"robustness\.phase1_floor_from = 3 .*{message}"):
+            _config(**wrong, phase1_floor_from=3)
+    past = cfg.phase1.generations
+    with pytest.raises(ConfigError, match=rf"robustness\.phase1_floor_from = {past} is past phase 1's last"):
+        _config(**stairs, phase1_floor_from=past)
+
+
 def test_redraw_phase1_draws_phase_1_s_episodes_by_generation_and_keeps_phase_2_s_fixed() -> None:
     keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
     cfg = _config(**keys, phase1_floor_steps=1, floor_rises=2, redraw="phase1")

@@ -183,6 +183,40 @@ def test_redraw_phase1_evaluates_phase_1_s_elites_again_and_phase_2_s_parents_no
     assert counts["generation"] == [12, 12, 12, 12, 12, 24, 24]
 
 
+def test_phase1_floor_from_runs_the_paper_s_phase_1_then_the_staircase(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))  # within tiny's few cm
+    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005}
+    flat = run(tiny(robustness=robust), tmp_path / "flat")
+    stairs = {**robust, "phase1_floor_steps": 1, "floor_rises": 2, "redraw": "phase1"}
+    late = run(tiny(robustness={**stairs, "phase1_floor_from": 2}), tmp_path / "late")
+
+    def phase1(name: str, where: str) -> list[tuple]:
+        query = f"SELECT generation, idx, genome, distance FROM individuals WHERE phase = 1 AND {where}"
+        return [tuple(r) for r in RunStore(tmp_path / name).query(query + " ORDER BY generation, idx")]
+
+    # generations 0 and 1: the paper's phase 1, bit for bit; from 2 on the staircase's
+    assert phase1("late", "generation < 2") == phase1("flat", "generation < 2")
+    assert phase1("late", "generation >= 2") != phase1("flat", "generation >= 2")
+    assert late["phase1_best"] != flat["phase1_best"]
+    rows = RunStore(tmp_path / "late").query(
+        "SELECT phase, evaluations FROM generations ORDER BY phase, generation"
+    )
+    totals = [r["evaluations"] for r in rows]
+    # tiny: 12 a generation, its 2 elites carried; at the switch and after they are evaluated again
+    assert [b - a for a, b in zip([0, *totals], totals, strict=False)] == [12, 10, 12, 12, 12, 12, 12]
+    # the switch's generation evaluates every member on its staircase: the stored distances are
+    # the mean of the nominal and the stepped episode, elites included
+    cfg = tiny(robustness={**stairs, "phase1_floor_from": 2})
+    switch = RunStore(tmp_path / "late").query(
+        "SELECT genome, distance FROM individuals WHERE phase = 1 AND generation = 2 ORDER BY idx"
+    )
+    bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in switch])
+    _, combined = scenarios.simulate(cfg.evaluated_in(1, 2), bits, 1)
+    assert [r["distance"] for r in switch] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
+
+
 def test_more_episodes_in_phase_2_keep_phase_1_and_evaluate_phase_2_over_them_all(tmp_path: Path) -> None:
     robust = {"episodes": 2, "factors": "one", "preferred": "validated", "validation_episodes": 2}
     both = run(tiny(robustness=robust), tmp_path / "both")
