@@ -172,9 +172,19 @@ def phase1_from_rows(source: Path, own: Config, cfg: Config, fresh_stream: bool)
     return state
 
 
+USAGE = "RUN_DIR OUT_DIR [KEY=VALUE ...] [--fresh-stream | --from-checkpoint]"
+
+
 def main() -> None:
+    if {"-h", "--help"} & set(sys.argv[1:]):
+        print(__doc__)
+        return
     flags = {"--fresh-stream", "--from-checkpoint"}
     args = [a for a in sys.argv[1:] if a not in flags]
+    unknown = [a for a in args if a.startswith("--")]
+    if unknown or len(args) < 2:
+        what = f"unknown option {unknown[0]}" if unknown else "RUN_DIR and OUT_DIR are needed"
+        raise SystemExit(f"{what}; usage: python scripts/phase2_again.py {USAGE} (--help: more)")
     fresh_stream, from_checkpoint = ("--fresh-stream" in sys.argv), ("--from-checkpoint" in sys.argv)
     if fresh_stream and from_checkpoint:
         raise SystemExit("--fresh-stream and --from-checkpoint: one or the other")

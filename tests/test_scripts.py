@@ -141,6 +141,17 @@ def test_phase2_again_from_a_checkpoint_at_phase_1_s_end_is_the_whole_run_s_phas
     assert not (tmp_path / "replayed").exists() and not (tmp_path / "late").exists()
 
 
+def test_phase2_again_says_what_is_missing_instead_of_a_traceback(tmp_path: Path) -> None:
+    script = str(ROOT / "scripts" / "phase2_again.py")
+    helped = subprocess.run([sys.executable, script, "--help"], capture_output=True, text=True, check=False)
+    assert helped.returncode == 0 and "--from-checkpoint takes phase 1's last population" in helped.stdout
+    bare = subprocess.run([sys.executable, script], capture_output=True, text=True, check=False)
+    assert bare.returncode == 1 and "RUN_DIR and OUT_DIR are needed; usage:" in bare.stderr
+    typo = _again(tmp_path / "a", tmp_path / "b", "--from-chekpoint")
+    assert typo.returncode == 1 and "unknown option --from-chekpoint" in typo.stderr
+    assert "Traceback" not in bare.stderr + typo.stderr and not (tmp_path / "b").exists()
+
+
 def test_touch_check_runs_the_episode_with_each_check_at_three_timesteps() -> None:
     command = [sys.executable, str(ROOT / "scripts" / "touch_check.py"), "example", "--json"]
     done = subprocess.run(command, capture_output=True, text=True, check=True)
