@@ -221,6 +221,15 @@ python scripts/validated_preferred.py "$runs"/quick-robust-falls-p2/seed-{2,3} -
 python scripts/foot_drag.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4}
 python scripts/foot_drag.py "$runs"/quick-robust-push7-p2/seed-0 --robot 2:30:13
 python scripts/foot_drag.py "$runs"/quick-robust-push7-p2/seed-2 --robot 2:28:97
+# a staircase sweep's five seeds: the front's foot drag, the front under the suite, and the
+# preferred robot's suite beside each run directory
+assess_front() {
+  python scripts/foot_drag.py "$1"/seed-{0,1,2,3,4}
+  python scripts/front_robustness.py "$1"/seed-{0,1,2,3,4}
+  for seed in 0 1 2 3 4; do
+    bipedevo robustness "$1/seed-$seed" --json > "$1/seed-$seed.robustness.json"
+  done
+}
 stairs=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"'
@@ -229,11 +238,7 @@ stairs=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robu
     --set 'robustness.validation_criterion="kept"' --set robustness.validation_pushes=20
     --set robustness.validation_steps=8 --set robustness.validation_push=0.05)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-p1" --quiet "${stairs[@]}"
-python scripts/foot_drag.py "$runs"/quick-robust-stairs-p1/seed-{0,1,2,3,4}
-python scripts/front_robustness.py "$runs"/quick-robust-stairs-p1/seed-{0,1,2,3,4}
-for seed in 0 1 2 3 4; do
-  bipedevo robustness "$runs/quick-robust-stairs-p1/seed-$seed" --json > "$runs/quick-robust-stairs-p1/seed-$seed.robustness.json"
-done
+assess_front "$runs/quick-robust-stairs-p1"
 # phase 1 only (one phase-2 generation), its staircase drawn anew each generation
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-phase1only" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
@@ -250,12 +255,7 @@ done
 # <the four validation keys> --from-checkpoint, the same config and run id)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-p1" --quiet "${stairs[@]}" \
     --set 'robustness.redraw="phase1"'
-python scripts/foot_drag.py "$runs"/quick-robust-stairs-redraw-p1/seed-{0,1,2,3,4}
-python scripts/front_robustness.py "$runs"/quick-robust-stairs-redraw-p1/seed-{0,1,2,3,4}
-for seed in 0 1 2 3 4; do
-  bipedevo robustness "$runs/quick-robust-stairs-redraw-p1/seed-$seed" --json \
-      > "$runs/quick-robust-stairs-redraw-p1/seed-$seed.robustness.json"
-done
+assess_front "$runs/quick-robust-stairs-redraw-p1"
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 bipedevo sweep --preset quick --seeds 1,3 --out "$runs/quick-robust-stairs4x2-redraw-phase1only" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
@@ -272,6 +272,20 @@ bipedevo robustness "$runs/quick-robust-stairs4x2-redraw-p1/seed-1" --json \
     > "$runs/quick-robust-stairs4x2-redraw-p1/seed-1.robustness.json"
 python scripts/front_robustness.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
 python scripts/foot_drag.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
+# flat first: the paper's phase 1 for 30 generations, then two drawn four-rise staircases an episode
+# (the whole sweep; computed as its phase 2 from the phase-1 probe's checkpoint, as above)
+stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
+    --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'
+    --set robustness.floor_step=0.005 --set 'robustness.falls="scaled"' --set robustness.push=0.07
+    --set robustness.phase1_floor_steps=2 --set robustness.floor_rises=4 --set 'robustness.redraw="phase1"'
+    --set robustness.phase1_floor_from=30)
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs4x2-from30-phase1only" --quiet \
+    "${stairs4x2[@]}" --set phase2.generations=0
+python scripts/foot_drag.py "$runs"/quick-robust-stairs4x2-from30-phase1only/seed-{0,1,2,3,4} --phase1 8
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs4x2-from30-p1" --quiet \
+    "${stairs4x2[@]}" --set 'robustness.preferred="validated"' --set 'robustness.validation_criterion="kept"' \
+    --set robustness.validation_pushes=20 --set robustness.validation_steps=8 --set robustness.validation_push=0.05
+assess_front "$runs/quick-robust-stairs4x2-from30-p1"
 for flags in "--episodes 64" "--criterion kept"; do
   # shellcheck disable=SC2086  # two words of flags each
   python scripts/validated_preferred.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} $flags
