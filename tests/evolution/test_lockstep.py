@@ -53,3 +53,16 @@ def test_a_seat_evaluates_each_generation_s_draw_of_a_redrawn_run_and_no_other_d
     other_run = tiny(robustness={"episodes": 2, "factors": "one", "redraw": "generation"}, seed=cfg.seed + 1)
     with pytest.raises(ValueError, match="its own run's config"):
         seat.evaluate(bits, other_run.evaluated_in(1, 2))
+
+
+def test_a_seat_evaluates_a_flat_start_s_nominal_phase_1_and_its_staircase_after() -> None:
+    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005}
+    cfg = tiny(robustness={**robust, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_floor_from": 2})
+    bits = Blueprint(cfg).layout.random(4, np.random.default_rng(4))
+    seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
+    flat, stepped = cfg.evaluated_in(1, 1), cfg.evaluated_in(1, 2)
+    assert flat.robustness.episodes == 0 and stepped.robustness.episodes == 1
+    for under in (flat, stepped):
+        got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
+        for name in objectives.NAMES:
+            assert np.array_equal(got.objectives[name], alone.objectives[name])
