@@ -639,6 +639,17 @@ class Config:
             rb = dataclasses.replace(rb, draw=generation_draw(phase, generation))
         return self if rb is self.robustness else dataclasses.replace(self, robustness=rb)
 
+    def simulated_under(self) -> tuple[Config, ...]:
+        """Every config this run's generations are simulated under (evaluated_in), each with the
+        scenario stream's own draw: the run's, phase 1's first and last generation's (they differ
+        with `phase1_floor_from`) and phase 2's (one for all its generations, draws aside)."""
+        return (
+            self,
+            self.evaluated_in(1, 0).undrawn(),
+            self.evaluated_in(1).undrawn(),
+            self.evaluated_in(2).undrawn(),
+        )
+
     def undrawn(self) -> Config:
         """This config with the scenario stream's own draw: what a phase's generations share."""
         if self.robustness.draw == 0:

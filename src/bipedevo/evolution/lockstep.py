@@ -94,13 +94,7 @@ class Seat:
 
     def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
         own = self.table.configs[self.i]
-        ours = (
-            own,
-            own.evaluated_in(1, 0).undrawn(),
-            own.evaluated_in(1).undrawn(),
-            own.evaluated_in(2).undrawn(),
-        )
-        if config is not None and config.undrawn() not in ours:
+        if config is not None and config.undrawn() not in own.simulated_under():
             raise ValueError("a sweep's seat evaluates under its own run's config (or one phase's) only")
         return self.table.ask(self.i, bits, config)
 
