@@ -257,12 +257,12 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redra
     --set 'robustness.redraw="phase1"'
 assess_front "$runs/quick-robust-stairs-redraw-p1"
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
+stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
+    --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'
+    --set robustness.floor_step=0.005 --set 'robustness.falls="scaled"' --set robustness.push=0.07
+    --set robustness.phase1_floor_steps=2 --set robustness.floor_rises=4 --set 'robustness.redraw="phase1"')
 bipedevo sweep --preset quick --seeds 1,3 --out "$runs/quick-robust-stairs4x2-redraw-phase1only" --quiet \
-    --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
-    --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
-    --set robustness.floor_step=0.005 --set 'robustness.falls="scaled"' --set robustness.push=0.07 \
-    --set robustness.phase1_floor_steps=2 --set robustness.floor_rises=4 --set 'robustness.redraw="phase1"' \
-    --set phase2.generations=0
+    "${stairs4x2[@]}" --set phase2.generations=0
 python scripts/foot_drag.py "$runs"/quick-robust-stairs4x2-redraw-phase1only/seed-{1,3} --phase1 8
 python scripts/phase2_again.py "$runs/quick-robust-stairs4x2-redraw-phase1only/seed-1" \
     "$runs/quick-robust-stairs4x2-redraw-p1/seed-1" phase2.generations=40 'robustness.preferred="validated"' \
@@ -274,16 +274,12 @@ python scripts/front_robustness.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-
 python scripts/foot_drag.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
 # flat first: the paper's phase 1 for 30 generations, then two drawn four-rise staircases an episode
 # (the whole sweep; computed as its phase 2 from the phase-1 probe's checkpoint, as above)
-stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
-    --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'
-    --set robustness.floor_step=0.005 --set 'robustness.falls="scaled"' --set robustness.push=0.07
-    --set robustness.phase1_floor_steps=2 --set robustness.floor_rises=4 --set 'robustness.redraw="phase1"'
-    --set robustness.phase1_floor_from=30)
+from30=("${stairs4x2[@]}" --set robustness.phase1_floor_from=30)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs4x2-from30-phase1only" --quiet \
-    "${stairs4x2[@]}" --set phase2.generations=0
+    "${from30[@]}" --set phase2.generations=0
 python scripts/foot_drag.py "$runs"/quick-robust-stairs4x2-from30-phase1only/seed-{0,1,2,3,4} --phase1 8
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs4x2-from30-p1" --quiet \
-    "${stairs4x2[@]}" --set 'robustness.preferred="validated"' --set 'robustness.validation_criterion="kept"' \
+    "${from30[@]}" --set 'robustness.preferred="validated"' --set 'robustness.validation_criterion="kept"' \
     --set robustness.validation_pushes=20 --set robustness.validation_steps=8 --set robustness.validation_push=0.05
 assess_front "$runs/quick-robust-stairs4x2-from30-p1"
 for flags in "--episodes 64" "--criterion kept"; do
