@@ -301,6 +301,11 @@ class Phase2Config:
     mutation_rate: float = field(default=0.01, metadata=_range(0.0, 1.0))
     # phase 1's best distinct chromosomes that start phase 2, the rest drawn at random; 0: none
     seeds_from_phase1: int = field(default=20, metadata=_range(0, 100000))
+    # m; > 0 (a departure from Sec. II-C, off by default): a member whose f_distance falls short
+    # of it is ranked behind every member that goes it, in tournaments, survival and the final
+    # front (constrained domination, operators.py), so that phase 2 cannot trade the walk away
+    # for efficiency and regularity; its objectives stay the paper's two
+    min_distance: float = field(default=0.0, metadata=_range(0.0, 1000.0))
 
     def _check(self) -> None:
         if self.seeds_from_phase1 > self.population:

@@ -4,6 +4,11 @@ pymoo supplies crossover, bit-flip mutation, non-dominated sorting, crowding,
 binary tournaments and the hypervolume; what the paper adds is
 fitness-proportionate (roulette-wheel) selection for phase 1. Every operator
 draws from the numpy Generator it is handed: there is no global random state.
+
+Phase 2's operators take an optional `shortfall` (phase2.min_distance, a departure from Sec.
+II-C): how far each member falls short of a distance, a constraint violation. Members without
+one are ranked as the paper ranks them; any member with one is ranked behind them all, the
+smaller the shortfall the better (Deb's constrained domination, as pymoo's NSGA-II applies it).
 """
 
 from __future__ import annotations
@@ -34,8 +39,8 @@ CROSSOVERS = {
 class BitProblem(Problem):  # type: ignore[misc]
     """Only the shape of the search space: evaluation happens outside pymoo, in batches."""
 
-    def __init__(self, n_var: int, n_obj: int):
-        super().__init__(n_var=n_var, n_obj=n_obj, xl=0, xu=1, vtype=bool)
+    def __init__(self, n_var: int, n_obj: int, n_ieq_constr: int = 0):
+        super().__init__(n_var=n_var, n_obj=n_obj, n_ieq_constr=n_ieq_constr, xl=0, xu=1, vtype=bool)
 
 
 def scale_fitness(fitness: np.ndarray, scaling: str) -> np.ndarray:
@@ -75,12 +80,21 @@ class RouletteWheelSelection(Selection):  # type: ignore[misc]
         return random_state.choice(len(pop), size=(n_select, n_parents), p=p)
 
 
-def population(bits: np.ndarray, objectives: np.ndarray | None = None) -> Population:
-    """A pymoo population of chromosomes; objectives are maximised, so F = -objectives."""
+def population(
+    bits: np.ndarray, objectives: np.ndarray | None = None, shortfall: np.ndarray | None = None
+) -> Population:
+    """A pymoo population of chromosomes; objectives are maximised, so F = -objectives. A
+    shortfall becomes the inequality constraint G = shortfall <= 0 (pymoo's CV = max(G, 0))."""
     pop = Population.new(X=bits.astype(bool))
     if objectives is not None:
         pop.set("F", -np.asarray(objectives, float).reshape(len(bits), -1))
+    if shortfall is not None:
+        pop.set("G", np.asarray(shortfall, float).reshape(len(bits), 1))
     return pop
+
+
+def _problem(n_var: int, objectives: np.ndarray, shortfall: np.ndarray | None) -> BitProblem:
+    return BitProblem(n_var, objectives.shape[1], 0 if shortfall is None else 1)
 
 
 def offspring_phase1(
@@ -103,8 +117,23 @@ def offspring_phase1(
     return np.asarray(children.get("X"), np.uint8)[:n]
 
 
-def rank_and_crowding(objectives: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """NSGA-II's non-dominated rank and crowding distance of each member (maximised objectives)."""
+def rank_and_crowding(
+    objectives: np.ndarray, shortfall: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """NSGA-II's non-dominated rank and crowding distance of each member (maximised objectives).
+    With a shortfall, the members without one are ranked among themselves; those with one come
+    after the last of them, one rank per distinct shortfall, smallest first, crowding 0 (a
+    tournament between them compares shortfalls, never crowding)."""
+    if shortfall is not None:
+        short = np.asarray(shortfall, float) > 0
+        rank, crowd = np.zeros(len(objectives), int), np.zeros(len(objectives))
+        after = 0
+        if not short.all():
+            rank[~short], crowd[~short] = rank_and_crowding(np.asarray(objectives)[~short])
+            after = int(rank[~short].max()) + 1
+        if short.any():
+            rank[short] = after + np.unique(np.asarray(shortfall)[short], return_inverse=True)[1]
+        return rank, crowd
     pop = population(np.zeros((len(objectives), 1), np.uint8), objectives)
     # keeping everyone splits no front, so survival draws nothing; a fixed generator
     # makes sure no hidden unseeded one is made
@@ -118,12 +147,18 @@ def rank_and_crowding(objectives: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def offspring_phase2(
-    bits: np.ndarray, objectives: np.ndarray, n: int, mutation_rate: float, rng: np.random.Generator
+    bits: np.ndarray,
+    objectives: np.ndarray,
+    n: int,
+    mutation_rate: float,
+    rng: np.random.Generator,
+    shortfall: np.ndarray | None = None,
 ) -> np.ndarray:
-    """n children: binary tournaments on (domination, crowding), then bit flips only (Table I)."""
-    problem = BitProblem(bits.shape[1], objectives.shape[1])
-    pop = population(bits, objectives)
-    rank, crowd = rank_and_crowding(objectives)
+    """n children: binary tournaments on (domination, crowding), then bit flips only (Table I);
+    with a shortfall, a tournament with a member short of the distance goes to the smaller one."""
+    problem = _problem(bits.shape[1], objectives, shortfall)
+    pop = population(bits, objectives, shortfall)
+    rank, crowd = rank_and_crowding(objectives, shortfall)
     pop.set("rank", rank)
     pop.set("crowding", crowd)
     algorithm = SimpleNamespace(tournament_type="comp_by_dom_and_crowding", random_state=rng)
@@ -135,13 +170,24 @@ def offspring_phase2(
     return np.asarray(children.get("X"), np.uint8)
 
 
-def survive_phase2(objectives: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
-    """Indices of the n survivors of NSGA-II's rank-and-crowding survival."""
-    pop = population(np.zeros((len(objectives), 1), np.uint8), objectives)
+def survive_phase2(
+    objectives: np.ndarray, n: int, rng: np.random.Generator, shortfall: np.ndarray | None = None
+) -> np.ndarray:
+    """Indices of the n survivors of NSGA-II's rank-and-crowding survival; with a shortfall, the
+    members without one survive first, then the smallest shortfalls (pymoo's feasibility split)."""
+    pop = population(np.zeros((len(objectives), 1), np.uint8), objectives, shortfall)
     survivors = RankAndCrowding().do(
-        BitProblem(1, objectives.shape[1]), pop, n_survive=n, random_state=rng, return_indices=True
+        _problem(1, objectives, shortfall), pop, n_survive=n, random_state=rng, return_indices=True
     )
     return np.asarray(survivors, int)
+
+
+def front(objectives: np.ndarray, shortfall: np.ndarray | None = None) -> np.ndarray:
+    """Indices of the first front: the non-dominated members, or with a shortfall the
+    non-dominated members of those without one (the members of rank 0 in rank_and_crowding)."""
+    if shortfall is None:
+        return non_dominated(objectives)
+    return np.flatnonzero(rank_and_crowding(objectives, shortfall)[0] == 0)
 
 
 def non_dominated(objectives: np.ndarray) -> np.ndarray:

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.config import Config, Phase1Config
+from bipedevo.config import Config, Phase1Config, Phase2Config
 from bipedevo.evolution import genome, operators, validation
 from bipedevo.evolution.evaluators import Evaluation, Evaluator
 from bipedevo.evolution.objectives import cost_of_transport
@@ -135,6 +135,14 @@ def phase2_seeds(bits: np.ndarray, distance: np.ndarray, count: int) -> list[int
     return seeds
 
 
+def shortfall(p2: Phase2Config, objectives: np.ndarray) -> np.ndarray | None:
+    """How far each member's f_distance (objectives[:, 0]) falls short of phase2.min_distance,
+    m, the constraint phase 2's operators rank by; None with the rule off (the paper's phase 2)."""
+    if p2.min_distance <= 0:
+        return None
+    return np.maximum(p2.min_distance - objectives[:, 0], 0.0)
+
+
 def _objective_matrix(ev: Evaluation) -> np.ndarray:
     o = ev.objectives
     return np.stack([o["distance"], o["efficiency"], o["movability"]], axis=1)
@@ -212,7 +220,9 @@ class Evolution:
     def _phase2_generation(self, state: EvolutionState, rng: np.random.Generator) -> EvolutionState:
         p2 = self.config.phase2
         obj2 = state.objectives[:, 1:]
-        children = operators.offspring_phase2(state.bits, obj2, p2.population, p2.mutation_rate, rng)
+        children = operators.offspring_phase2(
+            state.bits, obj2, p2.population, p2.mutation_rate, rng, shortfall(p2, state.objectives)
+        )
         return self._record(
             2,
             state.generation + 1,
@@ -254,13 +264,15 @@ class Evolution:
             obj = np.concatenate([carried[1], new_obj])
             src = np.concatenate([carried[2], new_src])
         if survival:
-            keep = operators.survive_phase2(obj[:, 1:], self.config.phase2.population, rng)
+            p2 = self.config.phase2
+            keep = operators.survive_phase2(obj[:, 1:], p2.population, rng, shortfall(p2, obj))
             bits, obj, src = bits[keep], obj[keep], src[keep]
-        rank = operators.rank_and_crowding(obj[:, 1:])[0] if phase == 2 else None
+        short = shortfall(self.config.phase2, obj) if phase == 2 else None
+        rank = operators.rank_and_crowding(obj[:, 1:], short)[0] if phase == 2 else None
         evaluations += len(new_bits)
         wall = time.perf_counter() - t0
         self.wall_total += wall
-        stats = self._stats(phase, obj, ev)
+        stats = self._stats(phase, obj, ev, short)
         population = [
             {
                 "run": self.run,
@@ -335,7 +347,7 @@ class Evolution:
         ]
 
     @staticmethod
-    def _stats(phase: int, obj: np.ndarray, ev: Evaluation) -> dict[str, Any]:
+    def _stats(phase: int, obj: np.ndarray, ev: Evaluation, short: np.ndarray | None) -> dict[str, Any]:
         failed = int(sum(Status(int(s)).failed for s in ev.result.status))
         stats: dict[str, Any] = {
             "best_distance": float(obj[:, 0].max()),
@@ -349,7 +361,7 @@ class Evolution:
             "failed": failed,
         }
         if phase == 2:
-            front = operators.non_dominated(obj[:, 1:])
+            front = operators.front(obj[:, 1:], short)
             stats.update(
                 best_efficiency=float(obj[:, 1].max()),
                 mean_efficiency=float(obj[:, 1].mean()),
@@ -415,7 +427,8 @@ def summarize(store: RunStore, state: EvolutionState) -> dict[str, Any]:
             (p1_last,),
         )[0]
         summary["phase1_best"] = _member(store, 1, np.array([best_row["g"], best_row["i"]]))
-    front_idx = operators.non_dominated(state.objectives[:, 1:])
+    p2 = store.load_config().phase2
+    front_idx = operators.front(state.objectives[:, 1:], shortfall(p2, state.objectives))
     members, seen = [], set()
     for s in sorted(front_idx, key=lambda s: (-state.objectives[s, 2], -state.objectives[s, 1], s)):
         m = _member(store, 2, state.src[s])
