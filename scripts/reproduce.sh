@@ -256,6 +256,11 @@ done
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-p1" --quiet "${stairs[@]}" \
     --set 'robustness.redraw="phase1"'
 assess_front "$runs/quick-robust-stairs-redraw-p1"
+# the same with phase 2 ranking the robots short of 0.5 m behind the rest (computed as above, from the
+# probe's checkpoint with phase2.min_distance=0.5 besides)
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-keep-p1" --quiet "${stairs[@]}" \
+    --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5
+assess_front "$runs/quick-robust-stairs-redraw-keep-p1"
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'

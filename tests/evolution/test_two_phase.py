@@ -112,6 +112,53 @@ def test_crowding_distance_on_a_hand_made_front() -> None:
     assert crowd[2] == pytest.approx(0.75)
 
 
+def test_a_shortfall_ranks_the_members_short_of_the_distance_behind_the_rest() -> None:
+    objs = np.array([[0.0, 4.0], [1.0, 3.0], [4.0, 0.0], [9.0, 9.0], [8.0, 8.0], [0.5, 0.5]])
+    short = np.array([0.0, 0.0, 0.0, 0.3, 0.1, 0.0])  # the two best by the objectives are short
+    rank, crowd = operators.rank_and_crowding(objs, short)
+    assert rank.tolist() == [0, 0, 0, 3, 2, 1]  # the rest first, then the smaller shortfall
+    assert crowd[3] == crowd[4] == 0.0
+    np.testing.assert_array_equal(crowd[:3], operators.rank_and_crowding(objs[:3])[1])
+    assert operators.front(objs, short).tolist() == [0, 1, 2]
+    assert operators.front(objs).tolist() == [3]  # without the rule: the paper's front
+    keep = operators.survive_phase2(objs, 5, np.random.default_rng(0), short)
+    assert sorted(keep.tolist()) == [0, 1, 2, 4, 5]  # the larger shortfall goes first
+    # with no member going the distance, the front is the closest
+    assert operators.front(objs, np.array([0.2, 0.1, 0.3, 0.1, 0.4, 0.5])).tolist() == [1, 3]
+
+
+def test_a_tournament_with_a_member_short_of_the_distance_goes_to_the_other() -> None:
+    bits = np.array([[1, 1, 1, 1], [0, 0, 0, 0]], np.uint8)
+    objs = np.array([[9.0, 9.0], [1.0, 1.0]])  # member 0 dominates, but falls short
+    rng = np.random.default_rng(3)
+    plain = operators.offspring_phase2(bits, objs, 40, 0.0, rng)
+    assert (plain == 1).all()  # the dominating member wins every tournament
+    kept = operators.offspring_phase2(bits, objs, 40, 0.0, rng, np.array([0.2, 0.0]))
+    assert (kept == 0).all()
+
+
+def test_min_distance_keeps_phase_2_s_front_to_robots_that_go_it(tmp_path: Path) -> None:
+    plain = run(tiny(), tmp_path / "plain")
+    assert min(m["distance"] for m in plain["front"]) < 0.05  # the paper's front keeps a non-walker
+    summary = run(tiny(phase2={"min_distance": 0.05}), tmp_path / "kept")
+    assert summary["run"] != plain["run"]
+    assert summary["front"] and min(m["distance"] for m in summary["front"]) >= 0.05
+    store = RunStore(tmp_path / "kept")
+    rows = store.query(
+        "SELECT d.genome, d.distance, p.rank FROM population p JOIN individuals d ON d.phase = 2 "
+        "AND d.generation = p.src_generation AND d.idx = p.src_idx WHERE p.phase = 2 AND p.generation = 2"
+    )
+    assert {r["genome"] for r in rows if r["rank"] == 0} == {m["genome"] for m in summary["front"]}
+    assert all(r["rank"] > 0 for r in rows if r["distance"] < 0.05)
+    # phase 1 is the paper's, row for row
+    p1 = "SELECT genome, distance FROM individuals WHERE phase = 1 ORDER BY generation, idx"
+    assert store.query(p1) == RunStore(tmp_path / "plain").query(p1)
+    mean = "SELECT mean_distance FROM generations WHERE phase = 2 ORDER BY generation"
+    assert [r[0] for r in store.query(mean)][-1] > [r[0] for r in RunStore(tmp_path / "plain").query(mean)][
+        -1
+    ]
+
+
 def test_failed_simulations_are_counted(tmp_path: Path) -> None:
     cfg = tiny()
     store = RunStore(tmp_path / "r")
