@@ -15,6 +15,13 @@ from bipedevo.store import RunStore, deterministic_dump
 from tests.helpers import tiny
 
 
+@pytest.fixture(scope="module")
+def plain(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict, Path]:
+    """tiny()'s run and its directory, made once for the tests that only read it."""
+    path = tmp_path_factory.mktemp("plain") / "r"
+    return run(tiny(), path), path
+
+
 def test_same_seed_same_run_with_one_or_two_workers(tmp_path: Path) -> None:
     cfg = tiny()
     a = run(cfg, tmp_path / "a", workers=1)
@@ -26,9 +33,11 @@ def test_same_seed_same_run_with_one_or_two_workers(tmp_path: Path) -> None:
     assert other != a  # the seed matters
 
 
-def test_the_reported_front_is_the_non_dominated_set_of_the_stored_population(tmp_path: Path) -> None:
-    summary = run(tiny(), tmp_path / "r")
-    store = RunStore(tmp_path / "r")
+def test_the_reported_front_is_the_non_dominated_set_of_the_stored_population(
+    plain: tuple[dict, Path],
+) -> None:
+    summary, path = plain
+    store = RunStore(path)
     last = store.query("SELECT MAX(generation) AS g FROM generations WHERE phase = 2")[0]["g"]
     rows = store.query(
         "SELECT d.genome, d.efficiency, d.movability FROM population p JOIN individuals d ON d.phase = 2 "
@@ -44,7 +53,7 @@ def test_the_reported_front_is_the_non_dominated_set_of_the_stored_population(tm
     assert {m["genome"] for m in summary["front"]} == brute
     pref = summary["preferred"]
     assert pref["movability"] == max(m["movability"] for m in summary["front"])
-    assert json.loads((tmp_path / "r" / "summary.json").read_text())["preferred"] == pref
+    assert json.loads((path / "summary.json").read_text())["preferred"] == pref
 
 
 def test_phase2_starts_from_the_best_of_phase1(tmp_path: Path) -> None:
@@ -79,9 +88,8 @@ def test_phase2_seeds_are_the_best_distinct_chromosomes_and_none_for_a_count_of_
     assert phase2_seeds(bits, distance, 0) == []  # once: every distinct chromosome
 
 
-def test_phase1_keeps_its_elites_and_improves_monotonically(tmp_path: Path) -> None:
-    run(tiny(), tmp_path / "r")
-    store = RunStore(tmp_path / "r")
+def test_phase1_keeps_its_elites_and_improves_monotonically(plain: tuple[dict, Path]) -> None:
+    store = RunStore(plain[1])
     best = [
         r["best_distance"]
         for r in store.query("SELECT best_distance FROM generations WHERE phase = 1 ORDER BY generation")
@@ -137,11 +145,13 @@ def test_a_tournament_with_a_member_short_of_the_distance_goes_to_the_other() ->
     assert (kept == 0).all()
 
 
-def test_min_distance_keeps_phase_2_s_front_to_robots_that_go_it(tmp_path: Path) -> None:
-    plain = run(tiny(), tmp_path / "plain")
-    assert min(m["distance"] for m in plain["front"]) < 0.05  # the paper's front keeps a non-walker
+def test_min_distance_keeps_phase_2_s_front_to_robots_that_go_it(
+    tmp_path: Path, plain: tuple[dict, Path]
+) -> None:
+    paper, paper_dir = plain
+    assert min(m["distance"] for m in paper["front"]) < 0.05  # the paper's front keeps a non-walker
     summary = run(tiny(phase2={"min_distance": 0.05}), tmp_path / "kept")
-    assert summary["run"] != plain["run"]
+    assert summary["run"] != paper["run"]
     assert summary["front"] and min(m["distance"] for m in summary["front"]) >= 0.05
     store = RunStore(tmp_path / "kept")
     rows = store.query(
@@ -152,11 +162,9 @@ def test_min_distance_keeps_phase_2_s_front_to_robots_that_go_it(tmp_path: Path)
     assert all(r["rank"] > 0 for r in rows if r["distance"] < 0.05)
     # phase 1 is the paper's, row for row
     p1 = "SELECT genome, distance FROM individuals WHERE phase = 1 ORDER BY generation, idx"
-    assert store.query(p1) == RunStore(tmp_path / "plain").query(p1)
-    mean = "SELECT mean_distance FROM generations WHERE phase = 2 ORDER BY generation"
-    assert [r[0] for r in store.query(mean)][-1] > [r[0] for r in RunStore(tmp_path / "plain").query(mean)][
-        -1
-    ]
+    assert store.query(p1) == RunStore(paper_dir).query(p1)
+    last_mean = "SELECT mean_distance FROM generations WHERE phase = 2 ORDER BY generation DESC LIMIT 1"
+    assert store.query(last_mean)[0][0] > RunStore(paper_dir).query(last_mean)[0][0]
 
 
 def test_failed_simulations_are_counted(tmp_path: Path) -> None:
