@@ -230,13 +230,13 @@ assess_front() {
     bipedevo robustness "$1/seed-$seed" --json > "$1/seed-$seed.robustness.json"
   done
 }
+# the choice over a grid of full pushes and floor-step places (docs/results.md, "A choice over a grid")
+grid_choice=(--set 'robustness.preferred="validated"' --set 'robustness.validation_criterion="kept"'
+    --set robustness.validation_pushes=20 --set robustness.validation_steps=8 --set robustness.validation_push=0.05)
 stairs=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'
-    --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"'
-    --set 'robustness.falls="scaled"' --set robustness.push=0.07
-    --set robustness.phase1_floor_steps=1 --set robustness.floor_rises=2
-    --set 'robustness.validation_criterion="kept"' --set robustness.validation_pushes=20
-    --set robustness.validation_steps=8 --set robustness.validation_push=0.05)
+    --set robustness.floor_step=0.005 --set 'robustness.falls="scaled"' --set robustness.push=0.07
+    --set robustness.phase1_floor_steps=1 --set robustness.floor_rises=2 "${grid_choice[@]}")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-p1" --quiet "${stairs[@]}"
 assess_front "$runs/quick-robust-stairs-p1"
 # phase 1 only (one phase-2 generation), its staircase drawn anew each generation
@@ -284,8 +284,7 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs4x2-fr
     "${from30[@]}" --set phase2.generations=0
 python scripts/foot_drag.py "$runs"/quick-robust-stairs4x2-from30-phase1only/seed-{0,1,2,3,4} --phase1 8
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs4x2-from30-p1" --quiet \
-    "${from30[@]}" --set 'robustness.preferred="validated"' --set 'robustness.validation_criterion="kept"' \
-    --set robustness.validation_pushes=20 --set robustness.validation_steps=8 --set robustness.validation_push=0.05
+    "${from30[@]}" "${grid_choice[@]}"
 assess_front "$runs/quick-robust-stairs4x2-from30-p1"
 for flags in "--episodes 64" "--criterion kept"; do
   # shellcheck disable=SC2086  # two words of flags each

@@ -408,8 +408,9 @@ def _member(store: RunStore, phase: int, src: np.ndarray) -> dict[str, Any]:
 
 def summarize(store: RunStore, state: EvolutionState) -> dict[str, Any]:
     """summary.json: phase 1's best, the final front and the preferred solution (paper Sec. III)."""
+    config = store.load_config()
     summary: dict[str, Any] = {
-        "run": run_id(store.load_config()),
+        "run": run_id(config),
         "evaluations": state.evaluations,
         "phase": state.phase,
         "generation": state.generation,
@@ -427,8 +428,7 @@ def summarize(store: RunStore, state: EvolutionState) -> dict[str, Any]:
             (p1_last,),
         )[0]
         summary["phase1_best"] = _member(store, 1, np.array([best_row["g"], best_row["i"]]))
-    p2 = store.load_config().phase2
-    front_idx = operators.front(state.objectives[:, 1:], shortfall(p2, state.objectives))
+    front_idx = operators.front(state.objectives[:, 1:], shortfall(config.phase2, state.objectives))
     members, seen = [], set()
     for s in sorted(front_idx, key=lambda s: (-state.objectives[s, 2], -state.objectives[s, 1], s)):
         m = _member(store, 2, state.src[s])
