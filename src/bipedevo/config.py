@@ -338,6 +338,11 @@ class RobustnessConfig:
     # or "worst-in-phase-2": the mean distance (phase 1's objective) and the worst efficiency
     # and movability (phase 2's)
     combine: Literal["mean", "worst", "worst-in-phase-2"] = "mean"
+    # phase 2's own `combine` ("same": `combine`'s). "worst" with "worst-in-phase-2" above
+    # keeps phase 1 on the mean distance and takes phase 2's distance, too, as its worst episode's:
+    # with phase2.min_distance, a member then goes the distance only if it goes it in every one
+    # of its episodes, so that a walker a push or the floor step stops ranks behind the rest
+    phase2_combine: Literal["same", "mean", "worst", "worst-in-phase-2"] = "same"
     # each episode draws every quantity below uniformly (the robustness suite's, docs/robustness.md)
     mass: float = field(default=0.05, metadata=_range(0.0, 0.9))  # link masses x [1 - m, 1 + m]
     upper_body_mass: float = field(default=0.10, metadata=_range(0.0, 0.9))  # model B's, on top
@@ -469,6 +474,11 @@ class RobustnessConfig:
             raise ConfigError(
                 f'robustness.draw = {self.draw} with robustness.redraw = "{self.redraw}": each '
                 "generation takes its own draw, so a draw of the run's is not used (leave it 0)"
+            )
+        if self.phase2_combine != "same" and self.episodes == 0:
+            raise ConfigError(
+                f'robustness.phase2_combine = "{self.phase2_combine}" combines phase 2\'s episodes: set '
+                "robustness.episodes above 0 (the paper's nominal evaluation has one episode)"
             )
         if self.falls == "scaled" and self.episodes == 0:
             raise ConfigError(
@@ -625,8 +635,8 @@ class Config:
         last, whose members the phase ends with): this one, or with `robustness.phase1 = false`
         phase 1's without its perturbed episodes (with `phase1_floor_steps`, with its floor-step
         episodes only, from generation `phase1_floor_from` on), or with `robustness.phase2_episodes` phase 2's
-        with that many, and with `robustness.redraw = "generation"` the generation's own draw
-        (with "phase1", in phase 1 only)."""
+        with that many (with `robustness.phase2_combine`, combined its way), and with
+        `robustness.redraw = "generation"` the generation's own draw (with "phase1", in phase 1 only)."""
         rb = self.robustness
         if generation is None:
             generation = (self.phase1 if phase == 1 else self.phase2).generations - 1
@@ -638,6 +648,8 @@ class Config:
                 return dataclasses.replace(self, robustness=nominal)
         if phase == 2 and rb.phase2_episodes > 0:
             rb = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)
+        if phase == 2 and rb.phase2_combine != "same":
+            rb = dataclasses.replace(rb, combine=rb.phase2_combine, phase2_combine="same")
         if phase == 1 and rb.redraw == "phase1":
             rb = dataclasses.replace(rb, redraw="generation")  # phase 1's own: drawn by generation
         if rb.redrawn:

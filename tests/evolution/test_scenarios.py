@@ -331,6 +331,23 @@ def test_phase_2_s_extra_episodes_continue_phase_1_s_and_need_phase_1_s_to_be_fe
     assert run_id(before) == run_id(neutral) and neutral.evaluated_in(2) is neutral
 
 
+def test_phase_2_s_own_combine_leaves_phase_1_s_and_needs_perturbed_episodes() -> None:
+    cfg = _config(episodes=3, factors="one", combine="worst-in-phase-2", phase2_combine="worst")
+    phase1, phase2 = cfg.evaluated_in(1), cfg.evaluated_in(2)
+    assert phase1 is cfg and phase1.robustness.combine == "worst-in-phase-2"
+    assert phase2.robustness.combine == "worst" and phase2.robustness.phase2_combine == "same"
+    assert scenarios.scenarios(phase2) == scenarios.scenarios(phase1)  # the same episodes
+    with pytest.raises(ConfigError, match=r'robustness\.phase2_combine = "worst" combines phase 2'):
+        _config(episodes=0, phase2_combine="worst")
+    with pytest.raises(ConfigError, match="phase2_combine"):
+        _config(episodes=2, phase2_combine="median")
+    neutral = config_mod.load(
+        preset="quick", overrides={"robustness": {"episodes": 2, "phase2_combine": "same"}}
+    )
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    assert run_id(before) == run_id(neutral) != run_id(cfg) and neutral.evaluated_in(2) is neutral
+
+
 def test_a_redrawn_run_takes_a_draw_of_its_own_in_each_generation_and_draw_0_is_the_run_s() -> None:
     cfg = _config(episodes=4, factors="one", magnitudes="bounds", floor_step=0.005, redraw="generation")
     fixed = scenarios.scenarios(_config(episodes=4, factors="one", magnitudes="bounds", floor_step=0.005))

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bipedevo.evolution import genome, operators, scenarios
+from bipedevo.evolution import genome, objectives, operators, scenarios
 from bipedevo.evolution.evaluators import LocalEvaluator
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.two_phase import Evolution, phase2_seeds
@@ -293,6 +293,33 @@ def test_more_episodes_in_phase_2_keep_phase_1_and_evaluate_phase_2_over_them_al
     # the validation replays the episodes phase 2 evolved on, and its fresh ones come after them
     assert more["validation"]["episodes"] == {"nominal": 1, "evolved_on": 5, "fresh": 2}
     assert both["validation"]["episodes"]["evolved_on"] == 2
+
+
+def test_phase_2_s_worst_distance_is_its_worst_episode_s_and_leaves_phase_1_as_it_was(tmp_path: Path) -> None:
+    robust = {"episodes": 3, "factors": "one", "combine": "worst-in-phase-2", "falls": "scaled"}
+    mean = run(tiny(robustness=robust), tmp_path / "mean")
+    cfg = tiny(robustness={**robust, "phase2_combine": "worst"})
+    worst = run(cfg, tmp_path / "worst")
+
+    def rows(name: str, phase: int, generation: int | None = None) -> list[tuple]:
+        query = "SELECT genome, distance, efficiency, movability FROM individuals WHERE phase = ?"
+        args: tuple = (phase,)
+        if generation is not None:
+            query, args = query + " AND generation = ?", (phase, generation)
+        return [tuple(r) for r in RunStore(tmp_path / name).query(query + " ORDER BY generation, idx", args)]
+
+    assert rows("worst", 1) == rows("mean", 1) and worst["phase1_best"] == mean["phase1_best"]
+    # phase 2's first generation: the same chromosomes, the same worst efficiency and movability,
+    # and the distance of each one's worst episode, which is below the mean wherever they differ
+    first_mean, first_worst = rows("mean", 2, 0), rows("worst", 2, 0)
+    assert [r[0] for r in first_worst] == [r[0] for r in first_mean]
+    assert [r[2:] for r in first_worst] == [r[2:] for r in first_mean]
+    assert all(w[1] <= m[1] + 1e-12 for w, m in zip(first_worst, first_mean, strict=True))
+    assert any(w[1] < m[1] - 1e-6 for w, m in zip(first_worst, first_mean, strict=True))
+    bits = np.array([genome.from_hex(r[0], Blueprint(cfg).layout.total_bits) for r in first_worst])
+    nominal, perturbed = scenarios.episodes(cfg.evaluated_in(2), bits, 1)
+    each = [objectives.evaluate(r)["distance"] for r in (nominal, *perturbed)]  # a fall is not scaled
+    assert [r[1] for r in first_worst] == pytest.approx(np.min(each, axis=0).tolist(), rel=1e-12)
 
 
 def test_a_redrawn_run_evaluates_every_member_of_a_generation_on_that_generation_s_episodes(
