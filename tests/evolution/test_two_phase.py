@@ -22,6 +22,15 @@ def plain(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict, Path]:
     return run(tiny(), path), path
 
 
+def _individuals(path: Path, phase: int) -> list[tuple]:
+    """A run's individuals rows of one phase: generation, idx, genome and the three objectives."""
+    query = (
+        "SELECT generation, idx, genome, distance, efficiency, movability FROM individuals "
+        "WHERE phase = ? ORDER BY generation, idx"
+    )
+    return [tuple(r) for r in RunStore(path).query(query, (phase,))]
+
+
 def test_same_seed_same_run_with_one_or_two_workers(tmp_path: Path) -> None:
     cfg = tiny()
     a = run(cfg, tmp_path / "a", workers=1)
@@ -278,11 +287,7 @@ def test_more_episodes_in_phase_2_keep_phase_1_and_evaluate_phase_2_over_them_al
     more = run(tiny(robustness={**robust, "phase2_episodes": 5}), tmp_path / "more")
 
     def rows(name: str, phase: int) -> list[tuple]:
-        query = (
-            "SELECT generation, idx, genome, distance, efficiency, movability FROM individuals "
-            "WHERE phase = ?"
-        )
-        return [tuple(r) for r in RunStore(tmp_path / name).query(query, (phase,))]
+        return _individuals(tmp_path / name, phase)
 
     assert rows("more", 1) == rows("both", 1)  # phase 1: K = 2, bit for bit
     assert more["phase1_best"] == both["phase1_best"]
@@ -301,17 +306,14 @@ def test_phase_2_s_worst_distance_is_its_worst_episode_s_and_leaves_phase_1_as_i
     cfg = tiny(robustness={**robust, "phase2_combine": "worst"})
     worst = run(cfg, tmp_path / "worst")
 
-    def rows(name: str, phase: int, generation: int | None = None) -> list[tuple]:
-        query = "SELECT genome, distance, efficiency, movability FROM individuals WHERE phase = ?"
-        args: tuple = (phase,)
-        if generation is not None:
-            query, args = query + " AND generation = ?", (phase, generation)
-        return [tuple(r) for r in RunStore(tmp_path / name).query(query + " ORDER BY generation, idx", args)]
+    def first_of_phase_2(name: str) -> list[tuple]:  # genome, distance, efficiency, movability
+        return [r[2:] for r in _individuals(tmp_path / name, 2) if r[0] == 0]
 
-    assert rows("worst", 1) == rows("mean", 1) and worst["phase1_best"] == mean["phase1_best"]
+    assert _individuals(tmp_path / "worst", 1) == _individuals(tmp_path / "mean", 1)
+    assert worst["phase1_best"] == mean["phase1_best"]
     # phase 2's first generation: the same chromosomes, the same worst efficiency and movability,
     # and the distance of each one's worst episode, which is below the mean wherever they differ
-    first_mean, first_worst = rows("mean", 2, 0), rows("worst", 2, 0)
+    first_mean, first_worst = first_of_phase_2("mean"), first_of_phase_2("worst")
     assert [r[0] for r in first_worst] == [r[0] for r in first_mean]
     assert [r[2:] for r in first_worst] == [r[2:] for r in first_mean]
     assert all(w[1] <= m[1] + 1e-12 for w, m in zip(first_worst, first_mean, strict=True))
