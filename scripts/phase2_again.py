@@ -27,9 +27,9 @@ docs/results.md, "The oscillator at the paper's budget on the hard floor".
 
 from __future__ import annotations
 
+import argparse
 import json
 import sqlite3
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -172,33 +172,41 @@ def phase1_from_rows(source: Path, own: Config, cfg: Config, fresh_stream: bool)
     return state
 
 
-USAGE = "RUN_DIR OUT_DIR [KEY=VALUE ...] [--fresh-stream | --from-checkpoint]"
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter, allow_abbrev=False
+    )
+    parser.add_argument("run_dir", type=Path, help="the source run: its phase 1 is kept")
+    parser.add_argument("out_dir", type=Path, help="the new run directory, phase 2's rows")
+    parser.add_argument(
+        "keys", nargs="*", default=[], metavar="KEY=VALUE", help="config keys, as `bipedevo run --set`"
+    )
+    start = parser.add_mutually_exclusive_group()
+    start.add_argument(
+        "--fresh-stream", action="store_true", help="phase 2's stream drawn afresh from [seed, 2]"
+    )
+    start.add_argument(
+        "--from-checkpoint", action="store_true", help="phase 1 from RUN_DIR's checkpoint at its end"
+    )
+    return parser.parse_args(argv)
 
 
 def main() -> None:
-    if {"-h", "--help"} & set(sys.argv[1:]):
-        print(__doc__)
-        return
-    flags = {"--fresh-stream", "--from-checkpoint"}
-    args = [a for a in sys.argv[1:] if a not in flags]
-    unknown = [a for a in args if a.startswith("--")]
-    if unknown or len(args) < 2:
-        what = f"unknown option {unknown[0]}" if unknown else "RUN_DIR and OUT_DIR are needed"
-        raise SystemExit(f"{what}; usage: python scripts/phase2_again.py {USAGE} (--help: more)")
-    fresh_stream, from_checkpoint = ("--fresh-stream" in sys.argv), ("--from-checkpoint" in sys.argv)
-    if fresh_stream and from_checkpoint:
-        raise SystemExit("--fresh-stream and --from-checkpoint: one or the other")
-    source, out = Path(args[0]), Path(args[1])
+    args = parse_args()
+    source, out = args.run_dir, args.out_dir
     overrides: dict[str, object] = {}
-    for item in args[2:]:
-        overrides = config_mod.merge(overrides, config_mod.parse_override(item))  # two keys of one table
-    own = config_mod.load(source / "config.toml")
-    cfg = config_mod.load(source / "config.toml", overrides=overrides)
-    if from_checkpoint:
+    try:
+        for item in args.keys:
+            overrides = config_mod.merge(overrides, config_mod.parse_override(item))  # two keys of one table
+        own = config_mod.load(source / "config.toml")
+        cfg = config_mod.load(source / "config.toml", overrides=overrides)
+    except config_mod.ConfigError as err:  # a key that does not exist, a value out of range
+        raise SystemExit(f"{source}: {err}") from None
+    if args.from_checkpoint:
         state = checkpoint_at_phase1_end(source, own)
         print("phase 1 from the checkpoint: its last population and generator", flush=True)
     else:
-        state = phase1_from_rows(source, own, cfg, fresh_stream)
+        state = phase1_from_rows(source, own, cfg, args.fresh_stream)
     store = RunStore(out)
     store.create(cfg)
     evo = Evolution(cfg, LocalEvaluator(cfg), store, Progress("quiet"))

@@ -146,10 +146,20 @@ def test_phase2_again_says_what_is_missing_instead_of_a_traceback(tmp_path: Path
     helped = subprocess.run([sys.executable, script, "--help"], capture_output=True, text=True, check=False)
     assert helped.returncode == 0 and "--from-checkpoint takes phase 1's last population" in helped.stdout
     bare = subprocess.run([sys.executable, script], capture_output=True, text=True, check=False)
-    assert bare.returncode == 1 and "RUN_DIR and OUT_DIR are needed; usage:" in bare.stderr
+    assert bare.returncode == 2 and "the following arguments are required: run_dir, out_dir\n" in bare.stderr
     typo = _again(tmp_path / "a", tmp_path / "b", "--from-chekpoint")
-    assert typo.returncode == 1 and "unknown option --from-chekpoint" in typo.stderr
-    assert "Traceback" not in bare.stderr + typo.stderr and not (tmp_path / "b").exists()
+    assert typo.returncode == 2 and "unrecognized arguments: --from-chekpoint" in typo.stderr
+    both = _again(tmp_path / "a", tmp_path / "b", "--fresh-stream", "--from-checkpoint")
+    assert both.returncode == 2 and "not allowed with argument --fresh-stream" in both.stderr
+    source = tmp_path / "a"
+    source.mkdir()
+    (source / "config.toml").write_text(config.dumps(config.load(preset="quick")))
+    unknown = _again(source, tmp_path / "b", "phase2.mutation_rat=0.02")
+    assert unknown.returncode == 1 and "unknown config key 'phase2.mutation_rat'" in unknown.stderr
+    out_of_range = _again(source, tmp_path / "b", "phase2.mutation_rate=2")
+    assert out_of_range.returncode == 1 and "phase2.mutation_rate" in out_of_range.stderr
+    errors = bare.stderr + typo.stderr + both.stderr + unknown.stderr + out_of_range.stderr
+    assert "Traceback" not in errors and not (tmp_path / "b").exists()
 
 
 def test_touch_check_runs_the_episode_with_each_check_at_three_timesteps() -> None:
