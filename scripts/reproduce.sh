@@ -266,6 +266,11 @@ assess_front "$runs/quick-robust-stairs-redraw-keep-p1"
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-worst-p1" --quiet "${stairs[@]}" \
     --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set 'robustness.phase2_combine="worst"'
 assess_front "$runs/quick-robust-stairs-redraw-worst-p1"
+# the mean floor with phase 2's episodes drawn anew each generation too (redraw = "generation": phase 1
+# the same as with "phase1"; computed as above, with 'robustness.redraw="generation"' besides)
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-keep-gen-p1" --quiet "${stairs[@]}" \
+    --set 'robustness.redraw="generation"' --set phase2.min_distance=0.5
+assess_front "$runs/quick-robust-stairs-redraw-keep-gen-p1"
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'

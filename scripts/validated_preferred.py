@@ -1,7 +1,7 @@
 """A finished run's preferred robot chosen again by validation, and both robots under the suite.
 
     python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept]
-        [--pushes N] [--steps M] [--push P] [--json]
+        [--pushes N] [--steps M] [--push P] [--nominal-walk] [--json]
 
 For each run directory: its final front re-simulated over the validation episodes that
 `robustness.preferred = "validated"` would have given it (its nominal episode, its own
@@ -54,6 +54,7 @@ def rechoose(
     pushes: int = 0,
     steps: int = 0,
     push: float = 0.0,
+    nominal_walk: bool = False,
 ) -> dict[str, Any]:
     config, summary = finished_run(run_dir)
     rb = dataclasses.replace(
@@ -64,6 +65,7 @@ def rechoose(
         validation_pushes=pushes,
         validation_steps=steps,
         validation_push=push,
+        validation_nominal_walk=nominal_walk,
     )
     # through the checked loader: a grid on a run with no push or floor step is refused, as in a config
     try:
@@ -106,12 +108,20 @@ def main() -> None:
     parser.add_argument("--pushes", type=int, default=0, help=f"{grid} push times each way (default 0)")
     parser.add_argument("--steps", type=int, default=0, help=f"{grid} floor-step places (default 0)")
     parser.add_argument("--push", type=float, default=0.0, help=f"{grid} push, N·s (default: the run's)")
+    parser.add_argument(
+        "--nominal-walk",
+        action="store_true",
+        help="choose among the members that walk their nominal episode (robustness.validation_nominal_walk)",
+    )
     parser.add_argument("--workers", type=int, default=0, help="threads (0: every core)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     on_grid = (args.pushes, args.steps, args.push)
     try:
-        rows = [rechoose(r, args.episodes, args.workers, args.criterion, *on_grid) for r in args.runs]
+        rows = [
+            rechoose(r, args.episodes, args.workers, args.criterion, *on_grid, nominal_walk=args.nominal_walk)
+            for r in args.runs
+        ]
     except StoreError as exc:
         raise SystemExit(str(exc)) from None
     if args.json:

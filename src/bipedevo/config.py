@@ -426,6 +426,12 @@ class RobustnessConfig:
     # push with less than half their way (on the falls sweep's fronts it chooses the same
     # robots: the walkers a push stops fall; docs/results.md, "Counting the distance kept")
     validation_criterion: Literal["walked", "kept"] = "walked"
+    # whether the choice takes only the front members that walk their own nominal episode (the
+    # whole of it, >= 4 steps, >= 10 cm), the others only where none does: perturbations can set
+    # going a robot that stands unperturbed, which then walks, and with "kept" keeps half of its
+    # few millimetres, in most validation episodes (docs/results.md, "The distance floor with a
+    # new draw each generation": 1 step and 0.02 m in its nominal episode, 58 of 82 kept)
+    validation_nominal_walk: bool = False
     # a grid of episodes the validated choice counts beside the drawn ones: the full push
     # (`push`) forward and backward at `validation_pushes` times evenly over the push window, and
     # the full floor step (`floor_step`) at `validation_steps` places (0: none, as before the keys

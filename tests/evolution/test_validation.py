@@ -54,10 +54,11 @@ def test_by_the_episodes_kept_the_choice_is_the_most_kept_then_walked_then_the_m
     assert validation.choose([0, 0], [0.3, 0.9], [0, 0]) == 0  # nobody walks: the paper's choice
 
 
-def _walker_and_others(n: int) -> tuple[config_mod.Config, np.ndarray]:
+def _walker_and_others(n: int, sim: dict[str, float] | None = None) -> tuple[config_mod.Config, np.ndarray]:
     """The shipped walker's chromosome (the quick preset's seed 0, 5 s episodes) among n random ones."""
     doc = json.loads((EXAMPLE_WALKER / "controller.json").read_text())
-    cfg = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 1, "validation_episodes": 3}})
+    overrides = {"sim": sim or {}, "robustness": {"episodes": 1, "validation_episodes": 3}}
+    cfg = config_mod.load(preset="quick", overrides=overrides)
     layout = Blueprint(cfg).layout
     bits = layout.random(n, np.random.default_rng(4))
     return cfg, np.concatenate([bits[:2], genome.from_hex(doc["genome"], layout.total_bits)[None], bits[2:]])
@@ -302,3 +303,47 @@ def test_the_grid_s_keys_are_refused_where_they_cannot_act() -> None:
     assert run_id(gridded) != run_id(
         config_mod.load(preset="quick", overrides={"robustness": {**GRID, "validation_steps": 4}})
     )
+
+
+def test_with_the_nominal_walk_asked_a_robot_that_stands_unperturbed_is_chosen_only_where_all_do() -> None:
+    walked, distance, kept = [58, 33, 40], [0.56, 0.85, 0.9], [58, 33, 40]
+    assert validation.choose(walked, distance, kept) == 0  # the most kept, though it stands
+    assert validation.choose(walked, distance, kept, [False, True, True]) == 2  # the walkers' best
+    assert validation.choose(walked, distance, kept, [False, True, False]) == 1
+    assert validation.choose(walked, distance, kept, [False, False, False]) == 0  # none walks: as before
+    assert validation.choose([0, 0], [0.3, 0.9], [0, 0], [False, True]) == 0  # nobody walks any
+
+
+def test_a_front_validated_with_the_nominal_walk_records_it_and_chooses_a_nominal_walker() -> None:
+    # on the soft floor it was evolved on (the defaults before the hard floor) the shipped walker
+    # walks its nominal episode; on the hard floor it walks one perturbed episode and not that one
+    cfg, bits = _walker_and_others(5, {"contact_timeconst": 0.02, "touch_margin": 0.0})
+    asked = dataclasses.replace(
+        cfg,
+        robustness=dataclasses.replace(cfg.robustness, preferred="validated", validation_nominal_walk=True),
+    )
+    members = [{"phase": 2, "generation": 0, "idx": i} for i in range(len(bits))]
+    chosen, record = validation.validate_front(asked, members, bits, 1)
+    found = validation.validate(asked, bits, 1)
+    walkers = [i for i, w in enumerate(found["walked_nominal"]) if w]
+    assert walkers == [2] and chosen["idx"] == 2  # the shipped walker, the one nominal walker
+    hard, hard_bits = _walker_and_others(5)
+    hard = dataclasses.replace(hard, robustness=asked.robustness)
+    hard_found = validation.validate(hard, hard_bits, 1)
+    assert not hard_found["walked_nominal"].any() and hard_found["walked"][2] >= 1
+    hard_chosen, _ = validation.validate_front(hard, members, hard_bits, 1)
+    assert hard_chosen["idx"] == 2  # nobody walks the nominal episode: the choice as without the key
+    assert [m["walked_nominal"] for m in record["members"]] == found["walked_nominal"].tolist()
+    assert record["rule"].startswith("among the front members that walk their nominal episode")
+    _, plain_record = validation.validate_front(
+        dataclasses.replace(cfg, robustness=dataclasses.replace(cfg.robustness, preferred="validated")),
+        members,
+        bits,
+        1,
+    )
+    assert "walked_nominal" not in plain_record["members"][0]  # the key off: the record as before
+    neutral = dataclasses.replace(
+        asked, robustness=dataclasses.replace(asked.robustness, validation_nominal_walk=False)
+    )
+    plain = dataclasses.replace(cfg, robustness=dataclasses.replace(cfg.robustness, preferred="validated"))
+    assert run_id(neutral) == run_id(plain) != run_id(asked)  # off: every earlier run keeps its id

@@ -22,6 +22,9 @@ and the V after them are fresh draws of the same distribution; with `validation_
 over the push window, and the full floor step at evenly spaced places (scenarios.validation_grid),
 so that the count sees a push at every phase of a gait, which a few drawn times do not. The count
 is over the nominal episode, the K, the V and the grid.
+With `validation_nominal_walk` the choice is among the members that walk their own nominal
+episode, where any does: a robot that stands unperturbed can be set going by a push and then
+walk, and keep half its few millimetres, in most validation episodes.
 
 The robustness suite (assess/robustness.py: one perturbation at a time, fixed pushes at 1 s and
 2 s, a 5 mm floor step 0.3 m ahead) is seen by neither evolution nor this choice (the grid's
@@ -100,6 +103,7 @@ def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, np.nda
         "walked": np.sum([walked(r) for r in everyone], axis=0).astype(int),
         "kept": np.sum([kept(r, nominal) for r in everyone], axis=0).astype(int),
         "mean_distance": np.mean([r.distance for r in everyone], axis=0),
+        "walked_nominal": walked(nominal),
     }
 
 
@@ -107,19 +111,22 @@ def choose(
     walked_episodes: Sequence[int],
     mean_distance: Sequence[float],
     kept_episodes: Sequence[int] | None = None,
+    walked_nominal: Sequence[bool] | None = None,
 ) -> int:
     """The index of the member that walked the most episodes (given kept_episodes: that kept the
     most, ties to the most walked), ties to the longer mean distance, then to the earlier member
     (the front comes sorted by the paper's rule: best f_movability, then f_efficiency, then
-    slot). A front in which nobody walked any keeps the paper's choice."""
+    slot); given walked_nominal, among the members that walked their nominal episode where any
+    did. A front in which nobody walked any keeps the paper's choice."""
     if len(walked_episodes) == 0:
         raise ValueError("an empty front has no preferred solution")
     if max(walked_episodes) == 0:
         return 0
     first = walked_episodes if kept_episodes is None else kept_episodes
+    nominal = [True] * len(walked_episodes) if walked_nominal is None else walked_nominal
     return max(
         range(len(walked_episodes)),
-        key=lambda j: (int(first[j]), int(walked_episodes[j]), float(mean_distance[j]), -j),
+        key=lambda j: (bool(nominal[j]), int(first[j]), int(walked_episodes[j]), float(mean_distance[j]), -j),
     )
 
 
@@ -132,7 +139,9 @@ def validate_front(
     found = validate(config, bits, threads)
     by_kept = config.robustness.validation_criterion == "kept"
     kept_episodes = found["kept"].tolist() if by_kept else None
-    chosen = choose(found["walked"].tolist(), found["mean_distance"].tolist(), kept_episodes)
+    nominal_walk = config.robustness.validation_nominal_walk
+    walked_nominal = found["walked_nominal"].tolist() if nominal_walk else None
+    chosen = choose(found["walked"].tolist(), found["mean_distance"].tolist(), kept_episodes, walked_nominal)
     rule = (
         f"the front member that keeps its walk ({KEPT}) in the most validation episodes; ties: "
         "the most walked, then the longer mean distance, then the best f_movability"
@@ -140,6 +149,8 @@ def validate_front(
         else f"the front member that walks ({WALKED}) in the most validation episodes; ties: the "
         "longer mean distance, then the best f_movability"
     )
+    if nominal_walk:
+        rule = f"among the front members that walk their nominal episode where any does: {rule}"
     rb = config.robustness
     grid = {"grid_pushes": 2 * rb.validation_pushes, "grid_steps": rb.validation_steps} if grid_on(rb) else {}
     record = {
@@ -154,9 +165,20 @@ def validate_front(
         **({"grid_push": rb.grid_push} if rb.validation_pushes else {}),  # N·s
         "movability_choice": individual_id(members[0]),
         "members": [
-            {"robot": individual_id(m), "walked": int(w), "kept": int(k), "mean_distance": float(d)}
-            for m, w, k, d in zip(
-                members, found["walked"], found["kept"], found["mean_distance"], strict=True
+            {
+                "robot": individual_id(m),
+                "walked": int(w),
+                "kept": int(k),
+                "mean_distance": float(d),
+                **({"walked_nominal": bool(n)} if nominal_walk else {}),
+            }
+            for m, w, k, d, n in zip(
+                members,
+                found["walked"],
+                found["kept"],
+                found["mean_distance"],
+                found["walked_nominal"],
+                strict=True,
             )
         ],
     }
