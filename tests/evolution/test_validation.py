@@ -318,9 +318,9 @@ def test_a_front_validated_with_the_nominal_walk_records_it_and_chooses_a_nomina
     # on the soft floor it was evolved on (the defaults before the hard floor) the shipped walker
     # walks its nominal episode; on the hard floor it walks one perturbed episode and not that one
     cfg, bits = _walker_and_others(5, {"contact_timeconst": 0.02, "touch_margin": 0.0})
+    plain = dataclasses.replace(cfg, robustness=dataclasses.replace(cfg.robustness, preferred="validated"))
     asked = dataclasses.replace(
-        cfg,
-        robustness=dataclasses.replace(cfg.robustness, preferred="validated", validation_nominal_walk=True),
+        plain, robustness=dataclasses.replace(plain.robustness, validation_nominal_walk=True)
     )
     members = [{"phase": 2, "generation": 0, "idx": i} for i in range(len(bits))]
     chosen, record = validation.validate_front(asked, members, bits, 1)
@@ -335,15 +335,9 @@ def test_a_front_validated_with_the_nominal_walk_records_it_and_chooses_a_nomina
     assert hard_chosen["idx"] == 2  # nobody walks the nominal episode: the choice as without the key
     assert [m["walked_nominal"] for m in record["members"]] == found["walked_nominal"].tolist()
     assert record["rule"].startswith("among the front members that walk their nominal episode")
-    _, plain_record = validation.validate_front(
-        dataclasses.replace(cfg, robustness=dataclasses.replace(cfg.robustness, preferred="validated")),
-        members,
-        bits,
-        1,
-    )
+    _, plain_record = validation.validate_front(plain, members, bits, 1)
     assert "walked_nominal" not in plain_record["members"][0]  # the key off: the record as before
     neutral = dataclasses.replace(
         asked, robustness=dataclasses.replace(asked.robustness, validation_nominal_walk=False)
     )
-    plain = dataclasses.replace(cfg, robustness=dataclasses.replace(cfg.robustness, preferred="validated"))
     assert run_id(neutral) == run_id(plain) != run_id(asked)  # off: every earlier run keeps its id

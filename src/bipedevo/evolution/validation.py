@@ -96,14 +96,15 @@ def grid_on(rb: RobustnessConfig) -> bool:
 
 def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, np.ndarray]:
     """Each robot's episodes walked, episodes kept and mean distance (m) over its validation
-    episodes."""
+    episodes, and whether it walked its nominal episode."""
     nominal, perturbed = scenarios.episodes(config, bits, threads, validation_scenarios(config))
     everyone = (nominal, *perturbed)
+    walked_each = [walked(r) for r in everyone]  # the nominal episode's first
     return {
-        "walked": np.sum([walked(r) for r in everyone], axis=0).astype(int),
+        "walked": np.sum(walked_each, axis=0).astype(int),
         "kept": np.sum([kept(r, nominal) for r in everyone], axis=0).astype(int),
         "mean_distance": np.mean([r.distance for r in everyone], axis=0),
-        "walked_nominal": walked(nominal),
+        "walked_nominal": walked_each[0],
     }
 
 
