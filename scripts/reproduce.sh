@@ -271,6 +271,22 @@ assess_front "$runs/quick-robust-stairs-redraw-worst-p1"
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-keep-gen-p1" --quiet "${stairs[@]}" \
     --set 'robustness.redraw="generation"' --set phase2.min_distance=0.5
 assess_front "$runs/quick-robust-stairs-redraw-keep-gen-p1"
+# phase 1 on the worst of its nominal episode and the drawn staircase (phase 2 the mean floor's):
+# a probe of phase 1, stopped at its end (docs/results.md, "Phase 1 on the worst distance")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-p1worst-phase1only" --quiet \
+    "${stairs[@]}" --set 'robustness.redraw="phase1"' --set 'robustness.combine="worst"' \
+    --set 'robustness.phase2_combine="worst-in-phase-2"' --set phase2.generations=0
+python scripts/foot_drag.py "$runs"/quick-robust-stairs-redraw-p1worst-phase1only/seed-{0,1,2,3,4} --phase1 8
+# the mean floor with five hidden neurons, its own phase 1 (computed as above: a phase-1 probe with
+# controller.network.hidden=5, then phase 2 from its checkpoint with phase2.min_distance=0.5 besides),
+# and the paper's evaluation with the same network beside it (docs/results.md, "Five hidden neurons")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-keep-p1" --quiet "${stairs[@]}" \
+    --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set controller.network.hidden=5
+assess_front "$runs/quick-robust-stairs-redraw-h5-keep-p1"
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
+for seed in 0 1 2 3 4; do
+  bipedevo robustness "$runs/quick-hard-h5/seed-$seed" --json > "$runs/quick-hard-h5/seed-$seed.robustness.json"
+done
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'
