@@ -323,17 +323,16 @@ def test_a_front_validated_with_the_nominal_walk_records_it_and_chooses_a_nomina
         plain, robustness=dataclasses.replace(plain.robustness, validation_nominal_walk=True)
     )
     members = [{"phase": 2, "generation": 0, "idx": i} for i in range(len(bits))]
+    # each front's validation once: its record holds every member's counts and nominal flag
     chosen, record = validation.validate_front(asked, members, bits, 1)
-    found = validation.validate(asked, bits, 1)
-    walkers = [i for i, w in enumerate(found["walked_nominal"]) if w]
+    walkers = [i for i, m in enumerate(record["members"]) if m["walked_nominal"]]
     assert walkers == [2] and chosen["idx"] == 2  # the shipped walker, the one nominal walker
     hard, hard_bits = _walker_and_others(5)
     hard = dataclasses.replace(hard, robustness=asked.robustness)
-    hard_found = validation.validate(hard, hard_bits, 1)
-    assert not hard_found["walked_nominal"].any() and hard_found["walked"][2] >= 1
-    hard_chosen, _ = validation.validate_front(hard, members, hard_bits, 1)
+    hard_chosen, hard_record = validation.validate_front(hard, members, hard_bits, 1)
+    assert not any(m["walked_nominal"] for m in hard_record["members"])
+    assert hard_record["members"][2]["walked"] >= 1
     assert hard_chosen["idx"] == 2  # nobody walks the nominal episode: the choice as without the key
-    assert [m["walked_nominal"] for m in record["members"]] == found["walked_nominal"].tolist()
     assert record["rule"].startswith("among the front members that walk their nominal episode")
     _, plain_record = validation.validate_front(plain, members, bits, 1)
     assert "walked_nominal" not in plain_record["members"][0]  # the key off: the record as before
