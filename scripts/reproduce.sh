@@ -283,10 +283,10 @@ python scripts/foot_drag.py "$runs"/quick-robust-stairs-redraw-p1worst-phase1onl
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-keep-p1" --quiet "${stairs[@]}" \
     --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set controller.network.hidden=5
 assess_front "$runs/quick-robust-stairs-redraw-h5-keep-p1"
+python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} \
+    "$runs"/quick-robust-stairs-redraw-keep-p1/seed-{0,1,2,3,4} --push 0.05 --json
+# (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
-for seed in 0 1 2 3 4; do
-  bipedevo robustness "$runs/quick-hard-h5/seed-$seed" --json > "$runs/quick-hard-h5/seed-$seed.robustness.json"
-done
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'
@@ -347,7 +347,7 @@ absolute=(--set 'sim.step_length="absolute"')
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet "${absolute[@]}"
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-signed" --quiet
 for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 \
-    quick-robust-one quick-oscillator-hard quick-oscillator-signed; do
+    quick-robust-one quick-oscillator-hard quick-oscillator-signed quick-hard-h5; do
   for seed in 0 1 2 3 4; do
     bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
   done
