@@ -350,6 +350,12 @@ class RobustnessConfig:
     torque_limit: float = field(default=0.1, metadata=_range(0.0, 0.9))  # motors' limit x [1 - t, 1]
     push: float = field(default=0.05, metadata=_range(0.0, 10.0))  # forward impulse in [-p, p] N·s
     push_window: tuple[float, float] = (0.5, 3.0)  # s: when the push comes
+    # how a drawn push time lies in push_window: its place u in [0, 1] (uniform) becomes u ** s,
+    # so that s > 1 draws early pushes more often (s = 2: 63 % of them in the default window's
+    # first 1 s, against 40 %). A walker settles from its evolved initial state into its gait in
+    # its first second, where a push stops it most often (docs/results.md, "When a push stops a
+    # walker"). 1: uniform, as before the key came; the validation grid is not drawn and stays
+    push_skew: float = field(default=1.0, metadata=_range(0.25, 8.0))
     # how strong each episode's push is: drawn in [-p, p], or "alternating": the full p, forward
     # in even episodes and backward in odd ones (at its drawn time), so that K >= 2 sees the
     # strongest push both ways: a uniform draw of a few episodes seldom does
@@ -491,6 +497,16 @@ class RobustnessConfig:
                 'robustness.falls = "scaled" acts on robust evaluation only: set robustness.episodes '
                 "above 0 (the paper's nominal evaluation keeps a fallen robot's objectives)"
             )
+        if self.push_window[0] < 0:  # low < high is every pair's check (_coerce)
+            raise ConfigError(
+                f"robustness.push_window = {list(self.push_window)} starts before the episode: its "
+                "start must be >= 0 s"
+            )
+        if self.push_skew != 1.0 and self.episodes == 0:
+            raise ConfigError(
+                f"robustness.push_skew = {self.push_skew} moves robust evaluation's push times: set "
+                "robustness.episodes above 0 (the paper's nominal evaluation pushes nothing)"
+            )
         self._check_grid()
         self._check_phase1_floor_steps()
         if self.magnitudes == "bounds" and self.factors != "one":
@@ -576,6 +592,7 @@ class RobustnessConfig:
             torque_limit=0.0,
             push=0.0,
             push_count=1,
+            push_skew=1.0,
             noise=0.0,
             delay=0,
             finest_timestep_divisor=1,

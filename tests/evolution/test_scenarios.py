@@ -148,6 +148,36 @@ def test_a_push_train_spreads_its_pushes_over_the_window_and_changes_nothing_els
     assert run_id(before) == run_id(neutral) != run_id(three)
 
 
+def test_a_push_skew_moves_the_drawn_push_times_early_and_changes_nothing_else() -> None:
+    uniform = scenarios.scenarios(_config(5, episodes=40))
+    early = scenarios.scenarios(_config(5, episodes=40, push_skew=2.0))
+    start, end = _config(episodes=1).robustness.push_window
+    for u, e in zip(uniform, early, strict=True):
+        place = (u.push_time - start) / (end - start)
+        assert np.isclose(e.push_time, start + (end - start) * place**2) and e.push_time <= u.push_time
+        assert dataclasses.replace(e, push_time=u.push_time) == u
+    # the order of the episodes' push times stays: a monotone map of the same draw
+    assert (
+        np.argsort([s.push_time for s in early]).tolist()
+        == np.argsort([s.push_time for s in uniform]).tolist()
+    )
+    first_second = start + 1.0
+    assert sum(s.push_time < first_second for s in early) > sum(s.push_time < first_second for s in uniform)
+    # validation's grid is laid, not drawn: the skew leaves it where it was
+    grid = {"preferred": "validated", "validation_pushes": 4}
+    assert scenarios.validation_grid(_config(episodes=1, **grid).robustness) == scenarios.validation_grid(
+        _config(episodes=1, push_skew=2.0, **grid).robustness
+    )
+    with pytest.raises(ConfigError, match=r"robustness\.push_skew = 2.0 moves"):
+        _config(push_skew=2.0)
+    with pytest.raises(ConfigError, match=r"robustness\.push_window = \[-0.5, 1.0\] starts before"):
+        _config(episodes=1, push_window=[-0.5, 1.0])
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_skew": 1.0}})
+    skewed = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_skew": 2.0}})
+    assert run_id(before) == run_id(neutral) != run_id(skewed)
+
+
 def test_a_push_train_reaches_the_episode_beyond_its_first_push() -> None:
     rb = {"episodes": 2, "factors": "one", "magnitudes": "bounds", "push_count": 3}
     # no termination: every robot, up or down, is simulated through every push of the train

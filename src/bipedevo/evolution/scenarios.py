@@ -123,6 +123,8 @@ def scenarios(config: Config) -> list[Scenario]:
             delay=int(rng.integers(rb.delay + 1)),
             noise_seed=int(rng.integers(2**63)),
         )
+        if rb.push_skew != 1.0:  # the drawn time moved within the window: the stream is uniform's
+            s = dataclasses.replace(s, push_time=skewed(s.push_time, rb))
         if rb.timesteps == "cycled":  # drawn all the same: the other quantities stay as "drawn" has them
             s = dataclasses.replace(s, timestep_divisor=cycle[i % len(cycle)])
         if rb.pushes == "alternating":  # likewise: only the impulse's value changes
@@ -177,6 +179,16 @@ def validation_grid(rb: RobustnessConfig) -> list[Scenario]:
     times = offset_grid(*rb.push_window, rb.validation_pushes)  # n = 0: empty
     aheads = offset_grid(*FLOOR_STEP_AHEAD, rb.validation_steps)
     return grid_scenarios(rb.grid_push, times, rb.floor_step, aheads)
+
+
+def skewed(time: float, rb: RobustnessConfig) -> float:
+    """A push time drawn uniformly over the push window, moved to where `push_skew` puts it:
+    its place u in the window (0 at its start, 1 at its end) becomes u ** push_skew. A monotone
+    map of the same draw, so the stream and every other quantity stay the uniform run's, and
+    the order of two episodes' push times stays."""
+    start, end = rb.push_window
+    u = (time - start) / (end - start)
+    return float(start + (end - start) * u**rb.push_skew)
 
 
 def push_train(s: Scenario, rb: RobustnessConfig) -> Scenario:
