@@ -285,6 +285,25 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redra
 assess_front "$runs/quick-robust-stairs-redraw-h5-keep-p1"
 python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-stairs-redraw-keep-p1/seed-{0,1,2,3,4} --push 0.05 --json
+# the same with evolution's push times skewed early in the push window (computed as above, phase 2
+# from the five-hidden probe's checkpoint with robustness.push_skew=2.0 besides; docs/results.md,
+# "Pushes in the start-up")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-skew2-p1" --quiet "${stairs[@]}" \
+    --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set controller.network.hidden=5 \
+    --set robustness.push_skew=2.0
+assess_front "$runs/quick-robust-stairs-redraw-h5-skew2-p1"
+python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-skew2-p1/seed-{0,1,2,3,4} \
+    "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} --push 0.05 --json
+python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-{keep,skew2}-p1/seed-{0,1,2,3,4} \
+    --times 0.5 3.0 0.025 --json
+# a one-seed probe: phase 2 of the five-hidden sweep with each push a train of four over 0.5-2.0 s
+python scripts/phase2_again.py "$runs/quick-robust-stairs-redraw-h5-phase1only/seed-3" \
+    "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" phase2.generations=40 \
+    'robustness.validation_criterion="kept"' robustness.validation_pushes=20 robustness.validation_steps=8 \
+    robustness.validation_push=0.05 phase2.min_distance=0.5 'robustness.push_window=[0.5, 2.0]' \
+    robustness.push_count=4 --from-checkpoint
+bipedevo robustness "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --json
+python scripts/perturbation_scan.py "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --times 0.5 3.0 0.025
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
