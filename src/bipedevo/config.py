@@ -354,7 +354,10 @@ class RobustnessConfig:
     # so that s > 1 draws early pushes more often (s = 2: 63 % of them in the default window's
     # first 1 s, against 40 %). A walker settles from its evolved initial state into its gait in
     # its first second, where a push stops it most often (docs/results.md, "When a push stops a
-    # walker"). 1: uniform, as before the key came; the validation grid is not drawn and stays
+    # walker"). 1: uniform, as before the key came. The validation's fresh episodes are drawn
+    # and skewed as the run's; its grid is laid, not drawn, and stays. Measured at s = 2: fewer
+    # seeds meet the target, the walkers fitted to the time they are pushed at wherever it is
+    # (docs/results.md, "Pushes in the start-up")
     push_skew: float = field(default=1.0, metadata=_range(0.25, 8.0))
     # how strong each episode's push is: drawn in [-p, p], or "alternating": the full p, forward
     # in even episodes and backward in odd ones (at its drawn time), so that K >= 2 sees the
