@@ -231,8 +231,11 @@ assess_front() {
   done
 }
 # the choice over a grid of full pushes and floor-step places (docs/results.md, "A choice over a grid")
-grid_choice=(--set 'robustness.preferred="validated"' --set 'robustness.validation_criterion="kept"'
-    --set robustness.validation_pushes=20 --set robustness.validation_steps=8 --set robustness.validation_push=0.05)
+# as KEY=VALUE (what scripts/phase2_again.py takes), and as a sweep's --set pairs
+grid_choice_keys=('robustness.preferred="validated"' 'robustness.validation_criterion="kept"'
+    robustness.validation_pushes=20 robustness.validation_steps=8 robustness.validation_push=0.05)
+grid_choice=()
+for key in "${grid_choice_keys[@]}"; do grid_choice+=(--set "$key"); done
 stairs=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"'
     --set robustness.floor_step=0.005 --set 'robustness.falls="scaled"' --set robustness.push=0.07
@@ -280,8 +283,9 @@ python scripts/foot_drag.py "$runs"/quick-robust-stairs-redraw-p1worst-phase1onl
 # the mean floor with five hidden neurons, its own phase 1 (computed as above: a phase-1 probe with
 # controller.network.hidden=5, then phase 2 from its checkpoint with phase2.min_distance=0.5 besides),
 # and the paper's evaluation with the same network beside it (docs/results.md, "Five hidden neurons")
+h5_keep=(--set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set controller.network.hidden=5)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-keep-p1" --quiet "${stairs[@]}" \
-    --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set controller.network.hidden=5
+    "${h5_keep[@]}"
 assess_front "$runs/quick-robust-stairs-redraw-h5-keep-p1"
 python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-stairs-redraw-keep-p1/seed-{0,1,2,3,4} --push 0.05 --json
@@ -289,8 +293,7 @@ python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-keep-p1/
 # from the five-hidden probe's checkpoint with robustness.push_skew=2.0 besides; docs/results.md,
 # "Pushes in the start-up")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-skew2-p1" --quiet "${stairs[@]}" \
-    --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set controller.network.hidden=5 \
-    --set robustness.push_skew=2.0
+    "${h5_keep[@]}" --set robustness.push_skew=2.0
 assess_front "$runs/quick-robust-stairs-redraw-h5-skew2-p1"
 python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-skew2-p1/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} --push 0.05 --json
@@ -298,11 +301,10 @@ python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-{keep,
     --times 0.5 3.0 0.025 --json
 # a one-seed probe: phase 2 of the five-hidden sweep with each push a train of four over 0.5-2.0 s
 python scripts/phase2_again.py "$runs/quick-robust-stairs-redraw-h5-phase1only/seed-3" \
-    "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" phase2.generations=40 \
-    'robustness.validation_criterion="kept"' robustness.validation_pushes=20 robustness.validation_steps=8 \
-    robustness.validation_push=0.05 phase2.min_distance=0.5 'robustness.push_window=[0.5, 2.0]' \
-    robustness.push_count=4 --from-checkpoint
-bipedevo robustness "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --json
+    "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" phase2.generations=40 "${grid_choice_keys[@]}" \
+    phase2.min_distance=0.5 'robustness.push_window=[0.5, 2.0]' robustness.push_count=4 --from-checkpoint
+bipedevo robustness "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --json \
+    > "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3.robustness.json"
 python scripts/perturbation_scan.py "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --times 0.5 3.0 0.025
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
@@ -315,9 +317,8 @@ bipedevo sweep --preset quick --seeds 1,3 --out "$runs/quick-robust-stairs4x2-re
     "${stairs4x2[@]}" --set phase2.generations=0
 python scripts/foot_drag.py "$runs"/quick-robust-stairs4x2-redraw-phase1only/seed-{1,3} --phase1 8
 python scripts/phase2_again.py "$runs/quick-robust-stairs4x2-redraw-phase1only/seed-1" \
-    "$runs/quick-robust-stairs4x2-redraw-p1/seed-1" phase2.generations=40 'robustness.preferred="validated"' \
-    'robustness.validation_criterion="kept"' robustness.validation_pushes=20 \
-    robustness.validation_steps=8 robustness.validation_push=0.05 --from-checkpoint
+    "$runs/quick-robust-stairs4x2-redraw-p1/seed-1" phase2.generations=40 \
+    "${grid_choice_keys[@]}" --from-checkpoint
 bipedevo robustness "$runs/quick-robust-stairs4x2-redraw-p1/seed-1" --json \
     > "$runs/quick-robust-stairs4x2-redraw-p1/seed-1.robustness.json"
 python scripts/front_robustness.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
