@@ -369,6 +369,15 @@ class RobustnessConfig:
     # at n phases of its step: fixed episodes hold one push time each, and a walker can be
     # fitted to it (docs/results.md, "Pushes and steps only")
     push_count: int = field(default=1, metadata=_range(1, 16))
+    # when a push comes: "clock", at its time; "gait", at a phase of the robot's own step: its
+    # time arms it, and it comes at the robot's first touchdown after, the drawn time's place in
+    # push_window (0-1) of the robot's last step later (a train's pushes 1 / push_count of a step
+    # apart: a train of n pushes every robot at n phases of its step). By the clock a fixed
+    # episode lets a walker be fitted to its push, its step putting that time in a phase it
+    # recovers from (docs/results.md, "Pushes in the start-up"); by the gait it cannot be. The
+    # suite and the validation grid push by the clock either way (docs/results.md, "Pushes by
+    # the step")
+    push_timing: Literal["clock", "gait"] = "clock"
     noise: float = field(default=0.01, metadata=_range(0.0, 1.0))  # sensor noise sd in [0, n]
     delay: int = field(default=1, metadata=_range(0, 10))  # control periods of delay in 0..d
     # the timestep is divided by a power of two up to this (1: the run's timestep only)
@@ -505,6 +514,11 @@ class RobustnessConfig:
                 f"robustness.push_window = {list(self.push_window)} starts before the episode: its "
                 "start must be >= 0 s"
             )
+        if self.push_timing != "clock" and self.episodes == 0:
+            raise ConfigError(
+                f'robustness.push_timing = "{self.push_timing}" times robust evaluation\'s pushes: set '
+                "robustness.episodes above 0 (the paper's nominal evaluation pushes nothing)"
+            )
         if self.push_skew != 1.0 and self.episodes == 0:
             raise ConfigError(
                 f"robustness.push_skew = {self.push_skew} moves robust evaluation's push times: set "
@@ -596,6 +610,7 @@ class RobustnessConfig:
             push=0.0,
             push_count=1,
             push_skew=1.0,
+            push_timing="clock",
             noise=0.0,
             delay=0,
             finest_timestep_divisor=1,

@@ -178,6 +178,50 @@ def test_a_push_skew_moves_the_drawn_push_times_early_and_changes_nothing_else()
     assert run_id(before) == run_id(neutral) != run_id(skewed)
 
 
+def test_gait_timing_gives_each_push_the_drawn_times_place_as_its_phase_and_draws_nothing() -> None:
+    clock = scenarios.scenarios(_config(5, episodes=20))
+    gait = scenarios.scenarios(_config(5, episodes=20, push_timing="gait"))
+    start, end = _config(episodes=1).robustness.push_window
+    for c, g in zip(clock, gait, strict=True):
+        assert g.push_phase == pytest.approx((c.push_time - start) / (end - start))
+        assert dataclasses.replace(g, push_phase=None) == c  # the clock run's draws, every one
+        assert c.push_phases() == () and g.push_phases() == (g.push_phase,)
+    # a train's pushes 1 / n of a step apart: three pushes cover the step at three phases
+    (train, *_) = scenarios.scenarios(_config(5, episodes=1, push_timing="gait", push_count=3))
+    phase = train.push_phase
+    assert phase is not None
+    assert np.allclose(train.push_phases(), [phase, (phase + 1 / 3) % 1, (phase + 2 / 3) % 1])
+    assert "first touchdown after" in train.describe()
+    with pytest.raises(ConfigError, match=r'robustness\.push_timing = "gait" times'):
+        _config(push_timing="gait")
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    neutral = config_mod.load(
+        preset="quick", overrides={"robustness": {"episodes": 2, "push_timing": "clock"}}
+    )
+    by_gait = config_mod.load(
+        preset="quick", overrides={"robustness": {"episodes": 2, "push_timing": "gait"}}
+    )
+    assert run_id(before) == run_id(neutral) != run_id(by_gait)
+
+
+def test_a_gait_timed_push_episode_is_the_clocks_with_the_push_elsewhere() -> None:
+    # no termination: every robot, up or down, is simulated through its push (the two loops'
+    # agreement on a walker: tests/simulation/test_disturbance.py)
+    rb = {"episodes": 2, "factors": "one", "magnitudes": "bounds", "push_timing": "gait"}
+    sim = {"episode_seconds": 3.0, "terminate": False}
+    cfg = config_mod.load(preset="quick", overrides={"robustness": rb, "sim": sim})
+    bits = Blueprint(cfg).layout.random(6, np.random.default_rng(4))
+    forward = scenarios.scenarios(cfg)[1]
+    assert forward.kind == "push forward" and forward.push_phase is not None
+    _, (by_gait,) = scenarios.episodes(cfg, bits, 2, [forward])
+    _, (by_clock,) = scenarios.episodes(cfg, bits, 2, [dataclasses.replace(forward, push_phase=None)])
+    _, (calm,) = scenarios.episodes(cfg, bits, 2, [dataclasses.replace(forward, push_impulse=0.0)])
+    # random robots lie on the floor by then, and friction takes most of a push; the one still
+    # rocking moves mm apart: the episode passes its phases to the loop, which places the push
+    assert np.abs(by_gait.com_end - by_clock.com_end).max() > 1e-3
+    assert np.abs(by_gait.com_end - calm.com_end).max() > 1e-3  # pushed all the same
+
+
 def test_a_push_train_reaches_the_episode_beyond_its_first_push() -> None:
     rb = {"episodes": 2, "factors": "one", "magnitudes": "bounds", "push_count": 3}
     # no termination: every robot, up or down, is simulated through every push of the train

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -9,7 +11,14 @@ from bipedevo import config as config_mod
 from bipedevo import engine
 from bipedevo.evolution import objectives
 from bipedevo.evolution.phenotype import Blueprint
-from bipedevo.simulation.disturbance import Disturbance, delayed, perturbed_model
+from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
+from bipedevo.simulation.disturbance import (
+    LONGEST_STEP_S,
+    Disturbance,
+    GaitPushes,
+    delayed,
+    perturbed_model,
+)
 from bipedevo.simulation.morphology import Morphology, compile_model
 from bipedevo.simulation.numpy_loop import compile_batch
 from bipedevo.simulation.results import RolloutResult
@@ -162,3 +171,66 @@ def test_a_staircase_rises_by_the_step_height_at_each_of_its_places(direction: f
     assert heights == pytest.approx([0.0, 0.005, 0.010, 0.015, 0.015], abs=1e-9)
     one = stepped_model(xml, direction * 0.1, direction, 0.005)
     assert [_floor_height(one, direction * x) for x in (0.05, 0.3)] == pytest.approx([0.0, 0.005], abs=1e-9)
+
+
+def test_a_gait_timed_push_comes_its_phase_of_the_last_step_after_the_touchdown() -> None:
+    # one robot, 5 ms steps: the right foot touches at step 9 after 9 steps off the floor (short
+    # of TOUCHDOWN_SWING_S: no touchdown), lifts, and lands at step 29 after 15 off; its step is
+    # then the 30 since the episode's start (a touchdown at step -1), and the pushes armed at
+    # 0.1 s (step 20) come at once (phase 0) and half that step, 15 steps, after the touchdown
+    d = Disturbance(push_times=(0.1, 0.1), push_impulse=0.01, push_phases=(0.5, 0.0))
+    gait = GaitPushes(d, 0.005, 1)
+    contact = np.zeros((60, 1, 2), bool)
+    contact[:, 0, 0] = True  # the left foot stays down: no touchdown of its own
+    contact[9:14, 0, 1] = True
+    contact[29:, 0, 1] = True
+    pushed = []
+    for k in range(60):
+        pushed.append(bool(gait.pushed(k)[0]))
+        gait.update(k, contact[k])
+    assert np.flatnonzero(pushed).tolist() == [30, 45]
+    # one that takes no step is pushed LONGEST_STEP_S after its push is armed, as by the clock
+    stands = GaitPushes(Disturbance(push_times=(0.1,), push_impulse=0.01, push_phases=(0.3,)), 0.005, 1)
+    down = np.ones((1, 2), bool)
+    times = []
+    for k in range(300):
+        if stands.pushed(k)[0]:
+            times.append(k)
+        stands.update(k, down)
+    assert times == [20 + round(LONGEST_STEP_S / 0.005)]
+    with pytest.raises(ValueError, match="push phases"):
+        Disturbance(push_times=(0.1,), push_impulse=0.01, push_phases=(1.0,)).check(200, 13)
+    assert not Disturbance(push_times=(0.1,), push_phases=(0.2,)).gait_timed  # no impulse: no push
+
+
+def test_both_loops_time_a_walkers_push_by_its_gait_alike() -> None:
+    robot = load_robot(EXAMPLE_WALKER)
+    model = robot.model()
+    runs = {}
+    for loop in ("python", "compiled"):
+        sim = dataclasses.replace(robot.sim, loop=loop)
+        for phases in ((), (0.0,), (0.5,)):
+            d = Disturbance(push_times=(1.0,), push_impulse=0.01, push_phases=phases)
+            runs[loop, phases] = engine.rollout_models(
+                [model],
+                robot.initial,
+                robot.controller,
+                robot.params,
+                robot.controller_state,
+                sim,
+                1,
+                True,
+                True,
+                d,
+            )
+    for phases in ((), (0.0,), (0.5,)):
+        a, b = runs["python", phases], runs["compiled", phases]
+        assert a.trace is not None and b.trace is not None
+        np.testing.assert_allclose(b.trace.com_x, a.trace.com_x, rtol=0, atol=1e-9)
+    # by the gait the push comes after 1 s, at the touchdown (phase 0) or half a step later: the
+    # episodes part from the clock's, and from each other, after 1 s and not before
+    com = {phases: runs["compiled", phases].trace.com_x[0] for phases in ((), (0.0,), (0.5,))}
+    at_one = round(1.0 / robot.sim.control_dt)
+    for x, y in (((), (0.0,)), ((0.0,), (0.5,))):
+        assert np.array_equal(com[x][:at_one], com[y][:at_one])
+        assert not np.allclose(com[x], com[y])

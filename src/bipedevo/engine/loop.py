@@ -32,7 +32,12 @@ import numpy as np
 
 from bipedevo.config import SimConfig
 from bipedevo.engine import kernels, native
-from bipedevo.simulation.disturbance import NO_DISTURBANCE, Disturbance
+from bipedevo.simulation.disturbance import (
+    LONGEST_STEP_S,
+    NO_DISTURBANCE,
+    TOUCHDOWN_SWING_S,
+    Disturbance,
+)
 from bipedevo.simulation.morphology import SENSOR_LAYOUT
 from bipedevo.simulation.numpy_loop import EpisodeStepper
 from bipedevo.simulation.readout import _BAD_WARNINGS, observation_width
@@ -96,7 +101,11 @@ def _episodes(
     noise: np.ndarray,  # (control steps, observation columns) added to the observations, or (0, 0)
     held: np.ndarray,  # (delay, nu): the torques on their way to the motors
     push_on: np.ndarray,  # int8 (control steps,): 1 where the step carries a push; (0,) for none
-    options: np.ndarray,  # int64: substeps, control steps, terminate, trace, touch at every physics step
+    push_arm: np.ndarray,  # int64 (pushes,): gait-timed pushes' arming steps; (0,) for clock-timed
+    push_phase: np.ndarray,  # float64 (pushes,): where in the step each gait-timed push falls
+    # int64: substeps, control steps, terminate, trace, touch at every physics step, and for
+    # gait-timed pushes (disturbance.GaitPushes) the touchdown's swing and the longest step, in steps
+    options: np.ndarray,
     kind: int,
     flags: np.ndarray,
     slots: Any,
@@ -138,6 +147,9 @@ def _episodes(
     noisy = noise.shape[0] > 0
     substeps, nsteps, terminate, trace = options[0], options[1], options[2] != 0, options[3] != 0
     touch_every_step = terminate and options[4] != 0
+    swing, longest = options[5], options[6]
+    gait = push_arm.shape[0] > 0
+    due = np.full(push_arm.shape[0], -1, np.int64)
     obs = np.zeros(2 * nu + 7)  # readout.observation_names(): the columns Readout.observation() has
     torque = np.zeros(nu)
     work = np.zeros((kernels.WORK_ROWS, width))  # the kernels' scratch: no allocation per step
@@ -164,6 +176,8 @@ def _episodes(
         # the observation of t = 0 reads the forward pass of the placement
         force_left = abs(sensordata[sensors[2]]) / weight[i]
         force_right = abs(sensordata[sensors[3]]) / weight[i]
+        air_left, air_right, last_touchdown = 0, 0, -1  # disturbance.GaitPushes, for this robot
+        due[:] = -1
         for k in range(nsteps):
             for j in range(nu):
                 obs[j] = qpos[qadr[j]]
@@ -199,6 +213,12 @@ def _episodes(
                 ctrl[j] = min(max(torque[j], -limit[i]), limit[i])
             if push_on.shape[0] > 0:
                 xfrc_applied[root, 0] = push_force if push_on[k] != 0 else 0.0
+            if gait:
+                pushed = False
+                for p in range(due.shape[0]):
+                    if due[p] == k:
+                        pushed = True
+                xfrc_applied[root, 0] = push_force if pushed else 0.0
             touched = False  # sim.touch_check = "physics_step": seen between two control steps
             for sub in range(substeps):
                 native.mj_step(model, data)
@@ -247,6 +267,19 @@ def _episodes(
                 right_contact |= geom_xpos[right_foot, 2] - foot_reach[i, 1] < touch_margin
             contacts[k, i, 0] = left_contact
             contacts[k, i, 1] = right_contact
+            if gait:  # GaitPushes.update(), for robot i
+                landed = (left_contact and air_left >= swing) or (right_contact and air_right >= swing)
+                air_left = 0 if left_contact else air_left + 1
+                air_right = 0 if right_contact else air_right + 1
+                step_length = min(k - last_touchdown, longest)
+                for p in range(due.shape[0]):
+                    if due[p] < 0 and k + 1 >= push_arm[p] and landed:
+                        due[p] = k + 1 + np.int64(math.floor(push_phase[p] * step_length))
+                if landed:
+                    last_touchdown = k
+                for p in range(due.shape[0]):
+                    if due[p] < 0 and k + 1 >= push_arm[p] + longest:
+                        due[p] = k + 1
             foot_x[k, i, 0] = geom_xpos[left_foot, 0]
             foot_x[k, i, 1] = geom_xpos[right_foot, 0]
             if trace:
@@ -300,6 +333,7 @@ def rollout_models(
     stepper = EpisodeStepper(models, initial, sim, 1, trace, terminate)
     disturbance.check(sim.control_steps, observation_width(models[0].nu))
     push_force = disturbance.push_impulse / sim.control_dt
+    gait_timed = disturbance.gait_timed
     n, out = stepper.n, stepper.out
     placed = np.ascontiguousarray(stepper.b.state, float)  # (n, nstate) integration states
     m0 = models[0]
@@ -340,7 +374,9 @@ def rollout_models(
         np.array([sim.control_dt, sim.flight_tolerance, sim.max_speed, sim.touch_margin, push_force]),
         np.zeros((0, 0)) if disturbance.noise is None else np.ascontiguousarray(disturbance.noise, float),
         np.zeros((disturbance.delay, m0.nu)),
-        disturbance.push_mask(sim.control_dt, sim.control_steps),
+        np.zeros(0, np.int8) if gait_timed else disturbance.push_mask(sim.control_dt, sim.control_steps),
+        disturbance.arm_steps(sim.control_dt) if gait_timed else np.zeros(0, np.int64),
+        np.array(disturbance.push_phases if gait_timed else (), float),
         np.array(
             [
                 sim.substeps,
@@ -348,6 +384,8 @@ def rollout_models(
                 int(terminate),
                 int(trace),
                 int(sim.touch_check == "physics_step"),
+                round(TOUCHDOWN_SWING_S / sim.control_dt),
+                round(LONGEST_STEP_S / sim.control_dt),
             ],
             np.int64,
         ),

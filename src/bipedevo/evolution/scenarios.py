@@ -77,20 +77,34 @@ class Scenario:
     kind: str = "all"  # what the episode perturbs: "all" drawn quantities, or one factors() names
     push_count: int = 1  # pushes of push_impulse: the first at push_time, one every push_every s
     push_every: float = 0.0  # s between two pushes of a train (robustness.push_count > 1)
+    # where in the robot's step the first push falls, in [0, 1) (robustness.push_timing = "gait";
+    # None: each push at its time); a train's others follow it at 1 / push_count of a step apart
+    push_phase: float | None = None
 
     def push_times(self) -> tuple[float, ...]:
-        """When each of the episode's pushes starts."""
+        """When each of the episode's pushes starts (gait-timed: when each is armed)."""
         return tuple(self.push_time + j * self.push_every for j in range(self.push_count))
+
+    def push_phases(self) -> tuple[float, ...]:
+        """Where in the robot's step each push falls (none: by the clock)."""
+        if self.push_phase is None:
+            return ()
+        return tuple((self.push_phase + j / self.push_count) % 1.0 for j in range(self.push_count))
 
     def describe(self) -> str:
         train = (
             f" and {self.push_count - 1} more every {self.push_every:.3f} s" if self.push_count > 1 else ""
         )
+        phase = (
+            f" (the first touchdown after, {self.push_phase:.2f} of a step later)"
+            if self.push_phase is not None and self.push_impulse != 0.0
+            else ""
+        )
         return (
             f"masses x{self.mass:.3f} (upper body x{self.upper_body_mass:.3f}), friction "
             f"x{self.friction:.3f}, torque limit x{self.torque_limit:.3f}, timestep / "
             f"{self.timestep_divisor}, push {self.push_impulse:+.4f} N·s at {self.push_time:.2f} s"
-            f"{train}, noise {self.noise:.4f}, delay {self.delay}"
+            f"{phase}{train}, noise {self.noise:.4f}, delay {self.delay}"
             + (
                 f", a {self.floor_step * 1000:.2f} mm floor step {self.floor_step_ahead:.3f} m ahead"
                 + "".join(f", another {a:.3f} m ahead" for a in self.floor_step_more)
@@ -125,6 +139,8 @@ def scenarios(config: Config) -> list[Scenario]:
         )
         if rb.push_skew != 1.0:  # the drawn time moved within the window: the stream is uniform's
             s = dataclasses.replace(s, push_time=skewed(s.push_time, rb))
+        if rb.push_timing == "gait":  # no draw of its own: the drawn time's place is the phase
+            s = gait_timed(s, rb)
         if rb.timesteps == "cycled":  # drawn all the same: the other quantities stay as "drawn" has them
             s = dataclasses.replace(s, timestep_divisor=cycle[i % len(cycle)])
         if rb.pushes == "alternating":  # likewise: only the impulse's value changes
@@ -189,6 +205,20 @@ def skewed(time: float, rb: RobustnessConfig) -> float:
     start, end = rb.push_window
     u = (time - start) / (end - start)
     return float(start + (end - start) * u**rb.push_skew)
+
+
+def gait_timed(s: Scenario, rb: RobustnessConfig) -> Scenario:
+    """Scenario s with its push at a phase of the robot's step (`push_timing = "gait"`): the push
+    comes at the robot's first touchdown after the drawn time, the drawn time's place in the push
+    window (0 at its start, 1 at its end) of its step later. Fixed episodes by the clock let a
+    gait be fitted to the time it is pushed at (docs/results.md, "Pushes in the start-up"): a walker
+    whose step puts that time in a phase it recovers from. By its own step, a robot is pushed at
+    the phase the episode asks, whenever its steps fall; a train's pushes (push_count) fall
+    1 / push_count of a step apart, so that a train of n covers the step at n phases for every
+    robot. The phase is a function of the same draw, so the stream stays the clock run's."""
+    start, end = rb.push_window
+    place = min(max((s.push_time - start) / (end - start), 0.0), 1.0)
+    return dataclasses.replace(s, push_phase=place % 1.0)
 
 
 def push_train(s: Scenario, rb: RobustnessConfig) -> Scenario:
@@ -292,7 +322,7 @@ def _episode(
             for m in models
         ]
         noise = noise_table(s.noise_seed, s.noise, sim.control_steps, models[0].nu)
-        disturbance = Disturbance(noise, s.delay, s.push_times(), s.push_impulse)
+        disturbance = Disturbance(noise, s.delay, s.push_times(), s.push_impulse, s.push_phases())
     return engine.rollout_models(
         models,
         ph.initial,

@@ -29,6 +29,19 @@ class Disturbance:
     # body, spread over one control period
     push_times: tuple[float, ...] = ()
     push_impulse: float = 0.0
+    # where each push falls in the robot's step, in [0, 1) (none: each push at its time, by the
+    # clock). Given, a push's time only arms it: it comes at the robot's first touchdown at or
+    # after that time, this fraction of its last step later (gait_push_steps())
+    push_phases: tuple[float, ...] = ()
+
+    @property
+    def gait_timed(self) -> bool:
+        """Whether the pushes come at phases of each robot's step rather than at their times."""
+        return bool(self.push_phases) and self.push_impulse != 0.0
+
+    def arm_steps(self, control_dt: float) -> np.ndarray:
+        """The control step from which each gait-timed push waits for a touchdown (int64)."""
+        return np.array([round(t / control_dt) for t in self.push_times], np.int64)
 
     def push_steps(self, control_dt: float) -> np.ndarray:
         """The control steps that carry a push, in order (int64; empty for none)."""
@@ -50,6 +63,13 @@ class Disturbance:
             raise ValueError(f"a delay of {self.delay} control periods: it must be 0 or more")
         if any(t < 0 for t in self.push_times):
             raise ValueError(f"pushes at {self.push_times} s: every push time must be 0 or more")
+        if self.push_phases and (
+            len(self.push_phases) != len(self.push_times) or not all(0 <= p < 1 for p in self.push_phases)
+        ):
+            raise ValueError(
+                f"push phases {self.push_phases} for pushes at {self.push_times} s: one phase in [0, 1) "
+                "a push"
+            )
         if self.noise is not None and (
             self.noise.ndim != 2
             or self.noise.shape[0] < control_steps
@@ -62,6 +82,51 @@ class Disturbance:
 
 
 NO_DISTURBANCE = Disturbance()
+
+
+# a touchdown, for gait-timed pushes: a foot's contact after at least this long off the floor
+# (10 control steps of 5 ms), so that a foot's contact flickering as it settles is one touchdown
+TOUCHDOWN_SWING_S = 0.05
+# the longest step a gait-timed push measures (s): a push armed and not placed by a touchdown
+# within it comes when it runs out, so that a robot that takes no step (one that stands, or
+# drags its feet) is pushed as by the clock, not spared
+LONGEST_STEP_S = 0.6
+
+
+class GaitPushes:
+    """Disturbance.push_phases's rule, per robot: when each of its gait-timed pushes comes.
+
+    After control step k, update() reads the robot's foot contacts: a touchdown is a foot's
+    contact after at least TOUCHDOWN_SWING_S off the floor; at one, the robot's step is the time
+    since its last (the episode's start, for its first; at most LONGEST_STEP_S), and each push
+    armed by then and not yet placed is placed that phase of the step later. A push armed and
+    unplaced for LONGEST_STEP_S comes at once. The compiled loop (engine/loop.py) implements
+    the same rule, step for step; this one is the NumPy loop's, vectorised over the robots."""
+
+    def __init__(self, disturbance: Disturbance, control_dt: float, n: int):
+        self.arm = disturbance.arm_steps(control_dt)  # (pushes,)
+        self.phase = np.array(disturbance.push_phases, float)
+        self.swing = round(TOUCHDOWN_SWING_S / control_dt)
+        self.longest = round(LONGEST_STEP_S / control_dt)
+        self.air = np.zeros((n, 2), np.int64)  # control steps each foot has been off the floor
+        self.last = np.full(n, -1, np.int64)  # the step of each robot's last touchdown
+        self.due = np.full((n, self.arm.size), -1, np.int64)  # the step each push comes at, -1: not yet
+
+    def pushed(self, k: int) -> np.ndarray:
+        """(n,) whether each robot is pushed during control step k."""
+        return (self.due == k).any(axis=1)
+
+    def update(self, k: int, contact: np.ndarray) -> None:
+        """After control step k, with contact (n, 2) the feet on the floor."""
+        landed = (contact & (self.air >= self.swing)).any(axis=1)
+        self.air = np.where(contact, 0, self.air + 1)
+        step = np.minimum(k - self.last, self.longest)
+        armed = (self.due < 0) & (k + 1 >= self.arm)[None, :]
+        placed = k + 1 + np.floor(self.phase[None, :] * step[:, None]).astype(np.int64)
+        self.due = np.where(armed & landed[:, None], placed, self.due)
+        self.last = np.where(landed, k, self.last)
+        overdue = (self.due < 0) & (k + 1 >= self.arm + self.longest)[None, :]
+        self.due = np.where(overdue, k + 1, self.due)
 
 
 def noise_table(seed: int, sd: float, control_steps: int, actuated: int) -> np.ndarray:

@@ -18,7 +18,7 @@ from mujoco import batch as mjbatch
 
 from bipedevo.config import SimConfig
 from bipedevo.simulation import steps
-from bipedevo.simulation.disturbance import NO_DISTURBANCE, Disturbance, delayed
+from bipedevo.simulation.disturbance import NO_DISTURBANCE, Disturbance, GaitPushes, delayed
 from bipedevo.simulation.morphology import Morphology, compile_model
 from bipedevo.simulation.readout import ROOT_BODY_ID, Readout, actuated_joint_ids, observation_width
 from bipedevo.simulation.results import InitialState, RolloutResult, Trace, row_sum
@@ -92,12 +92,13 @@ def rollout_models(
     episode = EpisodeStepper(models, initial, sim, threads, trace, terminate)
     state = controller_state
     noise, delay = disturbance.noise, disturbance.delay
-    push_steps = {int(k) for k in disturbance.push_steps(sim.control_dt)}
+    disturbance.check(sim.control_steps, observation_width(len(episode.out.qadr)))
+    gait = GaitPushes(disturbance, sim.control_dt, episode.n) if disturbance.gait_timed else None
+    push_steps = set() if gait else {int(k) for k in disturbance.push_steps(sim.control_dt)}
     # the steps at which the force changes: each push's, and the one after it (off again)
     push_edges = push_steps | {k + 1 for k in push_steps}
-    push = episode.b.bind("xfrc_applied") if push_steps else None
+    push = episode.b.bind("xfrc_applied") if push_steps or gait else None
     push_force = disturbance.push_impulse / sim.control_dt
-    disturbance.check(sim.control_steps, observation_width(len(episode.out.qadr)))
     held: list[np.ndarray] = []
     with np.errstate(all="ignore"):  # a diverging robot is caught by its status, not by warnings
         for k in range(sim.control_steps):
@@ -108,8 +109,12 @@ def rollout_models(
             torque = delayed(torque, held, delay)
             if push is not None and k in push_edges:  # each push on for one control period
                 push[:, ROOT_BODY_ID, 0] = push_force if k in push_steps else 0.0
+            if push is not None and gait is not None:  # each robot's own step, each push on for one
+                push[:, ROOT_BODY_ID, 0] = np.where(gait.pushed(k), push_force, 0.0)
             if not episode.step(torque):
                 break
+            if gait is not None:
+                gait.update(k, episode.contacts[k])
     return episode.result()
 
 

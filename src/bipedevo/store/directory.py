@@ -121,6 +121,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "falls"): "kept",
     ("robustness", "push_count"): 1,
     ("robustness", "push_skew"): 1.0,
+    ("robustness", "push_timing"): "clock",
     ("robustness", "validation_criterion"): "walked",
     ("robustness", "validation_nominal_walk"): False,
     ("robustness", "validation_pushes"): 0,
