@@ -3,6 +3,7 @@
 
     python scripts/perturbation_scan.py TARGET [TARGET ...] [--robot ID] [--json]
         [--impulse P ...] [--times START STOP STEP]     # pushes (the default)
+        [--phases STEP]                                 # pushes by the robot's step
         [--floor-step --ahead START STOP STEP]          # the floor step
 
 TARGET is what `bipedevo robustness` takes (a run directory, its preferred robot or --robot ID,
@@ -13,7 +14,12 @@ beginning at each distance of the grid ahead of the robot's start, in the direct
 (default 0.1 to 0.5 m every 0.025 m, where evaluation under perturbation draws it; the suite's
 is 0.3 m). Printed: the distance each keeps, as the suite counts it (capped at 1), one character
 a time, `#` kept >= 0.5, `.` less. The suite tests two push times and one step place; this shows
-whether a robot's failures belong to the push or step, or to when and where it came.
+whether a robot's failures belong to the push or step, or to when and where it came. With
+--phases, each push comes by the robot's step instead (robustness.push_timing = "gait"): armed at
+each time of the grid, at the first touchdown after, at each phase 0, STEP, ... < 1 of the
+robot's last step; printed is the share of the grid's times each phase is kept at, one digit a
+phase (0-9: tenths, `*` all of them), so that a phase of its step the robot does not recover
+from shows wherever its steps fall.
 docs/results.md, "When a push stops a walker" and "At the ends of the ranges, in both phases",
 come from here. Nothing changes on disk.
 """
@@ -46,6 +52,34 @@ def scan(robot: EvolvedRobot, impulses: list[float], times: np.ndarray) -> dict[
     return {"nominal_distance": nominal, "times": [float(t) for t in times], "kept": kept}
 
 
+def phase_scan(
+    robot: EvolvedRobot, impulses: list[float], times: np.ndarray, phases: np.ndarray
+) -> dict[str, Any]:
+    """Distance kept for each impulse at each phase of the robot's step (rows) armed at each
+    time (columns)."""
+    nominal = float(run_perturbed(robot, Perturbation("nominal")).distance[0])
+    kept: dict[str, list[list[float]]] = {}
+    for impulse in impulses:
+        table = []
+        for phase in phases:
+            row = []
+            for t in times:
+                p = Perturbation(
+                    f"push {impulse:+g} after {t:g} s at {phase:g}",
+                    push=(float(t), impulse),
+                    push_phase=float(phase),
+                )
+                row.append(fraction_kept(float(run_perturbed(robot, p).distance[0]), nominal))
+            table.append(row)
+        kept[f"{impulse:+g}"] = table
+    return {
+        "nominal_distance": nominal,
+        "times": [float(t) for t in times],
+        "phases": [float(f) for f in phases],
+        "kept": kept,
+    }
+
+
 def step_scan(robot: EvolvedRobot, aheads: np.ndarray) -> dict[str, Any]:
     """Distance kept with the suite's floor step beginning each distance ahead (m) of the start,
     in the direction the nominal episode went (as the suite places it)."""
@@ -75,6 +109,9 @@ def main() -> None:
     parser.add_argument(
         "--times", type=float, nargs=3, default=(0.5, 3.0, 0.125), metavar=("START", "STOP", "STEP")
     )
+    parser.add_argument(
+        "--phases", type=float, metavar="STEP", help="push by the robot's step, at phases 0, STEP, ... < 1"
+    )
     parser.add_argument("--floor-step", action="store_true", help="scan the floor step's place, not pushes")
     parser.add_argument(
         "--ahead", type=float, nargs=3, default=(0.1, 0.5, 0.025), metavar=("START", "STOP", "STEP")
@@ -86,6 +123,16 @@ def main() -> None:
         rows = [{"target": str(t), **step_scan(load_robot(t, args.robot), aheads)} for t in args.targets]
         where = f"a {STEP_HEIGHT * 1000:g} mm step {args.ahead[0]:g}..{args.ahead[1]:g} m ahead"
         over = "places"
+    elif args.phases is not None:
+        if not 0 < args.phases < 1:
+            parser.error("--phases needs a STEP between 0 and 1")
+        times = grid(parser, "times", *args.times)
+        phases = np.round(np.arange(0.0, 1.0 - 1e-9, args.phases), 6)
+        impulses = args.impulse or [0.05, -0.05]
+        rows = [
+            {"target": str(t), **phase_scan(load_robot(t, args.robot), impulses, times, phases)}
+            for t in args.targets
+        ]
     else:
         times = grid(parser, "times", *args.times)
         impulses = args.impulse or [0.05, -0.05]
@@ -93,6 +140,19 @@ def main() -> None:
         where, over = f"pushes at {args.times[0]:g}..{args.times[1]:g} s", "times"
     if args.json:
         print(json.dumps(rows, indent=2))
+        return
+    if args.phases is not None:
+        for row in rows:
+            print(
+                f"{row['target']} (nominal {row['nominal_distance']:.2f} m), pushes by the step, armed at "
+                f"{args.times[0]:g}..{args.times[1]:g} s, phases 0..{row['phases'][-1]:g}:"
+            )
+            for what, table in row["kept"].items():
+                shares = [float(np.mean(np.array(r) >= KEPT_LINE)) for r in table]
+                digits = "".join("*" if v == 1 else str(int(v * 10)) for v in shares)
+                print(
+                    f"  {what:>6} N·s  {digits}  kept >= {KEPT_LINE} at {np.mean(shares):.0%} of the pushes"
+                )
         return
     for row in rows:
         print(f"{row['target']} (nominal {row['nominal_distance']:.2f} m), {where}:")

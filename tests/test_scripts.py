@@ -3,7 +3,8 @@ its end, is the phase 2 of the run with the other setting, bit for bit: docs/res
 oscillator at the paper's budget),
 touch_check.py (the episode with the touch rule at every physics step), validated_preferred.py
 (a finished run's validated choice), walk_rates.py (episodes walked, evolved on and fresh),
-perturbation_scan.py (the suite's push at every time of a grid, its floor step at every place),
+perturbation_scan.py (the suite's push at every time of a grid or every phase of the robot's step, its
+floor step at every place),
 front_robustness.py (the suite over a run's final front) and front_push_grid.py (a front under the
 full push at every time of a grid and the floor step at every place, in one batch) and
 placement_probe.py (a robot's full pushes with the network's foot placement path added) and
@@ -280,6 +281,24 @@ def test_a_push_scan_at_the_suites_times_is_the_suites_push_rows() -> None:
     for impulse, direction in (("+0.05", "forward"), ("-0.05", "backward")):
         assert found["kept"][impulse] == [suite[f"push {direction} 0.05 N·s at {t} s"] for t in (1, 2)]
     assert found["times"] == [1.0, 2.0] and found["nominal_distance"] > 1.5  # the 2.04 m walker
+
+
+def test_a_phase_scan_pushes_after_a_touchdown_and_moves_with_the_phase() -> None:
+    from bipedevo.assess.robustness import Perturbation, run_perturbed
+
+    robot = load_robot(EXAMPLE_WALKER)
+    phases = np.array([0.0, 0.5])
+    found = _script("perturbation_scan").phase_scan(robot, [0.05], np.array([1.0]), phases)
+    assert found["phases"] == [0.0, 0.5] and found["times"] == [1.0]
+    by_hand = [
+        run_perturbed(robot, Perturbation("p", push=(1.0, 0.05), push_phase=float(f))).distance[0]
+        for f in phases
+    ]
+    nominal = found["nominal_distance"]
+    assert found["kept"]["+0.05"] == [[min(1.0, float(d) / nominal)] for d in by_hand]
+    # by the step, not the clock: the push at phase 0 is not the suite's push at 1 s
+    clock = run_perturbed(robot, Perturbation("p", push=(1.0, 0.05))).distance[0]
+    assert by_hand[0] != clock and by_hand[0] != by_hand[1]
 
 
 def test_a_step_scan_at_the_suites_place_is_the_suites_floor_step_row() -> None:

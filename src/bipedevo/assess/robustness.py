@@ -51,6 +51,9 @@ class Perturbation:
     friction: float = 1.0  # factor on every sliding friction coefficient
     torque_limit: float = 1.0  # factor on the motors' torque limit
     push: tuple[float, float] | None = None  # (time s, forward impulse N·s) on the root body
+    # the push by the robot's step (Disturbance.push_phases): at its first touchdown after the
+    # push's time, this fraction of its last step later; None: at the time (the suite's)
+    push_phase: float | None = None
     noise: bool = False
     delay: int = 0  # control periods between the sensors and the motors
     floor_step: bool = False
@@ -97,7 +100,8 @@ def disturbance(p: Perturbation, sim: SimConfig, actuated: int, seed: int) -> Di
     """What the loop adds for p: its push, its delay, and noise drawn from a generator seeded by seed."""
     noise = noise_table(seed, NOISE, sim.control_steps, actuated) if p.noise else None
     times, impulse = ((p.push[0],), p.push[1]) if p.push is not None else ((), 0.0)
-    return Disturbance(noise=noise, delay=p.delay, push_times=times, push_impulse=impulse)
+    phases = (p.push_phase,) if p.push is not None and p.push_phase is not None else ()
+    return Disturbance(noise=noise, delay=p.delay, push_times=times, push_impulse=impulse, push_phases=phases)
 
 
 def run_perturbed(
