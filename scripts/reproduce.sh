@@ -306,6 +306,20 @@ python scripts/phase2_again.py "$runs/quick-robust-stairs-redraw-h5-phase1only/s
 bipedevo robustness "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --json \
     > "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3.robustness.json"
 python scripts/perturbation_scan.py "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --times 0.5 3.0 0.025
+# the five-hidden sweep with evolution's pushes by the robot's step, a train of two half a step apart, then of three a
+# third of a step apart (computed as above, phase 2 from the five-hidden probe's checkpoint with
+# 'robustness.push_timing="gait"' and robustness.push_count=2 or 3 besides; docs/results.md, "Pushes by the step")
+for n in 2 3; do
+    bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-gait$n-p1" --quiet \
+        "${stairs[@]}" "${h5_keep[@]}" --set 'robustness.push_timing="gait"' --set robustness.push_count=$n
+    assess_front "$runs/quick-robust-stairs-redraw-h5-gait$n-p1"
+    python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-gait$n-p1/seed-{0,1,2,3,4} \
+        "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} --push 0.05 --json
+    python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-gait$n-p1/seed-{0,1,2,3,4} \
+        --times 0.5 3.0 0.025 --json
+done
+python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-{keep,gait2,gait3}-p1/seed-{0,1,2,3,4} \
+    --times 0.5 2.5 0.25 --phases 0.05 --json
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it

@@ -204,25 +204,15 @@ def test_a_gait_timed_push_comes_its_phase_of_the_last_step_after_the_touchdown(
 
 
 def test_both_loops_time_a_walkers_push_by_its_gait_alike() -> None:
-    robot = load_robot(EXAMPLE_WALKER)
-    model = robot.model()
+    from bipedevo.assess.robustness import Perturbation, run_perturbed
+
+    walker = load_robot(EXAMPLE_WALKER)
     runs = {}
     for loop in ("python", "compiled"):
-        sim = dataclasses.replace(robot.sim, loop=loop)
+        robot = dataclasses.replace(walker, sim=dataclasses.replace(walker.sim, loop=loop))
         for phases in ((), (0.0,), (0.5,)):
-            d = Disturbance(push_times=(1.0,), push_impulse=0.01, push_phases=phases)
-            runs[loop, phases] = engine.rollout_models(
-                [model],
-                robot.initial,
-                robot.controller,
-                robot.params,
-                robot.controller_state,
-                sim,
-                1,
-                True,
-                True,
-                d,
-            )
+            push = Perturbation("push", push=(1.0, 0.01), push_phase=phases[0] if phases else None)
+            runs[loop, phases] = run_perturbed(robot, push, trace=True)
     for phases in ((), (0.0,), (0.5,)):
         a, b = runs["python", phases], runs["compiled", phases]
         assert a.trace is not None and b.trace is not None
@@ -230,7 +220,7 @@ def test_both_loops_time_a_walkers_push_by_its_gait_alike() -> None:
     # by the gait the push comes after 1 s, at the touchdown (phase 0) or half a step later: the
     # episodes part from the clock's, and from each other, after 1 s and not before
     com = {phases: runs["compiled", phases].trace.com_x[0] for phases in ((), (0.0,), (0.5,))}
-    at_one = round(1.0 / robot.sim.control_dt)
+    at_one = round(1.0 / walker.sim.control_dt)
     for x, y in (((), (0.0,)), ((0.0,), (0.5,))):
         assert np.array_equal(com[x][:at_one], com[y][:at_one])
         assert not np.allclose(com[x], com[y])
