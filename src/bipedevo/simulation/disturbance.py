@@ -31,7 +31,7 @@ class Disturbance:
     push_impulse: float = 0.0
     # where each push falls in the robot's step, in [0, 1) (none: each push at its time, by the
     # clock). Given, a push's time only arms it: it comes at the robot's first touchdown at or
-    # after that time, this fraction of its last step later (gait_push_steps())
+    # after that time, this fraction of its last step later (GaitPushes, below)
     push_phases: tuple[float, ...] = ()
 
     @property
