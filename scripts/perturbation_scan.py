@@ -39,16 +39,20 @@ from bipedevo.simulation.disturbance import step_place
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
 
 
+def push_kept(
+    robot: EvolvedRobot, nominal: float, impulse: float, time: float, phase: float | None = None
+) -> float:
+    """Distance kept (against the nominal distance, capped at 1) under one push of impulse N·s at
+    time s, or with a phase armed then and coming that phase of the robot's step after its next
+    touchdown."""
+    p = Perturbation(f"push {impulse:+g} at {time:g} s", push=(time, impulse), push_phase=phase)
+    return fraction_kept(float(run_perturbed(robot, p).distance[0]), nominal)
+
+
 def scan(robot: EvolvedRobot, impulses: list[float], times: np.ndarray) -> dict[str, Any]:
     """Distance kept (against the nominal episode, capped at 1) for each impulse at each time."""
     nominal = float(run_perturbed(robot, Perturbation("nominal")).distance[0])
-    kept: dict[str, list[float]] = {}
-    for impulse in impulses:
-        row = []
-        for t in times:
-            r = run_perturbed(robot, Perturbation(f"push {impulse:+g} at {t:g} s", push=(float(t), impulse)))
-            row.append(fraction_kept(float(r.distance[0]), nominal))
-        kept[f"{impulse:+g}"] = row
+    kept = {f"{i:+g}": [push_kept(robot, nominal, i, float(t)) for t in times] for i in impulses}
     return {"nominal_distance": nominal, "times": [float(t) for t in times], "kept": kept}
 
 
@@ -58,20 +62,10 @@ def phase_scan(
     """Distance kept for each impulse at each phase of the robot's step (rows) armed at each
     time (columns)."""
     nominal = float(run_perturbed(robot, Perturbation("nominal")).distance[0])
-    kept: dict[str, list[list[float]]] = {}
-    for impulse in impulses:
-        table = []
-        for phase in phases:
-            row = []
-            for t in times:
-                p = Perturbation(
-                    f"push {impulse:+g} after {t:g} s at {phase:g}",
-                    push=(float(t), impulse),
-                    push_phase=float(phase),
-                )
-                row.append(fraction_kept(float(run_perturbed(robot, p).distance[0]), nominal))
-            table.append(row)
-        kept[f"{impulse:+g}"] = table
+    kept = {
+        f"{i:+g}": [[push_kept(robot, nominal, i, float(t), float(f)) for t in times] for f in phases]
+        for i in impulses
+    }
     return {
         "nominal_distance": nominal,
         "times": [float(t) for t in times],

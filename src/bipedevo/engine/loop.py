@@ -32,12 +32,7 @@ import numpy as np
 
 from bipedevo.config import SimConfig
 from bipedevo.engine import kernels, native
-from bipedevo.simulation.disturbance import (
-    LONGEST_STEP_S,
-    NO_DISTURBANCE,
-    TOUCHDOWN_SWING_S,
-    Disturbance,
-)
+from bipedevo.simulation.disturbance import NO_DISTURBANCE, Disturbance, gait_push_steps
 from bipedevo.simulation.morphology import SENSOR_LAYOUT
 from bipedevo.simulation.numpy_loop import EpisodeStepper
 from bipedevo.simulation.readout import _BAD_WARNINGS, observation_width
@@ -384,8 +379,7 @@ def rollout_models(
                 int(terminate),
                 int(trace),
                 int(sim.touch_check == "physics_step"),
-                round(TOUCHDOWN_SWING_S / sim.control_dt),
-                round(LONGEST_STEP_S / sim.control_dt),
+                *gait_push_steps(sim.control_dt),
             ],
             np.int64,
         ),

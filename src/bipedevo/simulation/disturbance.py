@@ -40,12 +40,13 @@ class Disturbance:
         return bool(self.push_phases) and self.push_impulse != 0.0
 
     def arm_steps(self, control_dt: float) -> np.ndarray:
-        """The control step from which each gait-timed push waits for a touchdown (int64)."""
+        """Each push's time as a control step, in the pushes' order (int64): where a push by the
+        clock comes, and where one by the gait starts to wait for a touchdown."""
         return np.array([round(t / control_dt) for t in self.push_times], np.int64)
 
     def push_steps(self, control_dt: float) -> np.ndarray:
         """The control steps that carry a push, in order (int64; empty for none)."""
-        return np.unique(np.array([round(t / control_dt) for t in self.push_times], np.int64))
+        return np.unique(self.arm_steps(control_dt))
 
     def push_mask(self, control_dt: float, control_steps: int) -> np.ndarray:
         """Whether each control step carries a push (int8, a row per control step), or an empty
@@ -93,6 +94,11 @@ TOUCHDOWN_SWING_S = 0.05
 LONGEST_STEP_S = 0.6
 
 
+def gait_push_steps(control_dt: float) -> tuple[int, int]:
+    """TOUCHDOWN_SWING_S and LONGEST_STEP_S in control steps, as both loops count them."""
+    return round(TOUCHDOWN_SWING_S / control_dt), round(LONGEST_STEP_S / control_dt)
+
+
 class GaitPushes:
     """Disturbance.push_phases's rule, per robot: when each of its gait-timed pushes comes.
 
@@ -106,8 +112,7 @@ class GaitPushes:
     def __init__(self, disturbance: Disturbance, control_dt: float, n: int):
         self.arm = disturbance.arm_steps(control_dt)  # (pushes,)
         self.phase = np.array(disturbance.push_phases, float)
-        self.swing = round(TOUCHDOWN_SWING_S / control_dt)
-        self.longest = round(LONGEST_STEP_S / control_dt)
+        self.swing, self.longest = gait_push_steps(control_dt)
         self.air = np.zeros((n, 2), np.int64)  # control steps each foot has been off the floor
         self.last = np.full(n, -1, np.int64)  # the step of each robot's last touchdown
         self.due = np.full((n, self.arm.size), -1, np.int64)  # the step each push comes at, -1: not yet
