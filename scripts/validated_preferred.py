@@ -1,15 +1,16 @@
 """A finished run's preferred robot chosen again by validation, and both robots under the suite.
 
-    python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept]
-        [--pushes N] [--steps M] [--push P] [--nominal-walk] [--json]
+    python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept|weakest]
+        [--pushes N] [--steps M] [--push P] [--nominal-walk] [--pool population] [--json]
 
 For each run directory: its final front re-simulated over the validation episodes that
-`robustness.preferred = "validated"` would have given it (its nominal episode, its own
-perturbed episodes and V fresh ones; evolution/validation.py), the member that choice
-prefers, and the robustness suite's result (bipedevo robustness) for it and for the run's own
-preferred robot (the paper's rule). Nothing in the run directory changes. The run's front is
-the same whichever rule it ran with, so this is the validated run's choice, bit for bit
-(tests/test_scripts.py); docs/results.md's "Choosing the preferred robot" comes from here.
+`robustness.preferred = "validated"` would have given it (its nominal episode, its own perturbed
+episodes and V fresh ones; evolution/validation.py; with --pool population, the final population's
+other members after it), the member that choice prefers, and the robustness suite's result
+(bipedevo robustness) for it and for the run's own preferred robot (the paper's rule). Nothing in
+the run directory changes. The run's front is the same whichever rule it ran with, so this is the
+validated run's choice, bit for bit (tests/test_scripts.py); docs/results.md's "Choosing the
+preferred robot" comes from here.
 """
 
 from __future__ import annotations
@@ -25,8 +26,9 @@ from bipedevo.assess.robustness import assess
 from bipedevo.assess.run_summary import finished_run
 from bipedevo.evolution import validation
 from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evolution.two_phase import final_population, pool_members
 from bipedevo.interop.robot import from_run
-from bipedevo.store import StoreError, individual_id
+from bipedevo.store import RunStore, StoreError, individual_id
 
 
 def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
@@ -55,6 +57,7 @@ def rechoose(
     steps: int = 0,
     push: float = 0.0,
     nominal_walk: bool = False,
+    pool: str = "front",
 ) -> dict[str, Any]:
     config, summary = finished_run(run_dir)
     rb = dataclasses.replace(
@@ -66,14 +69,22 @@ def rechoose(
         validation_steps=steps,
         validation_push=push,
         validation_nominal_walk=nominal_walk,
+        validation_pool=pool,
     )
     # through the checked loader: a grid on a run with no push or floor step is refused, as in a config
     try:
         config = config_mod.loads(config_mod.dumps(dataclasses.replace(config, robustness=rb)))
     except config_mod.ConfigError as err:
         raise SystemExit(f"{run_dir}: {err}") from None
-    bits = Blueprint(config).chromosomes(summary["front"])
-    chosen, record = validation.validate_front(config, summary["front"], bits, workers)
+    members = summary["front"]
+    if pool == "population":
+        store = RunStore(run_dir, readonly=True)
+        try:
+            members = pool_members(store, summary["front"], final_population(store))
+        finally:
+            store.close()
+    bits = Blueprint(config).chromosomes(members)
+    chosen, record = validation.validate_front(config, members, bits, workers)
     # the paper's choice heads the front (sorted by its rule), whichever rule the run itself took
     paper, validated = individual_id(summary["front"][0]), individual_id(chosen)
     paper_suite = _suite(run_dir, paper)  # the suite once where both rules choose the same robot
@@ -100,7 +111,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=24, help="fresh validation episodes (default 24)")
     parser.add_argument(
         "--criterion",
-        choices=("walked", "kept"),
+        choices=("walked", "kept", "weakest"),
         default="walked",
         help="what a validation episode counts (robustness.validation_criterion; default walked)",
     )
@@ -113,13 +124,27 @@ def main() -> None:
         action="store_true",
         help="choose among the members that walk their nominal episode (robustness.validation_nominal_walk)",
     )
+    parser.add_argument(
+        "--pool",
+        choices=("front", "population"),
+        default="front",
+        help="whom the choice takes from (robustness.validation_pool; default front)",
+    )
     parser.add_argument("--workers", type=int, default=0, help="threads (0: every core)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     on_grid = (args.pushes, args.steps, args.push)
     try:
         rows = [
-            rechoose(r, args.episodes, args.workers, args.criterion, *on_grid, nominal_walk=args.nominal_walk)
+            rechoose(
+                r,
+                args.episodes,
+                args.workers,
+                args.criterion,
+                *on_grid,
+                nominal_walk=args.nominal_walk,
+                pool=args.pool,
+            )
             for r in args.runs
         ]
     except StoreError as exc:

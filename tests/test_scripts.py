@@ -227,6 +227,28 @@ def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> 
         [m["walked"] for m in members], [m["mean_distance"] for m in members], [m["kept"] for m in members]
     )
     assert kept["validated_choice"]["robot"] == members[chosen]["robot"]
+    # by the weakest share, over the final population: the front's counts first, the same
+    # episodes, then the population's other members, each with its weakest perturbation
+    widest = subprocess.run(
+        [*command, "--episodes", "3", "--criterion", "weakest", "--pool", "population", "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    (weakest,) = json.loads(widest.stdout)
+    pooled = weakest["validation"]["members"]
+    assert weakest["validation"]["pool"] == "population" and len(pooled) > len(members)
+    assert [(m["walked"], m["kept"]) for m in pooled[: len(members)]] == [
+        (m["walked"], m["kept"]) for m in members
+    ]
+    assert all(0.0 <= m["weakest"] <= 1.0 for m in pooled)
+    chosen = validation.choose(
+        [m["walked"] for m in pooled],
+        [m["mean_distance"] for m in pooled],
+        [m["kept"] for m in pooled],
+        weakest=[m["weakest"] for m in pooled],
+    )
+    assert weakest["validated_choice"]["robot"] == pooled[chosen]["robot"]
     # a grid: the pushes count beside the drawn episodes; floor-step places on a run without a
     # floor step are refused by the config's own check, with its message
     gridded = subprocess.run(

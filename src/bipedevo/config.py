@@ -442,8 +442,17 @@ class RobustnessConfig:
     # >= 4 steps, >= 10 cm), or "kept": walked and at least half the robot's nominal distance
     # kept, the suite's own threshold on each perturbation, for walkers that walk on through a
     # push with less than half their way (on the falls sweep's fronts it chooses the same
-    # robots: the walkers a push stops fall; docs/results.md, "Counting the distance kept")
-    validation_criterion: Literal["walked", "kept"] = "walked"
+    # robots: the walkers a push stops fall; docs/results.md, "Counting the distance kept"), or
+    # "weakest": kept, counted per perturbation (the nominal episode, each one-factor kind, the
+    # grid's pushes each way and its floor steps), the member whose smallest share is the
+    # greatest preferred: the target is a minimum over perturbations, which a count over all
+    # episodes trades away (docs/results.md, "The weakest perturbation in the choice")
+    validation_criterion: Literal["walked", "kept", "weakest"] = "walked"
+    # whom the validated choice takes from: "front", the final front (the paper's Pareto set), or
+    # "population": the front, then the final population's other distinct chromosomes; the
+    # front trades eq. 5 against eq. 6 on the episodes evolution saw, and a member behind it can
+    # be the one that walks on through what stops every front member
+    validation_pool: Literal["front", "population"] = "front"
     # whether the choice takes only the front members that walk their own nominal episode (the
     # whole of it, >= 4 steps, >= 10 cm), the others only where none does: perturbations can set
     # going a robot that stands unperturbed, which then walks, and with "kept" keeps half of its

@@ -12,7 +12,7 @@ import pytest
 
 from bipedevo import config as config_mod
 from bipedevo.config import ConfigError
-from bipedevo.evolution import genome, scenarios, validation
+from bipedevo.evolution import genome, scenarios, two_phase, validation
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import EXAMPLE_WALKER
 from bipedevo.report import html
@@ -52,6 +52,49 @@ def test_by_the_episodes_kept_the_choice_is_the_most_kept_then_walked_then_the_m
     assert validation.choose(walked, distance, [2, 3, 3, 1]) == 1  # kept 3 and walked 5
     assert validation.choose(walked, distance, [3, 3, 1, 1]) == 1  # kept 3, walked 5: the longer
     assert validation.choose([0, 0], [0.3, 0.9], [0, 0]) == 0  # nobody walks: the paper's choice
+
+
+def test_the_weakest_share_is_each_robot_s_smallest_share_kept_over_what_the_episodes_perturb() -> None:
+    groups = ["nominal", "push forward", "push backward", "push forward", "floor step", "floor step"]
+    kept_each = np.array(
+        [
+            [1, 1, 1, 0],  # nominal
+            [1, 1, 0, 0],  # push forward
+            [1, 1, 1, 0],  # push backward
+            [1, 0, 1, 0],  # push forward
+            [0, 1, 1, 0],  # floor step
+            [0, 1, 1, 0],  # floor step
+        ],
+        dtype=bool,
+    )
+    share, of = validation.weakest_shares(kept_each, groups)
+    assert share.tolist() == [0.0, 0.5, 0.5, 0.0]
+    # the floor step stops robot 0; robot 1 keeps half its forward pushes; robot 2's smallest,
+    # half its forward pushes too, and robot 3 keeps nothing: ties go to the first group
+    assert of == ["floor step", "push forward", "push forward", "nominal"]
+    with pytest.raises(ValueError, match="6 episodes and 5 group labels"):
+        validation.weakest_shares(kept_each, groups[:5])
+
+
+def test_by_the_weakest_share_a_member_that_keeps_fewer_episodes_but_every_kind_is_chosen() -> None:
+    walked, distance, kept = [9, 7, 7], [2.0, 1.5, 1.6], [8, 6, 6]
+    assert validation.choose(walked, distance, kept) == 0  # the most kept
+    assert validation.choose(walked, distance, kept, weakest=[0.0, 0.5, 0.5]) == 2  # tie: the longer
+    assert validation.choose(walked, distance, kept, weakest=[0.0, 0.75, 0.5]) == 1
+    # the nominal walk still comes first where it is asked
+    assert validation.choose(walked, distance, kept, [True, False, True], [0.0, 0.75, 0.5]) == 2
+    assert validation.choose([0, 0], [0.3, 0.9], [0, 0], weakest=[0.0, 0.0]) == 0  # nobody walks
+
+
+def test_the_validation_episodes_are_grouped_by_what_they_perturb() -> None:
+    cfg = tiny(robustness={**GRID, "factors": "one", "episodes": 3})
+    checked = validation.validation_scenarios(cfg)
+    groups = validation.perturbation_groups(checked)
+    assert groups[0] == "nominal" and len(groups) == len(checked) + 1
+    assert groups[1:] == [s.kind for s in checked]
+    # the grid's kinds are the one-factor episodes' own: a push forward is one group wherever drawn
+    assert groups[-8:] == ["push forward", "push backward"] * 3 + ["floor step"] * 2
+    assert set(groups[1:-8]) <= set(scenarios.factors(cfg))
 
 
 def _walker_and_others(n: int, sim: dict[str, float] | None = None) -> tuple[config_mod.Config, np.ndarray]:
@@ -161,6 +204,75 @@ def test_a_run_validated_by_the_distance_kept_chooses_by_it_from_the_same_front(
     assert "of them keeping ≥ half the distance" in table and "keeps its walk" in table
 
 
+def test_a_run_validated_by_the_weakest_share_records_it_and_chooses_by_it_from_the_same_front(
+    validated_run: Path, tmp_path: Path
+) -> None:
+    robustness = {**GRID, "factors": "one", "episodes": 2, "validation_criterion": "weakest"}
+    run(tiny(robustness=robustness), tmp_path / "w", workers=2)
+    summary = json.loads((tmp_path / "w" / "summary.json").read_text())
+    record = summary["validation"]
+    assert record["criterion"] == "weakest" and "smallest share" in record["rule"]
+    members = record["members"]
+    kinds = {
+        "nominal",
+        *validation.perturbation_groups(validation.validation_scenarios(load(tmp_path / "w").config)),
+    }
+    assert all(0.0 <= m["weakest"] <= 1.0 and m["weakest_of"] in kinds for m in members)
+    # recomputed from the store's chromosomes, and the choice by it
+    cfg = RunStore(tmp_path / "w", readonly=True).load_config()
+    total = Blueprint(cfg).layout.total_bits
+    bits = np.stack([genome.from_hex(row["genome"], total) for row in summary["front"]])
+    again = validation.validate(cfg, bits, 1)
+    assert again["weakest"].tolist() == [m["weakest"] for m in members]
+    assert again["weakest_of"] == [m["weakest_of"] for m in members]
+    chosen = validation.choose(
+        [m["walked"] for m in members],
+        [m["mean_distance"] for m in members],
+        [m["kept"] for m in members],
+        weakest=[m["weakest"] for m in members],
+    )
+    assert individual_id(summary["preferred"]) == members[chosen]["robot"]
+    table = html._front_table(load(tmp_path / "w"))
+    assert "smallest share kept, of" in table and "greatest smallest share" in table
+
+
+def test_a_run_validated_over_its_final_population_takes_the_front_then_the_other_members(
+    validated_run: Path, tmp_path: Path
+) -> None:
+    run(tiny(robustness={**VALIDATED, "validation_pool": "population"}), tmp_path / "p", workers=2)
+    summary = json.loads((tmp_path / "p" / "summary.json").read_text())
+    front_only = json.loads((validated_run / "summary.json").read_text())
+    assert summary["front"] == front_only["front"]  # the pool moves nothing but the choice
+    record = summary["validation"]
+    assert record["pool"] == "population" and "pool" not in front_only["validation"]
+    members = record["members"]
+    front = [individual_id(m) for m in summary["front"]]
+    assert [m["robot"] for m in members[: len(front)]] == front
+    # the front's own counts are the front-only choice's: the same episodes
+    assert members[: len(front)] == front_only["validation"]["members"]
+    # then every other distinct chromosome of the stored final population, by the paper's order
+    store = RunStore(tmp_path / "p", readonly=True)
+    final = two_phase.final_population(store)
+    pool = two_phase.pool_members(store, summary["front"], final)
+    store.close()
+    assert [individual_id(m) for m in pool] == [m["robot"] for m in members]
+    genomes = [m["genome"] for m in pool]
+    assert len(set(genomes)) == len(genomes) and len(final) == cfg_population(tmp_path / "p")
+    rest = pool[len(front) :]
+    assert [(-m["movability"], -m["efficiency"], m["slot"]) for m in rest] == sorted(
+        (-m["movability"], -m["efficiency"], m["slot"]) for m in rest
+    )
+    assert len(members) > len(front)  # a tiny run's population holds more than its front
+    chosen = validation.choose([m["walked"] for m in members], [m["mean_distance"] for m in members])
+    assert individual_id(summary["preferred"]) == members[chosen]["robot"]
+    table = html._front_table(load(tmp_path / "p"))
+    assert f"the final population's other {len(members) - len(front)} distinct members" in table
+
+
+def cfg_population(run_dir: Path) -> int:
+    return RunStore(run_dir, readonly=True).load_config().phase2.population
+
+
 def test_a_sweep_validates_each_seed_as_its_own_run_does(tmp_path: Path) -> None:
     cfg = tiny(robustness=VALIDATED)
     sweep(cfg, [7, 8], tmp_path / "s")
@@ -188,7 +300,11 @@ def test_the_rule_s_keys_at_their_defaults_keep_the_run_id() -> None:
     by_kept = config_mod.load(
         preset="quick", overrides={"robustness": {"preferred": "validated", "validation_criterion": "kept"}}
     )
-    assert run_id(walked) == run_id(other) != run_id(by_kept)
+    by_weakest = config_mod.load(
+        preset="quick",
+        overrides={"robustness": {"preferred": "validated", "validation_criterion": "weakest"}},
+    )
+    assert run_id(walked) == run_id(other) != run_id(by_kept) != run_id(by_weakest)
     with pytest.raises(ConfigError, match=r"robustness\.validation_criterion"):
         config_mod.load(preset="quick", overrides={"robustness": {"validation_criterion": "distance"}})
 

@@ -387,11 +387,15 @@ class Evolution:
         combined objectives do not keep."""
         summary = summarize(self.store, state)
         if self.config.robustness.preferred == "validated" and summary["front"]:
-            slots = [m["slot"] for m in summary["front"]]
+            candidates = summary["front"]
+            if self.config.robustness.validation_pool == "population":
+                final = [(s, int(g), int(i)) for s, (g, i) in enumerate(state.src)]
+                candidates = pool_members(self.store, summary["front"], final)
+            slots = [m["slot"] for m in candidates]
             # a local evaluator's threads (a resume's --workers included); Ray's: every core here
             threads = int(getattr(self.evaluator, "threads", 0))
             summary["preferred"], summary["validation"] = validation.validate_front(
-                self.config, summary["front"], state.bits[slots], threads
+                self.config, candidates, state.bits[slots], threads
             )
         return summary
 
@@ -404,6 +408,42 @@ def _member(store: RunStore, phase: int, src: np.ndarray) -> dict[str, Any]:
     out = {k: row[k] for k in row.keys() if k != "run"}  # noqa: SIM118 (a Row iterates values)
     out["step_lengths"] = json.loads(out["step_lengths"])
     return out
+
+
+FINAL_POPULATION = """
+SELECT slot, src_generation, src_idx FROM population
+WHERE phase = 2 AND generation = (SELECT MAX(generation) FROM population WHERE phase = 2)
+ORDER BY slot
+"""
+
+
+def final_population(store: RunStore) -> list[tuple[int, int, int]]:
+    """The stored final phase-2 population: (slot, generation, idx) of each member's row."""
+    return [
+        (int(r["slot"]), int(r["src_generation"]), int(r["src_idx"])) for r in store.query(FINAL_POPULATION)
+    ]
+
+
+def pool_members(
+    store: RunStore, front: list[dict[str, Any]], population: list[tuple[int, int, int]]
+) -> list[dict[str, Any]]:
+    """What `robustness.validation_pool = "population"` chooses from: the front, in the paper's
+    order, then the final population's other distinct chromosomes ((slot, generation, idx)
+    each), by the same order (best f_movability, then f_efficiency, then slot). The front is
+    the trade-off between eq. 5 and 6 on the episodes evolution saw; a robot a little behind it
+    on both can walk on through perturbations that stop every front member (docs/results.md,
+    "The weakest perturbation in the choice")."""
+    seen = {m["genome"] for m in front}
+    rest = []
+    for slot, generation, idx in population:
+        m = _member(store, 2, np.array([generation, idx]))
+        if m["genome"] in seen:
+            continue
+        seen.add(m["genome"])
+        m["slot"] = slot
+        rest.append(m)
+    rest.sort(key=lambda m: (-m["movability"], -m["efficiency"], m["slot"]))
+    return [*front, *rest]
 
 
 def summarize(store: RunStore, state: EvolutionState) -> dict[str, Any]:

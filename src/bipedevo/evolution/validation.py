@@ -13,7 +13,13 @@ episode counts where the robot walked it and kept at least half its nominal dist
 threshold the robustness suite's target puts on each perturbation: a walker pushed back that
 steps on and covers a tenth of its way walked, and kept nothing (ties then go to the episodes
 walked, then as before). Measured on the falls sweep's fronts it chooses the same robots: the
-walkers a push stops fall (docs/results.md, "Counting the distance kept").
+walkers a push stops fall (docs/results.md, "Counting the distance kept"). With
+`validation_criterion = "weakest"` the episodes are grouped by what they perturb (the nominal
+episode, each kind of a one-factor episode, the grid's pushes forward, backward and its floor
+steps: Scenario.kind) and the member whose smallest share of a group's episodes kept is the
+greatest is preferred (ties: the most kept, then as before). The target asks that no single
+perturbation keep less than half the distance: a minimum over kinds, which a count over all
+episodes can trade away, 40 grid pushes against the 8 places of a floor step it always trips on.
 
 The validation episodes are the run's scenario stream continued (evolution/scenarios.py):
 drawn with `episodes = K + V`, the first K are the run's own perturbed episodes, bit for bit,
@@ -53,6 +59,7 @@ WALKED = f"the whole episode, ≥ {WALKED_STEPS} steps, ≥ {WALKED_DISTANCE * 1
 # a "kept" episode keeps at least the suite's KEPT_LINE of its nominal distance: the target's
 # threshold on each perturbation (simulation/kept.py, shared with assess/robustness.py)
 KEPT = f"walked and ≥ {KEPT_LINE:g} of its nominal distance kept"
+NOMINAL_GROUP = "nominal"  # the unperturbed episode's group for the "weakest" criterion
 
 
 def validation_config(config: Config) -> Config:
@@ -94,17 +101,43 @@ def grid_on(rb: RobustnessConfig) -> bool:
     return rb.validation_pushes + rb.validation_steps > 0
 
 
-def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, np.ndarray]:
+def perturbation_groups(checked: Sequence[scenarios.Scenario]) -> list[str]:
+    """What each validation episode perturbs, the nominal episode first: the groups the
+    "weakest" criterion takes its shares over (a drawn episode of every quantity, `factors =
+    "all"`, is "all")."""
+    return [NOMINAL_GROUP, *(s.kind for s in checked)]
+
+
+def weakest_shares(kept_each: np.ndarray, groups: Sequence[str]) -> tuple[np.ndarray, list[str]]:
+    """Each robot's smallest share of a group's episodes kept, and that group (the first in the
+    episodes' order where shares tie). kept_each: (episodes, robots) bool, one row a group label."""
+    kept_each = np.asarray(kept_each, dtype=bool)
+    if kept_each.shape[0] != len(groups):
+        raise ValueError(f"{kept_each.shape[0]} episodes and {len(groups)} group labels")
+    names = list(dict.fromkeys(groups))  # in the episodes' order
+    label = np.array(groups)
+    shares = np.array([kept_each[label == name].mean(axis=0) for name in names])  # (groups, robots)
+    weakest = shares.argmin(axis=0)  # argmin takes the first of equal shares
+    return shares.min(axis=0), [names[g] for g in weakest]
+
+
+def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, Any]:
     """Each robot's episodes walked, episodes kept and mean distance (m) over its validation
-    episodes, and whether it walked its nominal episode."""
-    nominal, perturbed = scenarios.episodes(config, bits, threads, validation_scenarios(config))
+    episodes, whether it walked its nominal episode, and its smallest share of episodes kept
+    over what they perturb (weakest_shares) with that perturbation."""
+    checked = validation_scenarios(config)
+    nominal, perturbed = scenarios.episodes(config, bits, threads, checked)
     everyone = (nominal, *perturbed)
     walked_each = [walked(r) for r in everyone]  # the nominal episode's first
+    kept_each = np.array([kept(r, nominal) for r in everyone])
+    weakest, weakest_of = weakest_shares(kept_each, perturbation_groups(checked))
     return {
         "walked": np.sum(walked_each, axis=0).astype(int),
-        "kept": np.sum([kept(r, nominal) for r in everyone], axis=0).astype(int),
+        "kept": kept_each.sum(axis=0).astype(int),
         "mean_distance": np.mean([r.distance for r in everyone], axis=0),
         "walked_nominal": walked_each[0],
+        "weakest": weakest,
+        "weakest_of": weakest_of,
     }
 
 
@@ -113,21 +146,32 @@ def choose(
     mean_distance: Sequence[float],
     kept_episodes: Sequence[int] | None = None,
     walked_nominal: Sequence[bool] | None = None,
+    weakest: Sequence[float] | None = None,
 ) -> int:
     """The index of the member that walked the most episodes (given kept_episodes: that kept the
     most, ties to the most walked), ties to the longer mean distance, then to the earlier member
     (the front comes sorted by the paper's rule: best f_movability, then f_efficiency, then
-    slot); given walked_nominal, among the members that walked their nominal episode where any
-    did. A front in which nobody walked any keeps the paper's choice."""
+    slot); given weakest (each member's smallest share kept over what the episodes perturb),
+    the member whose share is the greatest first, ties as before; given walked_nominal, among
+    the members that walked their nominal episode where any did. A front in which nobody walked
+    any keeps the paper's choice."""
     if len(walked_episodes) == 0:
         raise ValueError("an empty front has no preferred solution")
     if max(walked_episodes) == 0:
         return 0
     first = walked_episodes if kept_episodes is None else kept_episodes
     nominal = [True] * len(walked_episodes) if walked_nominal is None else walked_nominal
+    share = [0.0] * len(walked_episodes) if weakest is None else weakest
     return max(
         range(len(walked_episodes)),
-        key=lambda j: (bool(nominal[j]), int(first[j]), int(walked_episodes[j]), float(mean_distance[j]), -j),
+        key=lambda j: (
+            bool(nominal[j]),
+            float(share[j]),
+            int(first[j]),
+            int(walked_episodes[j]),
+            float(mean_distance[j]),
+            -j,
+        ),
     )
 
 
@@ -138,18 +182,32 @@ def validate_front(
     chromosomes bits) and summary.json's record of the choice: the rule, the episodes, the
     paper's own choice and every member's episodes walked, episodes kept and mean distance."""
     found = validate(config, bits, threads)
-    by_kept = config.robustness.validation_criterion == "kept"
+    criterion = config.robustness.validation_criterion
+    by_weakest = criterion == "weakest"
+    by_kept = criterion == "kept" or by_weakest
     kept_episodes = found["kept"].tolist() if by_kept else None
     nominal_walk = config.robustness.validation_nominal_walk
     walked_nominal = found["walked_nominal"].tolist() if nominal_walk else None
-    chosen = choose(found["walked"].tolist(), found["mean_distance"].tolist(), kept_episodes, walked_nominal)
-    rule = (
-        f"the front member that keeps its walk ({KEPT}) in the most validation episodes; ties: "
-        "the most walked, then the longer mean distance, then the best f_movability"
-        if by_kept
-        else f"the front member that walks ({WALKED}) in the most validation episodes; ties: the "
-        "longer mean distance, then the best f_movability"
+    weakest = found["weakest"].tolist() if by_weakest else None
+    chosen = choose(
+        found["walked"].tolist(), found["mean_distance"].tolist(), kept_episodes, walked_nominal, weakest
     )
+    if by_weakest:
+        rule = (
+            f"the front member whose smallest share of validation episodes kept ({KEPT}) over what "
+            "they perturb is the greatest; ties: the most kept, the most walked, the longer mean "
+            "distance, then the best f_movability"
+        )
+    elif by_kept:
+        rule = (
+            f"the front member that keeps its walk ({KEPT}) in the most validation episodes; ties: "
+            "the most walked, then the longer mean distance, then the best f_movability"
+        )
+    else:
+        rule = (
+            f"the front member that walks ({WALKED}) in the most validation episodes; ties: the "
+            "longer mean distance, then the best f_movability"
+        )
     if nominal_walk:
         rule = f"among the front members that walk their nominal episode where any does: {rule}"
     rb = config.robustness
@@ -164,6 +222,7 @@ def validate_front(
             **grid,
         },
         **({"grid_push": rb.grid_push} if rb.validation_pushes else {}),  # N·s
+        **({"pool": "population"} if rb.validation_pool == "population" else {}),
         "movability_choice": individual_id(members[0]),
         "members": [
             {
@@ -172,13 +231,16 @@ def validate_front(
                 "kept": int(k),
                 "mean_distance": float(d),
                 **({"walked_nominal": bool(n)} if nominal_walk else {}),
+                **({"weakest": float(share), "weakest_of": str(of)} if by_weakest else {}),
             }
-            for m, w, k, d, n in zip(
+            for m, w, k, d, n, share, of in zip(
                 members,
                 found["walked"],
                 found["kept"],
                 found["mean_distance"],
                 found["walked_nominal"],
+                found["weakest"],
+                found["weakest_of"],
                 strict=True,
             )
         ],

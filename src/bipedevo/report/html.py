@@ -62,10 +62,13 @@ def _front_table(run: RunData) -> str:
     validation = (run.summary or {}).get("validation")
     checked = {v["robot"]: v for v in validation["members"]} if validation else {}
     # "kept" counts: recorded since robustness.validation_criterion came (older runs: walked only)
-    by_kept = validation is not None and validation.get("criterion") == "kept"
+    criterion = validation.get("criterion") if validation else None
+    by_weakest = criterion == "weakest"  # recorded with each member's weakest share since it came
+    by_kept = criterion in ("kept", "weakest")
     if validation:
         head += ("validation episodes walked",)
         head += ("of them keeping ≥ half the distance",) if by_kept else ()
+        head += ("smallest share kept, of",) if by_weakest else ()
         head += ("their mean distance (m)",)
     rows = []
     pref = (run.summary or {}).get("preferred") or {}
@@ -87,6 +90,8 @@ def _front_table(run: RunData) -> str:
             v = checked.get(individual_id(m), {})
             cells += [_num(v.get("walked"))]
             cells += [_num(v.get("kept"))] if by_kept else []
+            weakest = f"{_num(v.get('weakest'))}, {html.escape(str(v.get('weakest_of')))}"
+            cells += [weakest] if by_weakest else []
             cells += [_num(v.get("mean_distance"))]
         rows.append("<tr>" + "".join(f'<td class="n">{c}</td>' for c in cells) + "</tr>")
     if validation:
@@ -98,13 +103,29 @@ def _front_table(run: RunData) -> str:
         parts = [f"{pushes} pushes{push} over the push window"] if pushes else []
         parts += [f"{steps} floor-step places"] if steps else []
         grid = ", " + " and ".join(parts) if parts else ""  # only what the grid holds
+        who = "member" if validation.get("pool") == "population" else "front member"
+        lead = (
+            f"the {who} with the greatest smallest share, over what they perturb, of the "
+            f"episodes in which it {counted}, of {total}"
+            if by_weakest
+            else f"the {who} that {counted} in the most of {total}"
+        )
         rule = (
-            f"the front member that {counted} in the most of {total} "
+            f"{lead} "
             f"validation episodes: its nominal one, the {episodes['evolved_on']} perturbed ones it "
             f"evolved on, {episodes['fresh']} fresh ones{grid} (robustness.preferred = 'validated'; "
             "the paper's rule, the best f_movability, would have chosen "
             f"{html.escape(validation['movability_choice'])})"
         )
+        on_front = any(m["genome"] == pref.get("genome") for m in front)
+        if validation.get("pool") == "population":
+            others = len(validation["members"]) - len(front)
+            rule += (
+                f"; chosen from the front and the final population's other {others} distinct "
+                "members (robustness.validation_pool = 'population')"
+            )
+            if not on_front and pref:
+                rule += f", the preferred {html.escape(individual_id(pref))} one of those, off the front"
     else:
         rule = "the front's best f_movability (paper Sec. III)"
     return (

@@ -124,6 +124,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "push_timing"): "clock",
     ("robustness", "validation_criterion"): "walked",
     ("robustness", "validation_nominal_walk"): False,
+    ("robustness", "validation_pool"): "front",
     ("robustness", "validation_pushes"): 0,
     ("robustness", "validation_push"): 0.0,
     ("robustness", "validation_steps"): 0,
