@@ -7,8 +7,9 @@ perturbation_scan.py (the suite's push at every time of a grid or every phase of
 floor step at every place),
 front_robustness.py (the suite over a run's final front) and front_push_grid.py (a front under the
 full push at every time of a grid and the floor step at every place, in one batch) and
-placement_probe.py (a robot's full pushes with the network's foot placement path added) and
-foot_drag.py (a front's foot drag beside the floor step at every place)."""
+placement_probe.py (a robot's full pushes with the network's foot placement path added),
+foot_drag.py (a front's foot drag beside the floor step at every place) and choice_rules.py (four
+validated choices from one validation of the final population)."""
 
 from __future__ import annotations
 
@@ -273,6 +274,56 @@ def _script(name: str) -> ModuleType:
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def test_choice_rules_make_the_choices_a_run_and_validated_preferred_make(tmp_path: Path) -> None:
+    script = _script("choice_rules")
+    rules = {
+        "episodes": 1,
+        "floor_step": 0.005,
+        "push": 0.04,
+        "preferred": "validated",
+        "validation_episodes": 2,
+        "validation_pushes": 2,
+        "validation_steps": 2,
+        "validation_push": 0.04,
+        "validation_criterion": "weakest",
+        "validation_pool": "population",
+    }
+    cfg = config.load(
+        preset="quick", overrides={**SMALL, "sim": {"episode_seconds": 1.0}, "robustness": rules}
+    )
+    run(cfg, tmp_path / "r")
+    row = script.choice_rules(tmp_path / "r", 2, 2, 2, 0.04, 1)
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    record = summary["validation"]
+    assert row["pool"] == len(record["members"]) and row["front"] == len(summary["front"])
+    # the run's own choice is the weakest share's over the population
+    preferred = (
+        f"{summary['preferred']['phase']}:{summary['preferred']['generation']}:{summary['preferred']['idx']}"
+    )
+    assert row["chosen"]["weakest/population"] == preferred
+    # the other three from the run's recorded counts, by validation.choose
+    members, n = record["members"], row["front"]
+    for rule, (upto, weakest) in {
+        "kept/front": (n, False),
+        "weakest/front": (n, True),
+        "kept/population": (len(members), False),
+    }.items():
+        ms = members[:upto]
+        j = validation.choose(
+            [m["walked"] for m in ms],
+            [m["mean_distance"] for m in ms],
+            [m["kept"] for m in ms],
+            weakest=[m["weakest"] for m in ms] if weakest else None,
+        )
+        assert row["chosen"][rule] == ms[j]["robot"], rule
+    by_robot = {m["robot"]: m for m in members}
+    for robot, r in row["robots"].items():
+        assert r["kept"] == by_robot[robot]["kept"] and r["weakest"] == by_robot[robot]["weakest"]
+        assert min(r["shares"].values()) >= r["weakest"]  # the weakest is the least of every kind
+        assert 0.0 <= r["worst"] <= r["score"] <= 1.0
+    assert 0 <= row["pool_walkers"] <= row["pool"]
 
 
 def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> None:

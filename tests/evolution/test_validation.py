@@ -72,6 +72,10 @@ def test_the_weakest_share_is_each_robot_s_smallest_share_kept_over_what_the_epi
     # the floor step stops robot 0; robot 1 keeps half its forward pushes; robot 2's smallest,
     # half its forward pushes too, and robot 3 keeps nothing: ties go to the first group
     assert of == ["floor step", "push forward", "push forward", "nominal"]
+    by_group = validation.group_shares(kept_each, groups)
+    assert list(by_group) == ["nominal", "push forward", "push backward", "floor step"]
+    assert by_group["push forward"].tolist() == [1.0, 0.5, 0.5, 0.0]
+    assert by_group["floor step"].tolist() == [0.0, 1.0, 1.0, 0.0]
     with pytest.raises(ValueError, match="6 episodes and 5 group labels"):
         validation.weakest_shares(kept_each, groups[:5])
 
@@ -225,6 +229,7 @@ def test_a_run_validated_by_the_weakest_share_records_it_and_chooses_by_it_from_
     again = validation.validate(cfg, bits, 1)
     assert again["weakest"].tolist() == [m["weakest"] for m in members]
     assert again["weakest_of"] == [m["weakest_of"] for m in members]
+    assert np.array_equal(np.min(list(again["shares"].values()), axis=0), again["weakest"])
     chosen = validation.choose(
         [m["walked"] for m in members],
         [m["mean_distance"] for m in members],

@@ -108,29 +108,36 @@ def perturbation_groups(checked: Sequence[scenarios.Scenario]) -> list[str]:
     return [NOMINAL_GROUP, *(s.kind for s in checked)]
 
 
-def weakest_shares(kept_each: np.ndarray, groups: Sequence[str]) -> tuple[np.ndarray, list[str]]:
-    """Each robot's smallest share of a group's episodes kept, and that group (the first in the
-    episodes' order where shares tie). kept_each: (episodes, robots) bool, one row a group label."""
+def group_shares(kept_each: np.ndarray, groups: Sequence[str]) -> dict[str, np.ndarray]:
+    """Each group's share of its episodes each robot kept, the groups in the episodes' order.
+    kept_each: (episodes, robots) bool, one row a group label."""
     kept_each = np.asarray(kept_each, dtype=bool)
     if kept_each.shape[0] != len(groups):
         raise ValueError(f"{kept_each.shape[0]} episodes and {len(groups)} group labels")
-    names = list(dict.fromkeys(groups))  # in the episodes' order
     label = np.array(groups)
-    shares = np.array([kept_each[label == name].mean(axis=0) for name in names])  # (groups, robots)
+    return {name: kept_each[label == name].mean(axis=0) for name in dict.fromkeys(groups)}
+
+
+def weakest_shares(kept_each: np.ndarray, groups: Sequence[str]) -> tuple[np.ndarray, list[str]]:
+    """Each robot's smallest share of a group's episodes kept (group_shares), and that group (the
+    first in the episodes' order where shares tie)."""
+    by_group = group_shares(kept_each, groups)
+    names, shares = list(by_group), np.array(list(by_group.values()))  # (groups, robots)
     weakest = shares.argmin(axis=0)  # argmin takes the first of equal shares
     return shares.min(axis=0), [names[g] for g in weakest]
 
 
 def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, Any]:
     """Each robot's episodes walked, episodes kept and mean distance (m) over its validation
-    episodes, whether it walked its nominal episode, and its smallest share of episodes kept
-    over what they perturb (weakest_shares) with that perturbation."""
+    episodes, whether it walked its nominal episode, its share of episodes kept of each kind of
+    perturbation (group_shares) and the smallest of them (weakest_shares) with its kind."""
     checked = validation_scenarios(config)
     nominal, perturbed = scenarios.episodes(config, bits, threads, checked)
     everyone = (nominal, *perturbed)
     walked_each = [walked(r) for r in everyone]  # the nominal episode's first
     kept_each = np.array([kept(r, nominal) for r in everyone])
-    weakest, weakest_of = weakest_shares(kept_each, perturbation_groups(checked))
+    groups = perturbation_groups(checked)
+    weakest, weakest_of = weakest_shares(kept_each, groups)
     return {
         "walked": np.sum(walked_each, axis=0).astype(int),
         "kept": kept_each.sum(axis=0).astype(int),
@@ -138,6 +145,7 @@ def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, Any]:
         "walked_nominal": walked_each[0],
         "weakest": weakest,
         "weakest_of": weakest_of,
+        "shares": group_shares(kept_each, groups),
     }
 
 
