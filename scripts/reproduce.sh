@@ -320,6 +320,15 @@ for n in 2 3; do
 done
 python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-{keep,gait2,gait3}-p1/seed-{0,1,2,3,4} \
     --times 0.5 2.5 0.25 --phases 0.05 --json
+# the preferred robot chosen by the weakest kind of perturbation, from the front and from the final
+# population (robustness.validation_criterion = "weakest", validation_pool = "population"): four
+# choices from one validation of each run, and each chosen walker's full push every 25 ms
+# (docs/results.md, "The weakest perturbation in the choice")
+for sweep in keep gait3; do
+    python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-$sweep-p1/seed-{0,1,2,3,4} --json
+    python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-$sweep-p1/seed-{0,1,2,3,4} \
+        --times 0.5 2.5 0.025 --json
+done
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
