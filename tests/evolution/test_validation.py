@@ -250,6 +250,7 @@ def test_a_run_validated_over_its_final_population_takes_the_front_then_the_othe
     assert summary["front"] == front_only["front"]  # the pool moves nothing but the choice
     record = summary["validation"]
     assert record["pool"] == "population" and "pool" not in front_only["validation"]
+    assert record["rule"].startswith("the member of the front or the final population that walks")
     members = record["members"]
     front = [individual_id(m) for m in summary["front"]]
     assert [m["robot"] for m in members[: len(front)]] == front

@@ -121,7 +121,10 @@ def group_shares(kept_each: np.ndarray, groups: Sequence[str]) -> dict[str, np.n
 def weakest_shares(kept_each: np.ndarray, groups: Sequence[str]) -> tuple[np.ndarray, list[str]]:
     """Each robot's smallest share of a group's episodes kept (group_shares), and that group (the
     first in the episodes' order where shares tie)."""
-    by_group = group_shares(kept_each, groups)
+    return _weakest(group_shares(kept_each, groups))
+
+
+def _weakest(by_group: dict[str, np.ndarray]) -> tuple[np.ndarray, list[str]]:
     names, shares = list(by_group), np.array(list(by_group.values()))  # (groups, robots)
     weakest = shares.argmin(axis=0)  # argmin takes the first of equal shares
     return shares.min(axis=0), [names[g] for g in weakest]
@@ -136,8 +139,8 @@ def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, Any]:
     everyone = (nominal, *perturbed)
     walked_each = [walked(r) for r in everyone]  # the nominal episode's first
     kept_each = np.array([kept(r, nominal) for r in everyone])
-    groups = perturbation_groups(checked)
-    weakest, weakest_of = weakest_shares(kept_each, groups)
+    shares = group_shares(kept_each, perturbation_groups(checked))
+    weakest, weakest_of = _weakest(shares)
     return {
         "walked": np.sum(walked_each, axis=0).astype(int),
         "kept": kept_each.sum(axis=0).astype(int),
@@ -145,7 +148,7 @@ def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, Any]:
         "walked_nominal": walked_each[0],
         "weakest": weakest,
         "weakest_of": weakest_of,
-        "shares": group_shares(kept_each, groups),
+        "shares": shares,
     }
 
 
@@ -200,20 +203,22 @@ def validate_front(
     chosen = choose(
         found["walked"].tolist(), found["mean_distance"].tolist(), kept_episodes, walked_nominal, weakest
     )
+    pool = config.robustness.validation_pool == "population"
+    who = "member of the front or the final population" if pool else "front member"
     if by_weakest:
         rule = (
-            f"the front member whose smallest share of validation episodes kept ({KEPT}) over what "
+            f"the {who} whose smallest share of validation episodes kept ({KEPT}) over what "
             "they perturb is the greatest; ties: the most kept, the most walked, the longer mean "
             "distance, then the best f_movability"
         )
     elif by_kept:
         rule = (
-            f"the front member that keeps its walk ({KEPT}) in the most validation episodes; ties: "
+            f"the {who} that keeps its walk ({KEPT}) in the most validation episodes; ties: "
             "the most walked, then the longer mean distance, then the best f_movability"
         )
     else:
         rule = (
-            f"the front member that walks ({WALKED}) in the most validation episodes; ties: the "
+            f"the {who} that walks ({WALKED}) in the most validation episodes; ties: the "
             "longer mean distance, then the best f_movability"
         )
     if nominal_walk:
@@ -230,7 +235,7 @@ def validate_front(
             **grid,
         },
         **({"grid_push": rb.grid_push} if rb.validation_pushes else {}),  # N·s
-        **({"pool": "population"} if rb.validation_pool == "population" else {}),
+        **({"pool": "population"} if pool else {}),
         "movability_choice": individual_id(members[0]),
         "members": [
             {
