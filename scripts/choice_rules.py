@@ -5,12 +5,12 @@ each robot chosen, and how much of the full pushes the whole final population ke
         [--push P] [--workers W] [--json]
 
 For each run directory: its front and the final population's other distinct members
-(`robustness.validation_pool = "population"`, evolution/two_phase.py's pool_members) validated
+(`robustness.validation_pool = "population"`, assess/run_summary.py's finished_pool) validated
 once over the episodes `robustness.preferred = "validated"` gives them (the nominal one, the
 run's own, V fresh ones and the grid of N full pushes each way and M floor-step places; the
 defaults are the grid choice's 24, 20, 8 and 0.05 N·s), and from the same counts the choice
 by the episodes kept (`validation_criterion = "kept"`) and by the weakest perturbation
-(`"weakest"`), each over the front and over the population. The choices are validation.choose's,
+(`"weakest"`), each over the front and over the population. The choices are validation.choose_by's,
 the ones scripts/validated_preferred.py and a run make (tests/test_scripts.py). Printed for each
 robot chosen: the suite's result (bipedevo robustness), its share of the validation's pushes
 forward and backward and of its floor steps kept; for the pool: how many walk their nominal
@@ -29,38 +29,32 @@ from typing import Any
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo.assess.robustness import assess
-from bipedevo.assess.run_summary import finished_run
+from bipedevo.assess.robustness import assess, below_line
+from bipedevo.assess.run_summary import finished_pool, finished_run
+from bipedevo.config import RobustnessConfig
 from bipedevo.evolution import validation
 from bipedevo.evolution.phenotype import Blueprint
-from bipedevo.evolution.two_phase import final_population, pool_members
 from bipedevo.interop.robot import from_run
-from bipedevo.simulation.kept import KEPT_LINE
-from bipedevo.store import RunStore, StoreError, individual_id
+from bipedevo.store import StoreError, individual_id
 
 RULES = ("kept/front", "weakest/front", "kept/population", "weakest/population")
 # the validation's groups this prints each chosen robot's share of
 SHOWN = ("push forward", "push backward", "floor step")
 
 
-def _choose(found: dict[str, Any], n: int, weakest: bool) -> int:
-    """validation.choose over the first n members, by the episodes kept, or by the weakest share."""
-    return validation.choose(
-        found["walked"][:n].tolist(),
-        found["mean_distance"][:n].tolist(),
-        found["kept"][:n].tolist(),
-        weakest=found["weakest"][:n].tolist() if weakest else None,
-    )
+def _choose(found: dict[str, Any], n: int, rb: RobustnessConfig, criterion: str) -> int:
+    """validation.choose_by over the first n members, by criterion ("kept" or "weakest")."""
+    first = {k: found[k][:n] for k in ("walked", "mean_distance", "kept", "walked_nominal", "weakest")}
+    return validation.choose_by(first, dataclasses.replace(rb, validation_criterion=criterion))
 
 
 def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
     result = assess(from_run(run_dir, robot))
-    below = [p["name"] for p in result["perturbations"] if p["distance_kept"] < KEPT_LINE]
     return {
         "nominal": result["nominal"],
         "score": result["score"],
         "worst": result["worst"],
-        "below_half": below,
+        "below_half": below_line(result),
     }
 
 
@@ -68,32 +62,28 @@ def choice_rules(
     run_dir: Path, episodes: int, pushes: int, steps: int, push: float, workers: int
 ) -> dict[str, Any]:
     config, summary = finished_run(run_dir)
-    rb = dataclasses.replace(
-        config.robustness,
-        preferred="validated",
-        validation_episodes=episodes,
-        validation_criterion="weakest",
-        validation_pushes=pushes,
-        validation_steps=steps,
-        validation_push=push,
-        validation_pool="population",
-    )
     try:  # through the checked loader: a grid on a run with no push or floor step is refused
-        config = config_mod.loads(config_mod.dumps(dataclasses.replace(config, robustness=rb)))
+        config = validation.choice_config(
+            config,
+            validation_episodes=episodes,
+            validation_criterion="weakest",
+            validation_pushes=pushes,
+            validation_steps=steps,
+            validation_push=push,
+            validation_pool="population",
+            validation_nominal_walk=False,  # the four rules over every member, walking or not
+        )
     except config_mod.ConfigError as err:
         raise SystemExit(f"{run_dir}: {err}") from None
-    store = RunStore(run_dir, readonly=True)
-    try:
-        members = pool_members(store, summary["front"], final_population(store))
-    finally:
-        store.close()
+    members = finished_pool(run_dir, summary["front"])
     found = validation.validate(config, Blueprint(config).chromosomes(members), workers)
     ids = [individual_id(m) for m in members]
     n_front = len(summary["front"])
-    chosen = {
-        rule: ids[_choose(found, n_front if rule.endswith("front") else len(ids), rule.startswith("weakest"))]
-        for rule in RULES
-    }
+    chosen = {}
+    for rule in RULES:
+        criterion, pool = rule.split("/")
+        upto = n_front if pool == "front" else len(ids)
+        chosen[rule] = ids[_choose(found, upto, config.robustness, criterion)]
     shares = {k: v for k, v in found["shares"].items() if k in SHOWN}
     walkers = np.asarray(found["walked_nominal"], dtype=bool)
     robots = {}

@@ -18,7 +18,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from bipedevo.assess.robustness import assess
+from bipedevo.assess.robustness import assess, below_line
 from bipedevo.assess.run_summary import finished_run, walks_whole
 from bipedevo.interop.robot import from_run
 from bipedevo.simulation.kept import KEPT_LINE
@@ -37,7 +37,7 @@ def suite_rows(run_dir: Path, members: list[dict[str, Any]]) -> list[dict[str, A
                 "steps": result["nominal"]["steps"],
                 "distance": result["nominal"]["distance"],
                 "score": result["score"],
-                "below_half": [p["name"] for p in result["perturbations"] if p["distance_kept"] < KEPT_LINE],
+                "below_half": below_line(result),
             }
         )
     return rows

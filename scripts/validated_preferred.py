@@ -16,30 +16,27 @@ preferred robot" comes from here.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 from pathlib import Path
 from typing import Any
 
 from bipedevo import config as config_mod
-from bipedevo.assess.robustness import assess
-from bipedevo.assess.run_summary import finished_run
+from bipedevo.assess.robustness import assess, below_line
+from bipedevo.assess.run_summary import finished_pool, finished_run
 from bipedevo.evolution import validation
 from bipedevo.evolution.phenotype import Blueprint
-from bipedevo.evolution.two_phase import final_population, pool_members
 from bipedevo.interop.robot import from_run
-from bipedevo.store import RunStore, StoreError, individual_id
+from bipedevo.store import StoreError, individual_id
 
 
 def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
     result = assess(from_run(run_dir, robot))
-    below = [p["name"] for p in result["perturbations"] if p["distance_kept"] < 0.5]
     return {
         "robot": robot,
         "nominal": result["nominal"],
         "score": result["score"],
         "worst": result["worst"],
-        "below_half": below,
+        "below_half": below_line(result),
         "timesteps": {  # the issue's convergence property: distance and steps kept at 1/2 and 1/4
             p["name"]: [p["distance_kept"], p["steps_kept"]]
             for p in result["perturbations"]
@@ -60,29 +57,21 @@ def rechoose(
     pool: str = "front",
 ) -> dict[str, Any]:
     config, summary = finished_run(run_dir)
-    rb = dataclasses.replace(
-        config.robustness,
-        preferred="validated",
-        validation_episodes=episodes,
-        validation_criterion=criterion,
-        validation_pushes=pushes,
-        validation_steps=steps,
-        validation_push=push,
-        validation_nominal_walk=nominal_walk,
-        validation_pool=pool,
-    )
     # through the checked loader: a grid on a run with no push or floor step is refused, as in a config
     try:
-        config = config_mod.loads(config_mod.dumps(dataclasses.replace(config, robustness=rb)))
+        config = validation.choice_config(
+            config,
+            validation_episodes=episodes,
+            validation_criterion=criterion,
+            validation_pushes=pushes,
+            validation_steps=steps,
+            validation_push=push,
+            validation_nominal_walk=nominal_walk,
+            validation_pool=pool,
+        )
     except config_mod.ConfigError as err:
         raise SystemExit(f"{run_dir}: {err}") from None
-    members = summary["front"]
-    if pool == "population":
-        store = RunStore(run_dir, readonly=True)
-        try:
-            members = pool_members(store, summary["front"], final_population(store))
-        finally:
-            store.close()
+    members = finished_pool(run_dir, summary["front"]) if pool == "population" else summary["front"]
     bits = Blueprint(config).chromosomes(members)
     chosen, record = validation.validate_front(config, members, bits, workers)
     # the paper's choice heads the front (sorted by its rule), whichever rule the run itself took

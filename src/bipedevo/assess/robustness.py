@@ -32,7 +32,7 @@ from bipedevo.simulation.disturbance import (
     step_place,
     stepped_model,
 )
-from bipedevo.simulation.kept import fraction_kept
+from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
 
@@ -130,6 +130,12 @@ def run_perturbed(
         sim.terminate,
         disturbance(p, sim, model.nu, seed),
     )
+
+
+def below_line(result: dict[str, Any]) -> list[str]:
+    """The perturbations of an assess() result that keep less than KEPT_LINE of the distance:
+    what the issue's target allows none of."""
+    return [p["name"] for p in result["perturbations"] if p["distance_kept"] < KEPT_LINE]
 
 
 def assess(robot: EvolvedRobot, seed: int = 0) -> dict[str, Any]:

@@ -13,6 +13,7 @@ import numpy as np
 
 from bipedevo.config import Config
 from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evolution.two_phase import pool_members
 from bipedevo.evolution.validation import WALKED_STEPS
 from bipedevo.store import RunStore, StoreError
 
@@ -48,6 +49,16 @@ def finished_run(run_dir: Path) -> tuple[Config, dict[str, Any]]:
     if not summary or not summary.get("front"):
         raise StoreError(f"{run_dir}: no finished phase 2 (summary.json has no front)")
     return config, summary
+
+
+def finished_pool(run_dir: Path, front: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """A finished run's front and then its stored final population's other distinct members,
+    read only: what `robustness.validation_pool = "population"` chooses from (pool_members)."""
+    store = RunStore(run_dir, readonly=True)
+    try:
+        return pool_members(store, front)
+    finally:
+        store.close()
 
 
 def _spearman(x: np.ndarray, y: np.ndarray) -> float | None:

@@ -389,8 +389,7 @@ class Evolution:
         if self.config.robustness.preferred == "validated" and summary["front"]:
             candidates = summary["front"]
             if self.config.robustness.validation_pool == "population":
-                final = [(s, int(g), int(i)) for s, (g, i) in enumerate(state.src)]
-                candidates = pool_members(self.store, summary["front"], final)
+                candidates = pool_members(self.store, summary["front"])
             slots = [m["slot"] for m in candidates]
             # a local evaluator's threads (a resume's --workers included); Ray's: every core here
             threads = int(getattr(self.evaluator, "threads", 0))
@@ -425,17 +424,18 @@ def final_population(store: RunStore) -> list[tuple[int, int, int]]:
 
 
 def pool_members(
-    store: RunStore, front: list[dict[str, Any]], population: list[tuple[int, int, int]]
+    store: RunStore, front: list[dict[str, Any]], population: list[tuple[int, int, int]] | None = None
 ) -> list[dict[str, Any]]:
     """What `robustness.validation_pool = "population"` chooses from: the front, in the paper's
     order, then the final population's other distinct chromosomes ((slot, generation, idx)
-    each), by the same order (best f_movability, then f_efficiency, then slot). The front is
-    the trade-off between eq. 5 and 6 on the episodes evolution saw; a robot a little behind it
-    on both can walk on through perturbations that stop every front member (docs/results.md,
-    "The weakest perturbation in the choice")."""
+    each; by default the store's, final_population()), by the same order (best f_movability,
+    then f_efficiency, then slot). The front is the trade-off between eq. 5 and 6 on the
+    episodes evolution saw; a robot a little behind it on both can walk on through
+    perturbations that stop every front member (docs/results.md, "The weakest perturbation in
+    the choice")."""
     seen = {m["genome"] for m in front}
     rest = []
-    for slot, generation, idx in population:
+    for slot, generation, idx in final_population(store) if population is None else population:
         m = _member(store, 2, np.array([generation, idx]))
         if m["genome"] in seen:
             continue

@@ -45,6 +45,7 @@ from typing import Any
 
 import numpy as np
 
+from bipedevo import config as config_mod
 from bipedevo.config import Config, RobustnessConfig
 from bipedevo.evolution import scenarios
 from bipedevo.simulation.kept import KEPT_LINE, keeps_line
@@ -186,6 +187,33 @@ def choose(
     )
 
 
+def choice_config(config: Config, **keys: Any) -> Config:
+    """config with the validated choice's `robustness` keys (preferred, validation_*) set to keys,
+    through the checked loader, so that a finished run chosen from again is refused what a
+    config would be (a grid on a run with no push or floor step, say): ConfigError naming it."""
+    rb = dataclasses.replace(config.robustness, preferred="validated", **keys)
+    return config_mod.loads(config_mod.dumps(dataclasses.replace(config, robustness=rb)))
+
+
+def _counts(rb: RobustnessConfig) -> tuple[bool, bool]:
+    """Whether rb's rule counts the episodes kept, and whether by the weakest kind's share."""
+    by_weakest = rb.validation_criterion == "weakest"
+    return rb.validation_criterion == "kept" or by_weakest, by_weakest
+
+
+def choose_by(found: dict[str, Any], rb: RobustnessConfig) -> int:
+    """The member validate()'s counts found prefer by rb's rule (validation_criterion,
+    validation_nominal_walk): choose() given what the rule counts."""
+    by_kept, by_weakest = _counts(rb)
+    return choose(
+        list(found["walked"]),
+        list(found["mean_distance"]),
+        list(found["kept"]) if by_kept else None,
+        list(found["walked_nominal"]) if rb.validation_nominal_walk else None,
+        list(found["weakest"]) if by_weakest else None,
+    )
+
+
 def validate_front(
     config: Config, members: list[dict[str, Any]], bits: np.ndarray, threads: int
 ) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -193,16 +221,9 @@ def validate_front(
     chromosomes bits) and summary.json's record of the choice: the rule, the episodes, the
     paper's own choice and every member's episodes walked, episodes kept and mean distance."""
     found = validate(config, bits, threads)
-    criterion = config.robustness.validation_criterion
-    by_weakest = criterion == "weakest"
-    by_kept = criterion == "kept" or by_weakest
-    kept_episodes = found["kept"].tolist() if by_kept else None
+    chosen = choose_by(found, config.robustness)
+    by_kept, by_weakest = _counts(config.robustness)
     nominal_walk = config.robustness.validation_nominal_walk
-    walked_nominal = found["walked_nominal"].tolist() if nominal_walk else None
-    weakest = found["weakest"].tolist() if by_weakest else None
-    chosen = choose(
-        found["walked"].tolist(), found["mean_distance"].tolist(), kept_episodes, walked_nominal, weakest
-    )
     pool = config.robustness.validation_pool == "population"
     who = "member of the front or the final population" if pool else "front member"
     if by_weakest:

@@ -103,7 +103,8 @@ def _front_table(run: RunData) -> str:
         parts = [f"{pushes} pushes{push} over the push window"] if pushes else []
         parts += [f"{steps} floor-step places"] if steps else []
         grid = ", " + " and ".join(parts) if parts else ""  # only what the grid holds
-        who = "member" if validation.get("pool") == "population" else "front member"
+        pooled = validation.get("pool") == "population"
+        who = "member" if pooled else "front member"
         lead = (
             f"the {who} with the greatest smallest share, over what they perturb, of the "
             f"episodes in which it {counted}, of {total}"
@@ -117,13 +118,13 @@ def _front_table(run: RunData) -> str:
             "the paper's rule, the best f_movability, would have chosen "
             f"{html.escape(validation['movability_choice'])})"
         )
-        on_front = any(m["genome"] == pref.get("genome") for m in front)
-        if validation.get("pool") == "population":
+        if pooled:
             others = len(validation["members"]) - len(front)
             rule += (
                 f"; chosen from the front and the final population's other {others} distinct "
                 "members (robustness.validation_pool = 'population')"
             )
+            on_front = any(m["genome"] == pref.get("genome") for m in front)
             if not on_front and pref:
                 rule += f", the preferred {html.escape(individual_id(pref))} one of those, off the front"
     else:
