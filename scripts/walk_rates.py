@@ -74,12 +74,15 @@ def rates(config: Config, bits: np.ndarray, fresh: int, workers: int) -> list[di
     vconfig = validation.validation_config(dataclasses.replace(config, robustness=rb))
     nominal, perturbed = scenarios.episodes(vconfig, bits, workers)
     walked = np.stack([validation.walked(r) for r in (nominal, *perturbed)])  # episodes x robots
-    fresh_drawn = scenarios.scenarios(vconfig)[k:]
+    # the nominal episode, the K, the fresh ones, then the run's push_episodes (evolved on)
+    fresh_rows = np.arange(1 + k, 1 + k + fresh)
+    evolved_rows = np.setdiff1d(np.arange(len(walked)), fresh_rows)
+    fresh_drawn = scenarios.scenarios(vconfig)[k : k + fresh]
     return [
         {
-            "evolved_on": {"walked": int(walked[: 1 + k, j].sum()), "episodes": 1 + k},
-            "fresh": {"walked": int(walked[1 + k :, j].sum()), "episodes": fresh},
-            "by_perturbation": _split(fresh_drawn, walked[1 + k :, j]),
+            "evolved_on": {"walked": int(walked[evolved_rows, j].sum()), "episodes": len(evolved_rows)},
+            "fresh": {"walked": int(walked[fresh_rows, j].sum()), "episodes": fresh},
+            "by_perturbation": _split(fresh_drawn, walked[fresh_rows, j]),
         }
         for j in range(len(bits))
     ]

@@ -345,6 +345,21 @@ def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> No
     assert split["delay"]["walked"] == 0 and split["link masses"]["walked"] == 1
 
 
+def test_walk_rates_count_the_run_s_push_episodes_as_evolved_on() -> None:
+    robot = load_robot(EXAMPLE_WALKER)
+    rb = dataclasses.replace(
+        robot.config.robustness, episodes=2, factors="one", validation_episodes=3, push_episodes=2
+    )
+    cfg = dataclasses.replace(robot.config, robustness=rb)
+    bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
+    (row,) = _script("walk_rates").rates(cfg, bits, 3, 1)
+    assert row["evolved_on"]["episodes"] == 5 and row["fresh"]["episodes"] == 3
+    assert (
+        row["evolved_on"]["walked"] + row["fresh"]["walked"] == validation.validate(cfg, bits, 1)["walked"][0]
+    )
+    assert sum(v["episodes"] for v in row["by_perturbation"].values()) == 3  # the fresh ones only
+
+
 def test_a_push_scan_at_the_suites_times_is_the_suites_push_rows() -> None:
     from bipedevo.assess.robustness import assess
 

@@ -431,6 +431,16 @@ class RobustnessConfig:
     # each way, two places of the floor step). Phase 1 is 100 of the quick preset's 140
     # generations: phase 2's worst case then covers more episodes for a fraction of their cost
     phase2_episodes: int = field(default=0, metadata=_range(0, 64))
+    # full-push episodes beside the `episodes` (0: none, as before the key came): n more, the
+    # push alone perturbed, forward in the first and backward in the next, in turn, each at a
+    # time drawn in push_window (skewed, gait-timed and trained as the others are), of the full
+    # push with magnitudes = "bounds" (else of a strength drawn up to it), on a stream of their
+    # own, so that the other episodes stay the draws they were. A push, both ways, stops the
+    # walkers most (docs/results.md, "Where the robustness target stands"), and one-factor
+    # episodes give it 2 of K + 1; n = 6 with K = 9 gives it 8 of 16. Counts wherever the
+    # episodes do (with phase1 = false, phase 2 only; the validation's drawn episodes too), and
+    # costs as many episodes more
+    push_episodes: int = field(default=0, metadata=_range(0, 64))
     # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
     # "movability", the paper's (its best f_movability), or "validated": the member that walks
     # (the whole episode, >= 4 steps, >= 10 cm) in the most of its nominal episode, the run's own
@@ -507,6 +517,12 @@ class RobustnessConfig:
             raise ConfigError(
                 f'robustness.draw = {self.draw} with robustness.redraw = "{self.redraw}": each '
                 "generation takes its own draw, so a draw of the run's is not used (leave it 0)"
+            )
+        if self.push_episodes and (self.episodes == 0 or self.push <= 0):
+            raise ConfigError(
+                f"robustness.push_episodes = {self.push_episodes} adds push episodes to robust "
+                f"evaluation: it needs robustness.episodes above 0 (it is {self.episodes}) and "
+                f"robustness.push above 0 (it is {self.push})"
             )
         if self.phase2_combine != "same" and self.episodes == 0:
             raise ConfigError(
@@ -611,6 +627,7 @@ class RobustnessConfig:
             phase1_floor_steps=0,
             phase1_floor_from=0,
             phase2_episodes=0,
+            push_episodes=0,
             factors="one",
             mass=0.0,
             upper_body_mass=0.0,
@@ -627,6 +644,12 @@ class RobustnessConfig:
             validation_push=0.0,
             validation_steps=0,
         )
+
+    @property
+    def perturbed_episodes(self) -> int:
+        """How many perturbed episodes a chromosome runs beside its nominal one: `episodes` and
+        the `push_episodes` after them (none where robust evaluation is off)."""
+        return self.episodes + self.push_episodes if self.episodes > 0 else 0
 
     @property
     def grid_push(self) -> float:
@@ -694,7 +717,7 @@ class Config:
             if rb.phase1_floor_steps and generation >= rb.phase1_floor_from:
                 rb = rb.floor_steps_only()  # and drawn anew by generation below, as phase 2's
             else:
-                nominal = dataclasses.replace(rb, episodes=0, phase2_episodes=0)
+                nominal = dataclasses.replace(rb, episodes=0, phase2_episodes=0, push_episodes=0)
                 return dataclasses.replace(self, robustness=nominal)
         if phase == 2 and rb.phase2_episodes > 0:
             rb = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)

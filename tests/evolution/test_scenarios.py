@@ -593,3 +593,53 @@ def test_redraw_phase1_draws_phase_1_s_episodes_by_generation_and_keeps_phase_2_
         _config(**keys, redraw="phase1")
     with pytest.raises(ConfigError, match=r'robustness\.draw = 3 with robustness\.redraw = "phase1"'):
         _config(**keys, phase1_floor_steps=1, redraw="phase1", draw=3)
+
+
+def test_push_episodes_follow_the_run_s_episodes_on_their_own_stream_both_ways_at_full_push() -> None:
+    base = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "push": 0.07}
+    without, with_pushes = _config(**base), _config(**base, push_episodes=6)
+    first, both = scenarios.scenarios(without), scenarios.scenarios(with_pushes)
+    assert len(first) == 9 and len(both) == 15 and both[:9] == first  # the other draws as they were
+    pushes = both[9:]
+    assert [s.kind for s in pushes] == ["push forward", "push backward"] * 3
+    assert [s.push_impulse for s in pushes] == [0.07, -0.07] * 3
+    window = with_pushes.robustness.push_window
+    assert all(window[0] <= s.push_time <= window[1] for s in pushes)
+    assert len({s.push_time for s in pushes}) == 6  # each its own time
+    # nothing but the push perturbed
+    assert all(
+        dataclasses.replace(s, push_time=0.0, push_impulse=0.0, kind="all") == scenarios.UNPERTURBED
+        for s in pushes
+    )
+    assert scenarios.scenarios(_config(seed=1, **base, push_episodes=6))[9:] != pushes  # the seed's own
+    assert with_pushes.robustness.perturbed_episodes == 15 and without.robustness.perturbed_episodes == 9
+    # drawn magnitudes: a strength up to the full push, the direction still in turn
+    drawn = scenarios.scenarios(_config(episodes=2, push=0.07, push_episodes=4))[2:]
+    assert all(0 < s.push_impulse * (1 if i % 2 == 0 else -1) <= 0.07 for i, s in enumerate(drawn))
+    assert [s.push_time for s in drawn] == [
+        s.push_time for s in scenarios.scenarios(_config(episodes=2, push_episodes=4))[2:]
+    ]
+
+
+def test_push_episodes_take_the_run_s_push_timing_and_train() -> None:
+    gait = scenarios.scenarios(_config(episodes=1, push_episodes=2, push_timing="gait", push_count=3))[1:]
+    clock = scenarios.scenarios(_config(episodes=1, push_episodes=2))[1:]
+    assert all(s.push_phase is not None and s.push_count == 3 and s.push_every > 0 for s in gait)
+    assert [s.push_phase for s in gait] == [(c.push_time - 0.5) / 2.5 for c in clock]
+
+
+def test_push_episodes_need_robust_evaluation_a_push_and_keep_phase_1_nominal_where_it_is() -> None:
+    for wrong in ({"episodes": 0, "push_episodes": 2}, {"episodes": 2, "push": 0.0, "push_episodes": 2}):
+        with pytest.raises(ConfigError, match=r"robustness\.push_episodes = 2 adds push episodes"):
+            _config(**wrong)
+    cfg = _config(episodes=3, phase1=False, push_episodes=2, floor_step=0.005, phase1_floor_steps=1)
+    assert scenarios.scenarios(cfg.evaluated_in(1)) == [
+        s for s in scenarios.scenarios(cfg.evaluated_in(1)) if s.kind == "floor step"
+    ]
+    assert (
+        len(scenarios.scenarios(cfg.evaluated_in(1))) == 1
+        and len(scenarios.scenarios(cfg.evaluated_in(2))) == 5
+    )
+    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
+    neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_episodes": 0}})
+    assert run_id(before) == run_id(neutral) != run_id(_config(episodes=2, push_episodes=2))

@@ -37,6 +37,16 @@ def test_the_validation_episodes_continue_the_run_s_own_stream() -> None:
     assert all(s not in own for s in checked[2:])  # and five it did not
 
 
+def test_the_validation_holds_the_run_s_push_episodes_as_evolution_saw_them() -> None:
+    cfg = tiny(robustness={"episodes": 2, "validation_episodes": 5, "push_episodes": 4, "factors": "one"})
+    own = scenarios.scenarios(cfg)
+    checked = scenarios.scenarios(validation.validation_config(cfg))
+    assert len(own) == 6 and len(checked) == 11
+    assert checked[:2] == own[:2] and checked[-4:] == own[-4:]  # the episodes evolution saw
+    assert all(s not in own for s in checked[2:7])  # and five it did not
+    assert [s.kind for s in own[2:]] == ["push forward", "push backward"] * 2
+
+
 def test_the_choice_is_the_most_episodes_walked_then_the_mean_distance_then_the_paper_s_order() -> None:
     assert validation.choose([0, 5, 2], [0.9, 0.4, 2.0]) == 1
     assert validation.choose([3, 1, 3], [0.5, 2.0, 0.7]) == 2

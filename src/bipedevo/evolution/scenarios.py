@@ -42,6 +42,7 @@ from bipedevo.simulation.results import RolloutResult
 
 # the scenarios' own stream of the run's seed: drawing them takes nothing from the GA's generator
 SCENARIO_STREAM = 0x5CE7A210
+PUSH_EPISODE_STREAM = 0x9054  # robustness.push_episodes' own, within the scenarios' stream
 FLOOR_STEP_AHEAD = (0.1, 0.5)  # m: where a drawn floor step begins, from the robot's start
 # a Scenario's quantities at the values that perturb nothing (a one-factor episode's others)
 NOMINAL: dict[str, Any] = {
@@ -154,6 +155,34 @@ def scenarios(config: Config) -> list[Scenario]:
                 s = staircase(s, rb.floor_rises, rng)
         if kinds:  # drawn all the same, so that "one" keeps the stream "all" draws
             s = one_factor(s, kinds[i % len(kinds)], i // len(kinds), config)
+        out.append(s)
+    return out + push_episodes(config) if rb.episodes > 0 else out
+
+
+def push_episodes(config: Config) -> list[Scenario]:
+    """The run's `robustness.push_episodes`: the push alone perturbed, forward and backward in
+    turn, each at a time drawn in the push window (skewed, gait-timed and trained as the run's
+    other pushes), of the full push with `magnitudes = "bounds"` and else of a strength drawn
+    up to it. Their own stream (of the run's seed and draw), so that the other episodes are the
+    draws they were without them, and the validation's (K + V drawn) holds these same ones."""
+    rb = config.robustness
+    rng = np.random.default_rng([config.seed, SCENARIO_STREAM, PUSH_EPISODE_STREAM, rb.draw])
+    out = []
+    for j in range(rb.push_episodes):
+        time, strength = float(rng.uniform(*rb.push_window)), float(rng.uniform(0.0, rb.push))
+        forward = j % 2 == 0
+        s = dataclasses.replace(
+            UNPERTURBED,
+            push_time=time,
+            push_impulse=(rb.push if rb.magnitudes == "bounds" else strength) * (1.0 if forward else -1.0),
+            kind="push forward" if forward else "push backward",
+        )
+        if rb.push_skew != 1.0:
+            s = dataclasses.replace(s, push_time=skewed(s.push_time, rb))
+        if rb.push_timing == "gait":
+            s = gait_timed(s, rb)
+        if rb.push_count > 1:
+            s = push_train(s, rb)
         out.append(s)
     return out
 

@@ -251,7 +251,7 @@ def validate_front(
         "criterion": config.robustness.validation_criterion,
         "episodes": {
             "nominal": 1,
-            "evolved_on": config.evaluated_in(2).robustness.episodes,
+            "evolved_on": config.evaluated_in(2).robustness.perturbed_episodes,
             "fresh": config.robustness.validation_episodes,
             **grid,
         },

@@ -116,6 +116,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "magnitudes"): "drawn",
     ("robustness", "phase1"): True,
     ("robustness", "phase2_episodes"): 0,
+    ("robustness", "push_episodes"): 0,
     ("robustness", "redraw"): "never",
     ("robustness", "draw"): 0,
     ("robustness", "falls"): "kept",
