@@ -329,6 +329,16 @@ for sweep in keep gait3; do
     python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-$sweep-p1/seed-{0,1,2,3,4} \
         --times 0.5 2.5 0.025 --json
 done
+# six full-push episodes more in phase 2 (robustness.push_episodes = 6: 8 of its 16 episodes push;
+# computed as above, phase 2 from the five-hidden probe's checkpoint with robustness.push_episodes=6
+# besides; docs/results.md, "More of phase 2 on the push"), its four choices, and the full push every
+# 25 ms for the run's own choice and the weakest kind's from the population (--robot ID)
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-push6-p1" --quiet \
+    "${stairs[@]}" "${h5_keep[@]}" --set robustness.push_episodes=6
+assess_front "$runs/quick-robust-stairs-redraw-h5-push6-p1"
+python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-push6-p1/seed-{0,1,2,3,4} --json
+python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-push6-p1/seed-{0,1,2,3,4} \
+    --times 0.5 2.5 0.025 --json
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it

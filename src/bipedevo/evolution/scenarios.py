@@ -12,7 +12,8 @@ draws every quantity of the robustness suite: link and upper-body masses, floor 
 torque limit, timestep, a push, sensor noise, a delay, and with `robustness.floor_step` a step
 up in the floor (in the direction each robot's nominal episode went: a model of its own; with
 `robustness.floor_rises` a staircase); with
-`robustness.factors = "one"` an episode perturbs one of them, in turn, as the suite does.
+`robustness.factors = "one"` an episode perturbs one of them, in turn, as the suite does; with
+`robustness.push_episodes` P more follow that push alone, forward and backward in turn.
 """
 
 from __future__ import annotations
