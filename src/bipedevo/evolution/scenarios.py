@@ -139,16 +139,11 @@ def scenarios(config: Config) -> list[Scenario]:
             delay=int(rng.integers(rb.delay + 1)),
             noise_seed=int(rng.integers(2**63)),
         )
-        if rb.push_skew != 1.0:  # the drawn time moved within the window: the stream is uniform's
-            s = dataclasses.replace(s, push_time=skewed(s.push_time, rb))
-        if rb.push_timing == "gait":  # no draw of its own: the drawn time's place is the phase
-            s = gait_timed(s, rb)
+        s = placed_push(s, rb)
         if rb.timesteps == "cycled":  # drawn all the same: the other quantities stay as "drawn" has them
             s = dataclasses.replace(s, timestep_divisor=cycle[i % len(cycle)])
         if rb.pushes == "alternating":  # likewise: only the impulse's value changes
             s = dataclasses.replace(s, push_impulse=rb.push if i % 2 == 0 else -rb.push)
-        if rb.push_count > 1:  # no draw of its own: the drawn time becomes the train's first
-            s = push_train(s, rb)
         if rb.floor_step > 0:  # drawn only then: runs from before the key draw what they drew
             height, ahead = rng.uniform(0.0, rb.floor_step), rng.uniform(*FLOOR_STEP_AHEAD)
             s = dataclasses.replace(s, floor_step=float(height), floor_step_ahead=float(ahead))
@@ -178,14 +173,21 @@ def push_episodes(config: Config) -> list[Scenario]:
             push_impulse=(rb.push if rb.magnitudes == "bounds" else strength) * (1.0 if forward else -1.0),
             kind="push forward" if forward else "push backward",
         )
-        if rb.push_skew != 1.0:
-            s = dataclasses.replace(s, push_time=skewed(s.push_time, rb))
-        if rb.push_timing == "gait":
-            s = gait_timed(s, rb)
-        if rb.push_count > 1:
-            s = push_train(s, rb)
-        out.append(s)
+        out.append(placed_push(s, rb))
     return out
+
+
+def placed_push(s: Scenario, rb: RobustnessConfig) -> Scenario:
+    """Scenario s with its drawn push time where the config puts the push: moved early by
+    `push_skew`, made a phase of the robot's step by `push_timing = "gait"`, the first of a
+    train by `push_count`. None of them draws: the stream stays the uniform, one-push run's."""
+    if rb.push_skew != 1.0:
+        s = dataclasses.replace(s, push_time=skewed(s.push_time, rb))
+    if rb.push_timing == "gait":  # the drawn time's place in the window is the phase
+        s = gait_timed(s, rb)
+    if rb.push_count > 1:  # the drawn time becomes the train's first
+        s = push_train(s, rb)
+    return s
 
 
 # a scenario that perturbs nothing: what a grid episode (below) starts from
