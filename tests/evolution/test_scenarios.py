@@ -633,13 +633,9 @@ def test_push_episodes_need_robust_evaluation_a_push_and_keep_phase_1_nominal_wh
         with pytest.raises(ConfigError, match=r"robustness\.push_episodes = 2 adds push episodes"):
             _config(**wrong)
     cfg = _config(episodes=3, phase1=False, push_episodes=2, floor_step=0.005, phase1_floor_steps=1)
-    assert scenarios.scenarios(cfg.evaluated_in(1)) == [
-        s for s in scenarios.scenarios(cfg.evaluated_in(1)) if s.kind == "floor step"
-    ]
-    assert (
-        len(scenarios.scenarios(cfg.evaluated_in(1))) == 1
-        and len(scenarios.scenarios(cfg.evaluated_in(2))) == 5
-    )
+    # phase 1 its floor-step episode alone; phase 2 the three and the two pushes after them
+    assert [s.kind for s in scenarios.scenarios(cfg.evaluated_in(1))] == ["floor step"]
+    assert [s.kind for s in scenarios.scenarios(cfg.evaluated_in(2))][3:] == ["push forward", "push backward"]
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
     neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_episodes": 0}})
     assert run_id(before) == run_id(neutral) != run_id(_config(episodes=2, push_episodes=2))
