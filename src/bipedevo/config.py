@@ -439,7 +439,8 @@ class RobustnessConfig:
     # walkers most (docs/results.md, "Where the robustness target stands"), and one-factor
     # episodes give it 2 of K + 1; n = 6 with K = 9 gives it 8 of 16. Counts wherever the
     # episodes do (with phase1 = false, phase 2 only; the validation's drawn episodes too), and
-    # costs as many episodes more
+    # costs as many episodes more. Measured at n = 6 and 12: no more seeds meet the target, and
+    # most fronts shrink to one member (docs/results.md, "More of phase 2 on the push")
     push_episodes: int = field(default=0, metadata=_range(0, 64))
     # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
     # "movability", the paper's (its best f_movability), or "validated": the member that walks

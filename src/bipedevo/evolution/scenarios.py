@@ -165,6 +165,7 @@ def push_episodes(config: Config) -> list[Scenario]:
     rng = np.random.default_rng([config.seed, SCENARIO_STREAM, PUSH_EPISODE_STREAM, rb.draw])
     out = []
     for j in range(rb.push_episodes):
+        # the strength drawn at the bounds too, so that the times are the same either way
         time, strength = float(rng.uniform(*rb.push_window)), float(rng.uniform(0.0, rb.push))
         forward = j % 2 == 0
         s = dataclasses.replace(
