@@ -353,6 +353,14 @@ assess_front "$runs/quick-robust-stairs-redraw-h5-gait3-push6-p1"
 python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-gait3-push6-p1/seed-{0,1,2,3,4} --json
 python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-gait3-push6-p1/seed-{0,1,2,3,4} \
     --times 0.5 2.5 0.025 --json
+# six full-push episodes more, phase 2 seeded with phase 1's 100 best distinct robots instead of the
+# paper's 20 (phase2.seeds_from_phase1 = 100; docs/results.md, "More of phase 2 on the push")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-push6-seeds100-p1" --quiet \
+    "${stairs[@]}" "${h5_keep[@]}" --set robustness.push_episodes=6 --set phase2.seeds_from_phase1=100
+assess_front "$runs/quick-robust-stairs-redraw-h5-push6-seeds100-p1"
+python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-push6-seeds100-p1/seed-{0,1,2,3,4} --json
+python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-push6-seeds100-p1/seed-{0,1,2,3,4} \
+    --times 0.5 2.5 0.025 --json
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
