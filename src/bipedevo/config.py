@@ -361,8 +361,11 @@ class RobustnessConfig:
     push_skew: float = field(default=1.0, metadata=_range(0.25, 8.0))
     # how strong each episode's push is: drawn in [-p, p], or "alternating": the full p, forward
     # in even episodes and backward in odd ones (at its drawn time), so that K >= 2 sees the
-    # strongest push both ways: a uniform draw of a few episodes seldom does
-    pushes: Literal["drawn", "alternating"] = "drawn"
+    # strongest push both ways: a uniform draw of a few episodes seldom does; or "separate":
+    # none in the `episodes` (a one-factor cycle without the push kinds, drawn episodes with no
+    # push), the push in the `push_episodes` alone: what phase 1's push episodes
+    # (`phase1_push_episodes`) are evaluated under, beside its floor steps
+    pushes: Literal["drawn", "alternating", "separate"] = "drawn"
     # how many pushes an episode's push is: 1, or a train of n, evenly over push_window (the
     # window cut into n equal parts, one push in each at the same place, the first part's at the
     # drawn time moved into it), each of the episode's impulse. One episode then pushes a gait
@@ -425,6 +428,17 @@ class RobustnessConfig:
     # among them those that lift their feet. Needs `phase1_floor_steps` and a `redraw` other
     # than "never", so that the elites carried over the switch are evaluated again on it
     phase1_floor_from: int = field(default=0, metadata=_range(0, 100_000))
+    # phase 1's full-push episodes beside its floor steps (0: none, phase 1 as before the key
+    # came): n episodes of the push alone, forward and backward in turn, as `push_episodes`
+    # draws them (each at a time drawn in push_window, skewed, gait-timed and trained as the
+    # run's other pushes, the full push with magnitudes = "bounds"), from `phase1_floor_from`
+    # on and drawn anew by generation where `redraw` draws phase 1's episodes, its distance
+    # combined over them as over its floor steps. Phase 1 decides the gait phase 2 starts from;
+    # a seed whose walkers all fall to the same push at one phase of their step has it decided
+    # there (docs/results.md, "Pushes in phase 1"). Needs `phase1_floor_steps` above 0 (a phase
+    # 1 without the floor drags its feet, "Feet that drag") and a push. Costs phase 1
+    # (1 + phase1_floor_steps + n) times its nominal episodes
+    phase1_push_episodes: int = field(default=0, metadata=_range(0, 64))
     # phase 2's perturbed episodes where it should have more than phase 1 (0: `episodes`, the
     # same as phase 1): its first `episodes` are phase 1's, the same draws, and the rest are
     # drawn after them (with `factors = "one"`, K = 18 takes each kind twice: two push times
@@ -519,6 +533,11 @@ class RobustnessConfig:
                 f'robustness.draw = {self.draw} with robustness.redraw = "{self.redraw}": each '
                 "generation takes its own draw, so a draw of the run's is not used (leave it 0)"
             )
+        if self.pushes == "separate" and not self.push_episodes:
+            raise ConfigError(
+                'robustness.pushes = "separate" pushes in the push episodes alone: set '
+                "robustness.push_episodes above 0 (it is 0), or robustness.push = 0 for no push"
+            )
         if self.push_episodes and (self.episodes == 0 or self.push <= 0):
             raise ConfigError(
                 f"robustness.push_episodes = {self.push_episodes} adds push episodes to robust "
@@ -612,16 +631,24 @@ class RobustnessConfig:
                 "episodes begin: set robustness.phase1_floor_steps above 0 and robustness.redraw to "
                 '"phase1" or "generation" (the elites carried over the switch are then evaluated again)'
             )
+        pushes = self.phase1_push_episodes
+        if pushes and not (n and self.push > 0):
+            raise ConfigError(
+                f"robustness.phase1_push_episodes = {pushes} adds push episodes to phase 1's floor "
+                f"steps: set robustness.phase1_floor_steps above 0 (it is {n}) and robustness.push "
+                f"above 0 (it is {self.push})"
+            )
         if self.floor_rises > 1 and self.floor_step <= 0:
             raise ConfigError(
                 f"robustness.floor_rises = {self.floor_rises} is the floor step's rises: "
                 "robustness.floor_step is 0"
             )
 
-    def floor_steps_only(self) -> RobustnessConfig:
+    def phase1_perturbed(self) -> RobustnessConfig:
         """Phase 1's evaluation under `phase1_floor_steps`: that many episodes that perturb the
-        floor step alone (every other range at 0, one factor), evaluated in phase 1."""
-        return dataclasses.replace(
+        floor step alone (every other range at 0, one factor), evaluated in phase 1, and with
+        `phase1_push_episodes` that many of the push alone after them."""
+        floor_steps = dataclasses.replace(
             self,
             episodes=self.phase1_floor_steps,
             phase1=True,
@@ -638,12 +665,26 @@ class RobustnessConfig:
             push_count=1,
             push_skew=1.0,
             push_timing="clock",
+            pushes="drawn",  # none to alternate or keep apart: the push is 0
             noise=0.0,
             delay=0,
             finest_timestep_divisor=1,
             validation_pushes=0,
             validation_push=0.0,
             validation_steps=0,
+            phase1_push_episodes=0,
+        )
+        if not self.phase1_push_episodes:
+            return floor_steps
+        # the push kept as the run has it (its time, skew, timing, train), in its own episodes only
+        return dataclasses.replace(
+            floor_steps,
+            push=self.push,
+            push_skew=self.push_skew,
+            push_timing=self.push_timing,
+            push_count=self.push_count,
+            pushes="separate",
+            push_episodes=self.phase1_push_episodes,
         )
 
     @property
@@ -668,8 +709,8 @@ class RobustnessConfig:
         episodes take them: the quantities whose range is above 0."""
         candidates = {
             "timestep": self.finest_timestep_divisor > 1,
-            "push forward": self.push > 0,
-            "push backward": self.push > 0,
+            "push forward": self.push > 0 and self.pushes != "separate",
+            "push backward": self.push > 0 and self.pushes != "separate",
             "link masses": self.mass > 0,
             "upper body mass": self.upper_body_mass > 0 and model == "B",
             "friction": self.friction > 0,
@@ -716,9 +757,11 @@ class Config:
             generation = (self.phase1 if phase == 1 else self.phase2).generations - 1
         if phase == 1 and not rb.phase1 and rb.episodes > 0:
             if rb.phase1_floor_steps and generation >= rb.phase1_floor_from:
-                rb = rb.floor_steps_only()  # and drawn anew by generation below, as phase 2's
+                rb = rb.phase1_perturbed()  # and drawn anew by generation below, as phase 2's
             else:
-                nominal = dataclasses.replace(rb, episodes=0, phase2_episodes=0, push_episodes=0)
+                nominal = dataclasses.replace(
+                    rb, episodes=0, phase2_episodes=0, push_episodes=0, phase1_push_episodes=0
+                )
                 return dataclasses.replace(self, robustness=nominal)
         if phase == 2 and rb.phase2_episodes > 0:
             rb = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)

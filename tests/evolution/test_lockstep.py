@@ -66,3 +66,20 @@ def test_a_seat_evaluates_a_flat_start_s_nominal_phase_1_and_its_staircase_after
         got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
         for name in objectives.NAMES:
             assert np.array_equal(got.objectives[name], alone.objectives[name])
+
+
+def test_a_seat_evaluates_phase_1_s_push_episodes_as_a_run_alone_does() -> None:
+    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005, "push": 0.07}
+    pushes = {**robust, "phase1_floor_steps": 1, "phase1_push_episodes": 2, "push_window": [0.1, 0.6]}
+    cfg = tiny(robustness={**pushes, "redraw": "phase1"})
+    bits = Blueprint(cfg).layout.random(4, np.random.default_rng(5))
+    seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
+    under = cfg.evaluated_in(1, 1)
+    assert under.robustness.perturbed_episodes == 3
+    got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
+    for name in objectives.NAMES:
+        assert np.array_equal(got.objectives[name], alone.objectives[name])
+    floor_only = tiny(robustness={**robust, "phase1_floor_steps": 1, "redraw": "phase1"}).evaluated_in(1, 1)
+    assert not np.array_equal(
+        got.objectives["distance"], LocalEvaluator(floor_only, 1).evaluate(bits).objectives["distance"]
+    )

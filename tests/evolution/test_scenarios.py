@@ -639,3 +639,68 @@ def test_push_episodes_need_robust_evaluation_a_push_and_keep_phase_1_nominal_wh
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
     neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_episodes": 0}})
     assert run_id(before) == run_id(neutral) != run_id(_config(episodes=2, push_episodes=2))
+
+
+def test_phase1_push_episodes_push_alone_after_phase_1_s_floor_steps() -> None:
+    keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
+    stairs = {**keys, "push": 0.07, "phase1_floor_steps": 1, "floor_rises": 2}
+    cfg, without = _config(**stairs, phase1_push_episodes=2), _config(**stairs)
+    phase1, before = scenarios.scenarios(cfg.evaluated_in(1)), scenarios.scenarios(without.evaluated_in(1))
+    # the floor step first, as without the key, then the full push forward and backward alone
+    assert [s.kind for s in phase1] == ["floor step", "push forward", "push backward"]
+    assert phase1[:1] == before and len(before) == 1
+    assert [s.push_impulse for s in phase1[1:]] == [0.07, -0.07]
+    assert all(
+        dataclasses.replace(s, push_time=0.0, push_impulse=0.0, kind="all") == scenarios.UNPERTURBED
+        for s in phase1[1:]
+    )
+    # the same draws as phase 2's push episodes of the same count: one stream for the push episodes
+    phase2_pushes = scenarios.scenarios(_config(**stairs, push_episodes=2).evaluated_in(2))[9:]
+    assert [s.push_time for s in phase1[1:]] == [s.push_time for s in phase2_pushes]
+    assert cfg.evaluated_in(1).robustness.perturbed_episodes == 3
+    # phase 2 as without the key, and a run without it hashes as before the key came
+    assert scenarios.scenarios(cfg.evaluated_in(2)) == scenarios.scenarios(without.evaluated_in(2))
+    assert run_id(_config(**stairs, phase1_push_episodes=0)) == run_id(without) != run_id(cfg)
+    # the run's push timing and train go with them
+    gait = _config(**stairs, phase1_push_episodes=2, push_timing="gait", push_count=2)
+    trained = scenarios.scenarios(gait.evaluated_in(1))[1:]
+    assert all(s.push_phase is not None and s.push_count == 2 for s in trained)
+
+
+def test_phase1_push_episodes_are_drawn_anew_with_phase_1_s_staircase_and_wait_for_its_generation() -> None:
+    keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
+    stairs = {**keys, "push": 0.07, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_push_episodes": 2}
+    cfg = _config(**stairs, phase1_floor_from=2)
+    assert cfg.evaluated_in(1, 1).robustness.perturbed_episodes == 0  # the paper's phase 1 before it
+    times = [tuple(s.push_time for s in scenarios.scenarios(cfg.evaluated_in(1, g))[1:]) for g in (2, 3, 4)]
+    assert len(set(times)) == 3  # each generation its own push times
+    # phase 2's fixed episodes, the same as without phase 1's pushes
+    assert scenarios.scenarios(cfg.evaluated_in(2, 0)) == scenarios.scenarios(
+        _config(**{**stairs, "phase1_push_episodes": 0}, phase1_floor_from=2).evaluated_in(2, 0)
+    )
+
+
+def test_phase1_push_episodes_need_phase_1_s_floor_steps_and_a_push() -> None:
+    keys = {"episodes": 9, "factors": "one", "phase1": False, "floor_step": 0.005, "push": 0.07}
+    for wrong, message in (
+        ({**keys}, r"set robustness\.phase1_floor_steps above 0 \(it is 0\)"),
+        ({**keys, "phase1_floor_steps": 1, "push": 0.0}, r"robustness\.push above 0 \(it is 0\.0\)"),
+    ):
+        with pytest.raises(ConfigError, match=rf"robustness\.phase1_push_episodes = 2 .*{message}"):
+            _config(**wrong, phase1_push_episodes=2)
+
+
+def test_separate_pushes_keep_the_push_out_of_the_run_s_episodes_and_in_its_push_episodes() -> None:
+    one = {"episodes": 10, "factors": "one", "push": 0.07, "push_episodes": 2}
+    kinds = [s.kind for s in scenarios.scenarios(_config(**one, pushes="separate"))]
+    assert "push forward" not in kinds[:10] and kinds[10:] == ["push forward", "push backward"]
+    drawn = scenarios.scenarios(_config(episodes=4, push=0.07, push_episodes=2, pushes="separate"))
+    plain = scenarios.scenarios(_config(episodes=4, push=0.07, push_episodes=2))
+    assert all(s.push_impulse == 0.0 for s in drawn[:4]) and any(s.push_impulse != 0.0 for s in plain[:4])
+    # everything else drawn as the run without it draws it
+    assert [dataclasses.replace(s, push_impulse=0.0) for s in plain] == [
+        dataclasses.replace(s, push_impulse=0.0) for s in drawn
+    ]
+    alone = r'robustness\.pushes = "separate" pushes in the push episodes alone'
+    with pytest.raises(ConfigError, match=alone):
+        _config(episodes=4, push=0.07, pushes="separate")

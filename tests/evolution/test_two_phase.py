@@ -231,6 +231,41 @@ def test_phase_1_s_floor_steps_change_phase_1_s_selection_and_keep_its_first_pop
     assert [r["distance"] for r in after] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
 
 
+def test_phase1_push_episodes_change_phase_1_s_selection_by_the_mean_over_its_pushes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))  # within tiny's few cm
+    stairs = {
+        "episodes": 2,
+        "factors": "one",
+        "magnitudes": "bounds",
+        "phase1": False,
+        "floor_step": 0.005,
+        "phase1_floor_steps": 1,
+        "push": 0.07,
+        "push_window": [0.1, 0.6],  # within tiny's 1 s episodes
+    }
+    plain = run(tiny(robustness=stairs), tmp_path / "stairs")
+    pushed = run(tiny(robustness={**stairs, "phase1_push_episodes": 2}), tmp_path / "pushed")
+    query = "SELECT genome, distance FROM individuals WHERE phase = 1 AND generation = 0 ORDER BY idx"
+    before, after = (RunStore(tmp_path / n).query(query) for n in ("stairs", "pushed"))
+    assert [r["genome"] for r in before] == [r["genome"] for r in after]  # the same first population
+    assert [r["distance"] for r in before] != [r["distance"] for r in after]
+    assert plain["phase1_best"] != pushed["phase1_best"]
+    # each stored distance the mean over the nominal episode, the floor step and the two pushes
+    cfg = tiny(robustness={**stairs, "phase1_push_episodes": 2})
+    bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in after])
+    nominal, perturbed = scenarios.episodes(cfg.evaluated_in(1, 0), bits, 1)
+    assert [s.kind for s in scenarios.scenarios(cfg.evaluated_in(1, 0))] == [
+        "floor step",
+        "push forward",
+        "push backward",
+    ]
+    assert all((e.distance != nominal.distance).any() for e in perturbed[1:])  # the pushes act
+    mean = (nominal.distance + sum(e.distance for e in perturbed)) / 4
+    assert [r["distance"] for r in after] == pytest.approx(mean.tolist(), rel=1e-9)
+
+
 def test_redraw_phase1_evaluates_phase_1_s_elites_again_and_phase_2_s_parents_not(tmp_path: Path) -> None:
     robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005, "phase1_floor_steps": 1}
     counts = {}

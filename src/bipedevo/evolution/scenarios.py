@@ -13,7 +13,8 @@ torque limit, timestep, a push, sensor noise, a delay, and with `robustness.floo
 up in the floor (in the direction each robot's nominal episode went: a model of its own; with
 `robustness.floor_rises` a staircase); with
 `robustness.factors = "one"` an episode perturbs one of them, in turn, as the suite does; with
-`robustness.push_episodes` P more follow that push alone, forward and backward in turn.
+`robustness.push_episodes` P more follow that push alone, forward and backward in turn (with
+`robustness.pushes = "separate"` the push is in those alone: phase 1's `phase1_push_episodes`).
 """
 
 from __future__ import annotations
@@ -144,6 +145,8 @@ def scenarios(config: Config) -> list[Scenario]:
             s = dataclasses.replace(s, timestep_divisor=cycle[i % len(cycle)])
         if rb.pushes == "alternating":  # likewise: only the impulse's value changes
             s = dataclasses.replace(s, push_impulse=rb.push if i % 2 == 0 else -rb.push)
+        elif rb.pushes == "separate":  # the push in the push episodes alone
+            s = dataclasses.replace(s, push_impulse=0.0)
         if rb.floor_step > 0:  # drawn only then: runs from before the key draw what they drew
             height, ahead = rng.uniform(0.0, rb.floor_step), rng.uniform(*FLOOR_STEP_AHEAD)
             s = dataclasses.replace(s, floor_step=float(height), floor_step_ahead=float(ahead))
