@@ -361,6 +361,29 @@ assess_front "$runs/quick-robust-stairs-redraw-h5-push6-seeds100-p1"
 python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-push6-seeds100-p1/seed-{0,1,2,3,4} --json
 python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-push6-seeds100-p1/seed-{0,1,2,3,4} \
     --times 0.5 2.5 0.025 --json
+# the seeding alone: phase 2 seeded with phase 1's 100 best, no push episodes more (one factor against
+# the five-hidden sweep; docs/results.md, "More of phase 2 on the push")
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-seeds100-p1" --quiet \
+    "${stairs[@]}" "${h5_keep[@]}" --set phase2.seeds_from_phase1=100
+assess_front "$runs/quick-robust-stairs-redraw-h5-seeds100-p1"
+python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-seeds100-p1/seed-{0,1,2,3,4} --json
+# phase 1 with two full-push episodes beside its staircase (robustness.phase1_push_episodes = 2;
+# docs/results.md, "Pushes in phase 1"), phase 1 alone (seeds 0 and 1 first, then 2-4 into a sweep of
+# their own), then phase 2 from its checkpoint with six full-push episodes more, seeded by phase 1's 100
+# best (the keys of the seeded-by-100 sweep above)
+bipedevo sweep --preset quick --seeds 0,1 --out "$runs/quick-robust-stairs-redraw-h5-p1push2-phase1only" --quiet \
+    "${stairs[@]}" "${h5_keep[@]}" --set robustness.phase1_push_episodes=2 --set phase2.generations=0
+bipedevo sweep --preset quick --seeds 2-4 --out "$runs/quick-robust-stairs-redraw-h5-p1push2-phase1only-234" --quiet \
+    "${stairs[@]}" "${h5_keep[@]}" --set robustness.phase1_push_episodes=2 --set phase2.generations=0
+for seed in 0 1 2 3 4; do
+  phase1="$runs/quick-robust-stairs-redraw-h5-p1push2-phase1only"
+  if [ "$seed" -ge 2 ]; then phase1="$phase1-234"; fi
+  python scripts/phase2_again.py "$phase1/seed-$seed" \
+      "$runs/quick-robust-stairs-redraw-h5-p1push2-push6-seeds100-p1/seed-$seed" phase2.generations=40 \
+      robustness.push_episodes=6 phase2.seeds_from_phase1=100 --from-checkpoint
+done
+assess_front "$runs/quick-robust-stairs-redraw-h5-p1push2-push6-seeds100-p1"
+python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-p1push2-push6-seeds100-p1/seed-{0,1,2,3,4} --json
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
