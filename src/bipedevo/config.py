@@ -707,10 +707,11 @@ class RobustnessConfig:
     def perturbed_kinds(self, model: str) -> list[str]:
         """What a `factors = "one"` episode of a robot of body `model` can perturb, in the order
         episodes take them: the quantities whose range is above 0."""
+        pushed = self.push > 0 and self.pushes != "separate"  # "separate": in push_episodes alone
         candidates = {
             "timestep": self.finest_timestep_divisor > 1,
-            "push forward": self.push > 0 and self.pushes != "separate",
-            "push backward": self.push > 0 and self.pushes != "separate",
+            "push forward": pushed,
+            "push backward": pushed,
             "link masses": self.mass > 0,
             "upper body mass": self.upper_body_mass > 0 and model == "B",
             "friction": self.friction > 0,
