@@ -439,6 +439,15 @@ class RobustnessConfig:
     # 1 without the floor drags its feet, "Feet that drag") and a push. Costs phase 1
     # (1 + phase1_floor_steps + n) times its nominal episodes
     phase1_push_episodes: int = field(default=0, metadata=_range(0, 64))
+    # the phase-1 generation from which its push episodes count (0: with its floor steps, from
+    # `phase1_floor_from`): the generations before it evaluate the floor steps alone. Pushes from
+    # generation 0 can leave phase 1 no walker of its whole episode, a lunge scoring the mean
+    # over pushed episodes best (docs/results.md, "Pushes in phase 1"); later, phase 1 has found
+    # walkers on its staircase first and the pushes select among them. Needs
+    # `phase1_push_episodes`, a value at or past `phase1_floor_from` (the push episodes come
+    # beside the floor steps) and a `redraw` other than "never" (the elites carried over the
+    # switch are evaluated again)
+    phase1_push_from: int = field(default=0, metadata=_range(0, 100_000))
     # phase 2's perturbed episodes where it should have more than phase 1 (0: `episodes`, the
     # same as phase 1): its first `episodes` are phase 1's, the same draws, and the rest are
     # drawn after them (with `factors = "one"`, K = 18 takes each kind twice: two push times
@@ -638,16 +647,30 @@ class RobustnessConfig:
                 f"steps: set robustness.phase1_floor_steps above 0 (it is {n}) and robustness.push "
                 f"above 0 (it is {self.push})"
             )
+        start = self.phase1_push_from
+        if start and not (pushes and self.redraw != "never"):
+            raise ConfigError(
+                f"robustness.phase1_push_from = {start} is where phase 1's push episodes begin: set "
+                f"robustness.phase1_push_episodes above 0 (it is {pushes}) and robustness.redraw to "
+                '"phase1" or "generation" (the elites carried over the switch are then evaluated again)'
+            )
+        if start and start < self.phase1_floor_from:
+            raise ConfigError(
+                f"robustness.phase1_push_from = {start} is before robustness.phase1_floor_from = "
+                f"{self.phase1_floor_from}: phase 1's push episodes come beside its floor steps, so "
+                "they begin with them or after"
+            )
         if self.floor_rises > 1 and self.floor_step <= 0:
             raise ConfigError(
                 f"robustness.floor_rises = {self.floor_rises} is the floor step's rises: "
                 "robustness.floor_step is 0"
             )
 
-    def phase1_perturbed(self) -> RobustnessConfig:
+    def phase1_perturbed(self, pushed: bool = True) -> RobustnessConfig:
         """Phase 1's evaluation under `phase1_floor_steps`: that many episodes that perturb the
         floor step alone (every other range at 0, one factor), evaluated in phase 1, and with
-        `phase1_push_episodes` that many of the push alone after them."""
+        `phase1_push_episodes` (where `pushed`: from `phase1_push_from` on) that many of the push
+        alone after them."""
         floor_steps = dataclasses.replace(
             self,
             episodes=self.phase1_floor_steps,
@@ -673,8 +696,9 @@ class RobustnessConfig:
             validation_push=0.0,
             validation_steps=0,
             phase1_push_episodes=0,
+            phase1_push_from=0,
         )
-        if not self.phase1_push_episodes:
+        if not (self.phase1_push_episodes and pushed):
             return floor_steps
         # the push kept as the run has it (its time, skew, timing, train), in its own episodes only
         return dataclasses.replace(
@@ -739,12 +763,14 @@ class Config:
     evaluator: EvaluatorConfig = EvaluatorConfig()
 
     def _check(self) -> None:
-        start, generations = self.robustness.phase1_floor_from, self.phase1.generations
-        if start and start >= generations:
-            raise ConfigError(
-                f"robustness.phase1_floor_from = {start} is past phase 1's last generation "
-                f"(phase1.generations = {generations}): its floor-step episodes would never count"
-            )
+        generations = self.phase1.generations
+        for key, episodes in (("phase1_floor_from", "floor-step"), ("phase1_push_from", "push")):
+            start = getattr(self.robustness, key)
+            if start and start >= generations:
+                raise ConfigError(
+                    f"robustness.{key} = {start} is past phase 1's last generation "
+                    f"(phase1.generations = {generations}): its {episodes} episodes would never count"
+                )
 
     def evaluated_in(self, phase: int, generation: int | None = None) -> Config:
         """The config generation `generation` of `phase` is simulated under (None: the phase's
@@ -758,10 +784,16 @@ class Config:
             generation = (self.phase1 if phase == 1 else self.phase2).generations - 1
         if phase == 1 and not rb.phase1 and rb.episodes > 0:
             if rb.phase1_floor_steps and generation >= rb.phase1_floor_from:
-                rb = rb.phase1_perturbed()  # and drawn anew by generation below, as phase 2's
+                # and drawn anew by generation below, as phase 2's
+                rb = rb.phase1_perturbed(pushed=generation >= rb.phase1_push_from)
             else:
                 nominal = dataclasses.replace(
-                    rb, episodes=0, phase2_episodes=0, push_episodes=0, phase1_push_episodes=0
+                    rb,
+                    episodes=0,
+                    phase2_episodes=0,
+                    push_episodes=0,
+                    phase1_push_episodes=0,
+                    phase1_push_from=0,
                 )
                 return dataclasses.replace(self, robustness=nominal)
         if phase == 2 and rb.phase2_episodes > 0:
@@ -776,11 +808,13 @@ class Config:
 
     def simulated_under(self) -> tuple[Config, ...]:
         """Every config this run's generations are simulated under (evaluated_in), each with the
-        scenario stream's own draw: the run's, phase 1's first and last generation's (they differ
-        with `phase1_floor_from`) and phase 2's (one for all its generations, draws aside)."""
+        scenario stream's own draw: the run's, phase 1's first generation's, the one's its floor
+        steps begin at and its last's (they differ with `phase1_floor_from` and `phase1_push_from`)
+        and phase 2's (one for all its generations, draws aside)."""
         return (
             self,
             self.evaluated_in(1, 0).undrawn(),
+            self.evaluated_in(1, self.robustness.phase1_floor_from).undrawn(),
             self.evaluated_in(1).undrawn(),
             self.evaluated_in(2).undrawn(),
         )

@@ -680,6 +680,50 @@ def test_phase1_push_episodes_are_drawn_anew_with_phase_1_s_staircase_and_wait_f
     )
 
 
+def test_phase1_push_from_keeps_phase_1_s_pushes_out_of_its_first_generations_its_staircase_kept() -> None:
+    keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
+    stairs = {**keys, "push": 0.07, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_push_episodes": 2}
+    cfg, floor_only = _config(**stairs, phase1_push_from=3), _config(**{**stairs, "phase1_push_episodes": 0})
+    kinds = {g: [s.kind for s in scenarios.scenarios(cfg.evaluated_in(1, g))] for g in (0, 2, 3, 4)}
+    assert kinds[0] == kinds[2] == ["floor step"]
+    assert kinds[3] == kinds[4] == ["floor step", "push forward", "push backward"]
+    for g in (0, 2, 3, 4):  # the staircase each generation draws, pushes or not
+        here, alone = (
+            scenarios.scenarios(cfg.evaluated_in(1, g)),
+            scenarios.scenarios(floor_only.evaluated_in(1, g)),
+        )
+        assert here[:1] == alone
+    assert (
+        scenarios.scenarios(cfg.evaluated_in(1, 3))[1:]
+        == scenarios.scenarios(_config(**stairs).evaluated_in(1, 3))[1:]
+    )  # from its generation on, the pushes of pushes from generation 0
+    assert scenarios.scenarios(cfg.evaluated_in(2)) == scenarios.scenarios(floor_only.evaluated_in(2))
+    assert run_id(_config(**stairs, phase1_push_from=0)) == run_id(_config(**stairs)) != run_id(cfg)
+    # a later staircase: the pushes wait for both
+    late = _config(**stairs, phase1_floor_from=2, phase1_push_from=3)
+    assert [late.evaluated_in(1, g).robustness.perturbed_episodes for g in (1, 2, 3)] == [0, 1, 3]
+    assert late.evaluated_in(1, 2).undrawn() in late.simulated_under()
+
+
+def test_phase1_push_from_needs_push_episodes_a_redraw_and_a_phase_1_generation_past_the_staircase() -> None:
+    keys = {"episodes": 9, "factors": "one", "phase1": False, "floor_step": 0.005, "push": 0.07}
+    stairs = {**keys, "phase1_floor_steps": 1, "redraw": "phase1"}
+    for wrong, message in (
+        (stairs, r"set robustness\.phase1_push_episodes above 0 \(it is 0\)"),
+        ({**stairs, "phase1_push_episodes": 2, "redraw": "never"}, r'robustness\.redraw to "phase1"'),
+        (
+            {**stairs, "phase1_push_episodes": 2, "phase1_floor_from": 5},
+            r"before robustness\.phase1_floor_from = 5",
+        ),
+        ({**stairs, "phase1_push_episodes": 2, "phase1_push_from": 100}, r"past phase 1's last generation"),
+    ):
+        with pytest.raises(
+            ConfigError,
+            match=rf"robustness\.phase1_push_from = {wrong.get('phase1_push_from', 3)} .*{message}",
+        ):
+            _config(**{"phase1_push_from": 3, **wrong})
+
+
 def test_phase1_push_episodes_need_phase_1_s_floor_steps_and_a_push() -> None:
     keys = {"episodes": 9, "factors": "one", "phase1": False, "floor_step": 0.005, "push": 0.07}
     for wrong, message in (

@@ -266,6 +266,41 @@ def test_phase1_push_episodes_change_phase_1_s_selection_by_the_mean_over_its_pu
     assert [r["distance"] for r in after] == pytest.approx(mean.tolist(), rel=1e-9)
 
 
+def test_phase1_push_from_runs_phase_1_on_its_staircase_alone_until_then_and_on_its_pushes_after(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))  # within tiny's few cm
+    stairs = {
+        "episodes": 2,
+        "factors": "one",
+        "magnitudes": "bounds",
+        "phase1": False,
+        "floor_step": 0.005,
+        "phase1_floor_steps": 1,
+        "push": 0.07,
+        "push_window": [0.1, 0.6],  # within tiny's 1 s episodes
+        "redraw": "phase1",
+    }
+    pushes = {**stairs, "phase1_push_episodes": 2}
+    for name, keys in (("stairs", stairs), ("pushed", pushes), ("later", {**pushes, "phase1_push_from": 2})):
+        run(tiny(robustness=keys), tmp_path / name)
+    query = "SELECT generation, genome, distance FROM individuals WHERE phase = 1 ORDER BY generation, idx"
+    rows = {n: RunStore(tmp_path / n).query(query) for n in ("stairs", "pushed", "later")}
+
+    def by_generation(name: str, generations: range) -> list[tuple[str, float]]:
+        return [(r["genome"], r["distance"]) for r in rows[name] if r["generation"] in generations]
+
+    # generations 0 and 1 as the staircase alone, bit for bit; from 2 on the pushes count
+    assert by_generation("later", range(2)) == by_generation("stairs", range(2))
+    assert by_generation("later", range(2)) != by_generation("pushed", range(2))
+    later = tiny(robustness={**pushes, "phase1_push_from": 2})
+    at2 = [r for r in rows["later"] if r["generation"] == 2]
+    bits = np.array([genome.from_hex(r["genome"], Blueprint(later).layout.total_bits) for r in at2])
+    _, combined = scenarios.simulate(later.evaluated_in(1, 2), bits, 1)
+    assert [r["distance"] for r in at2] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
+    assert later.evaluated_in(1, 2).robustness.perturbed_episodes == 3
+
+
 def test_redraw_phase1_evaluates_phase_1_s_elites_again_and_phase_2_s_parents_not(tmp_path: Path) -> None:
     robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005, "phase1_floor_steps": 1}
     counts = {}
