@@ -431,13 +431,13 @@ class RobustnessConfig:
     # phase 1's full-push episodes beside its floor steps (0: none, phase 1 as before the key
     # came): n episodes of the push alone, forward and backward in turn, as `push_episodes`
     # draws them (each at a time drawn in push_window, skewed, gait-timed and trained as the
-    # run's other pushes, the full push with magnitudes = "bounds"), from `phase1_floor_from`
-    # on and drawn anew by generation where `redraw` draws phase 1's episodes, its distance
-    # combined over them as over its floor steps. Phase 1 decides the gait phase 2 starts from;
-    # a seed whose walkers all fall to the same push at one phase of their step has it decided
-    # there (docs/results.md, "Pushes in phase 1"). Needs `phase1_floor_steps` above 0 (a phase
-    # 1 without the floor drags its feet, "Feet that drag") and a push. Costs phase 1
-    # (1 + phase1_floor_steps + n) times its nominal episodes
+    # run's other pushes, the full push with magnitudes = "bounds"), from `phase1_push_from`
+    # (0: `phase1_floor_from`) on and drawn anew by generation where `redraw` draws phase 1's
+    # episodes, its distance combined over them as over its floor steps. Phase 1 decides the
+    # gait phase 2 starts from; a seed whose walkers all fall to the same push at one phase of
+    # their step has it decided there (docs/results.md, "Pushes in phase 1"). Needs
+    # `phase1_floor_steps` above 0 (a phase 1 without the floor drags its feet, "Feet that
+    # drag") and a push. Costs phase 1 (1 + phase1_floor_steps + n) times its nominal episodes
     phase1_push_episodes: int = field(default=0, metadata=_range(0, 64))
     # the phase-1 generation from which its push episodes count (0: with its floor steps, from
     # `phase1_floor_from`): the generations before it evaluate the floor steps alone. Pushes from
@@ -446,7 +446,9 @@ class RobustnessConfig:
     # walkers on its staircase first and the pushes select among them. Needs
     # `phase1_push_episodes`, a value at or past `phase1_floor_from` (the push episodes come
     # beside the floor steps) and a `redraw` other than "never" (the elites carried over the
-    # switch are evaluated again)
+    # switch are evaluated again). Measured at 50: seed 0 keeps its walkers, and phase 1's
+    # walkers drag in every seed, the staircase one episode of four (docs/results.md, "Pushes
+    # after phase 1's walkers")
     phase1_push_from: int = field(default=0, metadata=_range(0, 100_000))
     # phase 2's perturbed episodes where it should have more than phase 1 (0: `episodes`, the
     # same as phase 1): its first `episodes` are phase 1's, the same draws, and the rest are
@@ -808,9 +810,9 @@ class Config:
 
     def simulated_under(self) -> tuple[Config, ...]:
         """Every config this run's generations are simulated under (evaluated_in), each with the
-        scenario stream's own draw: the run's, phase 1's first generation's, the one's its floor
-        steps begin at and its last's (they differ with `phase1_floor_from` and `phase1_push_from`)
-        and phase 2's (one for all its generations, draws aside)."""
+        scenario stream's own draw: the run's, phase 1's at its first generation, at the one its
+        floor steps begin at and at its last (they differ with `phase1_floor_from` and
+        `phase1_push_from`), and phase 2's (one for all its generations, draws aside)."""
         return (
             self,
             self.evaluated_in(1, 0).undrawn(),

@@ -231,20 +231,24 @@ def test_phase_1_s_floor_steps_change_phase_1_s_selection_and_keep_its_first_pop
     assert [r["distance"] for r in after] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
 
 
+# phase 1 on its staircase and, with phase1_push_episodes, the push episodes beside it
+PUSHED_STAIRS = {
+    "episodes": 2,
+    "factors": "one",
+    "magnitudes": "bounds",
+    "phase1": False,
+    "floor_step": 0.005,
+    "phase1_floor_steps": 1,
+    "push": 0.07,
+    "push_window": [0.1, 0.6],  # within tiny's 1 s episodes
+}
+
+
 def test_phase1_push_episodes_change_phase_1_s_selection_by_the_mean_over_its_pushes(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))  # within tiny's few cm
-    stairs = {
-        "episodes": 2,
-        "factors": "one",
-        "magnitudes": "bounds",
-        "phase1": False,
-        "floor_step": 0.005,
-        "phase1_floor_steps": 1,
-        "push": 0.07,
-        "push_window": [0.1, 0.6],  # within tiny's 1 s episodes
-    }
+    stairs = PUSHED_STAIRS
     plain = run(tiny(robustness=stairs), tmp_path / "stairs")
     pushed = run(tiny(robustness={**stairs, "phase1_push_episodes": 2}), tmp_path / "pushed")
     query = "SELECT genome, distance FROM individuals WHERE phase = 1 AND generation = 0 ORDER BY idx"
@@ -270,17 +274,7 @@ def test_phase1_push_from_runs_phase_1_on_its_staircase_alone_until_then_and_on_
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))  # within tiny's few cm
-    stairs = {
-        "episodes": 2,
-        "factors": "one",
-        "magnitudes": "bounds",
-        "phase1": False,
-        "floor_step": 0.005,
-        "phase1_floor_steps": 1,
-        "push": 0.07,
-        "push_window": [0.1, 0.6],  # within tiny's 1 s episodes
-        "redraw": "phase1",
-    }
+    stairs = {**PUSHED_STAIRS, "redraw": "phase1"}
     pushes = {**stairs, "phase1_push_episodes": 2}
     for name, keys in (("stairs", stairs), ("pushed", pushes), ("later", {**pushes, "phase1_push_from": 2})):
         run(tiny(robustness=keys), tmp_path / name)
