@@ -401,6 +401,11 @@ python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-p1push2from
     --json
 python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-p1push2from50-push6-seeds100-p1/seed-{0,1,2,3,4} \
     --times 0.5 2.5 0.025 --json
+# a probe, phase 1 alone: three staircases an episode beside those pushes (seeds 3 and 4)
+bipedevo sweep --preset quick --seeds 3,4 --out "$runs/quick-robust-stairs3-redraw-h5-p1push2from50-phase1only" \
+    --quiet "${stairs[@]}" "${h5_keep[@]}" --set robustness.phase1_floor_steps=3 \
+    --set robustness.phase1_push_episodes=2 --set robustness.phase1_push_from=50 --set phase2.generations=0
+python scripts/foot_drag.py "$runs"/quick-robust-stairs3-redraw-h5-p1push2from50-phase1only/seed-{3,4} --phase1 8
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
