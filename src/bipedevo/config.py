@@ -450,6 +450,15 @@ class RobustnessConfig:
     # walkers drag in every seed, the staircase one episode of four (docs/results.md, "Pushes
     # after phase 1's walkers")
     phase1_push_from: int = field(default=0, metadata=_range(0, 100_000))
+    # phase 1's floor-step episodes from `phase1_push_from` on (0: `phase1_floor_steps`, as
+    # before the key came): the first the staircase the generation draws anyway, the rest drawn
+    # after it. The pushes join the mean over phase 1's episodes and shrink the staircase's share
+    # of it (one episode of four with one staircase and two pushes, half before them); phase 1's
+    # walkers then drag in every seed (docs/results.md, "Pushes after phase 1's walkers"). With
+    # 1 + n + 2 episodes beside two pushes, n = 3 keeps it at half. Needs `phase1_push_from`
+    # (without it the pushes come with the floor steps: set `phase1_floor_steps` itself). Costs
+    # phase 1 (1 + n + phase1_push_episodes) times its nominal episodes from then on
+    phase1_pushed_floor_steps: int = field(default=0, metadata=_range(0, 64))
     # phase 2's perturbed episodes where it should have more than phase 1 (0: `episodes`, the
     # same as phase 1): its first `episodes` are phase 1's, the same draws, and the rest are
     # drawn after them (with `factors = "one"`, K = 18 takes each kind twice: two push times
@@ -656,6 +665,13 @@ class RobustnessConfig:
                 f"robustness.phase1_push_episodes above 0 (it is {pushes}) and robustness.redraw to "
                 '"phase1" or "generation" (the elites carried over the switch are then evaluated again)'
             )
+        if self.phase1_pushed_floor_steps and not start:
+            raise ConfigError(
+                f"robustness.phase1_pushed_floor_steps = {self.phase1_pushed_floor_steps} is phase 1's "
+                "floor-step episodes from robustness.phase1_push_from on: set robustness.phase1_push_from "
+                "above 0 (without it the pushes come with the floor steps, and "
+                "robustness.phase1_floor_steps is the count for every generation)"
+            )
         if start and start < self.phase1_floor_from:
             raise ConfigError(
                 f"robustness.phase1_push_from = {start} is before robustness.phase1_floor_from = "
@@ -672,10 +688,11 @@ class RobustnessConfig:
         """Phase 1's evaluation under `phase1_floor_steps`: that many episodes that perturb the
         floor step alone (every other range at 0, one factor), evaluated in phase 1, and with
         `phase1_push_episodes` (where `pushed`: from `phase1_push_from` on) that many of the push
-        alone after them."""
+        alone after them, and the floor steps `phase1_pushed_floor_steps` where it is set."""
+        pushed = pushed and self.phase1_push_episodes > 0
         floor_steps = dataclasses.replace(
             self,
-            episodes=self.phase1_floor_steps,
+            episodes=(self.phase1_pushed_floor_steps if pushed else 0) or self.phase1_floor_steps,
             phase1=True,
             phase1_floor_steps=0,
             phase1_floor_from=0,
@@ -699,8 +716,9 @@ class RobustnessConfig:
             validation_steps=0,
             phase1_push_episodes=0,
             phase1_push_from=0,
+            phase1_pushed_floor_steps=0,
         )
-        if not (self.phase1_push_episodes and pushed):
+        if not pushed:
             return floor_steps
         # the push kept as the run has it (its time, skew, timing, train), in its own episodes only
         return dataclasses.replace(
@@ -796,6 +814,7 @@ class Config:
                     push_episodes=0,
                     phase1_push_episodes=0,
                     phase1_push_from=0,
+                    phase1_pushed_floor_steps=0,
                 )
                 return dataclasses.replace(self, robustness=nominal)
         if phase == 2 and rb.phase2_episodes > 0:

@@ -705,6 +705,34 @@ def test_phase1_push_from_keeps_phase_1_s_pushes_out_of_its_first_generations_it
     assert late.evaluated_in(1, 2).undrawn() in late.simulated_under()
 
 
+def test_phase1_pushed_floor_steps_adds_staircases_with_the_pushes_the_first_the_one_drawn_anyway() -> None:
+    keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
+    stairs = {**keys, "push": 0.07, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_push_episodes": 2}
+    later = {**stairs, "phase1_push_from": 3}
+    cfg, without = _config(**later, phase1_pushed_floor_steps=3), _config(**later)
+    kinds = {g: [s.kind for s in scenarios.scenarios(cfg.evaluated_in(1, g))] for g in (0, 2, 3, 4)}
+    assert kinds[0] == kinds[2] == ["floor step"]  # before the pushes: one staircase, as without the key
+    assert kinds[3] == kinds[4] == ["floor step"] * 3 + ["push forward", "push backward"]
+    for g in (0, 2):
+        assert scenarios.scenarios(cfg.evaluated_in(1, g)) == scenarios.scenarios(without.evaluated_in(1, g))
+    for g in (3, 4):
+        here, before = (
+            scenarios.scenarios(cfg.evaluated_in(1, g)),
+            scenarios.scenarios(without.evaluated_in(1, g)),
+        )
+        assert here[:1] == before[:1] and here[3:] == before[1:]  # the same staircase and pushes, two more
+        assert len({s.floor_step_ahead for s in here[:3]}) == 3  # each staircase its own place
+    assert cfg.evaluated_in(1, 4).robustness.perturbed_episodes == 5
+    assert scenarios.scenarios(cfg.evaluated_in(2)) == scenarios.scenarios(without.evaluated_in(2))
+    assert run_id(_config(**later, phase1_pushed_floor_steps=0)) == run_id(without) != run_id(cfg)
+    assert cfg.evaluated_in(1, 2).undrawn() in cfg.simulated_under()
+    assert cfg.evaluated_in(1, 4).undrawn() in cfg.simulated_under()
+    with pytest.raises(
+        ConfigError, match=r"robustness\.phase1_pushed_floor_steps = 3 .*set robustness\.phase1_push_from"
+    ):
+        _config(**stairs, phase1_pushed_floor_steps=3)
+
+
 def test_phase1_push_from_needs_push_episodes_a_redraw_and_a_phase_1_generation_past_the_staircase() -> None:
     keys = {"episodes": 9, "factors": "one", "phase1": False, "floor_step": 0.005, "push": 0.07}
     stairs = {**keys, "phase1_floor_steps": 1, "redraw": "phase1"}

@@ -134,6 +134,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "phase1_floor_from"): 0,
     ("robustness", "phase1_push_episodes"): 0,
     ("robustness", "phase1_push_from"): 0,
+    ("robustness", "phase1_pushed_floor_steps"): 0,
     ("phase2", "min_distance"): 0.0,
     ("robustness", "phase2_combine"): "same",
     ("controller", "network", "placement"): False,
