@@ -406,6 +406,23 @@ bipedevo sweep --preset quick --seeds 3,4 --out "$runs/quick-robust-stairs3-redr
     --quiet "${stairs[@]}" "${h5_keep[@]}" --set robustness.phase1_floor_steps=3 \
     --set robustness.phase1_push_episodes=2 --set robustness.phase1_push_from=50 --set phase2.generations=0
 python scripts/foot_drag.py "$runs"/quick-robust-stairs3-redraw-h5-p1push2from50-phase1only/seed-{3,4} --phase1 8
+# three staircases an episode from generation 50 on, when the pushes join (the staircase half of phase 1's
+# mean again; robustness.phase1_pushed_floor_steps = 3; docs/results.md, "The staircase's share kept beside
+# the pushes"), phase 1 alone, then phase 2 from its checkpoint as above
+stairs3from50=quick-robust-stairs-redraw-h5-stairs3from50-p1push2from50
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/$stairs3from50-phase1only" --quiet "${stairs[@]}" \
+    "${h5_keep[@]}" --set robustness.phase1_push_episodes=2 --set robustness.phase1_push_from=50 \
+    --set robustness.phase1_pushed_floor_steps=3 --set phase2.generations=0
+python scripts/foot_drag.py "$runs/$stairs3from50-phase1only"/seed-{0,1,2,3,4} --phase1 8
+for seed in 0 1 2 3 4; do
+  python scripts/phase2_again.py "$runs/$stairs3from50-phase1only/seed-$seed" \
+      "$runs/$stairs3from50-push6-seeds100-p1/seed-$seed" phase2.generations=40 \
+      robustness.push_episodes=6 phase2.seeds_from_phase1=100 --from-checkpoint
+done
+assess_front "$runs/$stairs3from50-push6-seeds100-p1"
+python scripts/choice_rules.py "$runs/$stairs3from50-push6-seeds100-p1"/seed-{0,1,2,3,4} --json
+python scripts/perturbation_scan.py "$runs/$stairs3from50-push6-seeds100-p1"/seed-{0,1,2,3,4} \
+    --times 0.5 2.5 0.025 --json
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
