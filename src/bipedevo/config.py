@@ -455,7 +455,7 @@ class RobustnessConfig:
     # after it. The pushes join the mean over phase 1's episodes and shrink the staircase's share
     # of it (one episode of four with one staircase and two pushes, half before them); phase 1's
     # walkers then drag in every seed (docs/results.md, "Pushes after phase 1's walkers"). With
-    # 1 + n + 2 episodes beside two pushes, n = 3 keeps it at half. Needs `phase1_push_from`
+    # two pushes, n = 3 keeps it at half (3 of 1 + 3 + 2 episodes). Needs `phase1_push_from`
     # (without it the pushes come with the floor steps: set `phase1_floor_steps` itself). Costs
     # phase 1 (1 + n + phase1_push_episodes) times its nominal episodes from then on
     phase1_pushed_floor_steps: int = field(default=0, metadata=_range(0, 64))
