@@ -2,7 +2,7 @@
 A/B of a phase-2 setting with phase 1 held fixed.
 
     python scripts/phase2_again.py RUN_DIR OUT_DIR KEY=VALUE [KEY=VALUE ...]
-        [--fresh-stream | --from-checkpoint]
+        [--fresh-stream] [--from-checkpoint]
 
 e.g. `python scripts/phase2_again.py runs/paper-oscillator-seed0 runs/p2-signed-seed0
 'sim.step_length="signed"'`. Phase 1 selects on f_distance alone, so a setting that only moves eq. 5
@@ -19,7 +19,9 @@ draws). --fresh-stream draws phase 2's stream afresh from [seed, 2] instead (the
 must be at the end of phase 1 (a run of phase 1 only, `--set phase2.generations=0`, or one
 stopped before its first phase-2 generation): the only way where the replay cannot follow phase 1, as with
 `robustness.redraw = "phase1"`, which evaluates the elites again each generation; phase 2 is
-then, bit for bit, the run's with KEY=VALUE as well.
+then, bit for bit, the run's with KEY=VALUE as well. Both flags together take the checkpoint's population
+and draw phase 2's stream afresh from [seed, 2]: the same phase 1 and the same episodes (they are drawn on
+streams of their own), another draw of phase 2's operators, the spread of one configuration's result.
 Prints the generations' best distance and movability as it goes and the preferred robot at the end.
 OUT_DIR holds phase 2's rows only (phase 1's stay in RUN_DIR; its summary has no phase-1 best).
 docs/results.md, "The oscillator at the paper's budget on the hard floor".
@@ -148,6 +150,11 @@ def checkpoint_at_phase1_end(source: Path, cfg: Config) -> EvolutionState:
     return state
 
 
+def fresh_phase2_stream(seed: int) -> dict[str, object]:
+    """Phase 2's generator drawn afresh from [seed, 2], not from where phase 1 left the run's."""
+    return dict(np.random.default_rng([seed, 2]).bit_generator.state)
+
+
 def phase1_from_rows(source: Path, own: Config, cfg: Config, fresh_stream: bool) -> EvolutionState:
     """Phase 1's last population from the source's rows, with the generator replayed (checked
     chromosome by chromosome and against the source's own phase 2) or, with fresh_stream, drawn
@@ -161,7 +168,7 @@ def phase1_from_rows(source: Path, own: Config, cfg: Config, fresh_stream: bool)
     try:
         state = last_population(con, cfg, Blueprint(cfg).layout.total_bits)
         if fresh_stream:
-            state.rng_state = dict(np.random.default_rng([cfg.seed, 2]).bit_generator.state)
+            state.rng_state = fresh_phase2_stream(cfg.seed)
             return state
         rng = replay_phase1(con, own)
         check_phase2_start(con, own, rng, state)
@@ -181,11 +188,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument(
         "keys", nargs="*", default=[], metavar="KEY=VALUE", help="config keys, as `bipedevo run --set`"
     )
-    start = parser.add_mutually_exclusive_group()
-    start.add_argument(
+    parser.add_argument(
         "--fresh-stream", action="store_true", help="phase 2's stream drawn afresh from [seed, 2]"
     )
-    start.add_argument(
+    parser.add_argument(
         "--from-checkpoint", action="store_true", help="phase 1 from RUN_DIR's checkpoint at its end"
     )
     return parser.parse_args(argv)
@@ -204,7 +210,11 @@ def main() -> None:
         raise SystemExit(f"{source}: {err}") from None
     if args.from_checkpoint:
         state = checkpoint_at_phase1_end(source, own)
-        print("phase 1 from the checkpoint: its last population and generator", flush=True)
+        if args.fresh_stream:
+            state.rng_state = fresh_phase2_stream(cfg.seed)
+            print("phase 1 from the checkpoint: its last population; phase 2's stream afresh", flush=True)
+        else:
+            print("phase 1 from the checkpoint: its last population and generator", flush=True)
     else:
         state = phase1_from_rows(source, own, cfg, args.fresh_stream)
     store = RunStore(out)

@@ -132,6 +132,23 @@ def test_phase2_again_from_a_checkpoint_at_phase_1_s_end_is_the_whole_run_s_phas
         assert "from the checkpoint" in done.stdout
         rows = _phase2_rows(tmp_path / f"again-{probe}")
         assert len(rows) == 12 * 3 and rows == _phase2_rows(tmp_path / "whole")
+    # with a fresh stream besides: the same seeds from phase 1's last population, other random
+    # chromosomes beside them and another phase 2
+    fresh = _again(
+        tmp_path / "phase1-only",
+        tmp_path / "again-fresh",
+        "phase2.generations=3",
+        "--from-checkpoint",
+        "--fresh-stream",
+    )
+    assert fresh.returncode == 0, fresh.stderr
+    assert "phase 2's stream afresh" in fresh.stdout
+    fresh_rows, whole_rows = _phase2_rows(tmp_path / "again-fresh"), _phase2_rows(tmp_path / "whole")
+    seeded = SMALL["phase2"]["seeds_from_phase1"]
+    genomes = [[r[2] for r in rows if r[0] == 0] for rows in (fresh_rows, whole_rows)]
+    assert genomes[0][:seeded] == genomes[1][:seeded]
+    assert not set(genomes[0][seeded:]) & set(genomes[1][seeded:])
+    assert len(fresh_rows) == len(whole_rows) and fresh_rows != whole_rows
     # its phase 1 is the source's: foot_drag.py says so rather than count no walkers
     drag = _script("foot_drag").foot_drag_of_run(tmp_path / "again-probe", 1)
     assert drag["phase1_in_run"] is False and drag["phase1_walkers"] == 0
@@ -152,7 +169,7 @@ def test_phase2_again_says_what_is_missing_instead_of_a_traceback(tmp_path: Path
     typo = _again(tmp_path / "a", tmp_path / "b", "--from-chekpoint")
     assert typo.returncode == 2 and "unrecognized arguments: --from-chekpoint" in typo.stderr
     both = _again(tmp_path / "a", tmp_path / "b", "--fresh-stream", "--from-checkpoint")
-    assert both.returncode == 2 and "not allowed with argument --fresh-stream" in both.stderr
+    assert both.returncode == 1 and "cannot read config file" in both.stderr  # the flags go together
     source = tmp_path / "a"
     source.mkdir()
     (source / "config.toml").write_text(config.dumps(config.load(preset="quick")))
