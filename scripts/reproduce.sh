@@ -385,15 +385,18 @@ done
 assess_front "$runs/quick-robust-stairs-redraw-h5-p1push2-push6-seeds100-p1"
 python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-p1push2-push6-seeds100-p1/seed-{0,1,2,3,4} --json
 # phase 2 from the checkpoints of a phase-1-only sweep $1 into $2: six full-push episodes more, seeded
-# by phase 1's 100 best (as above), then its suites, the four choices and each preferred walker's push scans
+# by phase 1's 100 best (as above), and any KEY=VALUE after $2 besides; then its suites, the four
+# choices and each preferred walker's push scans
 seeded_phase2() {
+  local from=$1 into=$2
+  shift 2
   for seed in 0 1 2 3 4; do
-    python scripts/phase2_again.py "$1/seed-$seed" "$2/seed-$seed" phase2.generations=40 \
-        robustness.push_episodes=6 phase2.seeds_from_phase1=100 --from-checkpoint
+    python scripts/phase2_again.py "$from/seed-$seed" "$into/seed-$seed" phase2.generations=40 \
+        robustness.push_episodes=6 phase2.seeds_from_phase1=100 "$@" --from-checkpoint
   done
-  assess_front "$2"
-  python scripts/choice_rules.py "$2"/seed-{0,1,2,3,4} --json
-  python scripts/perturbation_scan.py "$2"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
+  assess_front "$into"
+  python scripts/choice_rules.py "$into"/seed-{0,1,2,3,4} --json
+  python scripts/perturbation_scan.py "$into"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
 }
 # the same two push episodes from phase 1's generation 50 on (robustness.phase1_push_from = 50), the
 # staircase from generation 0 (docs/results.md, "Pushes after phase 1's walkers"), phase 1 alone, then
@@ -418,6 +421,11 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/$stairs3from50-phase1only
     --set robustness.phase1_pushed_floor_steps=3 --set phase2.generations=0
 python scripts/foot_drag.py "$runs/$stairs3from50-phase1only"/seed-{0,1,2,3,4} --phase1 8
 seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seeds100-p1"
+# its phase 2 again, the 0.5 m asked of every episode (robustness.phase2_combine = "worst": phase 2's
+# distance its worst episode's, against phase2.min_distance; docs/results.md, "Every episode's distance
+# beside the pushes")
+seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seeds100-worst-p1" \
+    'robustness.phase2_combine="worst"'
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it

@@ -341,7 +341,10 @@ class RobustnessConfig:
     # phase 2's own `combine` ("same": `combine`'s). "worst" with "worst-in-phase-2" above
     # keeps phase 1 on the mean distance and takes phase 2's distance, too, as its worst episode's:
     # with phase2.min_distance, a member then goes the distance only if it goes it in every one
-    # of its episodes, so that a walker a push or the floor step stops ranks behind the rest
+    # of its episodes, so that a walker a push or the floor step stops ranks behind the rest.
+    # Measured with two and with eight push episodes: the fixed pushes are fitted, and the target
+    # is met in fewer seeds than with the mean (docs/results.md, "Every episode's distance beside
+    # the pushes")
     phase2_combine: Literal["same", "mean", "worst", "worst-in-phase-2"] = "same"
     # each episode draws every quantity below uniformly (the robustness suite's, docs/robustness.md)
     mass: float = field(default=0.05, metadata=_range(0.0, 0.9))  # link masses x [1 - m, 1 + m]
