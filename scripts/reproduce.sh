@@ -426,6 +426,9 @@ seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seed
 # beside the pushes")
 seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seeds100-worst-p1" \
     'robustness.phase2_combine="worst"'
+# and on another stream: the same keys and episodes, phase 2's operators drawn afresh from [seed, 2]
+# (docs/results.md, "The same configuration on another stream")
+seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seeds100-fresh-p1" --fresh-stream
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
