@@ -429,6 +429,15 @@ seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seed
 # and on another stream: the same keys and episodes, phase 2's operators drawn afresh from [seed, 2]
 # (docs/results.md, "The same configuration on another stream")
 seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seeds100-fresh-p1" --fresh-stream
+# the same keys with the network's foot placement path (controller.network.placement = true: two genes
+# more, so phase 1 of its own, its pushes from generation 50 selecting the gains; docs/results.md,
+# "Foot placement beside phase 1's pushes"), phase 1 alone, then phase 2 from its checkpoint as above
+placement=quick-robust-stairs-redraw-h5-stairs3from50-p1push2from50-placement
+bipedevo sweep --preset quick --seeds 0-4 --out "$runs/$placement-phase1only" --quiet "${stairs[@]}" \
+    "${h5_keep[@]}" --set controller.network.placement=true --set robustness.phase1_push_episodes=2 \
+    --set robustness.phase1_push_from=50 --set robustness.phase1_pushed_floor_steps=3 --set phase2.generations=0
+python scripts/foot_drag.py "$runs/$placement-phase1only"/seed-{0,1,2,3,4} --phase1 8
+seeded_phase2 "$runs/$placement-phase1only" "$runs/$placement-push6-seeds100-p1"
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
