@@ -438,6 +438,9 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/$placement-phase1only" --
     --set robustness.phase1_push_from=50 --set robustness.phase1_pushed_floor_steps=3 --set phase2.generations=0
 python scripts/foot_drag.py "$runs/$placement-phase1only"/seed-{0,1,2,3,4} --phase1 8
 seeded_phase2 "$runs/$placement-phase1only" "$runs/$placement-push6-seeds100-p1"
+# its fronts chosen again over twice the validation (64 fresh episodes, the grid at 40 times and 16 places)
+python scripts/validated_preferred.py "$runs/$placement-push6-seeds100-p1"/seed-{0,1,2,3,4} --episodes 64 \
+    --criterion kept --pushes 40 --steps 16 --push 0.05 --json
 # (its suite in the loop over the default-evaluation sweeps below)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
