@@ -401,11 +401,18 @@ seeded_phase2() {
 # the same two push episodes from phase 1's generation 50 on (robustness.phase1_push_from = 50), the
 # staircase from generation 0 (docs/results.md, "Pushes after phase 1's walkers"), phase 1 alone, then
 # phase 2 from its checkpoint as above
+# phase 1 alone into $1 (the five-hidden keys, two full-push episodes from its generation 50 on, and
+# any --set KEY=VALUE after $1 besides), then the foot drag of its last generation's walkers
+phase1_pushed_from50() {
+  local into=$1
+  shift
+  bipedevo sweep --preset quick --seeds 0-4 --out "$into" --quiet "${stairs[@]}" "${h5_keep[@]}" \
+      --set robustness.phase1_push_episodes=2 --set robustness.phase1_push_from=50 "$@" \
+      --set phase2.generations=0
+  python scripts/foot_drag.py "$into"/seed-{0,1,2,3,4} --phase1 8
+}
 from50=quick-robust-stairs-redraw-h5-p1push2from50
-bipedevo sweep --preset quick --seeds 0-4 --out "$runs/$from50-phase1only" \
-    --quiet "${stairs[@]}" "${h5_keep[@]}" --set robustness.phase1_push_episodes=2 \
-    --set robustness.phase1_push_from=50 --set phase2.generations=0
-python scripts/foot_drag.py "$runs/$from50-phase1only"/seed-{0,1,2,3,4} --phase1 8
+phase1_pushed_from50 "$runs/$from50-phase1only"
 seeded_phase2 "$runs/$from50-phase1only" "$runs/$from50-push6-seeds100-p1"
 # a probe, phase 1 alone: three staircases an episode beside those pushes (seeds 3 and 4)
 bipedevo sweep --preset quick --seeds 3,4 --out "$runs/quick-robust-stairs3-redraw-h5-p1push2from50-phase1only" \
@@ -416,10 +423,7 @@ python scripts/foot_drag.py "$runs"/quick-robust-stairs3-redraw-h5-p1push2from50
 # mean again; robustness.phase1_pushed_floor_steps = 3; docs/results.md, "The staircase's share kept beside
 # the pushes"), phase 1 alone, then phase 2 from its checkpoint as above
 stairs3from50=quick-robust-stairs-redraw-h5-stairs3from50-p1push2from50
-bipedevo sweep --preset quick --seeds 0-4 --out "$runs/$stairs3from50-phase1only" --quiet "${stairs[@]}" \
-    "${h5_keep[@]}" --set robustness.phase1_push_episodes=2 --set robustness.phase1_push_from=50 \
-    --set robustness.phase1_pushed_floor_steps=3 --set phase2.generations=0
-python scripts/foot_drag.py "$runs/$stairs3from50-phase1only"/seed-{0,1,2,3,4} --phase1 8
+phase1_pushed_from50 "$runs/$stairs3from50-phase1only" --set robustness.phase1_pushed_floor_steps=3
 seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seeds100-p1"
 # its phase 2 again, the 0.5 m asked of every episode (robustness.phase2_combine = "worst": phase 2's
 # distance its worst episode's, against phase2.min_distance; docs/results.md, "Every episode's distance
@@ -433,10 +437,8 @@ seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seed
 # more, so phase 1 of its own, its pushes from generation 50 selecting the gains; docs/results.md,
 # "Foot placement beside phase 1's pushes"), phase 1 alone, then phase 2 from its checkpoint as above
 placement=quick-robust-stairs-redraw-h5-stairs3from50-p1push2from50-placement
-bipedevo sweep --preset quick --seeds 0-4 --out "$runs/$placement-phase1only" --quiet "${stairs[@]}" \
-    "${h5_keep[@]}" --set controller.network.placement=true --set robustness.phase1_push_episodes=2 \
-    --set robustness.phase1_push_from=50 --set robustness.phase1_pushed_floor_steps=3 --set phase2.generations=0
-python scripts/foot_drag.py "$runs/$placement-phase1only"/seed-{0,1,2,3,4} --phase1 8
+phase1_pushed_from50 "$runs/$placement-phase1only" --set robustness.phase1_pushed_floor_steps=3 \
+    --set controller.network.placement=true
 seeded_phase2 "$runs/$placement-phase1only" "$runs/$placement-push6-seeds100-p1"
 # its fronts chosen again over twice the validation (64 fresh episodes, the grid at 40 times and 16 places)
 python scripts/validated_preferred.py "$runs/$placement-push6-seeds100-p1"/seed-{0,1,2,3,4} --episodes 64 \
