@@ -444,6 +444,20 @@ seeded_phase2 "$runs/$placement-phase1only" "$runs/$placement-push6-seeds100-p1"
 python scripts/validated_preferred.py "$runs/$placement-push6-seeds100-p1"/seed-{0,1,2,3,4} --episodes 64 \
     --criterion kept --pushes 40 --steps 16 --push 0.05 --json
 # (its suite in the loop over the default-evaluation sweeps below)
+# the same evaluation on the oscillator (model B, quick-oscillator: servo, phase reset, foot placement),
+# the network keys (hidden neurons, placement) left out, one sweep whole (docs/results.md, "The oscillator
+# under the same evaluation"; its default-evaluation side, quick-oscillator-signed, further below)
+osc_robust=quick-oscillator-robust-stairs3from50-p1push2from50-push6-seeds100
+bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/$osc_robust" --quiet "${stairs[@]}" \
+    --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set robustness.phase1_push_episodes=2 \
+    --set robustness.phase1_push_from=50 --set robustness.phase1_pushed_floor_steps=3 \
+    --set robustness.push_episodes=6 --set phase2.seeds_from_phase1=100
+python scripts/foot_drag.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --phase1 8
+assess_front "$runs/$osc_robust"
+python scripts/choice_rules.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
+python scripts/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
+# and the push that changes model B's speed as much as 0.05 N·s changes model A's (0.284 m/s: 0.335 N·s on 1.18 kg)
+python scripts/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --impulse 0.335 --impulse=-0.335 --times 0.5 2.5 0.025 --json
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'

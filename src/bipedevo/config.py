@@ -236,6 +236,11 @@ class OscillatorConfig:
             )
 
     phase_reset_swing: float = field(default=0.1, metadata=_range(0.0, 10.0))
+    # phase reset: a foot has landed when its force exceeds this many body weights. 0 (every
+    # result so far) reads any force as a touchdown, so sensor noise on an unloaded foot resets
+    # the neurons at random; a touch sensor's threshold above its noise does not
+    # (docs/results.md, "The oscillator under the same evaluation")
+    touch_threshold: float = field(default=0.0, metadata=_range(0.0, 1.0))
     # servo drive: target = bias + amplitude * (y_flexor - y_extensor), per joint type
     amplitude_range: tuple[float, float] = (0.0, 1.5)
     hip_bias_range: tuple[float, float] = (-0.5, 0.5)

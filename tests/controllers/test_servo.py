@@ -109,6 +109,25 @@ def test_phase_reset_restarts_the_neurons_mirrored_when_the_right_foot_lands(
     np.testing.assert_array_equal(reset[:, -1], [1.0, 0.0, 0.0])  # only row 0's stance changed
 
 
+def test_a_force_below_the_touch_threshold_is_no_touchdown(rng: np.random.Generator) -> None:
+    """Sensor noise on an unloaded foot (a few hundredths of a body weight) neither lands it nor
+    zeroes its time in the air; a force above the threshold does both."""
+    osc = _controller(drive="servo", phase_reset=True, phase_reset_swing=0.1, touch_threshold=0.05)
+    params = osc.params(_random_genes(osc, 2, rng), np.full(2, 2.0))
+    obs = _obs(rng, 2)
+    obs[:, 4:6] = [[1.0, 0.03], [1.0, 0.08]]  # the right foot reads 0.03 (noise) and 0.08 body weights
+    state = np.concatenate([rng.normal(0, 1, (2, 2 * NEURONS)), np.zeros((2, 2)), np.zeros((2, 1))], 1)
+    state[:, -2] = 0.2  # the right foot has swung long enough in both rows
+    reset = osc._reset_at_touchdown(params, obs, state)
+    start = np.concatenate([params.initial_u, np.zeros_like(params.initial_u)], axis=1)
+    np.testing.assert_array_equal(reset[0, : 2 * NEURONS], state[0, : 2 * NEURONS])
+    np.testing.assert_array_equal(reset[1, : 2 * NEURONS], start[1, _MIRROR])
+    np.testing.assert_array_equal(reset[:, -2], [0.2, 0.0])  # the air time runs on under noise
+    np.testing.assert_array_equal(reset[:, -1], [0.0, 1.0])
+    with_zero = _controller(drive="servo", phase_reset=True, phase_reset_swing=0.1)
+    assert with_zero._reset_at_touchdown(params, obs, state)[0, -1] == 1.0  # at 0 the noise lands it
+
+
 def test_the_torque_drive_ignores_the_new_observation_columns(rng: np.random.Generator) -> None:
     """The first oscillator reads only the paper's 7 columns: earlier runs reproduce bit for bit."""
     osc = _controller()

@@ -56,6 +56,13 @@ VARIANTS = {
         "quick-oscillator",
         {"controller": {"oscillator": SERVO_ALL}, "sim": {"planted_start": True}},
     ),
+    "oscillator, every path, a touch threshold": (
+        "quick-oscillator",
+        {
+            "controller": {"oscillator": {**SERVO_ALL, "touch_threshold": 0.05}},
+            "sim": {"planted_start": True},
+        },
+    ),
 }
 
 

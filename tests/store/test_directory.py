@@ -205,3 +205,6 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     balance_inputs = {"controller": {"network": {"inputs": "paper+balance"}}}
     balance = config_mod.load(preset="quick", overrides=balance_inputs)
     assert run_id(balance) != run_id(config_mod.load(preset="quick"))
+    touch = {"controller": {"oscillator": {"touch_threshold": 0.05}}}
+    threshold = config_mod.load(preset="quick-oscillator", overrides=touch)
+    assert run_id(threshold) != run_id(config_mod.load(preset="quick-oscillator"))

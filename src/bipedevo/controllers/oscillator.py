@@ -296,7 +296,7 @@ class MatsuokaOscillator:
     def _reset_at_touchdown(self, params: OscillatorParams, obs: np.ndarray, state: np.ndarray) -> np.ndarray:
         """The state with the neurons reset where a foot has just landed after a swing."""
         air, stance = state[:, _AIR], state[:, _STANCE]
-        contact = obs[:, [servo.LEFT_FORCE, servo.RIGHT_FORCE]] > 0.0
+        contact = obs[:, [servo.LEFT_FORCE, servo.RIGHT_FORCE]] > self.cfg.touch_threshold
         landed = contact & (air >= self.cfg.phase_reset_swing - 1e-12)
         out = state.copy()
         out[:, _AIR] = np.where(contact, 0.0, air)

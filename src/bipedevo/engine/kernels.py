@@ -108,7 +108,7 @@ def pack(controller: Any, params: Any) -> Kernel:
         per_robot(q.placement, 2),
         np.ascontiguousarray(q.initial_u, float),
         _OSC_MIRROR,
-        np.array([c.phase_reset_swing]),
+        np.array([c.phase_reset_swing, c.touch_threshold]),
     )
     switches = (c.thigh_angle == "absolute", c.drive == "servo", c.posture, c.phase_reset, c.placement)
     # the neurons' state (16) and the observation (15) are the widest rows
@@ -266,13 +266,15 @@ def _reset_at_touchdown(
     initial_u: np.ndarray,
     mirror: np.ndarray,
     swing: float,
+    threshold: float,
     start: np.ndarray,
 ) -> None:
     """MatsuokaOscillator._reset_at_touchdown for robot i, in place: the neurons restart from
-    u(0) (or its mirror image) where a foot lands after a swing of at least `swing` s."""
+    u(0) (or its mirror image) where a foot lands (its force above `threshold` body weights)
+    after a swing of at least `swing` s."""
     nz = 2 * NEURONS
-    contact_l = obs[4] > 0.0
-    contact_r = obs[5] > 0.0
+    contact_l = obs[4] > threshold
+    contact_r = obs[5] > threshold
     landed_l = contact_l and state[nz] >= swing - 1e-12
     landed_r = contact_r and state[nz + 1] >= swing - 1e-12
     if contact_l:
@@ -325,7 +327,7 @@ def oscillator_act(
     placement: np.ndarray,
     initial_u: np.ndarray,
     mirror: np.ndarray,
-    swing: np.ndarray,
+    touchdown: np.ndarray,  # the swing a touchdown needs (s), its force threshold (body weights)
     work: np.ndarray,
 ) -> None:
     """MatsuokaOscillator.act for robot i: RK4 over one control step with the feedback held,
@@ -336,7 +338,7 @@ def oscillator_act(
     phase_reset, with_placement = flags[3] != 0, flags[4] != 0
     nz = 2 * NEURONS
     if phase_reset:
-        _reset_at_touchdown(i, obs, state, initial_u, mirror, swing[0], work[5, :nz])
+        _reset_at_touchdown(i, obs, state, initial_u, mirror, touchdown[0], touchdown[1], work[5, :nz])
         state[nz] += dt  # each foot's time in the air, counted to the next step
         state[nz + 1] += dt
     share_l, share_r = 0.0, 0.0

@@ -139,6 +139,7 @@ LATER_KEYS: dict[tuple[str, ...], Any] = {
     ("robustness", "phase2_combine"): "same",
     ("controller", "network", "placement"): False,
     ("controller", "network", "placement_range"): 0.5,
+    ("controller", "oscillator", "touch_threshold"): 0.0,
 }
 
 
