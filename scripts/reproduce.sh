@@ -458,6 +458,8 @@ python scripts/choice_rules.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
 python scripts/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
 # and the push that changes model B's speed as much as 0.05 N·s changes model A's (0.284 m/s: 0.335 N·s on 1.18 kg)
 python scripts/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --impulse 0.335 --impulse=-0.335 --times 0.5 2.5 0.025 --json
+# its preferred robots with a touch threshold on the phase reset (the same genes; the default sweep's below)
+python scripts/touch_threshold.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
@@ -523,6 +525,7 @@ for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-robust-push quic
     bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
   done
 done
+python scripts/touch_threshold.py "$runs"/quick-oscillator-signed/seed-{0,1,2,3,4} --json
 bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-hard" --quiet
 # the oscillator at the paper's budget on the hard floor (docs/results.md, "The hard floor")
 # with absolute step lengths (seeds 0 and 1), then the presets' signed ones: seeds 0 and 1 as phase 2

@@ -511,3 +511,22 @@ def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Pa
     ]
     with pytest.raises(StoreError, match="holds no run history"):  # a run not there: named, not sqlite's
         script.phase1_of_run(tmp_path / "not-a-run", 2, 2)
+
+
+def test_the_touch_threshold_at_zero_is_the_robot_s_own_suite_and_a_network_is_refused(
+    absolute_run: Path,
+) -> None:
+    from bipedevo.assess.robustness import assess
+    from bipedevo.interop.robot import from_run
+
+    script = _script("touch_threshold")
+    robot = from_run(absolute_run)
+    assert robot.config.controller.oscillator.phase_reset  # the quick-oscillator preset's
+    own = assess(robot)
+    assert assess(script.with_threshold(robot, 0.0)) == own  # 0 is every run's: the same episodes
+    raised = script.with_threshold(robot, 0.05)
+    assert raised.controller.cfg.touch_threshold == 0.05 and robot.controller.cfg.touch_threshold == 0.0
+    row = script.compare(robot, 0.05, 2)
+    assert row["evolved"]["score"] == own["score"] and len(row["threshold 0.05"]["noise_kept"]) == 2
+    with pytest.raises(SystemExit, match="touch threshold belongs to the oscillator"):
+        script.with_threshold(load_robot(EXAMPLE_WALKER), 0.05)
