@@ -52,6 +52,11 @@ def test_unknown_keys_are_rejected_with_a_suggestion(tmp_path: Path) -> None:
         ({"phase1": {"population": "many"}}, "must be an integer"),
         ({"phase1": {"elites": 300}}, "elites"),
         ({"body": {"shank_min": 0.8, "shank_max": 0.2}}, "shank_min"),
+        (
+            {"controller": {"oscillator": {"touch_threshold": 0.05}}},
+            r"touch_threshold = 0.05 is the phase reset's touchdown test: it needs .*phase_reset = true",
+        ),
+        ({"controller": {"oscillator": {"touch_threshold": 2.0}}}, r"touch_threshold = 2.0 is out of range"),
     ],
 )
 def test_out_of_range_values_name_key_value_and_range(override: dict, message: str) -> None:

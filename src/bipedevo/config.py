@@ -234,6 +234,11 @@ class OscillatorConfig:
                 "controller.oscillator.placement = true moves servo targets: it needs "
                 "controller.oscillator.drive = 'servo'"
             )
+        if self.touch_threshold > 0.0 and not self.phase_reset:
+            raise ConfigError(
+                f"controller.oscillator.touch_threshold = {self.touch_threshold:g} is the phase reset's "
+                "touchdown test: it needs controller.oscillator.phase_reset = true"
+            )
 
     phase_reset_swing: float = field(default=0.1, metadata=_range(0.0, 10.0))
     # phase reset: a foot has landed when its force exceeds this many body weights. 0 (every
