@@ -460,6 +460,17 @@ python scripts/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --times
 python scripts/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --impulse 0.335 --impulse=-0.335 --times 0.5 2.5 0.025 --json
 # its preferred robots with a touch threshold on the phase reset (the same genes; the default sweep's below)
 python scripts/touch_threshold.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
+# a probe: seeds 1 and 4 evolved with that threshold
+bipedevo sweep --preset quick-oscillator --seeds 1,4 --out "$runs/$osc_robust-touch005-probe" --quiet "${stairs[@]}" \
+    --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set robustness.phase1_push_episodes=2 \
+    --set robustness.phase1_push_from=50 --set robustness.phase1_pushed_floor_steps=3 \
+    --set robustness.push_episodes=6 --set phase2.seeds_from_phase1=100 --set controller.oscillator.touch_threshold=0.05
+python scripts/foot_drag.py "$runs/$osc_robust-touch005-probe"/seed-{1,4} --phase1 8
+python scripts/front_robustness.py "$runs/$osc_robust-touch005-probe"/seed-{1,4}
+for seed in 1 4; do
+  bipedevo robustness "$runs/$osc_robust-touch005-probe/seed-$seed" --json \
+      > "$runs/$osc_robust-touch005-probe/seed-$seed.robustness.json"
+done
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
