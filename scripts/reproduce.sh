@@ -448,10 +448,10 @@ python scripts/validated_preferred.py "$runs/$placement-push6-seeds100-p1"/seed-
 # the network keys (hidden neurons, placement) left out, one sweep whole (docs/results.md, "The oscillator
 # under the same evaluation"; its default-evaluation side, quick-oscillator-signed, further below)
 osc_robust=quick-oscillator-robust-stairs3from50-p1push2from50-push6-seeds100
-bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/$osc_robust" --quiet "${stairs[@]}" \
-    --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set robustness.phase1_push_episodes=2 \
-    --set robustness.phase1_push_from=50 --set robustness.phase1_pushed_floor_steps=3 \
-    --set robustness.push_episodes=6 --set phase2.seeds_from_phase1=100
+osc_robust_keys=("${stairs[@]}" --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5
+    --set robustness.phase1_push_episodes=2 --set robustness.phase1_push_from=50
+    --set robustness.phase1_pushed_floor_steps=3 --set robustness.push_episodes=6 --set phase2.seeds_from_phase1=100)
+bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/$osc_robust" --quiet "${osc_robust_keys[@]}"
 python scripts/foot_drag.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --phase1 8
 assess_front "$runs/$osc_robust"
 python scripts/choice_rules.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
@@ -461,10 +461,8 @@ python scripts/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --impul
 # its preferred robots with a touch threshold on the phase reset (the same genes; the default sweep's below)
 python scripts/touch_threshold.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
 # a probe: seeds 1 and 4 evolved with that threshold
-bipedevo sweep --preset quick-oscillator --seeds 1,4 --out "$runs/$osc_robust-touch005-probe" --quiet "${stairs[@]}" \
-    --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set robustness.phase1_push_episodes=2 \
-    --set robustness.phase1_push_from=50 --set robustness.phase1_pushed_floor_steps=3 \
-    --set robustness.push_episodes=6 --set phase2.seeds_from_phase1=100 --set controller.oscillator.touch_threshold=0.05
+bipedevo sweep --preset quick-oscillator --seeds 1,4 --out "$runs/$osc_robust-touch005-probe" --quiet \
+    "${osc_robust_keys[@]}" --set controller.oscillator.touch_threshold=0.05
 python scripts/foot_drag.py "$runs/$osc_robust-touch005-probe"/seed-{1,4} --phase1 8
 python scripts/front_robustness.py "$runs/$osc_robust-touch005-probe"/seed-{1,4}
 for seed in 1 4; do

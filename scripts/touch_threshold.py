@@ -19,7 +19,7 @@ import dataclasses
 import json
 from typing import Any
 
-from bipedevo.assess.robustness import NOISE, Perturbation, assess, below_line, run_perturbed
+from bipedevo.assess.robustness import assess, below_line, run_perturbed, suite
 from bipedevo.controllers import make_controller
 from bipedevo.interop.robot import EvolvedRobot, load_robot
 from bipedevo.simulation.kept import fraction_kept
@@ -39,10 +39,10 @@ def with_threshold(robot: EvolvedRobot, threshold: float) -> EvolvedRobot:
     )
 
 
-def noise_kept(robot: EvolvedRobot, seeds: int) -> list[float]:
-    """The sensor-noise perturbation's distance kept under each of `seeds` noise draws."""
-    nominal = float(run_perturbed(robot, Perturbation("nominal")).distance[0])
-    noise = Perturbation(f"sensor noise {NOISE}", noise=True)
+def noise_kept(robot: EvolvedRobot, nominal: float, seeds: int) -> list[float]:
+    """The suite's sensor-noise perturbation's distance kept (against the nominal distance) under
+    each of `seeds` noise draws."""
+    noise = next(p for p in suite(robot.morph.model) if p.noise)
     return [fraction_kept(float(run_perturbed(robot, noise, s).distance[0]), nominal) for s in range(seeds)]
 
 
@@ -55,7 +55,7 @@ def compare(robot: EvolvedRobot, threshold: float, seeds: int) -> dict[str, Any]
             "score": result["score"],
             "worst": result["worst"],
             "below_half": below_line(result),
-            "noise_kept": noise_kept(r, seeds),
+            "noise_kept": noise_kept(r, result["nominal"]["distance"], seeds),
         }
     return out
 
