@@ -13,7 +13,10 @@ the episode is re-simulated with that push at each time of the grid (default 0.5
 beginning at each distance of the grid ahead of the robot's start, in the direction it walks
 (default 0.1 to 0.5 m every 0.025 m, where evaluation under perturbation draws it; the suite's
 is 0.3 m). Printed: the distance each keeps, as the suite counts it (capped at 1), one character
-a time, `#` kept >= 0.5, `.` less. The suite tests two push times and one step place; this shows
+a time, `#` kept >= 0.5, `.` less. For pushes, besides: the share of shifts d at which every
+impulse is kept at both of the suite's times 1 + d and 2 + d s (`shifted_share`; d over the grid's
+times), and its sum over the targets, the robots expected to keep the suite's pushes moved together
+to a random time. The suite tests two push times and one step place; this shows
 whether a robot's failures belong to the push or step, or to when and where it came. With
 --phases, each push comes by the robot's step instead (robustness.push_timing = "gait"): armed at
 each time of the grid, at the first touchdown after, at each phase 0, STEP, ... < 1 of the
@@ -33,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from bipedevo.assess.robustness import PUSH_TIMES as SUITE_PUSH_TIMES
 from bipedevo.assess.robustness import STEP_HEIGHT, Perturbation, run_perturbed
 from bipedevo.interop.robot import EvolvedRobot, load_robot
 from bipedevo.simulation.disturbance import step_place
@@ -87,6 +91,28 @@ def step_scan(robot: EvolvedRobot, aheads: np.ndarray) -> dict[str, Any]:
     return {"nominal_distance": distance, "aheads": [float(a) for a in aheads], "kept": {"floor step": kept}}
 
 
+def shifted_share(
+    times: list[float], kept: dict[str, list[float]], at: tuple[float, ...] = SUITE_PUSH_TIMES
+) -> float | None:
+    """The share of the grid's shifts d at which every impulse is kept (>= KEPT_LINE) at every
+    time of at + d: the suite's pushes moved together to a random time, the chance a robot passes
+    them all. The shifts are those d that put every time of at on the grid (each time of the grid
+    minus at[0]); None when there is none."""
+    grid_times = np.asarray(times)
+
+    def index(time: float) -> int | None:
+        hits = np.flatnonzero(np.isclose(grid_times, time, atol=1e-9))
+        return int(hits[0]) if hits.size else None
+
+    passed = []
+    for d in grid_times - at[0]:
+        where = [index(a + d) for a in at]
+        if any(w is None for w in where):
+            continue
+        passed.append(all(row[w] >= KEPT_LINE for row in kept.values() for w in where if w is not None))
+    return float(np.mean(passed)) if passed else None
+
+
 def grid(parser: argparse.ArgumentParser, name: str, start: float, stop: float, step: float) -> np.ndarray:
     if step <= 0 or stop < start or start < 0:
         parser.error(f"--{name} needs 0 <= START <= STOP and STEP > 0")
@@ -131,6 +157,8 @@ def main() -> None:
         times = grid(parser, "times", *args.times)
         impulses = args.impulse or [0.05, -0.05]
         rows = [{"target": str(t), **scan(load_robot(t, args.robot), impulses, times)} for t in args.targets]
+        for row in rows:
+            row["shifted_share"] = shifted_share(row["times"], row["kept"])
         where, over = f"pushes at {args.times[0]:g}..{args.times[1]:g} s", "times"
     if args.json:
         print(json.dumps(rows, indent=2))
@@ -155,6 +183,13 @@ def main() -> None:
             share = float(np.mean(np.array(kept) >= KEPT_LINE))
             label = what if over == "places" else f"{what:>6} N·s"
             print(f"  {label}  {marks}  kept >= {KEPT_LINE} at {share:.0%} of the {over}")
+        if row.get("shifted_share") is not None:
+            at = " and ".join(f"{a:g}" for a in SUITE_PUSH_TIMES)
+            print(f"  every push at {at} s + d kept at {row['shifted_share']:.2f} of the shifts")
+    shares = [row["shifted_share"] for row in rows if row.get("shifted_share") is not None]
+    if shares:
+        expected = f"{sum(shares):.2f} of {len(shares)}"
+        print(f"the suite's pushes moved together by d: {expected} robots expected to keep them all")
 
 
 if __name__ == "__main__":

@@ -388,6 +388,16 @@ def test_a_push_scan_at_the_suites_times_is_the_suites_push_rows() -> None:
     assert found["times"] == [1.0, 2.0] and found["nominal_distance"] > 1.5  # the 2.04 m walker
 
 
+def test_the_shifted_share_counts_the_shifts_at_which_every_push_is_kept() -> None:
+    share = _script("perturbation_scan").shifted_share
+    times = [0.5, 1.0, 1.5, 2.0, 2.5]  # d = -0.5, 0, 0.5 put both 1 s and 2 s on the grid
+    # forward fails only at 2.5 s (d = 0.5); backward fails only at 1.0 s (d = 0)
+    kept = {"+0.05": [1.0, 1.0, 1.0, 1.0, 0.2], "-0.05": [1.0, 0.4, 1.0, 1.0, 1.0]}
+    assert share(times, kept) == pytest.approx(1 / 3)
+    assert share(times, {"+0.05": [1.0] * 5}) == 1.0
+    assert share([0.0, 0.1], {"+0.05": [1.0, 1.0]}) is None  # no shift puts 1 s and 2 s on it
+
+
 def test_a_phase_scan_pushes_after_a_touchdown_and_moves_with_the_phase() -> None:
     from bipedevo.assess.robustness import Perturbation, run_perturbed
 

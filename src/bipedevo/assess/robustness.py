@@ -38,6 +38,7 @@ from bipedevo.simulation.status import Status
 
 NOISE = 0.01  # standard deviation of the noise on every controller input (rad, rad/s, body weights, m, m/s)
 STEP_HEIGHT, STEP_AHEAD = 0.005, 0.3  # the floor step: 5 mm high, 0.3 m ahead in the walking direction
+PUSH_TIMES = (1.0, 2.0)  # s: when the suite pushes, each impulse once at each
 
 
 @dataclass(frozen=True)
@@ -77,7 +78,7 @@ def suite(model: str) -> list[Perturbation]:
         Perturbation("floor friction +30 %", friction=1.3),
     ]
     for impulse in (0.02, -0.02, 0.05, -0.05):
-        for at in (1.0, 2.0):
+        for at in PUSH_TIMES:
             direction = "forward" if impulse > 0 else "backward"
             out.append(Perturbation(f"push {direction} {abs(impulse)} N·s at {at:g} s", push=(at, impulse)))
     out += [
