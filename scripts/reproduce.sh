@@ -475,6 +475,7 @@ bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/$osc_robust-to
     "${osc_robust_keys[@]}" --set controller.oscillator.touch_threshold=0.05
 python scripts/foot_drag.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --phase1 8
 assess_front "$runs/$osc_robust-touch005"
+python scripts/choice_rules.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --json
 python scripts/perturbation_scan.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
 python scripts/perturbation_scan.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --impulse 0.335 --impulse=-0.335 \
     --times 0.5 2.5 0.025 --json
