@@ -36,8 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo.assess.robustness import PUSH_TIMES as SUITE_PUSH_TIMES
-from bipedevo.assess.robustness import STEP_HEIGHT, Perturbation, run_perturbed
+from bipedevo.assess.robustness import PUSH_TIMES, STEP_HEIGHT, Perturbation, run_perturbed
 from bipedevo.interop.robot import EvolvedRobot, load_robot
 from bipedevo.simulation.disturbance import step_place
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
@@ -92,7 +91,7 @@ def step_scan(robot: EvolvedRobot, aheads: np.ndarray) -> dict[str, Any]:
 
 
 def shifted_share(
-    times: list[float], kept: dict[str, list[float]], at: tuple[float, ...] = SUITE_PUSH_TIMES
+    times: list[float], kept: dict[str, list[float]], at: tuple[float, ...] = PUSH_TIMES
 ) -> float | None:
     """The share of the grid's shifts d at which every impulse is kept (>= KEPT_LINE) at every
     time of at + d: the suite's pushes moved together to a random time, the chance a robot passes
@@ -106,10 +105,9 @@ def shifted_share(
 
     passed = []
     for d in grid_times - at[0]:
-        where = [index(a + d) for a in at]
-        if any(w is None for w in where):
-            continue
-        passed.append(all(row[w] >= KEPT_LINE for row in kept.values() for w in where if w is not None))
+        where = [w for w in (index(a + d) for a in at) if w is not None]
+        if len(where) == len(at):  # every push time of the shift on the grid
+            passed.append(all(row[w] >= KEPT_LINE for row in kept.values() for w in where))
     return float(np.mean(passed)) if passed else None
 
 
@@ -176,6 +174,7 @@ def main() -> None:
                     f"  {what:>6} N·s  {digits}  kept >= {KEPT_LINE} at {np.mean(shares):.0%} of the pushes"
                 )
         return
+    suite_times = " and ".join(f"{a:g}" for a in PUSH_TIMES)
     for row in rows:
         print(f"{row['target']} (nominal {row['nominal_distance']:.2f} m), {where}:")
         for what, kept in row["kept"].items():
@@ -184,8 +183,7 @@ def main() -> None:
             label = what if over == "places" else f"{what:>6} N·s"
             print(f"  {label}  {marks}  kept >= {KEPT_LINE} at {share:.0%} of the {over}")
         if row.get("shifted_share") is not None:
-            at = " and ".join(f"{a:g}" for a in SUITE_PUSH_TIMES)
-            print(f"  every push at {at} s + d kept at {row['shifted_share']:.2f} of the shifts")
+            print(f"  every push at {suite_times} s + d kept at {row['shifted_share']:.2f} of the shifts")
     shares = [row["shifted_share"] for row in rows if row.get("shifted_share") is not None]
     if shares:
         expected = f"{sum(shares):.2f} of {len(shares)}"
