@@ -469,8 +469,8 @@ for seed in 1 4; do
   bipedevo robustness "$runs/$osc_robust-touch005-probe/seed-$seed" --json \
       > "$runs/$osc_robust-touch005-probe/seed-$seed.robustness.json"
 done
-# the five seeds evolved with that threshold, one sweep whole ("Evolved with the touch threshold"),
-# and the default evaluation with it, side by side
+# the five seeds evolved with that threshold, one sweep whole ("Evolved with the touch threshold"; the
+# default evaluation with it, quick-oscillator-signed-touch005, beside quick-oscillator-signed below)
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/$osc_robust-touch005" --quiet \
     "${osc_robust_keys[@]}" --set controller.oscillator.touch_threshold=0.05
 python scripts/foot_drag.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --phase1 8
@@ -479,12 +479,6 @@ python scripts/choice_rules.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --j
 python scripts/perturbation_scan.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
 python scripts/perturbation_scan.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --impulse 0.335 --impulse=-0.335 \
     --times 0.5 2.5 0.025 --json
-bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-signed-touch005" --quiet \
-    --set controller.oscillator.touch_threshold=0.05
-for seed in 0 1 2 3 4; do
-  bipedevo robustness "$runs/quick-oscillator-signed-touch005/seed-$seed" --json \
-      > "$runs/quick-oscillator-signed-touch005/seed-$seed.robustness.json"
-done
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
@@ -544,8 +538,10 @@ done
 absolute=(--set 'sim.step_length="absolute"')
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-hard" --quiet "${absolute[@]}"
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-signed" --quiet
+bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/quick-oscillator-signed-touch005" --quiet \
+    --set controller.oscillator.touch_threshold=0.05
 for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 \
-    quick-robust-one quick-oscillator-hard quick-oscillator-signed quick-hard-h5; do
+    quick-robust-one quick-oscillator-hard quick-oscillator-signed quick-oscillator-signed-touch005 quick-hard-h5; do
   for seed in 0 1 2 3 4; do
     bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
   done
