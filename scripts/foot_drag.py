@@ -12,7 +12,8 @@ forward travel within DRAG_HEIGHT of the floor) and at how many of `--places` pl
 distance over the suite's 5 mm step; then the foot drag of phase 1's last generation's walkers
 (distinct chromosomes), which phase 2 starts from. docs/results.md, "Feet that drag", comes from
 here. With --phase1 N, phase 1's N farthest distinct walkers of its last generation instead, each
-with its foot drag and places kept (a run whose phase 2 has not finished will do). With --robot,
+with its foot drag and places kept, and how many walkers that generation holds (a run whose phase 2
+has not finished will do). With --robot,
 each time a foot of that robot leaves the floor: when, for how long, how
 high its lowest point rises and how far it moves (a foot that skims forward at a millimetre or
 two drags). Nothing in the run directory changes.
@@ -151,10 +152,11 @@ def flights(robot: EvolvedRobot) -> list[dict[str, Any]]:
 
 def phase1_of_run(run_dir: Path, count: int, places: int) -> dict[str, Any]:
     """Phase 1's `count` farthest distinct walkers of its last generation: each one's nominal
-    distance, foot drag and places kept over the step."""
-    farthest = (phase1_walkers(run_dir) or [])[:count]
-    walkers = [walker_row(run_dir, robot_id, places) for robot_id in farthest]
-    return {"run": str(run_dir), "places": places, "phase1_walkers": walkers}
+    distance, foot drag and places kept over the step; and how many walkers that generation holds
+    (the count docs/results.md gives beside a sweep's phase 1)."""
+    every = phase1_walkers(run_dir) or []
+    walkers = [walker_row(run_dir, robot_id, places) for robot_id in every[:count]]
+    return {"run": str(run_dir), "places": places, "walkers_in_all": len(every), "phase1_walkers": walkers}
 
 
 def main() -> None:
@@ -192,7 +194,10 @@ def main() -> None:
         return
     for res in results:
         if args.phase1:
-            print(f"{res['run']}: phase 1's {len(res['phase1_walkers'])} farthest last walkers")
+            print(
+                f"{res['run']}: phase 1's {len(res['phase1_walkers'])} farthest last walkers "
+                f"(of {res['walkers_in_all']})"
+            )
         elif res["phase1_in_run"]:
             p1 = res["phase1_foot_drag"]
             spread = (

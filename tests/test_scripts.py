@@ -514,7 +514,9 @@ def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Pa
     distinct = len(rows.fetchall())
     assert result["phase1_walkers"] == distinct
     assert result["phase1_in_run"]
-    farthest = script.phase1_of_run(tmp_path / "r", 2, 2)["phase1_walkers"]
+    of_phase1 = script.phase1_of_run(tmp_path / "r", 2, 2)
+    assert of_phase1["walkers_in_all"] == distinct
+    farthest = of_phase1["phase1_walkers"]
     assert len(farthest) == min(2, distinct) and all(m["robot"].startswith("1:3:") for m in farthest)
     assert [m["foot_drag"] for m in farthest] == [
         script.drag_of(from_run(tmp_path / "r", m["robot"]))[0] for m in farthest
