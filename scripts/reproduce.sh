@@ -485,7 +485,6 @@ pool_seeds=(5 6 7 8 9)
 bipedevo sweep --preset quick-oscillator --seeds 5-9 --out "$runs/$osc_robust-touch005-pool" --quiet \
     "${osc_robust_keys[@]}" --set controller.oscillator.touch_threshold=0.05 --set 'robustness.validation_pool="population"'
 python scripts/foot_drag.py "${pool_seeds[@]/#/$runs/$osc_robust-touch005-pool/seed-}" --phase1 8
-python scripts/front_robustness.py "${pool_seeds[@]/#/$runs/$osc_robust-touch005-pool/seed-}"
 for seed in "${pool_seeds[@]}"; do
   run_dir="$runs/$osc_robust-touch005-pool/seed-$seed"
   bipedevo robustness "$run_dir" --json > "$run_dir.robustness.json"
@@ -493,9 +492,6 @@ for seed in "${pool_seeds[@]}"; do
       "$run_dir/summary.json")
   bipedevo robustness "$run_dir" --robot "$paper" --json > "$run_dir.paper.robustness.json"
 done
-python scripts/perturbation_scan.py "${pool_seeds[@]/#/$runs/$osc_robust-touch005-pool/seed-}" --times 0.5 2.5 0.025 --json
-python scripts/perturbation_scan.py "${pool_seeds[@]/#/$runs/$osc_robust-touch005-pool/seed-}" \
-    --impulse 0.335 --impulse=-0.335 --times 0.5 2.5 0.025 --json
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-hard-h5" --quiet --set controller.network.hidden=5
 # a probe: phase 1 alone on two staircases of four rises an episode (seeds 1 and 3), seed 1's phase 2 from it
 stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"'
