@@ -507,5 +507,24 @@ def generation_digest(db: sqlite3.Connection, phase: int, generation: int) -> st
     return h.hexdigest()
 
 
+def content_digest(directory: str | Path) -> str:
+    """sha256 over every generation's rows in order, less the wall-clock columns and the run id:
+    what a config's results are, whatever its run-id rule (the golden runs, tests/golden)."""
+    db = sqlite3.connect(f"{(Path(directory) / RunStore.DB).resolve().as_uri()}?mode=ro", uri=True)
+    try:
+        h = hashlib.sha256()
+        keys = db.execute("SELECT phase, generation FROM generations ORDER BY phase, generation")
+        tables = (("individuals", "idx"), ("population", "slot"), ("generations", "generation"))
+        for phase, generation in keys.fetchall():
+            for table, order in tables:
+                columns = ", ".join(c for c in deterministic_columns(db, table).split(", ") if c != "run")
+                where = f"WHERE phase = ? AND generation = ? ORDER BY {order}"
+                for row in db.execute(f"SELECT {columns} FROM {table} {where}", (phase, generation)):
+                    h.update(repr(row).encode())
+        return h.hexdigest()
+    finally:
+        db.close()
+
+
 def chain_digest(previous: str, generation: str) -> str:
     return hashlib.sha256(f"{previous}:{generation}".encode()).hexdigest()
