@@ -42,21 +42,22 @@ SPEED, L_FOOT_X, R_FOOT_X = 12, 13, 14
 
 @dataclass(frozen=True)
 class WalkerGains:
-    """The controller's constants (found by CMA-ES on the default model B, then fixed)."""
+    """The controller's constants, fixed: found by a random search around CMA-ES's gains for the
+    soft floor, on the default model B and floor (config version 2's hard floor)."""
 
-    theta0: float = -0.285  # swing thigh's target angle, rad forward of the vertical
-    c_d: float = -1.855  # rad per m of hip ahead of the stance foot
-    c_v: float = -0.548  # rad per m/s of forward speed
-    hip_kp: float = 2.376  # N·m/rad
-    hip_kd: float = 0.065  # N·m·s/rad
-    trunk_pitch: float = 0.016  # target trunk pitch, rad (forward lean positive)
-    trunk_kp: float = 6.237
-    trunk_kd: float = 0.125
-    swing_knee: float = 0.341  # rad
-    stance_knee: float = 0.044
-    knee_kp: float = 4.487
-    knee_kd: float = 0.011
-    min_swing: float = 0.05  # s
+    theta0: float = -0.328  # swing thigh's target angle, rad forward of the vertical
+    c_d: float = -2.134  # rad per m of hip ahead of the stance foot
+    c_v: float = -0.537  # rad per m/s of forward speed
+    hip_kp: float = 2.139  # N·m/rad
+    hip_kd: float = 0.05  # N·m·s/rad
+    trunk_pitch: float = 0.026  # target trunk pitch, rad (forward lean positive)
+    trunk_kp: float = 6.582
+    trunk_kd: float = 0.114
+    swing_knee: float = 0.386  # rad
+    stance_knee: float = 0.067
+    knee_kp: float = 3.739
+    knee_kd: float = 0.004
+    min_swing: float = 0.055  # s
 
     def vector(self) -> np.ndarray:
         return np.array([getattr(self, f.name) for f in fields(self)])

@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -69,3 +70,53 @@ def test_overrides_parse_toml_values() -> None:
     assert config.parse_override("body.model=B") == {"body": {"model": "B"}}
     assert config.parse_override("sim.friction=0.8") == {"sim": {"friction": 0.8}}
     assert Config().sim.substeps == 5
+
+
+def test_a_file_without_a_version_loads_as_version_1_with_its_defaults(tmp_path: Path) -> None:
+    old = tmp_path / "old.toml"
+    old.write_text("seed = 3\n")
+    v1 = config.load(old)
+    assert v1.version == 1 and v1.seed == 3
+    assert (v1.sim.loop, v1.sim.contact_timeconst, v1.sim.touch_margin) == ("python", 0.02, 0.0)
+    new = tmp_path / "new.toml"
+    new.write_text("version = 2\nseed = 3\n")
+    v2 = config.load(new)
+    assert (v2.sim.loop, v2.sim.contact_timeconst, v2.sim.touch_margin) == ("compiled", 0.002, 0.0005)
+    assert config.load(overrides={"seed": 3}) == v2  # no file, no preset: the current version
+    assert config.loads(config.dumps(v1)) == v1 and config.loads(config.dumps(v2)) == v2
+
+
+def test_every_version_1_default_is_a_current_key_or_retired() -> None:
+    from bipedevo.config import versions
+
+    def leaves(table: dict[str, Any], prefix: tuple[str, ...] = ()) -> set[tuple[str, ...]]:
+        out: set[tuple[str, ...]] = set()
+        for key, value in table.items():
+            out |= leaves(value, (*prefix, key)) if isinstance(value, dict) else {(*prefix, key)}
+        return out
+
+    current = leaves(config.to_dict(config.Config()))
+    old = leaves(versions.defaults(1))
+    assert old - current <= set(versions.RETIRED)
+    assert current - old == {("version",)}
+
+
+def test_a_version_this_bipedevo_does_not_know_is_refused(tmp_path: Path) -> None:
+    future = tmp_path / "future.toml"
+    future.write_text("version = 9\n")
+    with pytest.raises(config.ConfigError, match=r"version = 9 .* reads 1 to 2 .*newer bipedevo"):
+        config.load(future)
+
+
+def test_a_retired_key_loads_at_its_neutral_value_and_names_its_commit_otherwise(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from bipedevo.config import versions
+
+    monkeypatch.setitem(versions.RETIRED, ("sim", "wobble"), (0.0, "v0.1.0"))
+    old = tmp_path / "old.toml"
+    old.write_text("[sim]\nwobble = 0.0\n")
+    assert config.load(old).version == 1
+    old.write_text("[sim]\nwobble = 0.5\n")
+    with pytest.raises(config.ConfigError, match=r"sim.wobble = 0.5 was retired after v0.1.0: `git checkout"):
+        config.load(old)

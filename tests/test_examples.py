@@ -29,10 +29,10 @@ def test_reference_feedback_walker_walks_the_default_model_b() -> None:
     result = namespace["walk"](namespace["WalkerGains"]().vector(), trace=True)
     steps = result.step_lengths[0]
     assert result.reason[0] == "episode time limit"  # on its feet for the whole 5 s
-    assert len(steps) >= 12  # alternating steps (measured: 19)
-    assert result.distance[0] > 1.2  # m (measured: 1.85)
+    assert len(steps) >= 12  # alternating steps (measured: 16)
+    assert result.distance[0] > 1.2  # m (measured: 1.77)
     pitch = result.trace.qpos[0][:, 2]
-    assert abs(pitch).max() < 0.2  # the trunk stays upright (measured: within 0.07 rad)
+    assert abs(pitch).max() < 0.2  # the trunk stays upright (measured: within 0.08 rad)
     assert abs(result.trace.torque[0]).max() <= 2.0  # within model B's torque limit
 
 

@@ -18,7 +18,7 @@ from bipedevo.simulation.status import Status
 from tests.simulation.test_numpy_loop import constant
 
 HARD = SimConfig(episode_seconds=1.0, contact_timeconst=0.002, touch_margin=0.0005)
-SOFT = SimConfig(episode_seconds=1.0)
+SOFT = SimConfig(episode_seconds=1.0, contact_timeconst=0.02, touch_margin=0.0)  # MuJoCo's default
 
 
 def _drop(model_name: Literal["A", "B"], sim: SimConfig, height: float) -> float:

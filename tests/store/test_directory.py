@@ -180,19 +180,21 @@ def test_kill_a_real_run_and_resume_it_to_the_uninterrupted_result(tmp_path: Pat
 
 
 def test_keys_added_later_leave_older_run_ids_unchanged():
-    """A config at a later key's neutral value hashes as the config of a version without it."""
+    """A version-1 config at a later key's neutral value hashes as the config of a bipedevo
+    without the key; a version-2 config is named apart from its version-1 twin."""
     import hashlib
     import json
 
     from bipedevo import config as config_mod
-    from bipedevo.store.directory import LATER_KEYS, run_id
+    from bipedevo.config.versions import V1_LATER_KEYS
+    from bipedevo.store.directory import run_id
 
-    neutral = {path[1]: value for path, value in LATER_KEYS.items() if path[0] == "sim"}
-    cfg = config_mod.load(preset="quick", overrides={"sim": neutral})
+    neutral = {path[1]: value for path, value in V1_LATER_KEYS.items() if path[0] == "sim"}
+    cfg = config_mod.load(preset="quick", overrides={"version": 1, "sim": neutral})
     content = config_mod.to_dict(cfg)
-    content.pop("evaluator")
-    content.pop("robustness")  # a section that came later too, off
-    for *tables, key in LATER_KEYS:
+    for key in ("version", "evaluator", "robustness"):  # robustness: a section that came later, off
+        content.pop(key)
+    for *tables, key in V1_LATER_KEYS:
         table = content
         for name in tables:
             table = table.get(name, {})
@@ -200,8 +202,9 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     assert "inputs" not in content["controller"]["network"]  # a key two tables deep goes too
     older = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
     assert run_id(cfg) == older
-    moved = config_mod.load(preset="quick", overrides={"sim": {"planted_start": True}})
+    moved = config_mod.load(preset="quick", overrides={"version": 1, "sim": {"planted_start": True}})
     assert run_id(moved) != older
+    assert run_id(config_mod.load(preset="quick", overrides={"sim": neutral})) != older  # version 2
     balance_inputs = {"controller": {"network": {"inputs": "paper+balance"}}}
     balance = config_mod.load(preset="quick", overrides=balance_inputs)
     assert run_id(balance) != run_id(config_mod.load(preset="quick"))

@@ -60,8 +60,7 @@ class EvolvedRobot:
 
     @classmethod
     def from_document(cls, doc: dict[str, Any], xml: str, name: str) -> EvolvedRobot:
-        cfg = check_document(doc)
-        sim = config_mod.from_dict(SimConfig, doc["simulation"], "simulation")
+        cfg, sim = check_document(doc)
         morph = Morphology(**doc["body"])
         controller = make_controller(cfg.controller, morph)
         return cls(

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo.config import Config, ConfigError
+from bipedevo.config import Config, ConfigError, SimConfig
 
 SCHEMA = "bipedevo.controller/1"
 REQUIRED = ("schema", "controller", "initial_state", "controller_state", "body", "simulation", "config")
@@ -52,8 +52,10 @@ def _compare(path: str, expected: Any, actual: Any) -> None:
         raise ExportError(f"{path} must be a string, got {actual!r}")
 
 
-def check_document(doc: Any) -> Config:
-    """The document's config, once the whole document has been checked against it."""
+def check_document(doc: Any) -> tuple[Config, SimConfig]:
+    """The document's config and the simulation it states, once the whole document has been
+    checked against the config. The simulation table lies over the config's sim section: a key
+    it lacks (one that came after the export was written) takes the config's version's value."""
     from bipedevo.evolution.phenotype import Blueprint  # the exporter's own decoder gives the reference
 
     if not isinstance(doc, dict):
@@ -71,7 +73,8 @@ def check_document(doc: Any) -> Config:
         )
     try:
         cfg = config_mod.from_dict(Config, doc["config"], "config")
-        config_mod.from_dict(type(cfg.sim), doc["simulation"], "simulation")
+        table = config_mod.merge(config_mod.to_dict(cfg.sim), doc["simulation"])
+        sim = config_mod.from_dict(SimConfig, table, "simulation")
     except ConfigError as exc:
         raise ExportError(f"controller.json: {exc}") from exc
     if cfg.controller.kind != kind:
@@ -86,4 +89,4 @@ def check_document(doc: Any) -> Config:
     extra = sorted(set(doc["body"]) - {f.name for f in dataclasses.fields(ph.morphologies[0])})
     if extra:
         raise ExportError(f"body.{extra[0]} is not a body setting")
-    return cfg
+    return cfg, sim

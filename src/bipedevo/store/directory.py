@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo.config import Config
+from bipedevo.config import Config, versions
 from bipedevo.store.errors import StoreError
 
 SCHEMA = """
@@ -96,53 +96,6 @@ GENERATION_COLUMNS = (
 )
 
 
-# Keys that came after runs existed, with the value that reproduces those runs: a config
-# holding that value hashes as if the key were absent, so a run made before the key came has
-# the same id under this version and still resumes.
-LATER_KEYS: dict[tuple[str, ...], Any] = {
-    ("sim", "loop"): "python",
-    ("sim", "planted_start"): False,
-    ("sim", "contact_timeconst"): 0.02,
-    ("sim", "touch_margin"): 0.0,
-    ("sim", "step_length"): "absolute",
-    ("sim", "touch_check"): "control_step",
-    ("robustness", "timesteps"): "drawn",
-    ("robustness", "floor_step"): 0.0,
-    ("robustness", "pushes"): "drawn",
-    ("controller", "network", "inputs"): "paper",
-    ("robustness", "preferred"): "movability",
-    ("robustness", "validation_episodes"): 24,
-    ("robustness", "factors"): "all",
-    ("robustness", "magnitudes"): "drawn",
-    ("robustness", "phase1"): True,
-    ("robustness", "phase2_episodes"): 0,
-    ("robustness", "push_episodes"): 0,
-    ("robustness", "redraw"): "never",
-    ("robustness", "draw"): 0,
-    ("robustness", "falls"): "kept",
-    ("robustness", "push_count"): 1,
-    ("robustness", "push_skew"): 1.0,
-    ("robustness", "push_timing"): "clock",
-    ("robustness", "validation_criterion"): "walked",
-    ("robustness", "validation_nominal_walk"): False,
-    ("robustness", "validation_pool"): "front",
-    ("robustness", "validation_pushes"): 0,
-    ("robustness", "validation_push"): 0.0,
-    ("robustness", "validation_steps"): 0,
-    ("robustness", "floor_rises"): 1,
-    ("robustness", "phase1_floor_steps"): 0,
-    ("robustness", "phase1_floor_from"): 0,
-    ("robustness", "phase1_push_episodes"): 0,
-    ("robustness", "phase1_push_from"): 0,
-    ("robustness", "phase1_pushed_floor_steps"): 0,
-    ("phase2", "min_distance"): 0.0,
-    ("robustness", "phase2_combine"): "same",
-    ("controller", "network", "placement"): False,
-    ("controller", "network", "placement_range"): 0.5,
-    ("controller", "oscillator", "touch_threshold"): 0.0,
-}
-
-
 def individual_id(row: Mapping[str, Any]) -> str:
     """The name 'PHASE:GENERATION:IDX' of an individuals row (or a summary.json member), the one
     every command's --robot / --individual takes (interop/robot.py's find_individual reads it)."""
@@ -150,21 +103,9 @@ def individual_id(row: Mapping[str, Any]) -> str:
 
 
 def run_id(config: Config) -> str:
-    """A name for the run derived from what decides its results: the config less the evaluator
-    section (where and on how many workers it runs changes nothing), so reruns match row for row."""
-    content = config_mod.to_dict(config)
-    content.pop("evaluator", None)
-    rb = content.get("robustness", {})
-    neutral_rule = LATER_KEYS[("robustness", "preferred")]  # the one key that acts with K = 0
-    if rb.get("episodes", 0) == 0 and rb.get("preferred", neutral_rule) == neutral_rule:
-        content.pop("robustness", None)  # off: the section changes nothing
-    for (*tables, key), neutral in LATER_KEYS.items():
-        table = content
-        for name in tables:
-            table = table.get(name, {})
-        if table.get(key, neutral) == neutral:
-            table.pop(key, None)
-    return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
+    """A name for the run derived from what decides its results (config/versions.py), so reruns
+    match row for row and a run made by an older version keeps its name."""
+    return versions.run_id(config_mod.to_dict(config))
 
 
 def engine_versions() -> dict[str, str]:

@@ -1,0 +1,54 @@
+"""Every setting of a run: versioned frozen dataclasses (data only), with TOML load and dump.
+
+- sections.py: the settings, section by section, with the current version's defaults;
+- versions.py: each version's defaults, retired keys, the run-id rule of each version;
+- io.py: TOML files, presets, --set overrides and the check of every value;
+- fields.py: the error type and range metadata.
+"""
+
+from bipedevo.config.fields import ConfigError
+from bipedevo.config.io import dumps, from_dict, load, loads, merge, parse_override, preset_dict, to_dict
+from bipedevo.config.sections import (
+    NOTHING_TO_PERTURB,
+    PRESETS,
+    BodyConfig,
+    Config,
+    ControllerConfig,
+    EvaluatorConfig,
+    GenomeConfig,
+    NetworkConfig,
+    OscillatorConfig,
+    Phase1Config,
+    Phase2Config,
+    RobustnessConfig,
+    SimConfig,
+    generation_draw,
+)
+from bipedevo.config.versions import VERSION
+
+__all__ = [
+    "NOTHING_TO_PERTURB",
+    "PRESETS",
+    "VERSION",
+    "BodyConfig",
+    "Config",
+    "ConfigError",
+    "ControllerConfig",
+    "EvaluatorConfig",
+    "GenomeConfig",
+    "NetworkConfig",
+    "OscillatorConfig",
+    "Phase1Config",
+    "Phase2Config",
+    "RobustnessConfig",
+    "SimConfig",
+    "dumps",
+    "from_dict",
+    "generation_draw",
+    "load",
+    "loads",
+    "merge",
+    "parse_override",
+    "preset_dict",
+    "to_dict",
+]

@@ -1,0 +1,176 @@
+"""Config versions: each version's defaults, so that a config loads as it was made.
+
+A changed default is a new version, as Gymnasium's Walker2d-v5 stands beside -v4: a config file
+states `version = N`; one without it is version 1, bipedevo 0.1.0's, and loads over v1.toml (every
+default as 0.1.0 had it) and hashes by 0.1.0's run-id rule, so every run directory made before
+versions existed keeps its id, resumes and replays. The dataclasses' defaults (sections.py) are
+the current version's.
+
+A key that leaves the config is retired: an old config holding its neutral value (the one that
+changes nothing) loads without it; any other value is refused with the commit that last had it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import tomllib
+from collections.abc import Mapping
+from importlib import resources
+from typing import Any
+
+from bipedevo.config.fields import ConfigError
+
+VERSION = 2
+
+# what version 2 changed against version 1, for CHANGELOG.md and `bipedevo info`: the loop and the
+# floor every preset had set since 0.1.0's hard-floor runs (docs/paper.md, "The floor")
+CHANGED_IN: dict[int, dict[str, tuple[Any, Any]]] = {
+    2: {
+        "sim.loop": ("python", "compiled"),
+        "sim.contact_timeconst": (0.02, 0.002),
+        "sim.touch_margin": (0.0, 0.0005),
+    },
+}
+
+# version 1's keys that came after runs existed, with the value that reproduces those runs: a v1
+# config holding that value hashes as if the key were absent (0.1.0's run-id rule)
+V1_LATER_KEYS: dict[tuple[str, ...], Any] = {
+    ("sim", "loop"): "python",
+    ("sim", "planted_start"): False,
+    ("sim", "contact_timeconst"): 0.02,
+    ("sim", "touch_margin"): 0.0,
+    ("sim", "step_length"): "absolute",
+    ("sim", "touch_check"): "control_step",
+    ("robustness", "timesteps"): "drawn",
+    ("robustness", "floor_step"): 0.0,
+    ("robustness", "pushes"): "drawn",
+    ("controller", "network", "inputs"): "paper",
+    ("robustness", "preferred"): "movability",
+    ("robustness", "validation_episodes"): 24,
+    ("robustness", "factors"): "all",
+    ("robustness", "magnitudes"): "drawn",
+    ("robustness", "phase1"): True,
+    ("robustness", "phase2_episodes"): 0,
+    ("robustness", "push_episodes"): 0,
+    ("robustness", "redraw"): "never",
+    ("robustness", "draw"): 0,
+    ("robustness", "falls"): "kept",
+    ("robustness", "push_count"): 1,
+    ("robustness", "push_skew"): 1.0,
+    ("robustness", "push_timing"): "clock",
+    ("robustness", "validation_criterion"): "walked",
+    ("robustness", "validation_nominal_walk"): False,
+    ("robustness", "validation_pool"): "front",
+    ("robustness", "validation_pushes"): 0,
+    ("robustness", "validation_push"): 0.0,
+    ("robustness", "validation_steps"): 0,
+    ("robustness", "floor_rises"): 1,
+    ("robustness", "phase1_floor_steps"): 0,
+    ("robustness", "phase1_floor_from"): 0,
+    ("robustness", "phase1_push_episodes"): 0,
+    ("robustness", "phase1_push_from"): 0,
+    ("robustness", "phase1_pushed_floor_steps"): 0,
+    ("phase2", "min_distance"): 0.0,
+    ("robustness", "phase2_combine"): "same",
+    ("controller", "network", "placement"): False,
+    ("controller", "network", "placement_range"): 0.5,
+    ("controller", "oscillator", "touch_threshold"): 0.0,
+}
+
+# keys no version has any more: (the neutral value, the commit that last had them). An old config
+# at the neutral value loads without the key; another value is refused naming the commit
+RETIRED: dict[tuple[str, ...], tuple[Any, str]] = {}
+
+
+def defaults(version: int) -> dict[str, Any]:
+    """Every default of an older version as a nested table (the current one's are the dataclasses')."""
+    if version != 1:
+        raise ValueError(f"no stored defaults for config version {version}")
+    text = resources.files("bipedevo.config").joinpath("v1.toml").read_text("utf-8")
+    return tomllib.loads(text)
+
+
+def version_of(data: Mapping[str, Any], absent: int = 1) -> int:
+    """The version a config table states; `absent` where it states none (a file: 1)."""
+    version = data.get("version", absent)
+    if isinstance(version, bool) or not isinstance(version, int):
+        raise ConfigError(f"version = {version!r} must be an integer")
+    if not 1 <= version <= VERSION:
+        raise ConfigError(
+            f"version = {version} is not a config version this bipedevo reads: it reads 1 to {VERSION}"
+            + (" (a newer bipedevo wrote it)" if version > VERSION else "")
+        )
+    return version
+
+
+def _merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for key, value in override.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _pop(table: dict[str, Any], path: tuple[str, ...]) -> tuple[bool, Any]:
+    *parents, key = path
+    for name in parents:
+        inner = table.get(name)
+        if not isinstance(inner, dict):
+            return False, None
+        table = inner
+    if key not in table:
+        return False, None
+    return True, table.pop(key)
+
+
+def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
+    """A config table of any version as the current sections read it: an old version's
+    defaults laid under it, its retired keys checked and dropped, `version` kept."""
+    version = version_of(data, absent)
+    table = _merge(defaults(version), data) if version < VERSION else dict(data)
+    for path, (neutral, commit) in RETIRED.items():
+        found, value = _pop(table, path)
+        if found and value != neutral:
+            raise ConfigError(
+                f"{'.'.join(path)} = {value!r} was retired after {commit}: "
+                f"`git checkout {commit} && pip install -e .` reruns that config"
+            )
+    table["version"] = version
+    return table
+
+
+def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
+    """What a run's id hashes, from the config as a nested table (to_dict): the config less the
+    evaluator (where and on how many workers it runs changes nothing) and robust evaluation's
+    section when it is off; for version 1, 0.1.0's table (no `version`, retired keys back at
+    their neutral values, later keys at theirs left out), so its runs keep their ids."""
+    table = json.loads(json.dumps(content))  # a deep copy of plain data
+    table.pop("evaluator", None)
+    version = table.get("version", 1)
+    if version == 1:
+        table.pop("version", None)
+        for (*parents, key), (neutral, _) in RETIRED.items():
+            inner = table
+            for name in parents:
+                inner = inner.setdefault(name, {})
+            inner[key] = neutral
+    rb = table.get("robustness", {})
+    neutral_rule = V1_LATER_KEYS[("robustness", "preferred")]  # the one key that acts with K = 0
+    if rb.get("episodes", 0) == 0 and rb.get("preferred", neutral_rule) == neutral_rule:
+        table.pop("robustness", None)  # off: the section changes nothing
+    if version == 1:
+        for (*parents, key), neutral in V1_LATER_KEYS.items():
+            inner = table
+            for name in parents:
+                inner = inner.get(name, {})
+            if inner.get(key, neutral) == neutral:
+                inner.pop(key, None)
+    return table
+
+
+def run_id(content: Mapping[str, Any]) -> str:
+    """The run id of a config table: 12 hex digits of the sha256 of run_content."""
+    return hashlib.sha256(json.dumps(run_content(content), sort_keys=True).encode()).hexdigest()[:12]
