@@ -128,3 +128,27 @@ def test_bench_set_keys_are_for_the_loop_bench_only(capsys: pytest.CaptureFixtur
     assert "--loop only" in capsys.readouterr().err
     assert main(["bench", "--loop", "--set", "sim.timestepp=0.0005"]) == 2
     assert "sim.timestepp" in capsys.readouterr().err
+
+
+def test_version_and_every_run_name_the_code_that_made_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import bipedevo
+    from bipedevo import provenance
+    from tests.helpers import tiny
+
+    with pytest.raises(SystemExit) as stop:
+        main(["--version"])
+    assert stop.value.code == 0
+    assert capsys.readouterr().out.startswith(f"bipedevo {bipedevo.__version__}")
+    assert bipedevo.__version__ == "1.0.0"
+    out = tmp_path / "r"
+    bipedevo.run(tiny(), out)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["code"] == provenance.identity() and summary["code"]["version"] == "1.0.0"
+    con = sqlite3.connect(out / "run.sqlite")
+    assert json.loads(con.execute("SELECT value FROM meta WHERE key = 'code'").fetchone()[0]) == summary["code"]
+    con.close()
+    assert main(["summary", str(out), "--json"]) == 0
+    shown = json.loads(capsys.readouterr().out)
+    assert shown["config_version"] == 2 and shown["code"]["started"] == summary["code"]

@@ -25,11 +25,12 @@ from bipedevo.api import (
     run,
 )
 from bipedevo.config import Config, ConfigError, load
+from bipedevo.provenance import version as _version
 from bipedevo.simulation.morphology import Morphology
 from bipedevo.simulation.numpy_loop import InitialState, RolloutResult, rollout
 from bipedevo.simulation.status import Status
 
-__version__ = "0.1.0"
+__version__ = _version()
 __all__ = [
     "Config",
     "ConfigError",

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo import config as config_mod
+from bipedevo import provenance
 from bipedevo.config import PRESETS, Config, ConfigError
 from bipedevo.simulation.status import Status
 
@@ -414,6 +415,7 @@ def parser() -> argparse.ArgumentParser:
         "controller of a planar biped (Endo, Yamasaki, Maeno, Kitano).",
     )
     top.add_argument("--debug", action="store_true", help="show the traceback of an error")
+    top.add_argument("--version", action="version", version=provenance.describe())
     sub = top.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("run", help="run the two-phase evolution into a run directory")

@@ -75,6 +75,9 @@ def summarize_run(directory: str | Path) -> dict[str, Any]:
     timing = store.read_timing()  # wall-clock figures only: a damaged file shows as unknown
     out: dict[str, Any] = {
         "run": summary.get("run"),
+        "config_version": config.version,
+        # who started the run and who finished it (a resumed run may differ); None before 1.0.0
+        "code": {"started": store.stored_code(), "finished": summary.get("code")},
         "preset_body": config.body.model,
         "controller": config.controller.kind,
         "seed": config.seed,

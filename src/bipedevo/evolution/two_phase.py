@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from bipedevo import provenance
 from bipedevo.config import Config, Phase1Config, Phase2Config
 from bipedevo.evolution import genome, operators, validation
 from bipedevo.evolution.evaluators import Evaluation, Evaluator
@@ -385,7 +386,7 @@ class Evolution:
         machine's cores, a Ray run's too: a front is at most a population, about as much work as
         one robust generation, and the count needs each episode's ending, which an evaluator's
         combined objectives do not keep."""
-        summary = summarize(self.store, state)
+        summary = {**summarize(self.store, state), "code": provenance.identity()}
         if self.config.robustness.preferred == "validated" and summary["front"]:
             candidates = summary["front"]
             if self.config.robustness.validation_pool == "population":

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo import config as config_mod
+from bipedevo import provenance
 from bipedevo.config import Config, versions
 from bipedevo.store.errors import StoreError
 
@@ -189,6 +190,7 @@ class RunStore:
                         ("config", config_mod.dumps(config)),
                         ("schema", "1"),
                         ("engine", json.dumps(engine_versions(), sort_keys=True)),
+                        ("code", json.dumps(provenance.identity(), sort_keys=True)),
                     ],
                 )
         except sqlite3.Error as exc:
@@ -386,6 +388,18 @@ class RunStore:
     def stored_run_id(self) -> str | None:
         rows = self.query("SELECT value FROM meta WHERE key = 'run'")
         return str(rows[0]["value"]) if rows else None
+
+    def stored_code(self) -> dict[str, Any] | None:
+        """The bipedevo that started the run (provenance.identity); None for a run made before
+        runs recorded it (bipedevo 0.1.0)."""
+        rows = self.query("SELECT value FROM meta WHERE key = 'code'")
+        if not rows:
+            return None
+        try:
+            code = json.loads(str(rows[0]["value"]))
+        except json.JSONDecodeError as exc:
+            raise StoreError(f"{self.dir / self.DB}: the run's code record is damaged ({exc})") from exc
+        return code if isinstance(code, dict) else None
 
     def stored_engine(self) -> dict[str, str] | None:
         """The engine versions the run started on; None for a run made before they were recorded."""
