@@ -147,7 +147,8 @@ def test_version_and_every_run_name_the_code_that_made_it(
     summary = json.loads((out / "summary.json").read_text())
     assert summary["code"] == provenance.identity() and summary["code"]["version"] == "1.0.0"
     con = sqlite3.connect(out / "run.sqlite")
-    assert json.loads(con.execute("SELECT value FROM meta WHERE key = 'code'").fetchone()[0]) == summary["code"]
+    stored = con.execute("SELECT value FROM meta WHERE key = 'code'").fetchone()[0]
+    assert json.loads(stored) == summary["code"]
     con.close()
     assert main(["summary", str(out), "--json"]) == 0
     shown = json.loads(capsys.readouterr().out)
