@@ -120,3 +120,20 @@ def test_a_retired_key_loads_at_its_neutral_value_and_names_its_commit_otherwise
     old.write_text("[sim]\nwobble = 0.5\n")
     with pytest.raises(config.ConfigError, match=r"sim.wobble = 0.5 was retired after v0.1.0: `git checkout"):
         config.load(old)
+
+
+def test_a_file_extends_a_preset_or_a_file_and_a_circle_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "base.toml").write_text('extends = "quick"\n[phase1]\ngenerations = 7\n')
+    (tmp_path / "variant.toml").write_text('extends = "base.toml"\nseed = 4\n')
+    cfg = config.load(tmp_path / "variant.toml")
+    assert cfg == config.load(preset="quick", overrides={"seed": 4, "phase1": {"generations": 7}})
+
+
+def test_a_circle_of_extends_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "a.toml").write_text('extends = "b.toml"\n')
+    (tmp_path / "b.toml").write_text('extends = "a.toml"\n')
+    with pytest.raises(config.ConfigError, match="goes round in a circle"):
+        config.load(tmp_path / "a.toml")
+    (tmp_path / "c.toml").write_text('extends = "nowhere"\n')
+    with pytest.raises(config.ConfigError, match=r"neither a preset .* nor a file"):
+        config.load(tmp_path / "c.toml")

@@ -10,7 +10,7 @@ from bipedevo.evolution.evaluators import simulate
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.simulation.status import Status
 
-# the best phase-1 robot of `bipedevo run --preset quick --seed 0` on the hard floor (docs/results.md)
+# the best phase-1 robot of `bipedevo run --preset quick --seed 0` on the hard floor (studies/LOG.md)
 QUICK_SEED0_WALKER = "aa1328bd83a68d603468c2a5b37cc0b225748efc5798a7ef38"
 
 
@@ -42,7 +42,7 @@ def test_the_same_robot_falls_at_once_on_near_frictionless_joints() -> None:
 
 
 # the preferred robots of `bipedevo run --preset paper-oscillator --seed S --set
-# 'sim.step_length="absolute"'` on the hard floor (docs/results.md): seed 0's holds a split stance
+# 'sim.step_length="absolute"'` on the hard floor (studies/LOG.md): seed 0's holds a split stance
 # and lifts each foot in turn, seed 1's walks 6.32 m
 SPLIT_STANCE = (
     "005027d16ca588b8b6965e006adf8324de0b7eb9d9d7995223e65eaaabd8f03319eb1a800398bd32dd558b888c16a3f0e0"

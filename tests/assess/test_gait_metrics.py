@@ -16,7 +16,7 @@ def test_the_shipped_walkers_gait():
     assert gait["steps"] == 23 and gait["duration_s"] == 5.0
     assert gait["speed_m_s"] == pytest.approx(gait["distance_m"] / 5.0)
     assert gait["distance_m"] == pytest.approx(2.040, abs=1e-3)
-    # 23 alternating touchdowns in 5 s: one every ~0.22 s (docs/results.md, quick seed 0)
+    # 23 alternating touchdowns in 5 s: one every ~0.22 s (studies/LOG.md, quick seed 0)
     assert gait["step_period_s"] == pytest.approx(0.224, abs=0.01)
     assert gait["step_length_m"] == pytest.approx(0.088, abs=0.005)
     assert 0.45 < gait["duty_factor_left"] < 0.55 and 0.45 < gait["duty_factor_right"] < 0.55

@@ -3,13 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Literal
 
 import mujoco
 import numpy as np
 import pytest
 
-from bipedevo.assess.landing import drop_depth, episode_depth
 from bipedevo.config import ConfigError, SimConfig
 from bipedevo.simulation.morphology import Morphology, compile_model, to_mjcf
 from bipedevo.simulation.numpy_loop import EpisodeStepper, rollout
@@ -19,26 +17,6 @@ from tests.simulation.test_numpy_loop import constant
 
 HARD = SimConfig(episode_seconds=1.0, contact_timeconst=0.002, touch_margin=0.0005)
 SOFT = SimConfig(episode_seconds=1.0, contact_timeconst=0.02, touch_margin=0.0)  # MuJoCo's default
-
-
-def _drop(model_name: Literal["A", "B"], sim: SimConfig, height: float) -> float:
-    """Deepest penetration of a foot when the robot, standing straight, falls from height."""
-    return drop_depth(model_name, sim, height, seconds=0.2)
-
-
-@pytest.mark.parametrize("model_name", ["A", "B"])
-def test_a_landing_sinks_under_a_third_of_a_millimetre_into_the_hard_floor(
-    model_name: Literal["A", "B"],
-) -> None:
-    # a 5 mm drop lands at 0.31 m/s, a brisk touchdown of these robots' feet
-    assert _drop(model_name, HARD, 0.005) < 0.0003
-    assert _drop(model_name, SOFT, 0.005) > 0.002  # MuJoCo's default floor: over 2 mm
-
-
-@pytest.mark.parametrize("divisor", [2, 4])
-def test_the_hard_floor_is_the_same_floor_at_a_finer_timestep(divisor: int) -> None:
-    fine = replace(HARD, timestep=HARD.timestep / divisor)
-    assert _drop("B", fine, 0.005) == pytest.approx(_drop("B", HARD, 0.005), abs=0.0001)
 
 
 def test_every_geom_carries_the_floor_time_constant_and_the_soft_mjcf_is_unchanged() -> None:
@@ -120,7 +98,7 @@ def test_a_foot_within_the_margin_is_on_the_floor() -> None:
     assert not out.foot_contact()[0].any()
 
 
-# the preferred robot of `bipedevo run --preset quick --seed 0` on the hard floor (docs/results.md)
+# the preferred robot of `bipedevo run --preset quick --seed 0` on the hard floor (studies/LOG.md)
 QUICK_SEED0_PREFERRED = "a811283d87ae89607468c03433dcc8b036246554138e276730"
 
 
@@ -141,18 +119,7 @@ def test_the_quick_seed0_walker_keeps_its_gait_at_a_finer_timestep(divisor: int)
     assert finer.distance[0] >= 0.9 * nominal.distance[0]
 
 
-def test_the_shipped_walker_sinks_1_9_mm_into_the_soft_floor_seen_at_every_physics_step() -> None:
-    # the issue's measurement, from the robot's own episode: 1.9 mm at its first landing
-    from bipedevo.interop.robot import load_robot
-
-    robot = load_robot("example")
-    depth = episode_depth(robot)
-    assert depth["deepest_landing_m"] == pytest.approx(0.0019, abs=0.00005)
-    assert depth["steps"] == 23
-    assert depth["distance_m"] == pytest.approx(float(robot.rollout().distance[0]), abs=1e-6)
-
-
-# the preferred robot of `bipedevo run --preset paper-oscillator --seed 2` (docs/results.md): its
+# the preferred robot of `bipedevo run --preset paper-oscillator --seed 2` (studies/LOG.md): its
 # fastest landing sinks 2.06 mm at one physics step, which brings its shank's end within the
 # touch margin between two control steps
 PAPER_OSCILLATOR_SEED2_PREFERRED = (
@@ -201,7 +168,7 @@ def test_checking_every_physics_step_only_ends_episodes_sooner_and_both_loops_ag
     assert np.all(after <= before) and np.sum(after < before) >= 2
 
 
-# the preferred robot of the quick preset evolved under perturbation (docs/results.md, "Three
+# the preferred robot of the quick preset evolved under perturbation (studies/LOG.md, "Three
 # episodes at every timestep"): seed 1 of `bipedevo sweep --preset quick --seeds 0-4 --set
 # robustness.episodes=3 --set 'robustness.combine="worst-in-phase-2"' --set
 # 'robustness.timesteps="cycled"' --set robustness.floor_step=0.005`

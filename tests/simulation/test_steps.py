@@ -47,7 +47,7 @@ def test_alternating_walk_gives_one_step_per_landing() -> None:
 
 
 def test_a_split_stance_stepping_in_place_takes_long_absolute_steps_and_signed_ones_that_cancel() -> None:
-    # the left foot stays 0.2 m ahead; each foot lifts and lands in place in turn (docs/results.md)
+    # the left foot stays 0.2 m ahead; each foot lifts and lands in place in turn (studies/LOG.md)
     n = 100
     contact = np.ones((n, 2), bool)
     for start in range(10, n - 10, 40):

@@ -4,7 +4,7 @@ From one traced rollout of one robot: its alternating steps, their length and
 period, the speed, each foot's duty factor (the share of the episode it bears
 weight), the share of double support, each actuated joint's range, the cost of
 transport, and how much of its way a foot drags along the floor. `bipedevo gait
-TARGET` prints them for a run's preferred robot or an export; docs/results.md
+TARGET` prints them for a run's preferred robot or an export; studies/LOG.md
 sets the network's walker on model A beside the oscillator's on model B with
 them (claim 4), and finds with the last why walkers fail a floor step.
 """
@@ -100,7 +100,7 @@ def foot_drag(model: mujoco.MjModel, result: RolloutResult, sim: SimConfig, i: i
     with their lowest point within DRAG_HEIGHT of the floor (a flat floor at z = 0, the nominal
     episode's): 0 for feet that lift off and set down in place, near 1 for feet that slide or
     skim forward. A 5 mm step stops a walker whose edge one of its feet meets so low; on the
-    fronts of docs/results.md ("Feet that drag") the walkers with a share of 0.03-0.04 pass it
+    fronts of studies/LOG.md ("Feet that drag") the walkers with a share of 0.03-0.04 pass it
     at 6-8 of 8 places and those of 0.40-0.98 at 0-5. result must carry a trace."""
     x, lowest = foot_paths(model, result, sim, i)
     low = lowest < DRAG_HEIGHT

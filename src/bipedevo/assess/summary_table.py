@@ -17,7 +17,7 @@ def _f(value: Any, digits: int = 3, unit: str = "") -> str:
 
 
 def claims_table(s: dict[str, Any]) -> Table:
-    """The paper's claims (docs/results.md's table) against this run."""
+    """The paper's claims (studies/LOG.md's table) against this run."""
     network = s.get("controller") == "network"
     best, pref, front = s.get("phase1_best") or {}, s.get("preferred") or {}, s.get("front") or {}
     table = Table(title=f"run {s.get('run')}: the paper's claims", show_lines=False)

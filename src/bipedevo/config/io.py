@@ -147,7 +147,41 @@ def preset_dict(name: str) -> dict[str, Any]:
             f"unknown preset '{name}'{_did_you_mean(name, list(PRESETS))}; presets: {', '.join(PRESETS)}"
         )
     text = resources.files("bipedevo").joinpath(f"presets/{name}.toml").read_text("utf-8")
-    return tomllib.loads(text)
+    data = tomllib.loads(text)
+    base = data.pop("extends", None)  # a preset may extend another preset
+    return merge(preset_dict(base), data) if base else data
+
+
+def read_file(path: str | Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """A config file's table with what it extends beneath it: `extends = "NAME"` names a preset
+    or another file (relative to this one), whose tables this file's keys lie over, so that a
+    study's variant states only what it changes."""
+    where = Path(path).resolve()
+    if where in seen:
+        chain = " -> ".join(str(p) for p in (*seen, where))
+        raise ConfigError(f"{path}: 'extends' goes round in a circle ({chain})")
+    try:
+        text = where.read_text("utf-8")
+    except OSError as exc:
+        raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from exc
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path} is not valid TOML: {exc}") from exc
+    base = data.pop("extends", None)
+    if base is None:
+        return data
+    if not isinstance(base, str) or not base:
+        raise ConfigError(f"{path}: extends = {base!r} must name a preset or a config file")
+    if base in PRESETS:
+        return merge(preset_dict(base), data)
+    target = where.parent / base
+    if not target.exists():
+        raise ConfigError(
+            f"{path}: extends = {base!r} is neither a preset ({', '.join(PRESETS)}) nor a file "
+            f"beside it ({target} does not exist)"
+        )
+    return merge(read_file(target, (*seen, where)), data)
 
 
 def load(
@@ -162,14 +196,7 @@ def load(
     if preset is not None:
         data = preset_dict(preset)
     if path is not None:
-        try:
-            text = Path(path).read_text("utf-8")
-        except OSError as exc:
-            raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from exc
-        try:
-            data = merge(data, tomllib.loads(text))
-        except tomllib.TOMLDecodeError as exc:
-            raise ConfigError(f"{path} is not valid TOML: {exc}") from exc
+        data = merge(data, read_file(path))
     if overrides:
         data = merge(data, overrides)
     return from_dict(Config, data)

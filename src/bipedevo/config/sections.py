@@ -17,7 +17,7 @@ from bipedevo.config.fields import ConfigError
 from bipedevo.config.fields import bounds as _range
 from bipedevo.config.versions import VERSION
 
-PRESETS = ("paper-nn", "paper-oscillator", "quick", "quick-oscillator")
+PRESETS = ("paper-nn", "paper-oscillator", "quick", "quick-oscillator", "quick-oscillator-robust")
 
 
 @dataclass(frozen=True)
@@ -80,7 +80,7 @@ class SimConfig:
     # behind.
     # The absolute length lets a split stance that lifts each foot in turn score regular steps of
     # its width without moving: what phase 2 found at the paper's budget on the hard floor
-    # (docs/results.md; scripts/rescore_signed_steps.py)
+    # (studies/LOG.md; studies/tools/rescore_signed_steps.py)
     step_length: Literal["absolute", "signed"] = "absolute"
     # time constant of every contact with the floor (MuJoCo's solref, damping ratio 1): 2 ms is
     # the stiffest MuJoCo resolves at the 1 ms step, and the same floor at any finer step, where
@@ -227,7 +227,7 @@ class OscillatorConfig:
     # phase reset: a foot has landed when its force exceeds this many body weights. 0 (every
     # result so far) reads any force as a touchdown, so sensor noise on an unloaded foot resets
     # the neurons at random; a touch sensor's threshold above its noise does not
-    # (docs/results.md, "The oscillator under the same evaluation")
+    # (studies/LOG.md, "The oscillator under the same evaluation")
     touch_threshold: float = field(default=0.0, metadata=_range(0.0, 1.0))
     # servo drive: target = bias + amplitude * (y_flexor - y_extensor), per joint type
     amplitude_range: tuple[float, float] = (0.0, 1.5)
@@ -336,7 +336,7 @@ class RobustnessConfig:
     # with phase2.min_distance, a member then goes the distance only if it goes it in every one
     # of its episodes, so that a walker a push or the floor step stops ranks behind the rest.
     # Measured with two and with eight push episodes: the fixed pushes are fitted, and the target
-    # is met in fewer seeds than with the mean (docs/results.md, "Every episode's distance beside
+    # is met in fewer seeds than with the mean (studies/LOG.md, "Every episode's distance beside
     # the pushes")
     phase2_combine: Literal["same", "mean", "worst", "worst-in-phase-2"] = "same"
     # each episode draws every quantity below uniformly (the robustness suite's, docs/robustness.md)
@@ -349,11 +349,11 @@ class RobustnessConfig:
     # how a drawn push time lies in push_window: its place u in [0, 1] (uniform) becomes u ** s,
     # so that s > 1 draws early pushes more often (s = 2: 63 % of them in the default window's
     # first 1 s, against 40 %). A walker settles from its evolved initial state into its gait in
-    # its first second, where a push stops it most often (docs/results.md, "When a push stops a
+    # its first second, where a push stops it most often (studies/LOG.md, "When a push stops a
     # walker"). 1: uniform, as before the key came. The validation's fresh episodes are drawn
     # and skewed as the run's; its grid is laid, not drawn, and stays. Measured at s = 2: fewer
     # seeds meet the target, the walkers fitted to the time they are pushed at wherever it is
-    # (docs/results.md, "Pushes in the start-up")
+    # (studies/LOG.md, "Pushes in the start-up")
     push_skew: float = field(default=1.0, metadata=_range(0.25, 8.0))
     # how strong each episode's push is: drawn in [-p, p], or "alternating": the full p, forward
     # in even episodes and backward in odd ones (at its drawn time), so that K >= 2 sees the
@@ -366,15 +366,15 @@ class RobustnessConfig:
     # window cut into n equal parts, one push in each at the same place, the first part's at the
     # drawn time moved into it), each of the episode's impulse. One episode then pushes a gait
     # at n phases of its step: fixed episodes hold one push time each, and a walker can be
-    # fitted to it (docs/results.md, "Pushes and steps only")
+    # fitted to it (studies/LOG.md, "Pushes and steps only")
     push_count: int = field(default=1, metadata=_range(1, 16))
     # when a push comes: "clock", at its time; "gait", at a phase of the robot's own step: its
     # time arms it, and it comes at the robot's first touchdown after, the drawn time's place in
     # push_window (0-1) of the robot's last step later (a train's pushes 1 / push_count of a step
     # apart: a train of n pushes every robot at n phases of its step). By the clock a fixed
     # episode lets a walker be fitted to its push, its step putting that time in a phase it
-    # recovers from (docs/results.md, "Pushes in the start-up"); by the gait it cannot be. The
-    # suite and the validation grid push by the clock either way (docs/results.md, "Pushes by
+    # recovers from (studies/LOG.md, "Pushes in the start-up"); by the gait it cannot be. The
+    # suite and the validation grid push by the clock either way (studies/LOG.md, "Pushes by
     # the step")
     push_timing: Literal["clock", "gait"] = "clock"
     noise: float = field(default=0.01, metadata=_range(0.0, 1.0))  # sensor noise sd in [0, n]
@@ -391,7 +391,7 @@ class RobustnessConfig:
     # the episode's height, one in each of n equal parts of the 0.1-0.5 m ahead (the first part's
     # at the drawn place moved into it, the others drawn after the episode's other draws). One
     # step tests a gait at one place, which a fixed episode lets evolution fit; a walker that
-    # drags a foot along the floor trips on one of n (docs/results.md, "Feet that drag")
+    # drags a foot along the floor trips on one of n (studies/LOG.md, "Feet that drag")
     floor_rises: int = field(default=1, metadata=_range(1, 16))
     # what one perturbed episode perturbs: "all" the quantities above at once, or "one": episode
     # i perturbs the i-th of them in turn (timestep, push forward, push backward, masses, ...,
@@ -431,26 +431,26 @@ class RobustnessConfig:
     # (0: `phase1_floor_from`) on and drawn anew by generation where `redraw` draws phase 1's
     # episodes, its distance combined over them as over its floor steps. Phase 1 decides the
     # gait phase 2 starts from; a seed whose walkers all fall to the same push at one phase of
-    # their step has it decided there (docs/results.md, "Pushes in phase 1"). Needs
+    # their step has it decided there (studies/LOG.md, "Pushes in phase 1"). Needs
     # `phase1_floor_steps` above 0 (a phase 1 without the floor drags its feet, "Feet that
     # drag") and a push. Costs phase 1 (1 + phase1_floor_steps + n) times its nominal episodes
     phase1_push_episodes: int = field(default=0, metadata=_range(0, 64))
     # the phase-1 generation from which its push episodes count (0: with its floor steps, from
     # `phase1_floor_from`): the generations before it evaluate the floor steps alone. Pushes from
     # generation 0 can leave phase 1 no walker of its whole episode, a lunge scoring the mean
-    # over pushed episodes best (docs/results.md, "Pushes in phase 1"); later, phase 1 has found
+    # over pushed episodes best (studies/LOG.md, "Pushes in phase 1"); later, phase 1 has found
     # walkers on its staircase first and the pushes select among them. Needs
     # `phase1_push_episodes`, a value at or past `phase1_floor_from` (the push episodes come
     # beside the floor steps) and a `redraw` other than "never" (the elites carried over the
     # switch are evaluated again). Measured at 50: seed 0 keeps its walkers, and phase 1's
-    # walkers drag in every seed, the staircase one episode of four (docs/results.md, "Pushes
+    # walkers drag in every seed, the staircase one episode of four (studies/LOG.md, "Pushes
     # after phase 1's walkers")
     phase1_push_from: int = field(default=0, metadata=_range(0, 100_000))
     # phase 1's floor-step episodes from `phase1_push_from` on (0: `phase1_floor_steps`, as
     # before the key came): the first the staircase the generation draws anyway, the rest drawn
     # after it. The pushes join the mean over phase 1's episodes and shrink the staircase's share
     # of it (one episode of four with one staircase and two pushes, half before them); phase 1's
-    # walkers then drag in every seed (docs/results.md, "Pushes after phase 1's walkers"). With
+    # walkers then drag in every seed (studies/LOG.md, "Pushes after phase 1's walkers"). With
     # two pushes, n = 3 keeps it at half (3 of 1 + 3 + 2 episodes). Needs `phase1_push_from`
     # (without it the pushes come with the floor steps: set `phase1_floor_steps` itself). Costs
     # phase 1 (1 + n + phase1_push_episodes) times its nominal episodes from then on
@@ -466,11 +466,11 @@ class RobustnessConfig:
     # time drawn in push_window (skewed, gait-timed and trained as the others are), of the full
     # push with magnitudes = "bounds" (else of a strength drawn up to it), on a stream of their
     # own, so that the other episodes stay the draws they were. A push, both ways, stops the
-    # walkers most (docs/results.md, "Where the robustness target stands"), and one-factor
+    # walkers most (studies/LOG.md, "Where the robustness target stands"), and one-factor
     # episodes give it 2 of K + 1; n = 6 with K = 9 gives it 8 of 16. Counts wherever the
     # episodes do (with phase1 = false, phase 2 only; the validation's drawn episodes too), and
     # costs as many episodes more. Measured at n = 6 and 12: no more seeds meet the target, and
-    # most fronts shrink to one member (docs/results.md, "More of phase 2 on the push")
+    # most fronts shrink to one member (studies/LOG.md, "More of phase 2 on the push")
     push_episodes: int = field(default=0, metadata=_range(0, 64))
     # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
     # "movability", the paper's (its best f_movability), or "validated": the member that walks
@@ -483,11 +483,11 @@ class RobustnessConfig:
     # >= 4 steps, >= 10 cm), or "kept": walked and at least half the robot's nominal distance
     # kept, the suite's own threshold on each perturbation, for walkers that walk on through a
     # push with less than half their way (on the falls sweep's fronts it chooses the same
-    # robots: the walkers a push stops fall; docs/results.md, "Counting the distance kept"), or
+    # robots: the walkers a push stops fall; studies/LOG.md, "Counting the distance kept"), or
     # "weakest": kept, counted per perturbation (the nominal episode, each one-factor kind, the
     # grid's pushes each way and its floor steps), the member whose smallest share is the
     # greatest preferred: the target is a minimum over perturbations, which a count over all
-    # episodes trades away (docs/results.md, "The weakest perturbation in the choice")
+    # episodes trades away (studies/LOG.md, "The weakest perturbation in the choice")
     validation_criterion: Literal["walked", "kept", "weakest"] = "walked"
     # whom the validated choice takes from: "front", the final front (the paper's Pareto set), or
     # "population": the front, then the final population's other distinct chromosomes; the
@@ -497,14 +497,14 @@ class RobustnessConfig:
     # whether the choice takes only the front members that walk their own nominal episode (the
     # whole of it, >= 4 steps, >= 10 cm), the others only where none does: perturbations can set
     # going a robot that stands unperturbed, which then walks, and with "kept" keeps half of its
-    # few millimetres, in most validation episodes (docs/results.md, "The distance floor with a
+    # few millimetres, in most validation episodes (studies/LOG.md, "The distance floor with a
     # new draw each generation": 1 step and 0.02 m in its nominal episode, 58 of 82 kept)
     validation_nominal_walk: bool = False
     # a grid of episodes the validated choice counts beside the drawn ones: the full push
     # (`push`) forward and backward at `validation_pushes` times evenly over the push window, and
     # the full floor step (`floor_step`) at `validation_steps` places (0: none, as before the keys
     # came). A drawn episode sees a push at one phase of a gait; the grid at every phase, held
-    # out from the suite's 1 s, 2 s and 0.3 m (docs/results.md, "A choice over a grid")
+    # out from the suite's 1 s, 2 s and 0.3 m (studies/LOG.md, "A choice over a grid")
     validation_pushes: int = field(default=0, metadata=_range(0, 64))
     # the grid's push, N·s (0: `push`, the full push of evolution's range): evolution may push
     # harder than the robot is asked to take, and the choice then tests what it is asked

@@ -20,7 +20,7 @@ v its forward speed, both in leg lengths (per second), g_d and g_v evolved. On
 model A's single hip (the right thigh against the left) this is
 (share_left - share_right) (g_d d + g_v v): a robot pushed forward reaches
 further with whichever leg swings. The network could learn this from the
-balance inputs, but a 3-neuron sigmoid layer rarely does (docs/results.md);
+balance inputs, but a 3-neuron sigmoid layer rarely does (studies/LOG.md);
 the path hands evolution the two gains directly.
 
 Two hidden layers of sigmoid neurons run in parallel. Hidden layer 1 sees the

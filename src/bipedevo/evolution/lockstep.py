@@ -7,7 +7,7 @@ shared evaluator simulates all of them together and each seat gets its own rows
 back. A robot's rollout does not depend on the other robots of its batch
 (simulation/numpy_loop.py), so every run is bit-identical to the same run made alone, while a
 batch of several runs' robots keeps the threads busy and spreads the fixed
-Python cost of each control step (docs/results.md, "Throughput").
+Python cost of each control step (studies/LOG.md, "Throughput").
 """
 
 from __future__ import annotations

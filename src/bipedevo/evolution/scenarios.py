@@ -226,7 +226,7 @@ def validation_grid(rb: RobustnessConfig) -> list[Scenario]:
     at validation_pushes times evenly over the push window, and the full floor step
     (robustness.floor_step) at validation_steps places evenly over FLOOR_STEP_AHEAD. Fixed
     episodes draw a push's time and a step's place once, and a gait can pass at those and fail
-    between them (docs/results.md, "How hard a push the walkers take at every phase"); the grid
+    between them (studies/LOG.md, "How hard a push the walkers take at every phase"); the grid
     looks at every phase."""
     times = offset_grid(*rb.push_window, rb.validation_pushes)  # n = 0: empty
     aheads = offset_grid(*FLOOR_STEP_AHEAD, rb.validation_steps)
@@ -247,7 +247,7 @@ def gait_timed(s: Scenario, rb: RobustnessConfig) -> Scenario:
     """Scenario s with its push at a phase of the robot's step (`push_timing = "gait"`): the push
     comes at the robot's first touchdown after the drawn time, the drawn time's place in the push
     window (0 at its start, 1 at its end) of its step later. Fixed episodes by the clock let a
-    gait be fitted to the time it is pushed at (docs/results.md, "Pushes in the start-up"): a walker
+    gait be fitted to the time it is pushed at (studies/LOG.md, "Pushes in the start-up"): a walker
     whose step puts that time in a phase it recovers from. By its own step, a robot is pushed at
     the phase the episode asks, whenever its steps fall; a train's pushes (push_count) fall
     1 / push_count of a step apart, so that a train of n covers the step at n phases for every

@@ -106,7 +106,7 @@ def phase1_offspring(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Phase 1's next generation before it is evaluated: the indices of the elites (carried with
     their objectives) and the children. Selection reads f_distance alone, which is what lets
-    scripts/phase2_again.py replay phase 1 from the stored distances."""
+    studies/tools/phase2_again.py replay phase 1 from the stored distances."""
     elites = np.argsort(-fitness, kind="stable")[: p1.elites]
     children = operators.offspring_phase1(
         bits,
@@ -432,7 +432,7 @@ def pool_members(
     each; by default the store's, final_population()), by the same order (best f_movability,
     then f_efficiency, then slot). The front is the trade-off between eq. 5 and 6 on the
     episodes evolution saw; a robot a little behind it on both can walk on through
-    perturbations that stop every front member (docs/results.md, "The weakest perturbation in
+    perturbations that stop every front member (studies/LOG.md, "The weakest perturbation in
     the choice")."""
     seen = {m["genome"] for m in front}
     rest = []

@@ -2,7 +2,7 @@
 
 The paper takes the final front's best f_movability as its preferred solution (Sec. III).
 Under evaluation with perturbations that rule can prefer a robot that steps most regularly in
-the few episodes it evolved on and falls in its own nominal one (docs/results.md, "Choosing
+the few episodes it evolved on and falls in its own nominal one (studies/LOG.md, "Choosing
 the preferred robot"). The validated rule re-simulates every front member over more episodes
 than evolution saw and prefers the one that walks (the whole episode, at least four steps and
 10 cm) in the most of them; ties go to the longer mean distance over them,
@@ -13,7 +13,7 @@ episode counts where the robot walked it and kept at least half its nominal dist
 threshold the robustness suite's target puts on each perturbation: a walker pushed back that
 steps on and covers a tenth of its way walked, and kept nothing (ties then go to the episodes
 walked, then as before). Measured on the falls sweep's fronts it chooses the same robots: the
-walkers a push stops fall (docs/results.md, "Counting the distance kept"). With
+walkers a push stops fall (studies/LOG.md, "Counting the distance kept"). With
 `validation_criterion = "weakest"` the episodes are grouped by what they perturb (the nominal
 episode, each kind of a one-factor episode, the grid's pushes forward, backward and its floor
 steps: Scenario.kind) and the member whose smallest share of a group's episodes kept is the

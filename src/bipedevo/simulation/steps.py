@@ -51,7 +51,7 @@ def steps(
     """Lengths of the alternating steps among the touchdowns, m: |x_landing - x_other| (what eq. 6
     is computed from), or with signed the landing foot's lead over the other in the direction the
     robot travels (direction: the sign of its displacement; negative when the foot lands behind:
-    scripts/rescore_signed_steps.py measures what the absolute length lets phase 2 reward)."""
+    studies/tools/rescore_signed_steps.py measures what the absolute length lets phase 2 reward)."""
     last = support
     out: list[float] = []
     for t, foot, x in events:

@@ -1,6 +1,6 @@
 """An evolved oscillator robot's suite with a touch threshold on its phase reset, against its own.
 
-    python scripts/touch_threshold.py TARGET [TARGET ...] [--threshold 0.05] [--noise-seeds 5] [--json]
+    python studies/tools/touch_threshold.py TARGET [TARGET ...] [--threshold 0.05] [--noise-seeds 5] [--json]
 
 TARGET is what `bipedevo robustness` takes (a run directory, its preferred robot, or an export
 directory). The oscillator's phase reset reads a foot as landed when its force is above
@@ -8,7 +8,7 @@ directory). The oscillator's phase reset reads a foot as landed when its force i
 noise (0.01 body weights on an unloaded foot) then reads as touchdowns at random. For each
 target: the suite (bipedevo robustness) as the robot was evolved and again with the threshold,
 the same genes, and the sensor-noise perturbation's distance kept over `--noise-seeds` noise
-draws each way. docs/results.md, "The oscillator under the same evaluation", comes from here.
+draws each way. studies/LOG.md, "The oscillator under the same evaluation", comes from here.
 Nothing on disk changes.
 """
 

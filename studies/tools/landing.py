@@ -1,6 +1,6 @@
 """How deep feet go into the floor: a standing robot dropped onto it, and an evolved robot's own
-episode seen at every physics step (docs/paper.md, "the floor"; scripts/landing_depth.py and
-scripts/deepest_landing.py print them)."""
+episode seen at every physics step (docs/paper.md, "the floor"; studies/tools/landing_depth.py and
+studies/tools/deepest_landing.py print them)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """The scripts: phase2_again.py (phase 2 again from a run's phase 1, replayed or from a checkpoint at
-its end, is the phase 2 of the run with the other setting, bit for bit: docs/results.md, the
+its end, is the phase 2 of the run with the other setting, bit for bit: studies/LOG.md, the
 oscillator at the paper's budget),
 touch_check.py (the episode with the touch rule at every physics step), validated_preferred.py
 (a finished run's validated choice), walk_rates.py (episodes walked, evolved on and fresh),
@@ -34,7 +34,8 @@ from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 from bipedevo.runner import run
 from bipedevo.store import RunStore, StoreError
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
+TOOLS = ROOT / "studies" / "tools"
 SMALL = {
     "phase1": {"population": 12, "generations": 4, "elites": 2},
     "phase2": {"population": 12, "generations": 3, "seeds_from_phase1": 4},
@@ -55,7 +56,7 @@ def _phase2_rows(run_dir: Path) -> list[tuple[object, ...]]:
 
 
 def _again(source: Path, out: Path, *keys: str) -> subprocess.CompletedProcess[str]:
-    command = [sys.executable, str(ROOT / "scripts" / "phase2_again.py"), str(source), str(out), *keys]
+    command = [sys.executable, str(TOOLS / "phase2_again.py"), str(source), str(out), *keys]
     return subprocess.run(command, capture_output=True, text=True, check=False)
 
 
@@ -161,7 +162,7 @@ def test_phase2_again_from_a_checkpoint_at_phase_1_s_end_is_the_whole_run_s_phas
 
 
 def test_phase2_again_says_what_is_missing_instead_of_a_traceback(tmp_path: Path) -> None:
-    script = str(ROOT / "scripts" / "phase2_again.py")
+    script = str(TOOLS / "phase2_again.py")
     helped = subprocess.run([sys.executable, script, "--help"], capture_output=True, text=True, check=False)
     assert helped.returncode == 0 and "--from-checkpoint takes phase 1's last population" in helped.stdout
     bare = subprocess.run([sys.executable, script], capture_output=True, text=True, check=False)
@@ -182,7 +183,7 @@ def test_phase2_again_says_what_is_missing_instead_of_a_traceback(tmp_path: Path
 
 
 def test_touch_check_runs_the_episode_with_each_check_at_three_timesteps() -> None:
-    command = [sys.executable, str(ROOT / "scripts" / "touch_check.py"), "example", "--json"]
+    command = [sys.executable, str(TOOLS / "touch_check.py"), "example", "--json"]
     done = subprocess.run(command, capture_output=True, text=True, check=True)
     (robot,) = json.loads(done.stdout)
     rows = {(r["touch_check"], r["timestep_divisor"]): r for r in robot["episodes"]}
@@ -206,7 +207,7 @@ def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> 
     )
     run(plain, tmp_path / "plain")
     run(validated, tmp_path / "validated")
-    command = [sys.executable, str(ROOT / "scripts" / "validated_preferred.py"), str(tmp_path / "plain")]
+    command = [sys.executable, str(TOOLS / "validated_preferred.py"), str(tmp_path / "plain")]
     done = subprocess.run([*command, "--episodes", "3", "--json"], capture_output=True, text=True, check=True)
     (row,) = json.loads(done.stdout)
     summary = json.loads((tmp_path / "validated" / "summary.json").read_text())
@@ -286,7 +287,7 @@ def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> 
 
 
 def _script(name: str) -> ModuleType:
-    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    spec = importlib.util.spec_from_file_location(name, TOOLS / f"{name}.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -494,7 +495,7 @@ def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Pa
     assert 0 <= script.places_kept(robot, nominal, 4) <= 4
     # its swings: 22 of at least 100 ms (a step's), each 17-19 cm forward, its foot 6-10 mm up at
     # most: one or two millimetres above the suite's step (which it passes at 94 % of its places,
-    # docs/results.md, "Feet that drag")
+    # studies/LOG.md, "Feet that drag")
     found = script.flights(robot)
     assert [f["time"] for f in found] == sorted(f["time"] for f in found)
     swings = [f for f in found if f["duration"] >= robot.sim.min_swing_time - 1e-9]

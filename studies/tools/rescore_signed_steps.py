@@ -1,6 +1,6 @@
 """A run's final front re-scored with signed step lengths: what eq. 6 rewards.
 
-    python scripts/rescore_signed_steps.py RUN_DIR
+    python studies/tools/rescore_signed_steps.py RUN_DIR
 
 bipedevo measures a step's length as the distance between the feet at touchdown,
 |x_landing - x_other| (simulation/steps.py). A robot that stays in a split stance,
@@ -10,7 +10,7 @@ loop, which gives the recorded distances) and scores eq. 6 again with signed
 lengths (`sim.step_length = "signed"`) (a foot landing behind the other is a negative step): which robot would
 be preferred, and how many of the preferred robot's steps land ahead. Indicative
 only: it re-ranks the front this run evolved, it does not evolve another.
-docs/results.md, "The oscillator at the paper's budget on the hard floor".
+studies/LOG.md, "The oscillator at the paper's budget on the hard floor".
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Where a robot walks: its episodes walked among those it evolved on and among fresh ones, and by
 what each fresh episode perturbed.
 
-    python scripts/walk_rates.py RUN [--robot ID ...] [--fresh N] [--json]
+    python studies/tools/walk_rates.py RUN [--robot ID ...] [--fresh N] [--json]
 
 For each robot (default: the run's preferred one) the episodes of the run's own scenario stream
 (evolution/scenarios.py): the nominal episode and the K perturbed ones it evolved on, then N
@@ -10,7 +10,7 @@ fresh ones drawn after them (the validation's, evolution/validation.py, when N i
 the validation's: the whole episode, >= 4 steps, >= 10 cm. The fresh episodes are then split
 by what they perturbed: with `robustness.factors = "all"` by each drawn quantity, the lower
 and the upper half of its values (a quantity that decides falls shows two different rates);
-with "one" by the quantity each episode perturbed. docs/results.md, "One perturbation per
+with "one" by the quantity each episode perturbed. studies/LOG.md, "One perturbation per
 episode", comes from here. Nothing in the run directory changes.
 """
 

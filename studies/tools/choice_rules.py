@@ -1,7 +1,7 @@
 """A finished run's preferred robot by four validated choices from one validation, the suite for
 each robot chosen, and how much of the full pushes the whole final population keeps.
 
-    python scripts/choice_rules.py RUN [RUN ...] [--episodes V] [--pushes N] [--steps M]
+    python studies/tools/choice_rules.py RUN [RUN ...] [--episodes V] [--pushes N] [--steps M]
         [--push P] [--workers W] [--json]
 
 For each run directory: its front and the final population's other distinct members
@@ -11,10 +11,10 @@ run's own, V fresh ones and the grid of N full pushes each way and M floor-step 
 defaults are the grid choice's 24, 20, 8 and 0.05 N·s), and from the same counts the choice
 by the episodes kept (`validation_criterion = "kept"`) and by the weakest perturbation
 (`"weakest"`), each over the front and over the population. The choices are validation.choose_by's,
-the ones scripts/validated_preferred.py and a run make (tests/test_scripts.py). Printed for each
+the ones studies/tools/validated_preferred.py and a run make (tests/test_scripts.py). Printed for each
 robot chosen: the suite's result (bipedevo robustness), its share of the validation's pushes
 forward and backward and of its floor steps kept; for the pool: how many walk their nominal
-episode and the most of either push direction any of them keeps. docs/results.md, "The weakest
+episode and the most of either push direction any of them keeps. studies/LOG.md, "The weakest
 perturbation in the choice", comes from here; nothing changes on disk.
 """
 

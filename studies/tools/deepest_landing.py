@@ -1,12 +1,12 @@
 """How deep a robot's feet go into the floor during its episode, at every physics step.
 
-    python scripts/deepest_landing.py TARGET [TARGET ...] [--robot PHASE:GENERATION:IDX] [--json]
+    python studies/tools/deepest_landing.py TARGET [TARGET ...] [--robot PHASE:GENERATION:IDX] [--json]
 
 TARGET: a run directory (its preferred robot, or the --robot one), an export folder or `example`. The episode
 runs in the NumPy loop (the reference) with each control period's physics steps taken one at
 a time, so that the deepest instant of a landing is seen, not only the control steps; the
 episode's distance and steps are printed beside it to show it is the robot's own episode.
-docs/results.md's "deepest landing" column comes from here.
+studies/LOG.md's "deepest landing" column comes from here.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from __future__ import annotations
 import argparse
 import json
 
-from bipedevo.assess.landing import episode_depth
 from bipedevo.interop.robot import load_robot
+from landing import episode_depth
 
 
 def main() -> None:

@@ -1,7 +1,7 @@
 """A run's final front under the full push at every phase of the gait: would a choice that sees
 pushes at many times prefer a walker that passes the suite?
 
-    python scripts/front_push_grid.py RUN [RUN ...] [--times N] [--places M] [--push P]
+    python studies/tools/front_push_grid.py RUN [RUN ...] [--times N] [--places M] [--push P]
         [--workers W] [--json]
 
 For each run directory, each member of its final front (summary.json) that walks its nominal
@@ -13,7 +13,7 @@ defaults (0.125 s, 0.05 m) none of them is the suite's own 1 s, 2 s or 0.3 m: th
 held out. Each episode counts as kept where the robot keeps at least half its nominal distance,
 the suite's line. The grid's choice: the member that keeps the most, ties to the longer nominal
 distance. The grid is evolution/scenarios.py's, the one `robustness.validation_pushes` and
-`validation_steps` add to the validated choice. docs/results.md, "Pushes and steps only", comes
+`validation_steps` add to the validated choice. studies/LOG.md, "Pushes and steps only", comes
 from here; nothing changes on disk.
 """
 

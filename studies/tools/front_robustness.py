@@ -1,13 +1,13 @@
 """The robustness suite over a run's whole final front: is there a walker that passes, whichever
 rule chose the preferred one?
 
-    python scripts/front_robustness.py RUN [RUN ...] [--all] [--json]
+    python studies/tools/front_robustness.py RUN [RUN ...] [--all] [--json]
 
 For each run directory, each member of its final front (summary.json) that walks its nominal
 episode whole (ran the whole episode, >= 4 alternating steps; with --all every member) under
 `bipedevo robustness`'s suite: its steps, distance, score and the perturbations it keeps less
 than half its distance under. Then the fewest such perturbations on the front and which members
-have none. docs/results.md, "One perturbation per episode" (the fronts), comes from here.
+have none. studies/LOG.md, "One perturbation per episode" (the fronts), comes from here.
 Nothing in the run directory changes.
 """
 

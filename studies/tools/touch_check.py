@@ -1,6 +1,6 @@
 """What a robot's episode becomes when "only the feet touch" is checked at every physics step.
 
-    python scripts/touch_check.py TARGET [TARGET ...] [--robot PHASE:GENERATION:IDX] [--json]
+    python studies/tools/touch_check.py TARGET [TARGET ...] [--robot PHASE:GENERATION:IDX] [--json]
 
 TARGET: a run directory (its preferred robot, or the --robot one), an export folder or `example`.
 The episode runs with `sim.touch_check` = "control_step" (the presets') and "physics_step", at

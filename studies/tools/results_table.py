@@ -1,6 +1,6 @@
-"""The tables of docs/results.md from the `bipedevo summary --json` files of a runs folder.
+"""The tables of studies/LOG.md from the `bipedevo summary --json` files of a runs folder.
 
-python scripts/results_table.py RUNS_DIR
+python studies/tools/results_table.py RUNS_DIR
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """A finished run's preferred robot chosen again by validation, and both robots under the suite.
 
-    python scripts/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept|weakest]
+    python studies/tools/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept|weakest]
         [--pushes N] [--steps M] [--push P] [--nominal-walk] [--pool population] [--json]
 
 For each run directory: its final front re-simulated over the validation episodes that
@@ -9,7 +9,7 @@ episodes and V fresh ones; evolution/validation.py; with --pool population, the 
 other members after it), the member that choice prefers, and the robustness suite's result
 (bipedevo robustness) for it and for the run's own preferred robot (the paper's rule). Nothing in
 the run directory changes. The run's front is the same whichever rule it ran with, so this is the
-validated run's choice, bit for bit (tests/test_scripts.py); docs/results.md's "Choosing the
+validated run's choice, bit for bit (tests/test_scripts.py); studies/LOG.md's "Choosing the
 preferred robot" comes from here.
 """
 

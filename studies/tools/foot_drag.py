@@ -1,16 +1,16 @@
 """Feet that drag: how much of their way a run's walkers' feet make within 5 mm of the floor,
 beside where the robustness suite's 5 mm floor step stops them.
 
-    python scripts/foot_drag.py RUN [RUN ...] [--places 8] [--json]
-    python scripts/foot_drag.py RUN [RUN ...] --phase1 8   # phase 1's 8 farthest last walkers
-    python scripts/foot_drag.py RUN --robot ID     # one robot's flights of each foot
+    python studies/tools/foot_drag.py RUN [RUN ...] [--places 8] [--json]
+    python studies/tools/foot_drag.py RUN [RUN ...] --phase1 8   # phase 1's 8 farthest last walkers
+    python studies/tools/foot_drag.py RUN --robot ID     # one robot's flights of each foot
 
 For each run directory: each walker of its final front (summary.json; the whole nominal episode,
 >= 4 steps) with its foot drag (assess/gait_metrics.py's foot_drag: the share of the feet's
 forward travel within DRAG_HEIGHT of the floor) and at how many of `--places` places evenly over
 0.1-0.5 m ahead (offset from the suite's 0.3 m, as the validation grid's) it keeps half its
 distance over the suite's 5 mm step; then the foot drag of phase 1's last generation's walkers
-(distinct chromosomes), which phase 2 starts from. docs/results.md, "Feet that drag", comes from
+(distinct chromosomes), which phase 2 starts from. studies/LOG.md, "Feet that drag", comes from
 here. With --phase1 N, phase 1's N farthest distinct walkers of its last generation instead, each
 with its foot drag and places kept, and how many walkers that generation holds (a run whose phase 2
 has not finished will do). With --robot,
@@ -153,7 +153,7 @@ def flights(robot: EvolvedRobot) -> list[dict[str, Any]]:
 def phase1_of_run(run_dir: Path, count: int, places: int) -> dict[str, Any]:
     """Phase 1's `count` farthest distinct walkers of its last generation: each one's nominal
     distance, foot drag and places kept over the step; and how many walkers that generation holds
-    (the count docs/results.md gives beside a sweep's phase 1)."""
+    (the count studies/LOG.md gives beside a sweep's phase 1)."""
     every = phase1_walkers(run_dir) or []
     walkers = [walker_row(run_dir, robot_id, places) for robot_id in every[:count]]
     return {"run": str(run_dir), "places": places, "walkers_in_all": len(every), "phase1_walkers": walkers}

@@ -1,6 +1,6 @@
 """How deep a landing foot sinks into the floor, against impact speed, timestep and contact stiffness.
 
-    python scripts/landing_depth.py [--model B] [--json]
+    python studies/tools/landing_depth.py [--model B] [--json]
 
 The robot stands straight and drops from a height h onto the floor (impact speed sqrt(2 g h));
 each row is the deepest any foot sphere goes below the floor plane in the first 0.3 s. The
@@ -16,7 +16,7 @@ import json
 from dataclasses import replace
 
 from bipedevo import config as config_mod
-from bipedevo.assess.landing import drop_depth
+from landing import drop_depth
 
 HEIGHTS = (0.005, 0.02, 0.05, 0.2)  # impact at 0.31, 0.63, 0.99 and 1.98 m/s
 # (name, timestep, contact time constant, solimp or None for MuJoCo's default)

@@ -1,7 +1,7 @@
 """When a push stops a robot, and where a floor step does: one of the suite's perturbations
 (bipedevo robustness) over a grid of its times or places.
 
-    python scripts/perturbation_scan.py TARGET [TARGET ...] [--robot ID] [--json]
+    python studies/tools/perturbation_scan.py TARGET [TARGET ...] [--robot ID] [--json]
         [--impulse P ...] [--times START STOP STEP]     # pushes (the default)
         [--phases STEP]                                 # pushes by the robot's step
         [--floor-step --ahead START STOP STEP]          # the floor step
@@ -23,7 +23,7 @@ each time of the grid, at the first touchdown after, at each phase 0, STEP, ... 
 robot's last step; printed is the share of the grid's times each phase is kept at, one digit a
 phase (0-9: tenths, `*` all of them), so that a phase of its step the robot does not recover
 from shows wherever its steps fall.
-docs/results.md, "When a push stops a walker" and "At the ends of the ranges, in both phases",
+studies/LOG.md, "When a push stops a walker" and "At the ends of the ranges, in both phases",
 come from here. Nothing changes on disk.
 """
 

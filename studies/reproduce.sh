@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Regenerate every number and figure of docs/results.md (several hours on a quiet 2-core machine).
-#   bash scripts/reproduce.sh [RUNS_DIR]
+# Regenerate every number and figure of studies/LOG.md (several hours on a quiet 2-core machine).
+#   bash studies/reproduce.sh [RUNS_DIR]
 set -euo pipefail
 runs=${1:-runs}
 mkdir -p "$runs"
@@ -88,7 +88,7 @@ bipedevo report "$runs/quick-oscillator/seed-0"          # docs/results/quick-os
 for dir in "$runs"/quick-seed[0-4] "$runs"/quick-oscillator/seed-[0-4] "$runs"/paper-*-compiled; do
   bipedevo gait "$dir"; bipedevo robustness "$dir"     # "The two gaits side by side", "Robustness"
 done
-python scripts/results_table.py "$runs"
+python studies/tools/results_table.py "$runs"
 
 # the hard floor (the presets since the robustness issue): the quick presets' five seeds, the quick
 # preset under perturbation at the same budget, and the robustness suite on every preferred robot
@@ -104,38 +104,38 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-k3" --quiet 
     --set 'robustness.combine="worst-in-phase-2"'
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-push" --quiet "${robust3[@]}" \
     --set 'robustness.combine="worst-in-phase-2"' --set 'robustness.pushes="alternating"'
-# the same with the network's balance inputs (docs/controllers.md; docs/results.md, "Balance inputs")
+# the same with the network's balance inputs (docs/controllers.md; studies/LOG.md, "Balance inputs")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-balance" --quiet "${robust3[@]}" \
     --set 'robustness.combine="worst-in-phase-2"' --set 'robustness.pushes="alternating"' \
     --set 'controller.network.inputs="paper+balance"'
 # six perturbed episodes, and the preferred robot chosen again by validation for these sweeps
-# (docs/results.md, "Choosing the preferred robot"; about 3 hours here for the K = 6 sweep)
+# (studies/LOG.md, "Choosing the preferred robot"; about 3 hours here for the K = 6 sweep)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-k6" --quiet \
     --set robustness.episodes=6 --set 'robustness.timesteps="cycled"' --set robustness.floor_step=0.005 \
     --set 'robustness.combine="worst-in-phase-2"' --set 'robustness.pushes="alternating"'
 # one perturbation per episode, as in the suite, the preferred robot chosen by validation
-# (docs/results.md, "One perturbation per episode"; `timesteps` is the K = 6 sweep's, unused by "one")
+# (studies/LOG.md, "One perturbation per episode"; `timesteps` is the K = 6 sweep's, unused by "one")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-one" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set robustness.floor_step=0.005 \
     --set 'robustness.timesteps="cycled"' --set 'robustness.combine="worst-in-phase-2"' \
     --set 'robustness.pushes="alternating"' --set 'robustness.preferred="validated"'
 # each perturbation at the end of its range, 18 episodes (each kind twice), in phase 2 only
-# (docs/results.md, "At the ends of the ranges, in phase 2")
+# (studies/LOG.md, "At the ends of the ranges, in phase 2")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds" --quiet \
     --set robustness.episodes=18 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"'
 # the suite over the one-factor fronts, and when a push stops their walkers
-# (docs/results.md, "One perturbation per episode" and "When a push stops a walker")
-python scripts/front_robustness.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
-python scripts/perturbation_scan.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
+# (studies/LOG.md, "One perturbation per episode" and "When a push stops a walker")
+python studies/tools/front_robustness.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
+python studies/tools/perturbation_scan.py "$runs"/quick-robust-one/seed-{0,1,2,3,4}
 # the bounds alone: nine one-factor episodes at the ends of their ranges, in both phases
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-k9" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set 'robustness.combine="worst-in-phase-2"' --set robustness.floor_step=0.005 \
     --set 'robustness.preferred="validated"'
-python scripts/front_robustness.py "$runs"/quick-robust-bounds-k9/seed-{0,1,2,3,4}
-python scripts/perturbation_scan.py --floor-step "$runs"/quick-robust-bounds-k9/seed-{0,1,2,3,4} \
+python studies/tools/front_robustness.py "$runs"/quick-robust-bounds-k9/seed-{0,1,2,3,4}
+python studies/tools/perturbation_scan.py --floor-step "$runs"/quick-robust-bounds-k9/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-one/seed-{0,1,2,3,4}
 # the same, with each kind twice (18 episodes) in phase 2: phase 1 is the sweep above's, bit for bit
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-p2k18" --quiet \
@@ -143,7 +143,7 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-p2k18
     --set 'robustness.magnitudes="bounds"' --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"'
 # nine one-factor episodes at the bounds in phase 2 only, fixed and drawn again each generation
-# (docs/results.md, "A new draw each generation")
+# (studies/LOG.md, "A new draw each generation")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-bounds-k9-p2" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
@@ -154,14 +154,14 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-redraw-p2" -
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
     --set 'robustness.redraw="generation"'
 # the same fixed episodes, a fall costing phase 2's objectives the time it was down
-# (docs/results.md, "When a fall costs its time")
+# (studies/LOG.md, "When a fall costs its time")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-falls-p2" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
     --set 'robustness.falls="scaled"'
 # the same, phase 2's nine episodes on the pushes and the floor step only, three each
-# (docs/results.md, "Pushes and steps only")
+# (studies/LOG.md, "Pushes and steps only")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-pushes-p2" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
@@ -170,68 +170,68 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-pushes-p2" -
     --set robustness.friction=0 --set robustness.torque_limit=0 --set robustness.noise=0 \
     --set robustness.delay=0 --set robustness.finest_timestep_divisor=1
 # the same as the falls sweep, the timestep's and the torque limit's episodes given to a
-# second push each way (docs/results.md, "Two pushes each way")
+# second push each way (studies/LOG.md, "Two pushes each way")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-twopush-p2" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
     --set 'robustness.falls="scaled"' --set robustness.torque_limit=0 --set robustness.finest_timestep_divisor=1
 # the same as the falls sweep, each push a train of three over the push window
-# (docs/results.md, "A train of three pushes")
+# (studies/LOG.md, "A train of three pushes")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-train3-p2" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
     --set 'robustness.falls="scaled"' --set robustness.push_count=3
 # the same as the falls sweep, an 8 mm floor step in evolution (the suite's is 5 mm)
-# (docs/results.md, "An 8 mm step in evolution")
+# (studies/LOG.md, "An 8 mm step in evolution")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-step8-p2" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.008 --set 'robustness.preferred="validated"' \
     --set 'robustness.falls="scaled"'
 # the network's foot placement path: first added afterwards to the falls sweep's robots (a probe
-# on the suite's pushes), then evolved (docs/results.md, "Foot placement in the network")
-python scripts/placement_probe.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} --json \
+# on the suite's pushes), then evolved (studies/LOG.md, "Foot placement in the network")
+python studies/tools/placement_probe.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} --json \
     > "$runs/quick-robust-falls-p2.placement-probe.json"
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-falls-placement-p2" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
     --set 'robustness.falls="scaled"' --set controller.network.placement=true
-python scripts/perturbation_scan.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} --floor-step
+python studies/tools/perturbation_scan.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} --floor-step
 # the same as the falls sweep, a 0.07 N·s full push in evolution (the suite's stays 0.05)
-# (docs/results.md, "A 0.07 N·s push in evolution")
+# (studies/LOG.md, "A 0.07 N·s push in evolution")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-push7-p2" --quiet \
     --set robustness.episodes=9 --set 'robustness.factors="one"' --set 'robustness.magnitudes="bounds"' \
     --set robustness.phase1=false --set 'robustness.combine="worst-in-phase-2"' \
     --set robustness.floor_step=0.005 --set 'robustness.preferred="validated"' \
     --set 'robustness.falls="scaled"' --set robustness.push=0.07
-python scripts/perturbation_scan.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} --floor-step
-python scripts/front_push_grid.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} --push 0.05
+python studies/tools/perturbation_scan.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} --floor-step
+python studies/tools/front_push_grid.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} --push 0.05
 # the same fronts chosen over a grid besides the validation episodes: the run's 0.07 N·s push,
-# then 0.05 N·s (docs/results.md, "A choice over a grid")
+# then 0.05 N·s (studies/LOG.md, "A choice over a grid")
 for push in 0 0.05; do
-  python scripts/validated_preferred.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} \
+  python studies/tools/validated_preferred.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4} \
       --criterion kept --pushes 20 --steps 8 --push "$push"
 done
-python scripts/validated_preferred.py "$runs"/quick-robust-falls-p2/seed-{2,3} --criterion kept --pushes 20 --steps 8
-# feet that drag: the 0.07 N·s sweep's fronts and phase 1 (docs/results.md, "Feet that drag"), then
+python studies/tools/validated_preferred.py "$runs"/quick-robust-falls-p2/seed-{2,3} --criterion kept --pushes 20 --steps 8
+# feet that drag: the 0.07 N·s sweep's fronts and phase 1 (studies/LOG.md, "Feet that drag"), then
 # phase 1 selecting on a two-rise staircase too, fixed (the whole run) and drawn anew each generation
-python scripts/foot_drag.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4}
-python scripts/foot_drag.py "$runs"/quick-robust-push7-p2/seed-0 --robot 2:30:13
-python scripts/foot_drag.py "$runs"/quick-robust-push7-p2/seed-2 --robot 2:28:97
+python studies/tools/foot_drag.py "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4}
+python studies/tools/foot_drag.py "$runs"/quick-robust-push7-p2/seed-0 --robot 2:30:13
+python studies/tools/foot_drag.py "$runs"/quick-robust-push7-p2/seed-2 --robot 2:28:97
 # a staircase sweep's five seeds: the front's foot drag, the front under the suite, and the
 # preferred robot's suite beside each run directory
 assess_front() {
-  python scripts/foot_drag.py "$1"/seed-{0,1,2,3,4}
-  python scripts/front_robustness.py "$1"/seed-{0,1,2,3,4}
+  python studies/tools/foot_drag.py "$1"/seed-{0,1,2,3,4}
+  python studies/tools/front_robustness.py "$1"/seed-{0,1,2,3,4}
   for seed in 0 1 2 3 4; do
     bipedevo robustness "$1/seed-$seed" --json > "$1/seed-$seed.robustness.json"
   done
 }
-# the choice over a grid of full pushes and floor-step places (docs/results.md, "A choice over a grid")
-# as KEY=VALUE (what scripts/phase2_again.py takes), and as a sweep's --set pairs
+# the choice over a grid of full pushes and floor-step places (studies/LOG.md, "A choice over a grid")
+# as KEY=VALUE (what studies/tools/phase2_again.py takes), and as a sweep's --set pairs
 grid_choice_keys=('robustness.preferred="validated"' 'robustness.validation_criterion="kept"'
     robustness.validation_pushes=20 robustness.validation_steps=8 robustness.validation_push=0.05)
 grid_choice=()
@@ -251,10 +251,10 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redra
     --set robustness.phase1_floor_steps=1 --set robustness.floor_rises=2 --set 'robustness.redraw="phase1"' \
     --set phase2.generations=1
 for sweep in quick-robust-push7-p2 quick-robust-stairs-p1 quick-robust-stairs-redraw-phase1only; do
-  python scripts/foot_drag.py "$runs/$sweep"/seed-{0,1,2,3,4} --phase1 8
+  python studies/tools/foot_drag.py "$runs/$sweep"/seed-{0,1,2,3,4} --phase1 8
 done
 # the staircase drawn anew each phase-1 generation, the whole run (computed as its phase 2 from the
-# probe above: python scripts/phase2_again.py PROBE/seed-S OUT/seed-S phase2.generations=40
+# probe above: python studies/tools/phase2_again.py PROBE/seed-S OUT/seed-S phase2.generations=40
 # <the four validation keys> --from-checkpoint, the same config and run id)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-p1" --quiet "${stairs[@]}" \
     --set 'robustness.redraw="phase1"'
@@ -275,100 +275,100 @@ bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redra
     --set 'robustness.redraw="generation"' --set phase2.min_distance=0.5
 assess_front "$runs/quick-robust-stairs-redraw-keep-gen-p1"
 # phase 1 on the worst of its nominal episode and the drawn staircase (phase 2 the mean floor's):
-# a probe of phase 1, stopped at its end (docs/results.md, "Phase 1 on the worst distance")
+# a probe of phase 1, stopped at its end (studies/LOG.md, "Phase 1 on the worst distance")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-p1worst-phase1only" --quiet \
     "${stairs[@]}" --set 'robustness.redraw="phase1"' --set 'robustness.combine="worst"' \
     --set 'robustness.phase2_combine="worst-in-phase-2"' --set phase2.generations=0
-python scripts/foot_drag.py "$runs"/quick-robust-stairs-redraw-p1worst-phase1only/seed-{0,1,2,3,4} --phase1 8
+python studies/tools/foot_drag.py "$runs"/quick-robust-stairs-redraw-p1worst-phase1only/seed-{0,1,2,3,4} --phase1 8
 # the mean floor with five hidden neurons, its own phase 1 (computed as above: a phase-1 probe with
 # controller.network.hidden=5, then phase 2 from its checkpoint with phase2.min_distance=0.5 besides),
-# and the paper's evaluation with the same network beside it (docs/results.md, "Five hidden neurons")
+# and the paper's evaluation with the same network beside it (studies/LOG.md, "Five hidden neurons")
 h5_keep=(--set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5 --set controller.network.hidden=5)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-keep-p1" --quiet "${stairs[@]}" \
     "${h5_keep[@]}"
 assess_front "$runs/quick-robust-stairs-redraw-h5-keep-p1"
-python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} \
+python studies/tools/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-stairs-redraw-keep-p1/seed-{0,1,2,3,4} --push 0.05 --json
 # the same with evolution's push times skewed early in the push window (computed as above, phase 2
-# from the five-hidden probe's checkpoint with robustness.push_skew=2.0 besides; docs/results.md,
+# from the five-hidden probe's checkpoint with robustness.push_skew=2.0 besides; studies/LOG.md,
 # "Pushes in the start-up")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-skew2-p1" --quiet "${stairs[@]}" \
     "${h5_keep[@]}" --set robustness.push_skew=2.0
 assess_front "$runs/quick-robust-stairs-redraw-h5-skew2-p1"
-python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-skew2-p1/seed-{0,1,2,3,4} \
+python studies/tools/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-skew2-p1/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} --push 0.05 --json
-python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-{keep,skew2}-p1/seed-{0,1,2,3,4} \
+python studies/tools/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-{keep,skew2}-p1/seed-{0,1,2,3,4} \
     --times 0.5 3.0 0.025 --json
 # a one-seed probe: phase 2 of the five-hidden sweep with each push a train of four over 0.5-2.0 s
-python scripts/phase2_again.py "$runs/quick-robust-stairs-redraw-h5-phase1only/seed-3" \
+python studies/tools/phase2_again.py "$runs/quick-robust-stairs-redraw-h5-phase1only/seed-3" \
     "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" phase2.generations=40 "${grid_choice_keys[@]}" \
     phase2.min_distance=0.5 'robustness.push_window=[0.5, 2.0]' robustness.push_count=4 --from-checkpoint
 bipedevo robustness "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --json \
     > "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3.robustness.json"
-python scripts/perturbation_scan.py "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --times 0.5 3.0 0.025
+python studies/tools/perturbation_scan.py "$runs/quick-robust-stairs-redraw-h5-startup4-p1/seed-3" --times 0.5 3.0 0.025
 # the five-hidden sweep with evolution's pushes by the robot's step, a train of two half a step apart, then of three a
 # third of a step apart (computed as above, phase 2 from the five-hidden probe's checkpoint with
-# 'robustness.push_timing="gait"' and robustness.push_count=2 or 3 besides; docs/results.md, "Pushes by the step")
+# 'robustness.push_timing="gait"' and robustness.push_count=2 or 3 besides; studies/LOG.md, "Pushes by the step")
 for n in 2 3; do
     bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-gait$n-p1" --quiet \
         "${stairs[@]}" "${h5_keep[@]}" --set 'robustness.push_timing="gait"' --set robustness.push_count=$n
     assess_front "$runs/quick-robust-stairs-redraw-h5-gait$n-p1"
-    python scripts/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-gait$n-p1/seed-{0,1,2,3,4} \
+    python studies/tools/front_push_grid.py "$runs"/quick-robust-stairs-redraw-h5-gait$n-p1/seed-{0,1,2,3,4} \
         "$runs"/quick-robust-stairs-redraw-h5-keep-p1/seed-{0,1,2,3,4} --push 0.05 --json
-    python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-gait$n-p1/seed-{0,1,2,3,4} \
+    python studies/tools/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-gait$n-p1/seed-{0,1,2,3,4} \
         --times 0.5 3.0 0.025 --json
 done
-python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-{keep,gait2,gait3}-p1/seed-{0,1,2,3,4} \
+python studies/tools/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-{keep,gait2,gait3}-p1/seed-{0,1,2,3,4} \
     --times 0.5 2.5 0.25 --phases 0.05 --json
 # the preferred robot chosen by the weakest kind of perturbation, from the front and from the final
 # population (robustness.validation_criterion = "weakest", validation_pool = "population"): four
 # choices from one validation of each run, and each chosen walker's full push every 25 ms
-# (docs/results.md, "The weakest perturbation in the choice")
+# (studies/LOG.md, "The weakest perturbation in the choice")
 for sweep in keep gait3; do
-    python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-$sweep-p1/seed-{0,1,2,3,4} --json
-    python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-$sweep-p1/seed-{0,1,2,3,4} \
+    python studies/tools/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-$sweep-p1/seed-{0,1,2,3,4} --json
+    python studies/tools/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-$sweep-p1/seed-{0,1,2,3,4} \
         --times 0.5 2.5 0.025 --json
 done
 # six full-push episodes more in phase 2 (robustness.push_episodes = 6: 8 of its 16 episodes push;
 # computed as above, phase 2 from the five-hidden probe's checkpoint with robustness.push_episodes=6
-# besides; docs/results.md, "More of phase 2 on the push"), its four choices, and the full push every
+# besides; studies/LOG.md, "More of phase 2 on the push"), its four choices, and the full push every
 # 25 ms for the run's own choice and the weakest kind's from the population (--robot ID)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-push6-p1" --quiet \
     "${stairs[@]}" "${h5_keep[@]}" --set robustness.push_episodes=6
 assess_front "$runs/quick-robust-stairs-redraw-h5-push6-p1"
-python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-push6-p1/seed-{0,1,2,3,4} --json
-python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-push6-p1/seed-{0,1,2,3,4} \
+python studies/tools/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-push6-p1/seed-{0,1,2,3,4} --json
+python studies/tools/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-push6-p1/seed-{0,1,2,3,4} \
     --times 0.5 2.5 0.025 --json
 # a two-seed probe with twelve (seeds 0 and 1)
 bipedevo sweep --preset quick --seeds 0,1 --out "$runs/quick-robust-stairs-redraw-h5-push12-p1" --quiet \
     "${stairs[@]}" "${h5_keep[@]}" --set robustness.push_episodes=12
-python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-push12-p1/seed-{0,1} --json
+python studies/tools/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-push12-p1/seed-{0,1} --json
 # the two together: six full-push episodes more, pushes by the step in trains of three
-# (robustness.push_episodes = 6, push_timing = "gait", push_count = 3; docs/results.md, "More of phase 2
+# (robustness.push_episodes = 6, push_timing = "gait", push_count = 3; studies/LOG.md, "More of phase 2
 # on the push"), its four choices, and the full push every 25 ms for three of them (--robot ID)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-gait3-push6-p1" --quiet \
     "${stairs[@]}" "${h5_keep[@]}" --set robustness.push_episodes=6 --set 'robustness.push_timing="gait"' \
     --set robustness.push_count=3
 assess_front "$runs/quick-robust-stairs-redraw-h5-gait3-push6-p1"
-python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-gait3-push6-p1/seed-{0,1,2,3,4} --json
-python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-gait3-push6-p1/seed-{0,1,2,3,4} \
+python studies/tools/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-gait3-push6-p1/seed-{0,1,2,3,4} --json
+python studies/tools/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-gait3-push6-p1/seed-{0,1,2,3,4} \
     --times 0.5 2.5 0.025 --json
 # six full-push episodes more, phase 2 seeded with phase 1's 100 best distinct robots instead of the
-# paper's 20 (phase2.seeds_from_phase1 = 100; docs/results.md, "More of phase 2 on the push")
+# paper's 20 (phase2.seeds_from_phase1 = 100; studies/LOG.md, "More of phase 2 on the push")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-push6-seeds100-p1" --quiet \
     "${stairs[@]}" "${h5_keep[@]}" --set robustness.push_episodes=6 --set phase2.seeds_from_phase1=100
 assess_front "$runs/quick-robust-stairs-redraw-h5-push6-seeds100-p1"
-python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-push6-seeds100-p1/seed-{0,1,2,3,4} --json
-python scripts/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-push6-seeds100-p1/seed-{0,1,2,3,4} \
+python studies/tools/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-push6-seeds100-p1/seed-{0,1,2,3,4} --json
+python studies/tools/perturbation_scan.py "$runs"/quick-robust-stairs-redraw-h5-push6-seeds100-p1/seed-{0,1,2,3,4} \
     --times 0.5 2.5 0.025 --json
 # the seeding alone: phase 2 seeded with phase 1's 100 best, no push episodes more (one factor against
-# the five-hidden sweep; docs/results.md, "More of phase 2 on the push")
+# the five-hidden sweep; studies/LOG.md, "More of phase 2 on the push")
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs-redraw-h5-seeds100-p1" --quiet \
     "${stairs[@]}" "${h5_keep[@]}" --set phase2.seeds_from_phase1=100
 assess_front "$runs/quick-robust-stairs-redraw-h5-seeds100-p1"
-python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-seeds100-p1/seed-{0,1,2,3,4} --json
+python studies/tools/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-seeds100-p1/seed-{0,1,2,3,4} --json
 # phase 1 with two full-push episodes beside its staircase (robustness.phase1_push_episodes = 2;
-# docs/results.md, "Pushes in phase 1"), phase 1 alone (seeds 0 and 1 first, then 2-4 into a sweep of
+# studies/LOG.md, "Pushes in phase 1"), phase 1 alone (seeds 0 and 1 first, then 2-4 into a sweep of
 # their own), then phase 2 from its checkpoint with six full-push episodes more, seeded by phase 1's 100
 # best (the keys of the seeded-by-100 sweep above)
 bipedevo sweep --preset quick --seeds 0,1 --out "$runs/quick-robust-stairs-redraw-h5-p1push2-phase1only" --quiet \
@@ -378,12 +378,12 @@ bipedevo sweep --preset quick --seeds 2-4 --out "$runs/quick-robust-stairs-redra
 for seed in 0 1 2 3 4; do
   phase1="$runs/quick-robust-stairs-redraw-h5-p1push2-phase1only"
   if [ "$seed" -ge 2 ]; then phase1="$phase1-234"; fi
-  python scripts/phase2_again.py "$phase1/seed-$seed" \
+  python studies/tools/phase2_again.py "$phase1/seed-$seed" \
       "$runs/quick-robust-stairs-redraw-h5-p1push2-push6-seeds100-p1/seed-$seed" phase2.generations=40 \
       robustness.push_episodes=6 phase2.seeds_from_phase1=100 --from-checkpoint
 done
 assess_front "$runs/quick-robust-stairs-redraw-h5-p1push2-push6-seeds100-p1"
-python scripts/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-p1push2-push6-seeds100-p1/seed-{0,1,2,3,4} --json
+python studies/tools/choice_rules.py "$runs"/quick-robust-stairs-redraw-h5-p1push2-push6-seeds100-p1/seed-{0,1,2,3,4} --json
 # phase 2 from the checkpoints of a phase-1-only sweep $1 into $2: six full-push episodes more, seeded
 # by phase 1's 100 best (as above), and any KEY=VALUE after $2 besides; then its suites, the four
 # choices and each preferred walker's push scans
@@ -391,15 +391,15 @@ seeded_phase2() {
   local from=$1 into=$2
   shift 2
   for seed in 0 1 2 3 4; do
-    python scripts/phase2_again.py "$from/seed-$seed" "$into/seed-$seed" phase2.generations=40 \
+    python studies/tools/phase2_again.py "$from/seed-$seed" "$into/seed-$seed" phase2.generations=40 \
         robustness.push_episodes=6 phase2.seeds_from_phase1=100 "$@" --from-checkpoint
   done
   assess_front "$into"
-  python scripts/choice_rules.py "$into"/seed-{0,1,2,3,4} --json
-  python scripts/perturbation_scan.py "$into"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
+  python studies/tools/choice_rules.py "$into"/seed-{0,1,2,3,4} --json
+  python studies/tools/perturbation_scan.py "$into"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
 }
 # the same two push episodes from phase 1's generation 50 on (robustness.phase1_push_from = 50), the
-# staircase from generation 0 (docs/results.md, "Pushes after phase 1's walkers"), phase 1 alone, then
+# staircase from generation 0 (studies/LOG.md, "Pushes after phase 1's walkers"), phase 1 alone, then
 # phase 2 from its checkpoint as above
 # phase 1 alone into $1 (the five-hidden keys, two full-push episodes from its generation 50 on, and
 # any --set KEY=VALUE after $1 besides), then the foot drag of its last generation's walkers
@@ -409,7 +409,7 @@ phase1_pushed_from50() {
   bipedevo sweep --preset quick --seeds 0-4 --out "$into" --quiet "${stairs[@]}" "${h5_keep[@]}" \
       --set robustness.phase1_push_episodes=2 --set robustness.phase1_push_from=50 "$@" \
       --set phase2.generations=0
-  python scripts/foot_drag.py "$into"/seed-{0,1,2,3,4} --phase1 8
+  python studies/tools/foot_drag.py "$into"/seed-{0,1,2,3,4} --phase1 8
 }
 from50=quick-robust-stairs-redraw-h5-p1push2from50
 phase1_pushed_from50 "$runs/$from50-phase1only"
@@ -418,53 +418,53 @@ seeded_phase2 "$runs/$from50-phase1only" "$runs/$from50-push6-seeds100-p1"
 bipedevo sweep --preset quick --seeds 3,4 --out "$runs/quick-robust-stairs3-redraw-h5-p1push2from50-phase1only" \
     --quiet "${stairs[@]}" "${h5_keep[@]}" --set robustness.phase1_floor_steps=3 \
     --set robustness.phase1_push_episodes=2 --set robustness.phase1_push_from=50 --set phase2.generations=0
-python scripts/foot_drag.py "$runs"/quick-robust-stairs3-redraw-h5-p1push2from50-phase1only/seed-{3,4} --phase1 8
+python studies/tools/foot_drag.py "$runs"/quick-robust-stairs3-redraw-h5-p1push2from50-phase1only/seed-{3,4} --phase1 8
 # three staircases an episode from generation 50 on, when the pushes join (the staircase half of phase 1's
-# mean again; robustness.phase1_pushed_floor_steps = 3; docs/results.md, "The staircase's share kept beside
+# mean again; robustness.phase1_pushed_floor_steps = 3; studies/LOG.md, "The staircase's share kept beside
 # the pushes"), phase 1 alone, then phase 2 from its checkpoint as above
 stairs3from50=quick-robust-stairs-redraw-h5-stairs3from50-p1push2from50
 phase1_pushed_from50 "$runs/$stairs3from50-phase1only" --set robustness.phase1_pushed_floor_steps=3
 seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seeds100-p1"
 # its phase 2 again, the 0.5 m asked of every episode (robustness.phase2_combine = "worst": phase 2's
-# distance its worst episode's, against phase2.min_distance; docs/results.md, "Every episode's distance
+# distance its worst episode's, against phase2.min_distance; studies/LOG.md, "Every episode's distance
 # beside the pushes")
 seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seeds100-worst-p1" \
     'robustness.phase2_combine="worst"'
 # and on another stream: the same keys and episodes, phase 2's operators drawn afresh from [seed, 2]
-# (docs/results.md, "The same configuration on another stream")
+# (studies/LOG.md, "The same configuration on another stream")
 seeded_phase2 "$runs/$stairs3from50-phase1only" "$runs/$stairs3from50-push6-seeds100-fresh-p1" --fresh-stream
 # the same keys with the network's foot placement path (controller.network.placement = true: two genes
-# more, so phase 1 of its own, its pushes from generation 50 selecting the gains; docs/results.md,
+# more, so phase 1 of its own, its pushes from generation 50 selecting the gains; studies/LOG.md,
 # "Foot placement beside phase 1's pushes"), phase 1 alone, then phase 2 from its checkpoint as above
 placement=quick-robust-stairs-redraw-h5-stairs3from50-p1push2from50-placement
 phase1_pushed_from50 "$runs/$placement-phase1only" --set robustness.phase1_pushed_floor_steps=3 \
     --set controller.network.placement=true
 seeded_phase2 "$runs/$placement-phase1only" "$runs/$placement-push6-seeds100-p1"
 # its fronts chosen again over twice the validation (64 fresh episodes, the grid at 40 times and 16 places)
-python scripts/validated_preferred.py "$runs/$placement-push6-seeds100-p1"/seed-{0,1,2,3,4} --episodes 64 \
+python studies/tools/validated_preferred.py "$runs/$placement-push6-seeds100-p1"/seed-{0,1,2,3,4} --episodes 64 \
     --criterion kept --pushes 40 --steps 16 --push 0.05 --json
 # (its suite in the loop over the default-evaluation sweeps below)
 # the same evaluation on the oscillator (model B, quick-oscillator: servo, phase reset, foot placement),
-# the network keys (hidden neurons, placement) left out, one sweep whole (docs/results.md, "The oscillator
+# the network keys (hidden neurons, placement) left out, one sweep whole (studies/LOG.md, "The oscillator
 # under the same evaluation"; its default-evaluation side, quick-oscillator-signed, further below)
 osc_robust=quick-oscillator-robust-stairs3from50-p1push2from50-push6-seeds100
 osc_robust_keys=("${stairs[@]}" --set 'robustness.redraw="phase1"' --set phase2.min_distance=0.5
     --set robustness.phase1_push_episodes=2 --set robustness.phase1_push_from=50
     --set robustness.phase1_pushed_floor_steps=3 --set robustness.push_episodes=6 --set phase2.seeds_from_phase1=100)
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/$osc_robust" --quiet "${osc_robust_keys[@]}"
-python scripts/foot_drag.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --phase1 8
+python studies/tools/foot_drag.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --phase1 8
 assess_front "$runs/$osc_robust"
-python scripts/choice_rules.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
-python scripts/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
+python studies/tools/choice_rules.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
+python studies/tools/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
 # and the push that changes model B's speed as much as 0.05 N·s changes model A's (0.284 m/s: 0.335 N·s on 1.18 kg)
-python scripts/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --impulse 0.335 --impulse=-0.335 --times 0.5 2.5 0.025 --json
+python studies/tools/perturbation_scan.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --impulse 0.335 --impulse=-0.335 --times 0.5 2.5 0.025 --json
 # its preferred robots with a touch threshold on the phase reset (the same genes; the default sweep's below)
-python scripts/touch_threshold.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
+python studies/tools/touch_threshold.py "$runs/$osc_robust"/seed-{0,1,2,3,4} --json
 # a probe: seeds 1 and 4 evolved with that threshold
 bipedevo sweep --preset quick-oscillator --seeds 1,4 --out "$runs/$osc_robust-touch005-probe" --quiet \
     "${osc_robust_keys[@]}" --set controller.oscillator.touch_threshold=0.05
-python scripts/foot_drag.py "$runs/$osc_robust-touch005-probe"/seed-{1,4} --phase1 8
-python scripts/front_robustness.py "$runs/$osc_robust-touch005-probe"/seed-{1,4}
+python studies/tools/foot_drag.py "$runs/$osc_robust-touch005-probe"/seed-{1,4} --phase1 8
+python studies/tools/front_robustness.py "$runs/$osc_robust-touch005-probe"/seed-{1,4}
 for seed in 1 4; do
   bipedevo robustness "$runs/$osc_robust-touch005-probe/seed-$seed" --json \
       > "$runs/$osc_robust-touch005-probe/seed-$seed.robustness.json"
@@ -473,18 +473,18 @@ done
 # default evaluation with it, quick-oscillator-signed-touch005, beside quick-oscillator-signed below)
 bipedevo sweep --preset quick-oscillator --seeds 0-4 --out "$runs/$osc_robust-touch005" --quiet \
     "${osc_robust_keys[@]}" --set controller.oscillator.touch_threshold=0.05
-python scripts/foot_drag.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --phase1 8
+python studies/tools/foot_drag.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --phase1 8
 assess_front "$runs/$osc_robust-touch005"
-python scripts/choice_rules.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --json
-python scripts/perturbation_scan.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
-python scripts/perturbation_scan.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --impulse 0.335 --impulse=-0.335 \
+python studies/tools/choice_rules.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --json
+python studies/tools/perturbation_scan.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --times 0.5 2.5 0.025 --json
+python studies/tools/perturbation_scan.py "$runs/$osc_robust-touch005"/seed-{0,1,2,3,4} --impulse 0.335 --impulse=-0.335 \
     --times 0.5 2.5 0.025 --json
 # the same sweep with the choice from the final population fixed before it, on fresh seeds 5-9
 # ("Chosen from the final population, on fresh seeds")
 pool_seeds=(5 6 7 8 9)
 bipedevo sweep --preset quick-oscillator --seeds 5-9 --out "$runs/$osc_robust-touch005-pool" --quiet \
     "${osc_robust_keys[@]}" --set controller.oscillator.touch_threshold=0.05 --set 'robustness.validation_pool="population"'
-python scripts/foot_drag.py "${pool_seeds[@]/#/$runs/$osc_robust-touch005-pool/seed-}" --phase1 8
+python studies/tools/foot_drag.py "${pool_seeds[@]/#/$runs/$osc_robust-touch005-pool/seed-}" --phase1 8
 for seed in "${pool_seeds[@]}"; do
   run_dir="$runs/$osc_robust-touch005-pool/seed-$seed"
   bipedevo robustness "$run_dir" --json > "$run_dir.robustness.json"
@@ -500,51 +500,51 @@ stairs4x2=(--set robustness.episodes=9 --set 'robustness.factors="one"' --set 'r
     --set robustness.phase1_floor_steps=2 --set robustness.floor_rises=4 --set 'robustness.redraw="phase1"')
 bipedevo sweep --preset quick --seeds 1,3 --out "$runs/quick-robust-stairs4x2-redraw-phase1only" --quiet \
     "${stairs4x2[@]}" --set phase2.generations=0
-python scripts/foot_drag.py "$runs"/quick-robust-stairs4x2-redraw-phase1only/seed-{1,3} --phase1 8
-python scripts/phase2_again.py "$runs/quick-robust-stairs4x2-redraw-phase1only/seed-1" \
+python studies/tools/foot_drag.py "$runs"/quick-robust-stairs4x2-redraw-phase1only/seed-{1,3} --phase1 8
+python studies/tools/phase2_again.py "$runs/quick-robust-stairs4x2-redraw-phase1only/seed-1" \
     "$runs/quick-robust-stairs4x2-redraw-p1/seed-1" phase2.generations=40 \
     "${grid_choice_keys[@]}" --from-checkpoint
 bipedevo robustness "$runs/quick-robust-stairs4x2-redraw-p1/seed-1" --json \
     > "$runs/quick-robust-stairs4x2-redraw-p1/seed-1.robustness.json"
-python scripts/front_robustness.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
-python scripts/foot_drag.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
+python studies/tools/front_robustness.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
+python studies/tools/foot_drag.py "$runs/quick-robust-stairs4x2-redraw-p1/seed-1"
 # flat first: the paper's phase 1 for 30 generations, then two drawn four-rise staircases an episode
 # (the whole sweep; computed as its phase 2 from the phase-1 probe's checkpoint, as above)
 from30=("${stairs4x2[@]}" --set robustness.phase1_floor_from=30)
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs4x2-from30-phase1only" --quiet \
     "${from30[@]}" --set phase2.generations=0
-python scripts/foot_drag.py "$runs"/quick-robust-stairs4x2-from30-phase1only/seed-{0,1,2,3,4} --phase1 8
+python studies/tools/foot_drag.py "$runs"/quick-robust-stairs4x2-from30-phase1only/seed-{0,1,2,3,4} --phase1 8
 bipedevo sweep --preset quick --seeds 0-4 --out "$runs/quick-robust-stairs4x2-from30-p1" --quiet \
     "${from30[@]}" "${grid_choice[@]}"
 assess_front "$runs/quick-robust-stairs4x2-from30-p1"
 for flags in "--episodes 64" "--criterion kept"; do
   # shellcheck disable=SC2086  # two words of flags each
-  python scripts/validated_preferred.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} $flags
+  python studies/tools/validated_preferred.py "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} $flags
 done
-python scripts/front_robustness.py "$runs"/quick-robust-bounds-k9-p2/seed-{0,1,2,3,4} \
+python studies/tools/front_robustness.py "$runs"/quick-robust-bounds-k9-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-redraw-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-pushes-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-twopush-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-train3-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-step8-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-push7-p2/seed-{0,1,2,3,4}
-python scripts/front_push_grid.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} \
+python studies/tools/front_push_grid.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-pushes-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-twopush-p2/seed-{0,1,2,3,4} \
     "$runs"/quick-robust-train3-p2/seed-{0,1,2,3,4} "$runs"/quick-robust-falls-placement-p2/seed-{0,1,2,3,4}
 for push in 0.02 0.03 0.04; do
-  python scripts/front_push_grid.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} --push "$push"
+  python studies/tools/front_push_grid.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} --push "$push"
 done
 for sweep in quick-robust-k3 quick-robust-push quick-robust-balance quick-robust-k6 quick-robust-one \
     quick-robust-bounds quick-robust-bounds-k9 quick-robust-bounds-p2k18 quick-robust-bounds-k9-p2 \
     quick-robust-redraw-p2 quick-robust-falls-p2 quick-robust-pushes-p2 quick-robust-twopush-p2 \
     quick-robust-train3-p2 quick-robust-step8-p2 quick-robust-falls-placement-p2 quick-robust-push7-p2; do
   for seed in 0 1 2 3 4; do
-    python scripts/touch_check.py "$runs/$sweep/seed-$seed"
-    python scripts/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"
+    python studies/tools/touch_check.py "$runs/$sweep/seed-$seed"
+    python studies/tools/validated_preferred.py "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.validated.json"
   done
 done
 # the validated choice counting the distance kept, on the falls sweep's fronts
-# (docs/results.md, "Counting the distance kept")
+# (studies/LOG.md, "Counting the distance kept")
 for episodes in 24 64; do
-  python scripts/validated_preferred.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} --criterion kept \
+  python studies/tools/validated_preferred.py "$runs"/quick-robust-falls-p2/seed-{0,1,2,3,4} --criterion kept \
       --episodes "$episodes" --json > "$runs/quick-robust-falls-p2.kept$episodes.json"
 done
 # the oscillator presets scored absolute step lengths until they took signed ones (docs/paper.md, "a step")
@@ -559,16 +559,16 @@ for sweep in quick-hard quick-hard-robust quick-robust-k3 quick-robust-push quic
     bipedevo robustness "$runs/$sweep/seed-$seed" --json > "$runs/$sweep/seed-$seed.robustness.json"
   done
 done
-python scripts/touch_threshold.py "$runs"/quick-oscillator-signed/seed-{0,1,2,3,4} --json
+python studies/tools/touch_threshold.py "$runs"/quick-oscillator-signed/seed-{0,1,2,3,4} --json
 bipedevo run --preset paper-nn --seed 1 --out "$runs/paper-nn-seed1-hard" --quiet
-# the oscillator at the paper's budget on the hard floor (docs/results.md, "The hard floor")
+# the oscillator at the paper's budget on the hard floor (studies/LOG.md, "The hard floor")
 # with absolute step lengths (seeds 0 and 1), then the presets' signed ones: seeds 0 and 1 as phase 2
 # of the former replayed with the other key (bit for bit the command's, an hour less each), seed 2 on
 # whole (docs/results/paper-oscillator-signed-* are its report)
 for seed in 0 1; do
   bipedevo run --preset paper-oscillator --seed "$seed" --out "$runs/paper-oscillator-seed$seed-hard" --quiet \
       "${absolute[@]}"
-  python scripts/phase2_again.py "$runs/paper-oscillator-seed$seed-hard" \
+  python studies/tools/phase2_again.py "$runs/paper-oscillator-seed$seed-hard" \
       "$runs/paper-oscillator-signed-seed$seed" 'sim.step_length="signed"'
 done
 for seed in 2 3; do
@@ -578,7 +578,7 @@ bipedevo report "$runs/paper-oscillator-signed-seed2"
 for run in paper-oscillator-seed0-hard paper-oscillator-seed1-hard paper-oscillator-signed-seed{0,1,2,3}; do
   bipedevo gait "$runs/$run"
   bipedevo robustness "$runs/$run" --json > "$runs/$run.robustness.json"
-  python scripts/deepest_landing.py "$runs/$run"
-  python scripts/rescore_signed_steps.py "$runs/$run"
+  python studies/tools/deepest_landing.py "$runs/$run"
+  python studies/tools/rescore_signed_steps.py "$runs/$run"
 done
-python scripts/landing_depth.py; python scripts/landing_depth.py --model A  # docs/paper.md, "the floor"
+python studies/tools/landing_depth.py; python studies/tools/landing_depth.py --model A  # docs/paper.md, "the floor"

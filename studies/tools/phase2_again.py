@@ -24,7 +24,7 @@ and draw phase 2's stream afresh from [seed, 2]: the same phase 1 and the same e
 streams of their own), another draw of phase 2's operators, the spread of one configuration's result.
 Prints the generations' best distance and movability as it goes and the preferred robot at the end.
 OUT_DIR holds phase 2's rows only (phase 1's stay in RUN_DIR; its summary has no phase-1 best).
-docs/results.md, "The oscillator at the paper's budget on the hard floor".
+studies/LOG.md, "The oscillator at the paper's budget on the hard floor".
 """
 
 from __future__ import annotations

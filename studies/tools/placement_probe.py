@@ -1,7 +1,7 @@
 """What the network's foot placement path (controller.network.placement) does to robots that
 evolved without it: the suite's four full pushes, with a grid of gains added afterwards.
 
-    python scripts/placement_probe.py TARGET [TARGET ...] [--gains G ...] [--json]
+    python studies/tools/placement_probe.py TARGET [TARGET ...] [--gains G ...] [--json]
 
 TARGET is a run directory (its preferred robot) or an export folder of a network robot that has
 no placement path. For every pair (g_d, g_v) of the grid (--gains, default -0.4 ... 0.4) the
@@ -11,7 +11,7 @@ robot still walks its nominal episode whole (>= 8 alternating steps); it keeps a
 keeps at least half its nominal distance, the suite's line.
 
 This reads the held-out suite's own pushes, so it is a probe of the mechanism (can two gains
-change how a gait takes a push?), never a way to choose a robot: docs/results.md, "Foot
+change how a gait takes a push?), never a way to choose a robot: studies/LOG.md, "Foot
 placement in the network", says what it found and what evolution with the path then did.
 """
 
