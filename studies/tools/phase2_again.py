@@ -38,7 +38,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config
-from bipedevo.evolution import genome
+from bipedevo.evolution import genome, plan
 from bipedevo.evolution.evaluators import LocalEvaluator
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.two_phase import (
@@ -159,7 +159,7 @@ def phase1_from_rows(source: Path, own: Config, cfg: Config, fresh_stream: bool)
     """Phase 1's last population from the source's rows, with the generator replayed (checked
     chromosome by chromosome and against the source's own phase 2) or, with fresh_stream, drawn
     afresh from [seed, 2]."""
-    if not fresh_stream and own.evaluated_in(1).robustness.redrawn:
+    if not fresh_stream and plan.evaluated_in(own, 1).robustness.redrawn:
         raise SystemExit(
             f"{source} draws phase 1's episodes anew each generation and evaluates its elites again:"
             " the replay cannot follow it; --from-checkpoint takes phase 1 from a checkpoint at its end"

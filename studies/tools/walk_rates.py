@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo.config import Config
-from bipedevo.evolution import scenarios, validation
+from bipedevo.evolution import plan, scenarios, validation
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import find_individual
 from bipedevo.store import RunStore, individual_id
@@ -69,7 +69,7 @@ def _split(fresh: list[scenarios.Scenario], walked: np.ndarray) -> dict[str, Any
 def rates(config: Config, bits: np.ndarray, fresh: int, workers: int) -> list[dict[str, Any]]:
     """Each chromosome's episodes walked among those the run's config evolves on and among
     `fresh` ones after them, and the fresh ones' split by what they perturbed."""
-    k = config.evaluated_in(2).robustness.episodes  # the front's: phase 2's episodes
+    k = plan.evaluated_in(config, 2).robustness.episodes  # the front's: phase 2's episodes
     rb = dataclasses.replace(config.robustness, validation_episodes=fresh)
     vconfig = validation.validation_config(dataclasses.replace(config, robustness=rb))
     nominal, perturbed = scenarios.episodes(vconfig, bits, workers)

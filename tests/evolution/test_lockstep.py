@@ -8,7 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from bipedevo.evolution import objectives
+from bipedevo.evolution import objectives, plan
 from bipedevo.evolution.evaluators import LocalEvaluator
 from bipedevo.evolution.lockstep import Lockstep
 from bipedevo.evolution.phenotype import Blueprint
@@ -20,13 +20,13 @@ def test_a_seat_evaluates_its_phase_1_nominal_and_refuses_another_runs_config() 
     bits = Blueprint(cfg).layout.random(6, np.random.default_rng(1))
     seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
     distances = []
-    for under in (cfg, cfg.evaluated_in(1)):
+    for under in (cfg, plan.evaluated_in(cfg, 1)):
         got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
         for name in objectives.NAMES:
             assert np.array_equal(got.objectives[name], alone.objectives[name])
         distances.append(got.objectives["distance"])
     assert not np.array_equal(*distances)  # the seat simulated under the config it was given
-    assert cfg.evaluated_in(1).robustness.episodes == 0 and cfg.evaluated_in(2) is cfg
+    assert plan.evaluated_in(cfg, 1).robustness.episodes == 0 and plan.evaluated_in(cfg, 2) is cfg
     with pytest.raises(ValueError, match="its own run's config"):
         seat.evaluate(bits, dataclasses.replace(cfg, seed=cfg.seed + 1))
 
@@ -35,7 +35,7 @@ def test_a_seat_evaluates_its_phase_2_s_extra_episodes() -> None:
     cfg = tiny(robustness={"episodes": 1, "factors": "one", "phase2_episodes": 3})
     bits = Blueprint(cfg).layout.random(4, np.random.default_rng(2))
     seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
-    phase2 = cfg.evaluated_in(2)
+    phase2 = plan.evaluated_in(cfg, 2)
     got, alone = seat.evaluate(bits, phase2), LocalEvaluator(phase2, 1).evaluate(bits)
     for name in objectives.NAMES:
         assert np.array_equal(got.objectives[name], alone.objectives[name])
@@ -46,13 +46,13 @@ def test_a_seat_evaluates_each_generation_s_draw_of_a_redrawn_run_and_no_other_d
     cfg = tiny(robustness={"episodes": 2, "factors": "one", "redraw": "generation"})
     bits = Blueprint(cfg).layout.random(4, np.random.default_rng(3))
     seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
-    for under in (cfg.evaluated_in(1, 2), cfg.evaluated_in(2, 0)):
+    for under in (plan.evaluated_in(cfg, 1, 2), plan.evaluated_in(cfg, 2, 0)):
         got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
         for name in objectives.NAMES:
             assert np.array_equal(got.objectives[name], alone.objectives[name])
     other_run = tiny(robustness={"episodes": 2, "factors": "one", "redraw": "generation"}, seed=cfg.seed + 1)
     with pytest.raises(ValueError, match="its own run's config"):
-        seat.evaluate(bits, other_run.evaluated_in(1, 2))
+        seat.evaluate(bits, plan.evaluated_in(other_run, 1, 2))
 
 
 def test_a_seat_evaluates_a_flat_start_s_nominal_phase_1_and_its_staircase_after() -> None:
@@ -60,7 +60,7 @@ def test_a_seat_evaluates_a_flat_start_s_nominal_phase_1_and_its_staircase_after
     cfg = tiny(robustness={**robust, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_floor_from": 2})
     bits = Blueprint(cfg).layout.random(4, np.random.default_rng(4))
     seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
-    flat, stepped = cfg.evaluated_in(1, 1), cfg.evaluated_in(1, 2)
+    flat, stepped = plan.evaluated_in(cfg, 1, 1), plan.evaluated_in(cfg, 1, 2)
     assert flat.robustness.episodes == 0 and stepped.robustness.episodes == 1
     for under in (flat, stepped):
         got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
@@ -74,12 +74,14 @@ def test_a_seat_evaluates_phase_1_s_push_episodes_as_a_run_alone_does() -> None:
     cfg = tiny(robustness={**pushes, "redraw": "phase1"})
     bits = Blueprint(cfg).layout.random(4, np.random.default_rng(5))
     seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
-    under = cfg.evaluated_in(1, 1)
+    under = plan.evaluated_in(cfg, 1, 1)
     assert under.robustness.perturbed_episodes == 3
     got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
     for name in objectives.NAMES:
         assert np.array_equal(got.objectives[name], alone.objectives[name])
-    floor_only = tiny(robustness={**robust, "phase1_floor_steps": 1, "redraw": "phase1"}).evaluated_in(1, 1)
+    floor_only = plan.evaluated_in(
+        tiny(robustness={**robust, "phase1_floor_steps": 1, "redraw": "phase1"}), 1, 1
+    )
     assert not np.array_equal(
         got.objectives["distance"], LocalEvaluator(floor_only, 1).evaluate(bits).objectives["distance"]
     )

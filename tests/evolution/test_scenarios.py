@@ -11,7 +11,7 @@ import pytest
 
 from bipedevo import config as config_mod
 from bipedevo.config import ConfigError
-from bipedevo.evolution import genome, objectives, scenarios
+from bipedevo.evolution import genome, objectives, plan, scenarios
 from bipedevo.evolution.evaluators import LocalEvaluator, simulate
 from bipedevo.evolution.lockstep import Lockstep
 from bipedevo.evolution.phenotype import Blueprint
@@ -382,32 +382,28 @@ def test_bounded_one_factor_episodes_take_each_quantity_to_the_end_of_its_range(
         overrides={"robustness": {"episodes": 2, "factors": "one", "magnitudes": "drawn", "phase1": True}},
     )
     assert run_id(before) == run_id(neutral)
-    assert (
-        config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "phase1": False}})
-        .evaluated_in(1)
-        .robustness.episodes
-        == 0
-    )
+    phase2_only = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "phase1": False}})
+    assert plan.evaluated_in(phase2_only, 1).robustness.episodes == 0
 
 
 def test_phase_2_s_extra_episodes_continue_phase_1_s_and_need_phase_1_s_to_be_fewer() -> None:
     cfg = _config(episodes=3, factors="one", magnitudes="bounds", phase2_episodes=7)
-    phase1, phase2 = cfg.evaluated_in(1), cfg.evaluated_in(2)
+    phase1, phase2 = plan.evaluated_in(cfg, 1), plan.evaluated_in(cfg, 2)
     assert phase1 is cfg and phase2.robustness.episodes == 7 and phase2.robustness.phase2_episodes == 0
     first, more = scenarios.scenarios(phase1), scenarios.scenarios(phase2)
     assert len(first) == 3 and len(more) == 7 and more[:3] == first
-    assert _config(episodes=3, phase2_episodes=3).evaluated_in(2).robustness.episodes == 3
+    assert plan.evaluated_in(_config(episodes=3, phase2_episodes=3), 2).robustness.episodes == 3
     for wrong in ({"episodes": 4, "phase2_episodes": 3}, {"episodes": 0, "phase2_episodes": 3}):
         with pytest.raises(ConfigError, match=r"robustness\.phase2_episodes = 3 needs robustness\.episodes"):
             _config(**wrong)
     neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "phase2_episodes": 0}})
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
-    assert run_id(before) == run_id(neutral) and neutral.evaluated_in(2) is neutral
+    assert run_id(before) == run_id(neutral) and plan.evaluated_in(neutral, 2) is neutral
 
 
 def test_phase_2_s_own_combine_leaves_phase_1_s_and_needs_perturbed_episodes() -> None:
     cfg = _config(episodes=3, factors="one", combine="worst-in-phase-2", phase2_combine="worst")
-    phase1, phase2 = cfg.evaluated_in(1), cfg.evaluated_in(2)
+    phase1, phase2 = plan.evaluated_in(cfg, 1), plan.evaluated_in(cfg, 2)
     assert phase1 is cfg and phase1.robustness.combine == "worst-in-phase-2"
     assert phase2.robustness.combine == "worst" and phase2.robustness.phase2_combine == "same"
     assert scenarios.scenarios(phase2) == scenarios.scenarios(phase1)  # the same episodes
@@ -419,7 +415,7 @@ def test_phase_2_s_own_combine_leaves_phase_1_s_and_needs_perturbed_episodes() -
         preset="quick", overrides={"robustness": {"episodes": 2, "phase2_combine": "same"}}
     )
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
-    assert run_id(before) == run_id(neutral) != run_id(cfg) and neutral.evaluated_in(2) is neutral
+    assert run_id(before) == run_id(neutral) != run_id(cfg) and plan.evaluated_in(neutral, 2) is neutral
 
 
 def test_a_redrawn_run_takes_a_draw_of_its_own_in_each_generation_and_draw_0_is_the_run_s() -> None:
@@ -427,7 +423,9 @@ def test_a_redrawn_run_takes_a_draw_of_its_own_in_each_generation_and_draw_0_is_
     fixed = scenarios.scenarios(_config(episodes=4, factors="one", magnitudes="bounds", floor_step=0.005))
     assert scenarios.scenarios(cfg) == fixed  # the run's own config draws what a fixed run draws
     lists = {
-        (phase, g): scenarios.scenarios(cfg.evaluated_in(phase, g)) for phase in (1, 2) for g in (0, 1, 5)
+        (phase, g): scenarios.scenarios(plan.evaluated_in(cfg, phase, g))
+        for phase in (1, 2)
+        for g in (0, 1, 5)
     }
     places = {(key, s.push_time, s.floor_step_ahead) for key, drawn in lists.items() for s in drawn}
     # every generation draws anew: no two generations (or phases) share a push time or step place
@@ -435,12 +433,12 @@ def test_a_redrawn_run_takes_a_draw_of_its_own_in_each_generation_and_draw_0_is_
     for drawn in lists.values():  # each draw is of the same kinds, at the same bounds
         assert [s.kind for s in drawn] == [s.kind for s in fixed]
         assert [s.push_impulse for s in drawn] == [s.push_impulse for s in fixed]
-    assert cfg.evaluated_in(2, 1) == cfg.evaluated_in(2, 1)  # the same generation: the same draw
-    assert cfg.evaluated_in(2).robustness.draw == config_mod.generation_draw(2, cfg.phase2.generations - 1)
-    assert cfg.evaluated_in(2, 3).undrawn() == cfg
+    assert plan.evaluated_in(cfg, 2, 1) == plan.evaluated_in(cfg, 2, 1)  # the same generation: the same draw
+    assert plan.evaluated_in(cfg, 2).robustness.draw == plan.generation_draw(2, cfg.phase2.generations - 1)
+    assert plan.undrawn(plan.evaluated_in(cfg, 2, 3)) == cfg
     # phase 1 on the nominal episode only draws nothing to redraw
     nominal_first = _config(episodes=4, redraw="generation", phase1=False)
-    assert nominal_first.evaluated_in(1, 3).robustness.episodes == 0
+    assert plan.evaluated_in(nominal_first, 1, 3).robustness.episodes == 0
     with pytest.raises(ConfigError, match=r"robustness\.draw = 3 with robustness\.redraw"):
         _config(episodes=4, redraw="generation", draw=3)
     other = _config(episodes=4, draw=3)  # another fixed draw of the same distribution
@@ -449,7 +447,7 @@ def test_a_redrawn_run_takes_a_draw_of_its_own_in_each_generation_and_draw_0_is_
         preset="quick", overrides={"robustness": {"episodes": 2, "redraw": "never", "draw": 0}}
     )
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
-    assert run_id(before) == run_id(neutral) and neutral.evaluated_in(2) is neutral
+    assert run_id(before) == run_id(neutral) and plan.evaluated_in(neutral, 2) is neutral
 
 
 def test_scaled_falls_take_phase_2_s_objectives_times_the_time_up_in_each_episode() -> None:
@@ -507,7 +505,7 @@ def test_a_staircase_puts_one_rise_in_each_part_and_one_rise_draws_what_it_drew(
 def test_phase_1_s_floor_steps_perturb_the_floor_alone_and_leave_phase_2_as_it_was() -> None:
     keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
     cfg = _config(**keys, phase1_floor_steps=2, floor_rises=2)
-    phase1 = scenarios.scenarios(cfg.evaluated_in(1))
+    phase1 = scenarios.scenarios(plan.evaluated_in(cfg, 1))
     assert len(phase1) == 2 and {s.kind for s in phase1} == {"floor step"}
     for s in phase1:  # the full step (bounds), two rises, and nothing else perturbed
         assert s.floor_step == 0.005 and len(s.floor_step_more) == 1
@@ -518,8 +516,8 @@ def test_phase_1_s_floor_steps_perturb_the_floor_alone_and_leave_phase_2_as_it_w
         )
     # phase 2: the run's nine episodes, as without the key
     without = _config(**keys, floor_rises=2)
-    assert cfg.evaluated_in(2) is cfg and scenarios.scenarios(cfg) == scenarios.scenarios(without)
-    assert without.evaluated_in(1).robustness.episodes == 0  # the paper's phase 1: nominal only
+    assert plan.evaluated_in(cfg, 2) is cfg and scenarios.scenarios(cfg) == scenarios.scenarios(without)
+    assert plan.evaluated_in(without, 1).robustness.episodes == 0  # the paper's phase 1: nominal only
     assert run_id(_config(**keys, phase1_floor_steps=0, floor_rises=1)) == run_id(_config(**keys))
     for wrong, message in (
         ({**keys, "phase1": True}, "set robustness.phase1 = false"),
@@ -540,7 +538,7 @@ def test_phase_1_s_floor_steps_lower_a_walker_s_distance_by_its_step_episodes() 
     }
     cfg = config_mod.from_dict(config_mod.Config, doc, "config")
     bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
-    phase1 = cfg.evaluated_in(1)
+    phase1 = plan.evaluated_in(cfg, 1)
     nominal, (stairs,) = scenarios.episodes(phase1, bits, 1)
     _, combined = scenarios.simulate(phase1, bits, 1)
     assert nominal.distance[0] == pytest.approx(2.040, abs=1e-3)
@@ -554,16 +552,20 @@ def test_phase1_floor_from_keeps_phase_1_flat_until_its_generation() -> None:
     cfg = _config(**stairs, phase1_floor_from=3)
     from_start = _config(**stairs)
     for g in (0, 2):  # before it: the paper's phase 1, the nominal episode alone
-        assert cfg.evaluated_in(1, g).robustness.episodes == 0
-        assert not cfg.evaluated_in(1, g).robustness.redrawn
+        assert plan.evaluated_in(cfg, 1, g).robustness.episodes == 0
+        assert not plan.evaluated_in(cfg, 1, g).robustness.redrawn
     for g in (3, 7):  # from it: the same staircases as a run with them from its first generation
-        assert cfg.evaluated_in(1, g).robustness.redrawn
-        assert scenarios.scenarios(cfg.evaluated_in(1, g)) == scenarios.scenarios(
-            from_start.evaluated_in(1, g)
+        assert plan.evaluated_in(cfg, 1, g).robustness.redrawn
+        assert scenarios.scenarios(plan.evaluated_in(cfg, 1, g)) == scenarios.scenarios(
+            plan.evaluated_in(from_start, 1, g)
         )
     last = cfg.phase1.generations - 1  # the phase's end (None) is past the switch
-    assert scenarios.scenarios(cfg.evaluated_in(1)) == scenarios.scenarios(cfg.evaluated_in(1, last))
-    assert scenarios.scenarios(cfg.evaluated_in(2, 0)) == scenarios.scenarios(from_start.evaluated_in(2, 0))
+    assert scenarios.scenarios(plan.evaluated_in(cfg, 1)) == scenarios.scenarios(
+        plan.evaluated_in(cfg, 1, last)
+    )
+    assert scenarios.scenarios(plan.evaluated_in(cfg, 2, 0)) == scenarios.scenarios(
+        plan.evaluated_in(from_start, 2, 0)
+    )
     assert run_id(_config(**stairs, phase1_floor_from=0)) == run_id(from_start)
     for wrong, message in (
         ({**stairs, "phase1_floor_steps": 0, "redraw": "never"}, "set robustness.phase1_floor_steps above 0"),
@@ -580,13 +582,20 @@ def test_redraw_phase1_draws_phase_1_s_episodes_by_generation_and_keeps_phase_2_
     keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
     cfg = _config(**keys, phase1_floor_steps=1, floor_rises=2, redraw="phase1")
     fixed = _config(**keys, phase1_floor_steps=1, floor_rises=2)
-    phase1 = [scenarios.scenarios(cfg.evaluated_in(1, g)) for g in (0, 1, 2)]
+    phase1 = [scenarios.scenarios(plan.evaluated_in(cfg, 1, g)) for g in (0, 1, 2)]
     assert len({s[0].floor_step_ahead for s in phase1}) == 3  # a staircase of its own each generation
     assert all(s[0].kind == "floor step" and s[0].floor_step == 0.005 for s in phase1)
-    assert cfg.evaluated_in(1, 0).robustness.redrawn and not cfg.evaluated_in(2, 0).robustness.redrawn
+    assert (
+        plan.evaluated_in(cfg, 1, 0).robustness.redrawn
+        and not plan.evaluated_in(cfg, 2, 0).robustness.redrawn
+    )
     # phase 2: the run's fixed episodes, the same in every generation and as without the key
-    assert scenarios.scenarios(cfg.evaluated_in(2, 5)) == scenarios.scenarios(fixed.evaluated_in(2, 5))
-    assert scenarios.scenarios(cfg.evaluated_in(2, 0)) == scenarios.scenarios(cfg.evaluated_in(2, 7))
+    assert scenarios.scenarios(plan.evaluated_in(cfg, 2, 5)) == scenarios.scenarios(
+        plan.evaluated_in(fixed, 2, 5)
+    )
+    assert scenarios.scenarios(plan.evaluated_in(cfg, 2, 0)) == scenarios.scenarios(
+        plan.evaluated_in(cfg, 2, 7)
+    )
     with pytest.raises(
         ConfigError, match=r'robustness\.redraw = "phase1" draws phase 1\'s .* phase 1 has none'
     ):
@@ -634,8 +643,11 @@ def test_push_episodes_need_robust_evaluation_a_push_and_keep_phase_1_nominal_wh
             _config(**wrong)
     cfg = _config(episodes=3, phase1=False, push_episodes=2, floor_step=0.005, phase1_floor_steps=1)
     # phase 1 its floor-step episode alone; phase 2 the three and the two pushes after them
-    assert [s.kind for s in scenarios.scenarios(cfg.evaluated_in(1))] == ["floor step"]
-    assert [s.kind for s in scenarios.scenarios(cfg.evaluated_in(2))][3:] == ["push forward", "push backward"]
+    assert [s.kind for s in scenarios.scenarios(plan.evaluated_in(cfg, 1))] == ["floor step"]
+    assert [s.kind for s in scenarios.scenarios(plan.evaluated_in(cfg, 2))][3:] == [
+        "push forward",
+        "push backward",
+    ]
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
     neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_episodes": 0}})
     assert run_id(before) == run_id(neutral) != run_id(_config(episodes=2, push_episodes=2))
@@ -645,7 +657,10 @@ def test_phase1_push_episodes_push_alone_after_phase_1_s_floor_steps() -> None:
     keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
     stairs = {**keys, "push": 0.07, "phase1_floor_steps": 1, "floor_rises": 2}
     cfg, without = _config(**stairs, phase1_push_episodes=2), _config(**stairs)
-    phase1, before = scenarios.scenarios(cfg.evaluated_in(1)), scenarios.scenarios(without.evaluated_in(1))
+    phase1, before = (
+        scenarios.scenarios(plan.evaluated_in(cfg, 1)),
+        scenarios.scenarios(plan.evaluated_in(without, 1)),
+    )
     # the floor step first, as without the key, then the full push forward and backward alone
     assert [s.kind for s in phase1] == ["floor step", "push forward", "push backward"]
     assert phase1[:1] == before and len(before) == 1
@@ -655,15 +670,17 @@ def test_phase1_push_episodes_push_alone_after_phase_1_s_floor_steps() -> None:
         for s in phase1[1:]
     )
     # the same draws as phase 2's push episodes of the same count: one stream for the push episodes
-    phase2_pushes = scenarios.scenarios(_config(**stairs, push_episodes=2).evaluated_in(2))[9:]
+    phase2_pushes = scenarios.scenarios(plan.evaluated_in(_config(**stairs, push_episodes=2), 2))[9:]
     assert [s.push_time for s in phase1[1:]] == [s.push_time for s in phase2_pushes]
-    assert cfg.evaluated_in(1).robustness.perturbed_episodes == 3
+    assert plan.evaluated_in(cfg, 1).robustness.perturbed_episodes == 3
     # phase 2 as without the key, and a run without it hashes as before the key came
-    assert scenarios.scenarios(cfg.evaluated_in(2)) == scenarios.scenarios(without.evaluated_in(2))
+    assert scenarios.scenarios(plan.evaluated_in(cfg, 2)) == scenarios.scenarios(
+        plan.evaluated_in(without, 2)
+    )
     assert run_id(_config(**stairs, phase1_push_episodes=0)) == run_id(without) != run_id(cfg)
     # the run's push timing and train go with them
     gait = _config(**stairs, phase1_push_episodes=2, push_timing="gait", push_count=2)
-    trained = scenarios.scenarios(gait.evaluated_in(1))[1:]
+    trained = scenarios.scenarios(plan.evaluated_in(gait, 1))[1:]
     assert all(s.push_phase is not None and s.push_count == 2 for s in trained)
 
 
@@ -671,12 +688,14 @@ def test_phase1_push_episodes_are_drawn_anew_with_phase_1_s_staircase_and_wait_f
     keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
     stairs = {**keys, "push": 0.07, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_push_episodes": 2}
     cfg = _config(**stairs, phase1_floor_from=2)
-    assert cfg.evaluated_in(1, 1).robustness.perturbed_episodes == 0  # the paper's phase 1 before it
-    times = [tuple(s.push_time for s in scenarios.scenarios(cfg.evaluated_in(1, g))[1:]) for g in (2, 3, 4)]
+    assert plan.evaluated_in(cfg, 1, 1).robustness.perturbed_episodes == 0  # the paper's phase 1 before it
+    times = [
+        tuple(s.push_time for s in scenarios.scenarios(plan.evaluated_in(cfg, 1, g))[1:]) for g in (2, 3, 4)
+    ]
     assert len(set(times)) == 3  # each generation its own push times
     # phase 2's fixed episodes, the same as without phase 1's pushes
-    assert scenarios.scenarios(cfg.evaluated_in(2, 0)) == scenarios.scenarios(
-        _config(**{**stairs, "phase1_push_episodes": 0}, phase1_floor_from=2).evaluated_in(2, 0)
+    assert scenarios.scenarios(plan.evaluated_in(cfg, 2, 0)) == scenarios.scenarios(
+        plan.evaluated_in(_config(**{**stairs, "phase1_push_episodes": 0}, phase1_floor_from=2), 2, 0)
     )
 
 
@@ -684,25 +703,27 @@ def test_phase1_push_from_keeps_phase_1_s_pushes_out_of_its_first_generations_it
     keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
     stairs = {**keys, "push": 0.07, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_push_episodes": 2}
     cfg, floor_only = _config(**stairs, phase1_push_from=3), _config(**{**stairs, "phase1_push_episodes": 0})
-    kinds = {g: [s.kind for s in scenarios.scenarios(cfg.evaluated_in(1, g))] for g in (0, 2, 3, 4)}
+    kinds = {g: [s.kind for s in scenarios.scenarios(plan.evaluated_in(cfg, 1, g))] for g in (0, 2, 3, 4)}
     assert kinds[0] == kinds[2] == ["floor step"]
     assert kinds[3] == kinds[4] == ["floor step", "push forward", "push backward"]
     for g in (0, 2, 3, 4):  # the staircase each generation draws, pushes or not
         here, alone = (
-            scenarios.scenarios(cfg.evaluated_in(1, g)),
-            scenarios.scenarios(floor_only.evaluated_in(1, g)),
+            scenarios.scenarios(plan.evaluated_in(cfg, 1, g)),
+            scenarios.scenarios(plan.evaluated_in(floor_only, 1, g)),
         )
         assert here[:1] == alone
     assert (
-        scenarios.scenarios(cfg.evaluated_in(1, 3))[1:]
-        == scenarios.scenarios(_config(**stairs).evaluated_in(1, 3))[1:]
+        scenarios.scenarios(plan.evaluated_in(cfg, 1, 3))[1:]
+        == scenarios.scenarios(plan.evaluated_in(_config(**stairs), 1, 3))[1:]
     )  # from its generation on, the pushes of pushes from generation 0
-    assert scenarios.scenarios(cfg.evaluated_in(2)) == scenarios.scenarios(floor_only.evaluated_in(2))
+    assert scenarios.scenarios(plan.evaluated_in(cfg, 2)) == scenarios.scenarios(
+        plan.evaluated_in(floor_only, 2)
+    )
     assert run_id(_config(**stairs, phase1_push_from=0)) == run_id(_config(**stairs)) != run_id(cfg)
     # a later staircase: the pushes wait for both
     late = _config(**stairs, phase1_floor_from=2, phase1_push_from=3)
-    assert [late.evaluated_in(1, g).robustness.perturbed_episodes for g in (1, 2, 3)] == [0, 1, 3]
-    assert late.evaluated_in(1, 2).undrawn() in late.simulated_under()
+    assert [plan.evaluated_in(late, 1, g).robustness.perturbed_episodes for g in (1, 2, 3)] == [0, 1, 3]
+    assert plan.undrawn(plan.evaluated_in(late, 1, 2)) in plan.simulated_under(late)
 
 
 def test_phase1_pushed_floor_steps_adds_staircases_with_the_pushes_the_first_the_one_drawn_anyway() -> None:
@@ -710,23 +731,27 @@ def test_phase1_pushed_floor_steps_adds_staircases_with_the_pushes_the_first_the
     stairs = {**keys, "push": 0.07, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_push_episodes": 2}
     later = {**stairs, "phase1_push_from": 3}
     cfg, without = _config(**later, phase1_pushed_floor_steps=3), _config(**later)
-    kinds = {g: [s.kind for s in scenarios.scenarios(cfg.evaluated_in(1, g))] for g in (0, 2, 3, 4)}
+    kinds = {g: [s.kind for s in scenarios.scenarios(plan.evaluated_in(cfg, 1, g))] for g in (0, 2, 3, 4)}
     assert kinds[0] == kinds[2] == ["floor step"]  # before the pushes: one staircase, as without the key
     assert kinds[3] == kinds[4] == ["floor step"] * 3 + ["push forward", "push backward"]
     for g in (0, 2):
-        assert scenarios.scenarios(cfg.evaluated_in(1, g)) == scenarios.scenarios(without.evaluated_in(1, g))
+        assert scenarios.scenarios(plan.evaluated_in(cfg, 1, g)) == scenarios.scenarios(
+            plan.evaluated_in(without, 1, g)
+        )
     for g in (3, 4):
         here, before = (
-            scenarios.scenarios(cfg.evaluated_in(1, g)),
-            scenarios.scenarios(without.evaluated_in(1, g)),
+            scenarios.scenarios(plan.evaluated_in(cfg, 1, g)),
+            scenarios.scenarios(plan.evaluated_in(without, 1, g)),
         )
         assert here[:1] == before[:1] and here[3:] == before[1:]  # the same staircase and pushes, two more
         assert len({s.floor_step_ahead for s in here[:3]}) == 3  # each staircase its own place
-    assert cfg.evaluated_in(1, 4).robustness.perturbed_episodes == 5
-    assert scenarios.scenarios(cfg.evaluated_in(2)) == scenarios.scenarios(without.evaluated_in(2))
+    assert plan.evaluated_in(cfg, 1, 4).robustness.perturbed_episodes == 5
+    assert scenarios.scenarios(plan.evaluated_in(cfg, 2)) == scenarios.scenarios(
+        plan.evaluated_in(without, 2)
+    )
     assert run_id(_config(**later, phase1_pushed_floor_steps=0)) == run_id(without) != run_id(cfg)
-    assert cfg.evaluated_in(1, 2).undrawn() in cfg.simulated_under()
-    assert cfg.evaluated_in(1, 4).undrawn() in cfg.simulated_under()
+    assert plan.undrawn(plan.evaluated_in(cfg, 1, 2)) in plan.simulated_under(cfg)
+    assert plan.undrawn(plan.evaluated_in(cfg, 1, 4)) in plan.simulated_under(cfg)
     with pytest.raises(
         ConfigError, match=r"robustness\.phase1_pushed_floor_steps = 3 .*set robustness\.phase1_push_from"
     ):

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bipedevo.evolution import genome, objectives, operators, scenarios
+from bipedevo.evolution import genome, objectives, operators, plan, scenarios
 from bipedevo.evolution.evaluators import LocalEvaluator
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.two_phase import Evolution, phase2_seeds
@@ -227,7 +227,7 @@ def test_phase_1_s_floor_steps_change_phase_1_s_selection_and_keep_its_first_pop
     assert p2["phase1_best"] != stepped["phase1_best"]
     cfg = tiny(robustness={**robust, "phase1_floor_steps": 1, "floor_rises": 2})
     bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in after])
-    _, combined = scenarios.simulate(cfg.evaluated_in(1, 0), bits, 1)
+    _, combined = scenarios.simulate(plan.evaluated_in(cfg, 1, 0), bits, 1)
     assert [r["distance"] for r in after] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
 
 
@@ -259,8 +259,8 @@ def test_phase1_push_episodes_change_phase_1_s_selection_by_the_mean_over_its_pu
     # each stored distance the mean over the nominal episode, the floor step and the two pushes
     cfg = tiny(robustness={**stairs, "phase1_push_episodes": 2})
     bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in after])
-    nominal, perturbed = scenarios.episodes(cfg.evaluated_in(1, 0), bits, 1)
-    assert [s.kind for s in scenarios.scenarios(cfg.evaluated_in(1, 0))] == [
+    nominal, perturbed = scenarios.episodes(plan.evaluated_in(cfg, 1, 0), bits, 1)
+    assert [s.kind for s in scenarios.scenarios(plan.evaluated_in(cfg, 1, 0))] == [
         "floor step",
         "push forward",
         "push backward",
@@ -290,9 +290,9 @@ def test_phase1_push_from_runs_phase_1_on_its_staircase_alone_until_then_and_on_
     later = tiny(robustness={**pushes, "phase1_push_from": 2})
     at2 = [r for r in rows["later"] if r["generation"] == 2]
     bits = np.array([genome.from_hex(r["genome"], Blueprint(later).layout.total_bits) for r in at2])
-    _, combined = scenarios.simulate(later.evaluated_in(1, 2), bits, 1)
+    _, combined = scenarios.simulate(plan.evaluated_in(later, 1, 2), bits, 1)
     assert [r["distance"] for r in at2] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
-    assert later.evaluated_in(1, 2).robustness.perturbed_episodes == 3
+    assert plan.evaluated_in(later, 1, 2).robustness.perturbed_episodes == 3
 
 
 def test_redraw_phase1_evaluates_phase_1_s_elites_again_and_phase_2_s_parents_not(tmp_path: Path) -> None:
@@ -341,7 +341,7 @@ def test_phase1_floor_from_runs_the_paper_s_phase_1_then_the_staircase(
         "SELECT genome, distance FROM individuals WHERE phase = 1 AND generation = 2 ORDER BY idx"
     )
     bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in switch])
-    _, combined = scenarios.simulate(cfg.evaluated_in(1, 2), bits, 1)
+    _, combined = scenarios.simulate(plan.evaluated_in(cfg, 1, 2), bits, 1)
     assert [r["distance"] for r in switch] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
 
 
@@ -383,7 +383,7 @@ def test_phase_2_s_worst_distance_is_its_worst_episode_s_and_leaves_phase_1_as_i
     assert all(w[1] <= m[1] + 1e-12 for w, m in zip(first_worst, first_mean, strict=True))
     assert any(w[1] < m[1] - 1e-6 for w, m in zip(first_worst, first_mean, strict=True))
     bits = np.array([genome.from_hex(r[0], Blueprint(cfg).layout.total_bits) for r in first_worst])
-    nominal, perturbed = scenarios.episodes(cfg.evaluated_in(2), bits, 1)
+    nominal, perturbed = scenarios.episodes(plan.evaluated_in(cfg, 2), bits, 1)
     each = [objectives.evaluate(r)["distance"] for r in (nominal, *perturbed)]  # a fall is not scaled
     assert [r[1] for r in first_worst] == pytest.approx(np.min(each, axis=0).tolist(), rel=1e-12)
 
@@ -423,7 +423,7 @@ def test_a_redrawn_run_evaluates_every_member_of_a_generation_on_that_generation
     for phase, generation in ((1, 1), (2, 2)):
         rows = [m for m in members if (m["phase"], m["generation"]) == (phase, generation)]
         bits = np.array([genome.from_hex(m["genome"], Blueprint(cfg).layout.total_bits) for m in rows])
-        ev = evaluator.evaluate(bits, cfg.evaluated_in(phase, generation))
+        ev = evaluator.evaluate(bits, plan.evaluated_in(cfg, phase, generation))
         for name in ("distance", "efficiency", "movability"):
             np.testing.assert_array_equal(ev.objectives[name], [m[name] for m in rows])
     for m in members:

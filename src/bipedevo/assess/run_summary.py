@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo.config import Config
+from bipedevo.evolution import plan
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.two_phase import pool_members
 from bipedevo.evolution.validation import WALKED_STEPS
@@ -86,7 +87,7 @@ def summarize_run(directory: str | Path) -> dict[str, Any]:
         "wall_seconds": timing.get("wall_seconds"),
         "evaluations_per_second": timing.get("evaluations_per_second"),
         # phase 2's: the preferred robot's objectives are combined over them
-        "robustness_episodes": config.evaluated_in(2).robustness.perturbed_episodes,
+        "robustness_episodes": plan.evaluated_in(config, 2).robustness.perturbed_episodes,
     }
     if summary.get("robustness"):
         out["robustness"] = summary["robustness"]

@@ -22,7 +22,6 @@ from bipedevo.config.sections import (
     Phase2Config,
     RobustnessConfig,
     SimConfig,
-    generation_draw,
 )
 from bipedevo.config.versions import VERSION
 
@@ -44,7 +43,6 @@ __all__ = [
     "SimConfig",
     "dumps",
     "from_dict",
-    "generation_draw",
     "load",
     "loads",
     "merge",

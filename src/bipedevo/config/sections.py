@@ -8,7 +8,6 @@ an out-of-range value is a ConfigError naming the key, the value and what is all
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Literal
@@ -522,7 +521,7 @@ class RobustnessConfig:
     redraw: Literal["never", "generation", "phase1"] = "never"
     # which draw of the scenario stream an evaluation uses: 0, the run's own; others, another
     # draw of the same distribution. With redraw = "generation" the GA sets it for each
-    # generation (Config.evaluated_in), so it is refused there
+    # generation (evolution/plan.py), so it is refused there
     draw: int = field(default=0, metadata=_range(0, 2**31 - 1))
     # what a fall costs phase 2's objectives in an episode: "kept", the paper's (a robot that fell
     # or left the floor keeps the objectives of what it did until then), or "scaled": its
@@ -680,53 +679,6 @@ class RobustnessConfig:
                 "robustness.floor_step is 0"
             )
 
-    def phase1_perturbed(self, pushed: bool = True) -> RobustnessConfig:
-        """Phase 1's evaluation under `phase1_floor_steps`: that many episodes that perturb the
-        floor step alone (every other range at 0, one factor), evaluated in phase 1, and with
-        `phase1_push_episodes` (where `pushed`: from `phase1_push_from` on) that many of the push
-        alone after them, and the floor steps `phase1_pushed_floor_steps` where it is set."""
-        pushed = pushed and self.phase1_push_episodes > 0
-        floor_steps = dataclasses.replace(
-            self,
-            episodes=(self.phase1_pushed_floor_steps if pushed else 0) or self.phase1_floor_steps,
-            phase1=True,
-            phase1_floor_steps=0,
-            phase1_floor_from=0,
-            phase2_episodes=0,
-            push_episodes=0,
-            factors="one",
-            mass=0.0,
-            upper_body_mass=0.0,
-            friction=0.0,
-            torque_limit=0.0,
-            push=0.0,
-            push_count=1,
-            push_skew=1.0,
-            push_timing="clock",
-            pushes="drawn",  # none to alternate or keep apart: the push is 0
-            noise=0.0,
-            delay=0,
-            finest_timestep_divisor=1,
-            validation_pushes=0,
-            validation_push=0.0,
-            validation_steps=0,
-            phase1_push_episodes=0,
-            phase1_push_from=0,
-            phase1_pushed_floor_steps=0,
-        )
-        if not pushed:
-            return floor_steps
-        # the push kept as the run has it (its time, skew, timing, train), in its own episodes only
-        return dataclasses.replace(
-            floor_steps,
-            push=self.push,
-            push_skew=self.push_skew,
-            push_timing=self.push_timing,
-            push_count=self.push_count,
-            pushes="separate",
-            push_episodes=self.phase1_push_episodes,
-        )
-
     @property
     def perturbed_episodes(self) -> int:
         """How many perturbed episodes a chromosome runs beside its nominal one: `episodes` and
@@ -789,63 +741,3 @@ class Config:
                     f"robustness.{key} = {start} is past phase 1's last generation "
                     f"(phase1.generations = {generations}): its {episodes} episodes would never count"
                 )
-
-    def evaluated_in(self, phase: int, generation: int | None = None) -> Config:
-        """The config generation `generation` of `phase` is simulated under (None: the phase's
-        last, whose members the phase ends with): this one, or with `robustness.phase1 = false`
-        phase 1's without its perturbed episodes (with `phase1_floor_steps`, with its floor-step
-        episodes only, from generation `phase1_floor_from` on), or with `robustness.phase2_episodes` phase 2's
-        with that many (with `robustness.phase2_combine`, combined its way), and with
-        `robustness.redraw = "generation"` the generation's own draw (with "phase1", in phase 1 only)."""
-        rb = self.robustness
-        if generation is None:
-            generation = (self.phase1 if phase == 1 else self.phase2).generations - 1
-        if phase == 1 and not rb.phase1 and rb.episodes > 0:
-            if rb.phase1_floor_steps and generation >= rb.phase1_floor_from:
-                # and drawn anew by generation below, as phase 2's
-                rb = rb.phase1_perturbed(pushed=generation >= rb.phase1_push_from)
-            else:
-                nominal = dataclasses.replace(
-                    rb,
-                    episodes=0,
-                    phase2_episodes=0,
-                    push_episodes=0,
-                    phase1_push_episodes=0,
-                    phase1_push_from=0,
-                    phase1_pushed_floor_steps=0,
-                )
-                return dataclasses.replace(self, robustness=nominal)
-        if phase == 2 and rb.phase2_episodes > 0:
-            rb = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)
-        if phase == 2 and rb.phase2_combine != "same":
-            rb = dataclasses.replace(rb, combine=rb.phase2_combine, phase2_combine="same")
-        if phase == 1 and rb.redraw == "phase1":
-            rb = dataclasses.replace(rb, redraw="generation")  # phase 1's own: drawn by generation
-        if rb.redrawn:
-            rb = dataclasses.replace(rb, draw=generation_draw(phase, generation))
-        return self if rb is self.robustness else dataclasses.replace(self, robustness=rb)
-
-    def simulated_under(self) -> tuple[Config, ...]:
-        """Every config this run's generations are simulated under (evaluated_in), each with the
-        scenario stream's own draw: the run's, phase 1's at its first generation, at the one its
-        floor steps begin at and at its last (they differ with `phase1_floor_from` and
-        `phase1_push_from`), and phase 2's (one for all its generations, draws aside)."""
-        return (
-            self,
-            self.evaluated_in(1, 0).undrawn(),
-            self.evaluated_in(1, self.robustness.phase1_floor_from).undrawn(),
-            self.evaluated_in(1).undrawn(),
-            self.evaluated_in(2).undrawn(),
-        )
-
-    def undrawn(self) -> Config:
-        """This config with the scenario stream's own draw: what a phase's generations share."""
-        if self.robustness.draw == 0:
-            return self
-        return dataclasses.replace(self, robustness=dataclasses.replace(self.robustness, draw=0))
-
-
-def generation_draw(phase: int, generation: int) -> int:
-    """The draw of the scenario stream generation `generation` of `phase` takes under
-    `robustness.redraw = "generation"`: never 0, the run's fixed one."""
-    return phase * 1_000_000 + generation

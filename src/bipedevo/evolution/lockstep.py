@@ -17,6 +17,7 @@ import threading
 import numpy as np
 
 from bipedevo.config import Config
+from bipedevo.evolution import plan
 from bipedevo.evolution.evaluators import Evaluation, Evaluator, assemble
 from bipedevo.simulation.results import RolloutResult
 
@@ -94,7 +95,7 @@ class Seat:
 
     def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
         own = self.table.configs[self.i]
-        if config is not None and config.undrawn() not in own.simulated_under():
+        if config is not None and plan.undrawn(config) not in plan.simulated_under(own):
             raise ValueError("a sweep's seat evaluates under its own run's config (or one phase's) only")
         return self.table.ask(self.i, bits, config)
 

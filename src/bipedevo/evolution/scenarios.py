@@ -7,7 +7,7 @@ own, and are the same for every chromosome of the run: a robot's objectives then
 nothing but its genes, so that elites keep their values across generations, a resumed run
 goes on exactly, and a result is bit-identical at any worker count and on Ray. With
 `robustness.redraw = "generation"` each generation draws its own, from the run's seed and the
-generation's number (`robustness.draw`, Config.evaluated_in), which keeps all three. Each scenario
+generation's number (`robustness.draw`, plan.evaluated_in), which keeps all three. Each scenario
 draws every quantity of the robustness suite: link and upper-body masses, floor friction,
 torque limit, timestep, a push, sensor noise, a delay, and with `robustness.floor_step` a step
 up in the floor (in the direction each robot's nominal episode went: a model of its own; with

@@ -20,7 +20,7 @@ import numpy as np
 
 from bipedevo import provenance
 from bipedevo.config import Config, Phase1Config, Phase2Config
-from bipedevo.evolution import genome, operators, validation
+from bipedevo.evolution import genome, operators, plan, validation
 from bipedevo.evolution.evaluators import Evaluation, Evaluator
 from bipedevo.evolution.objectives import cost_of_transport
 from bipedevo.evolution.phenotype import Blueprint
@@ -248,7 +248,7 @@ class Evolution:
         """Evaluate new_bits, form the population, write its rows, checkpoint."""
         t0 = time.perf_counter()
         # phase 1 of `robustness.phase1 = false`: nominal; with redraw, the generation's episodes
-        under = self.config.evaluated_in(phase, generation)
+        under = plan.evaluated_in(self.config, phase, generation)
         if carried is not None and under.robustness.redrawn:
             # the carried members' objectives are of another generation's episodes: evaluated
             # again on this one's beside the children, as rows of this generation

@@ -47,7 +47,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, RobustnessConfig
-from bipedevo.evolution import scenarios
+from bipedevo.evolution import plan, scenarios
 from bipedevo.simulation.kept import KEPT_LINE, keeps_line
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
@@ -66,7 +66,7 @@ NOMINAL_GROUP = "nominal"  # the unperturbed episode's group for the "weakest" c
 def validation_config(config: Config) -> Config:
     """The config whose scenarios are the K perturbed episodes the run's front evolved on (phase
     2's; with `redraw = "generation"`, its last generation's draw) and the V drawn after them."""
-    rb = config.evaluated_in(2).robustness
+    rb = plan.evaluated_in(config, 2).robustness
     return dataclasses.replace(
         config, robustness=dataclasses.replace(rb, episodes=rb.episodes + rb.validation_episodes)
     )
@@ -251,7 +251,7 @@ def validate_front(
         "criterion": config.robustness.validation_criterion,
         "episodes": {
             "nominal": 1,
-            "evolved_on": config.evaluated_in(2).robustness.perturbed_episodes,
+            "evolved_on": plan.evaluated_in(config, 2).robustness.perturbed_episodes,
             "fresh": config.robustness.validation_episodes,
             **grid,
         },
