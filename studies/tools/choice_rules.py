@@ -71,7 +71,6 @@ def choice_rules(
             validation_steps=steps,
             validation_push=push,
             validation_pool="population",
-            validation_nominal_walk=False,  # the four rules over every member, walking or not
         )
     except config_mod.ConfigError as err:
         raise SystemExit(f"{run_dir}: {err}") from None

@@ -18,7 +18,7 @@ impulse is kept at both of the suite's times 1 + d and 2 + d s (`shifted_share`;
 times), and its sum over the targets, the robots expected to keep the suite's pushes moved together
 to a random time. The suite tests two push times and one step place; this shows
 whether a robot's failures belong to the push or step, or to when and where it came. With
---phases, each push comes by the robot's step instead (robustness.push_timing = "gait"): armed at
+--phases, each push comes by the robot's step instead (a gait-timed push, simulation/disturbance.py): armed at
 each time of the grid, at the first touchdown after, at each phase 0, STEP, ... < 1 of the
 robot's last step; printed is the share of the grid's times each phase is kept at, one digit a
 phase (0-9: tenths, `*` all of them), so that a phase of its step the robot does not recover

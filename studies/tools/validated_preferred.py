@@ -1,7 +1,7 @@
 """A finished run's preferred robot chosen again by validation, and both robots under the suite.
 
     python studies/tools/validated_preferred.py RUN [RUN ...] [--episodes V] [--criterion kept|weakest]
-        [--pushes N] [--steps M] [--push P] [--nominal-walk] [--pool population] [--json]
+        [--pushes N] [--steps M] [--push P] [--pool population] [--json]
 
 For each run directory: its final front re-simulated over the validation episodes that
 `robustness.preferred = "validated"` would have given it (its nominal episode, its own perturbed
@@ -53,7 +53,6 @@ def rechoose(
     pushes: int = 0,
     steps: int = 0,
     push: float = 0.0,
-    nominal_walk: bool = False,
     pool: str = "front",
 ) -> dict[str, Any]:
     config, summary = finished_run(run_dir)
@@ -66,7 +65,6 @@ def rechoose(
             validation_pushes=pushes,
             validation_steps=steps,
             validation_push=push,
-            validation_nominal_walk=nominal_walk,
             validation_pool=pool,
         )
     except config_mod.ConfigError as err:
@@ -109,11 +107,6 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=0, help=f"{grid} floor-step places (default 0)")
     parser.add_argument("--push", type=float, default=0.0, help=f"{grid} push, N·s (default: the run's)")
     parser.add_argument(
-        "--nominal-walk",
-        action="store_true",
-        help="choose among the members that walk their nominal episode (robustness.validation_nominal_walk)",
-    )
-    parser.add_argument(
         "--pool",
         choices=("front", "population"),
         default="front",
@@ -131,7 +124,6 @@ def main() -> None:
                 args.workers,
                 args.criterion,
                 *on_grid,
-                nominal_walk=args.nominal_walk,
                 pool=args.pool,
             )
             for r in args.runs

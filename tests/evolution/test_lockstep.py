@@ -31,17 +31,6 @@ def test_a_seat_evaluates_its_phase_1_nominal_and_refuses_another_runs_config() 
         seat.evaluate(bits, dataclasses.replace(cfg, seed=cfg.seed + 1))
 
 
-def test_a_seat_evaluates_its_phase_2_s_extra_episodes() -> None:
-    cfg = tiny(robustness={"episodes": 1, "factors": "one", "phase2_episodes": 3})
-    bits = Blueprint(cfg).layout.random(4, np.random.default_rng(2))
-    seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
-    phase2 = plan.evaluated_in(cfg, 2)
-    got, alone = seat.evaluate(bits, phase2), LocalEvaluator(phase2, 1).evaluate(bits)
-    for name in objectives.NAMES:
-        assert np.array_equal(got.objectives[name], alone.objectives[name])
-    assert not np.array_equal(got.objectives["distance"], seat.evaluate(bits).objectives["distance"])
-
-
 def test_a_seat_evaluates_each_generation_s_draw_of_a_redrawn_run_and_no_other_draw() -> None:
     cfg = tiny(robustness={"episodes": 2, "factors": "one", "redraw": "generation"})
     bits = Blueprint(cfg).layout.random(4, np.random.default_rng(3))
@@ -53,19 +42,6 @@ def test_a_seat_evaluates_each_generation_s_draw_of_a_redrawn_run_and_no_other_d
     other_run = tiny(robustness={"episodes": 2, "factors": "one", "redraw": "generation"}, seed=cfg.seed + 1)
     with pytest.raises(ValueError, match="its own run's config"):
         seat.evaluate(bits, plan.evaluated_in(other_run, 1, 2))
-
-
-def test_a_seat_evaluates_a_flat_start_s_nominal_phase_1_and_its_staircase_after() -> None:
-    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005}
-    cfg = tiny(robustness={**robust, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_floor_from": 2})
-    bits = Blueprint(cfg).layout.random(4, np.random.default_rng(4))
-    seat = Lockstep(LocalEvaluator(cfg, 1), [cfg]).seat(0)
-    flat, stepped = plan.evaluated_in(cfg, 1, 1), plan.evaluated_in(cfg, 1, 2)
-    assert flat.robustness.episodes == 0 and stepped.robustness.episodes == 1
-    for under in (flat, stepped):
-        got, alone = seat.evaluate(bits, under), LocalEvaluator(under, 1).evaluate(bits)
-        for name in objectives.NAMES:
-            assert np.array_equal(got.objectives[name], alone.objectives[name])
 
 
 def test_a_seat_evaluates_phase_1_s_push_episodes_as_a_run_alone_does() -> None:

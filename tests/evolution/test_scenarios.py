@@ -109,14 +109,6 @@ def test_bad_robustness_settings_are_refused() -> None:
         _config(episode=1)
 
 
-def test_cycled_timesteps_cover_every_divisor_and_change_nothing_else() -> None:
-    drawn = scenarios.scenarios(_config(5, episodes=6))
-    cycled = scenarios.scenarios(_config(5, episodes=6, timesteps="cycled"))
-    assert [s.timestep_divisor for s in cycled] == [4, 2, 1, 4, 2, 1]
-    for d, c in zip(drawn, cycled, strict=True):
-        assert dataclasses.replace(c, timestep_divisor=d.timestep_divisor) == d
-
-
 def test_alternating_pushes_are_the_full_impulse_both_ways_and_change_nothing_else() -> None:
     drawn = scenarios.scenarios(_config(5, episodes=5, push=0.04))
     alternating = scenarios.scenarios(_config(5, episodes=5, push=0.04, pushes="alternating"))
@@ -124,117 +116,6 @@ def test_alternating_pushes_are_the_full_impulse_both_ways_and_change_nothing_el
     assert all(abs(s.push_impulse) < 0.04 for s in drawn)
     for d, a in zip(drawn, alternating, strict=True):
         assert dataclasses.replace(a, push_impulse=d.push_impulse) == d
-
-
-def test_a_push_train_spreads_its_pushes_over_the_window_and_changes_nothing_else() -> None:
-    single = scenarios.scenarios(_config(5, episodes=6))
-    trains = scenarios.scenarios(_config(5, episodes=6, push_count=3))
-    start, end = _config(episodes=1).robustness.push_window
-    every = (end - start) / 3
-    for s, t in zip(single, trains, strict=True):
-        times = t.push_times()
-        assert len(times) == 3 and np.allclose(np.diff(times), every)
-        # the drawn time keeps its place, in the first third of the window
-        assert np.isclose((times[0] - start) * 3, s.push_time - start)
-        assert start <= times[0] <= start + every and times[-1] <= end + 1e-12
-        assert dataclasses.replace(t, push_time=s.push_time, push_count=1, push_every=0.0) == s
-    assert single[0].push_times() == (single[0].push_time,)
-    assert "and 2 more every 0.833 s" in trains[0].describe()
-    with pytest.raises(ConfigError, match=r"robustness\.push_count"):
-        _config(episodes=1, push_count=0)
-    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
-    neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_count": 1}})
-    three = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_count": 3}})
-    assert run_id(before) == run_id(neutral) != run_id(three)
-
-
-def test_a_push_skew_moves_the_drawn_push_times_early_and_changes_nothing_else() -> None:
-    uniform = scenarios.scenarios(_config(5, episodes=40))
-    early = scenarios.scenarios(_config(5, episodes=40, push_skew=2.0))
-    start, end = _config(episodes=1).robustness.push_window
-    for u, e in zip(uniform, early, strict=True):
-        place = (u.push_time - start) / (end - start)
-        assert np.isclose(e.push_time, start + (end - start) * place**2) and e.push_time <= u.push_time
-        assert dataclasses.replace(e, push_time=u.push_time) == u
-    # the order of the episodes' push times stays: a monotone map of the same draw
-    assert (
-        np.argsort([s.push_time for s in early]).tolist()
-        == np.argsort([s.push_time for s in uniform]).tolist()
-    )
-    first_second = start + 1.0
-    assert sum(s.push_time < first_second for s in early) > sum(s.push_time < first_second for s in uniform)
-    # validation's grid is laid, not drawn: the skew leaves it where it was
-    grid = {"preferred": "validated", "validation_pushes": 4}
-    assert scenarios.validation_grid(_config(episodes=1, **grid).robustness) == scenarios.validation_grid(
-        _config(episodes=1, push_skew=2.0, **grid).robustness
-    )
-    with pytest.raises(ConfigError, match=r"robustness\.push_skew = 2.0 moves"):
-        _config(push_skew=2.0)
-    with pytest.raises(ConfigError, match=r"robustness\.push_window = \[-0.5, 1.0\] starts before"):
-        _config(episodes=1, push_window=[-0.5, 1.0])
-    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
-    neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_skew": 1.0}})
-    skewed = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "push_skew": 2.0}})
-    assert run_id(before) == run_id(neutral) != run_id(skewed)
-
-
-def test_gait_timing_gives_each_push_the_drawn_times_place_as_its_phase_and_draws_nothing() -> None:
-    clock = scenarios.scenarios(_config(5, episodes=20))
-    gait = scenarios.scenarios(_config(5, episodes=20, push_timing="gait"))
-    start, end = _config(episodes=1).robustness.push_window
-    for c, g in zip(clock, gait, strict=True):
-        assert g.push_phase == pytest.approx((c.push_time - start) / (end - start))
-        assert dataclasses.replace(g, push_phase=None) == c  # the clock run's draws, every one
-        assert c.push_phases() == () and g.push_phases() == (g.push_phase,)
-    # a train's pushes 1 / n of a step apart: three pushes cover the step at three phases
-    (train, *_) = scenarios.scenarios(_config(5, episodes=1, push_timing="gait", push_count=3))
-    phase = train.push_phase
-    assert phase is not None
-    assert np.allclose(train.push_phases(), [phase, (phase + 1 / 3) % 1, (phase + 2 / 3) % 1])
-    assert "first touchdown after" in train.describe()
-    with pytest.raises(ConfigError, match=r'robustness\.push_timing = "gait" times'):
-        _config(push_timing="gait")
-    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
-    neutral = config_mod.load(
-        preset="quick", overrides={"robustness": {"episodes": 2, "push_timing": "clock"}}
-    )
-    by_gait = config_mod.load(
-        preset="quick", overrides={"robustness": {"episodes": 2, "push_timing": "gait"}}
-    )
-    assert run_id(before) == run_id(neutral) != run_id(by_gait)
-
-
-def test_a_gait_timed_push_episode_is_the_clocks_with_the_push_elsewhere() -> None:
-    # no termination: every robot, up or down, is simulated through its push (the two loops'
-    # agreement on a walker: tests/simulation/test_disturbance.py)
-    rb = {"episodes": 2, "factors": "one", "magnitudes": "bounds", "push_timing": "gait"}
-    sim = {"episode_seconds": 3.0, "terminate": False}
-    cfg = config_mod.load(preset="quick", overrides={"robustness": rb, "sim": sim})
-    bits = Blueprint(cfg).layout.random(6, np.random.default_rng(4))
-    forward = scenarios.scenarios(cfg)[1]
-    assert forward.kind == "push forward" and forward.push_phase is not None
-    _, (by_gait,) = scenarios.episodes(cfg, bits, 2, [forward])
-    _, (by_clock,) = scenarios.episodes(cfg, bits, 2, [dataclasses.replace(forward, push_phase=None)])
-    _, (calm,) = scenarios.episodes(cfg, bits, 2, [dataclasses.replace(forward, push_impulse=0.0)])
-    # random robots lie on the floor by then, and friction takes most of a push; the one still
-    # rocking moves mm apart: the episode passes its phases to the loop, which places the push
-    assert np.abs(by_gait.com_end - by_clock.com_end).max() > 1e-3
-    assert np.abs(by_gait.com_end - calm.com_end).max() > 1e-3  # pushed all the same
-
-
-def test_a_push_train_reaches_the_episode_beyond_its_first_push() -> None:
-    rb = {"episodes": 2, "factors": "one", "magnitudes": "bounds", "push_count": 3}
-    # no termination: every robot, up or down, is simulated through every push of the train
-    sim = {"episode_seconds": 3.0, "terminate": False}
-    cfg = config_mod.load(preset="quick", overrides={"robustness": rb, "sim": sim})
-    bits = Blueprint(cfg).layout.random(6, np.random.default_rng(4))
-    forward = scenarios.scenarios(cfg)[1]  # the one-factor cycle's second kind
-    assert forward.kind == "push forward" and forward.push_count == 3
-    first_only = dataclasses.replace(forward, push_count=1)
-    _, (train,) = scenarios.episodes(cfg, bits, 2, [forward])
-    _, (alone,) = scenarios.episodes(cfg, bits, 2, [first_only])
-    # the same episode up to the second push, which moves every robot on
-    assert np.all(np.abs(train.com_end - alone.com_end) > 1e-4)
 
 
 def test_a_drawn_floor_step_is_drawn_after_the_rest_and_in_its_range() -> None:
@@ -274,14 +155,12 @@ def test_the_new_keys_at_their_neutral_values_keep_an_earlier_robust_run_id() ->
     before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
     neutral = config_mod.load(
         preset="quick",
-        overrides={"robustness": {"episodes": 2, "timesteps": "drawn", "floor_step": 0.0, "pushes": "drawn"}},
+        overrides={"robustness": {"episodes": 2, "floor_step": 0.0, "pushes": "drawn"}},
     )
-    cycled = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "timesteps": "cycled"}})
     alternating = config_mod.load(
         preset="quick", overrides={"robustness": {"episodes": 2, "pushes": "alternating"}}
     )
-    assert run_id(before) == run_id(neutral) != run_id(cycled)
-    assert run_id(alternating) not in (run_id(before), run_id(cycled))
+    assert run_id(before) == run_id(neutral) != run_id(alternating)
 
 
 def test_worst_in_phase_2_takes_the_mean_distance_and_the_worst_of_phase_2s_objectives() -> None:
@@ -384,38 +263,6 @@ def test_bounded_one_factor_episodes_take_each_quantity_to_the_end_of_its_range(
     assert run_id(before) == run_id(neutral)
     phase2_only = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "phase1": False}})
     assert plan.evaluated_in(phase2_only, 1).robustness.episodes == 0
-
-
-def test_phase_2_s_extra_episodes_continue_phase_1_s_and_need_phase_1_s_to_be_fewer() -> None:
-    cfg = _config(episodes=3, factors="one", magnitudes="bounds", phase2_episodes=7)
-    phase1, phase2 = plan.evaluated_in(cfg, 1), plan.evaluated_in(cfg, 2)
-    assert phase1 is cfg and phase2.robustness.episodes == 7 and phase2.robustness.phase2_episodes == 0
-    first, more = scenarios.scenarios(phase1), scenarios.scenarios(phase2)
-    assert len(first) == 3 and len(more) == 7 and more[:3] == first
-    assert plan.evaluated_in(_config(episodes=3, phase2_episodes=3), 2).robustness.episodes == 3
-    for wrong in ({"episodes": 4, "phase2_episodes": 3}, {"episodes": 0, "phase2_episodes": 3}):
-        with pytest.raises(ConfigError, match=r"robustness\.phase2_episodes = 3 needs robustness\.episodes"):
-            _config(**wrong)
-    neutral = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2, "phase2_episodes": 0}})
-    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
-    assert run_id(before) == run_id(neutral) and plan.evaluated_in(neutral, 2) is neutral
-
-
-def test_phase_2_s_own_combine_leaves_phase_1_s_and_needs_perturbed_episodes() -> None:
-    cfg = _config(episodes=3, factors="one", combine="worst-in-phase-2", phase2_combine="worst")
-    phase1, phase2 = plan.evaluated_in(cfg, 1), plan.evaluated_in(cfg, 2)
-    assert phase1 is cfg and phase1.robustness.combine == "worst-in-phase-2"
-    assert phase2.robustness.combine == "worst" and phase2.robustness.phase2_combine == "same"
-    assert scenarios.scenarios(phase2) == scenarios.scenarios(phase1)  # the same episodes
-    with pytest.raises(ConfigError, match=r'robustness\.phase2_combine = "worst" combines phase 2'):
-        _config(episodes=0, phase2_combine="worst")
-    with pytest.raises(ConfigError, match="phase2_combine"):
-        _config(episodes=2, phase2_combine="median")
-    neutral = config_mod.load(
-        preset="quick", overrides={"robustness": {"episodes": 2, "phase2_combine": "same"}}
-    )
-    before = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 2}})
-    assert run_id(before) == run_id(neutral) != run_id(cfg) and plan.evaluated_in(neutral, 2) is neutral
 
 
 def test_a_redrawn_run_takes_a_draw_of_its_own_in_each_generation_and_draw_0_is_the_run_s() -> None:
@@ -546,38 +393,6 @@ def test_phase_1_s_floor_steps_lower_a_walker_s_distance_by_its_step_episodes() 
     assert combined["distance"][0] == pytest.approx((nominal.distance[0] + stairs.distance[0]) / 2)
 
 
-def test_phase1_floor_from_keeps_phase_1_flat_until_its_generation() -> None:
-    keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
-    stairs = {**keys, "phase1_floor_steps": 2, "floor_rises": 4, "redraw": "phase1"}
-    cfg = _config(**stairs, phase1_floor_from=3)
-    from_start = _config(**stairs)
-    for g in (0, 2):  # before it: the paper's phase 1, the nominal episode alone
-        assert plan.evaluated_in(cfg, 1, g).robustness.episodes == 0
-        assert not plan.evaluated_in(cfg, 1, g).robustness.redrawn
-    for g in (3, 7):  # from it: the same staircases as a run with them from its first generation
-        assert plan.evaluated_in(cfg, 1, g).robustness.redrawn
-        assert scenarios.scenarios(plan.evaluated_in(cfg, 1, g)) == scenarios.scenarios(
-            plan.evaluated_in(from_start, 1, g)
-        )
-    last = cfg.phase1.generations - 1  # the phase's end (None) is past the switch
-    assert scenarios.scenarios(plan.evaluated_in(cfg, 1)) == scenarios.scenarios(
-        plan.evaluated_in(cfg, 1, last)
-    )
-    assert scenarios.scenarios(plan.evaluated_in(cfg, 2, 0)) == scenarios.scenarios(
-        plan.evaluated_in(from_start, 2, 0)
-    )
-    assert run_id(_config(**stairs, phase1_floor_from=0)) == run_id(from_start)
-    for wrong, message in (
-        ({**stairs, "phase1_floor_steps": 0, "redraw": "never"}, "set robustness.phase1_floor_steps above 0"),
-        ({**stairs, "redraw": "never"}, 'robustness.redraw to "phase1" or "generation"'),
-    ):
-        with pytest.raises(ConfigError, match=rf"robustness\.phase1_floor_from = 3 .*{message}"):
-            _config(**wrong, phase1_floor_from=3)
-    past = cfg.phase1.generations
-    with pytest.raises(ConfigError, match=rf"robustness\.phase1_floor_from = {past} is past phase 1's last"):
-        _config(**stairs, phase1_floor_from=past)
-
-
 def test_redraw_phase1_draws_phase_1_s_episodes_by_generation_and_keeps_phase_2_s_fixed() -> None:
     keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
     cfg = _config(**keys, phase1_floor_steps=1, floor_rises=2, redraw="phase1")
@@ -630,13 +445,6 @@ def test_push_episodes_follow_the_run_s_episodes_on_their_own_stream_both_ways_a
     ]
 
 
-def test_push_episodes_take_the_run_s_push_timing_and_train() -> None:
-    gait = scenarios.scenarios(_config(episodes=1, push_episodes=2, push_timing="gait", push_count=3))[1:]
-    clock = scenarios.scenarios(_config(episodes=1, push_episodes=2))[1:]
-    assert all(s.push_phase is not None and s.push_count == 3 and s.push_every > 0 for s in gait)
-    assert [s.push_phase for s in gait] == [(c.push_time - 0.5) / 2.5 for c in clock]
-
-
 def test_push_episodes_need_robust_evaluation_a_push_and_keep_phase_1_nominal_where_it_is() -> None:
     for wrong in ({"episodes": 0, "push_episodes": 2}, {"episodes": 2, "push": 0.0, "push_episodes": 2}):
         with pytest.raises(ConfigError, match=r"robustness\.push_episodes = 2 adds push episodes"):
@@ -678,24 +486,20 @@ def test_phase1_push_episodes_push_alone_after_phase_1_s_floor_steps() -> None:
         plan.evaluated_in(without, 2)
     )
     assert run_id(_config(**stairs, phase1_push_episodes=0)) == run_id(without) != run_id(cfg)
-    # the run's push timing and train go with them
-    gait = _config(**stairs, phase1_push_episodes=2, push_timing="gait", push_count=2)
-    trained = scenarios.scenarios(plan.evaluated_in(gait, 1))[1:]
-    assert all(s.push_phase is not None and s.push_count == 2 for s in trained)
 
 
 def test_phase1_push_episodes_are_drawn_anew_with_phase_1_s_staircase_and_wait_for_its_generation() -> None:
     keys = {"episodes": 9, "factors": "one", "magnitudes": "bounds", "phase1": False, "floor_step": 0.005}
     stairs = {**keys, "push": 0.07, "phase1_floor_steps": 1, "redraw": "phase1", "phase1_push_episodes": 2}
-    cfg = _config(**stairs, phase1_floor_from=2)
-    assert plan.evaluated_in(cfg, 1, 1).robustness.perturbed_episodes == 0  # the paper's phase 1 before it
+    cfg = _config(**stairs, phase1_push_from=2)
+    assert plan.evaluated_in(cfg, 1, 1).robustness.perturbed_episodes == 1  # the staircase alone before it
     times = [
         tuple(s.push_time for s in scenarios.scenarios(plan.evaluated_in(cfg, 1, g))[1:]) for g in (2, 3, 4)
     ]
     assert len(set(times)) == 3  # each generation its own push times
     # phase 2's fixed episodes, the same as without phase 1's pushes
     assert scenarios.scenarios(plan.evaluated_in(cfg, 2, 0)) == scenarios.scenarios(
-        plan.evaluated_in(_config(**{**stairs, "phase1_push_episodes": 0}, phase1_floor_from=2), 2, 0)
+        plan.evaluated_in(_config(**{**stairs, "phase1_push_episodes": 0}), 2, 0)
     )
 
 
@@ -720,10 +524,8 @@ def test_phase1_push_from_keeps_phase_1_s_pushes_out_of_its_first_generations_it
         plan.evaluated_in(floor_only, 2)
     )
     assert run_id(_config(**stairs, phase1_push_from=0)) == run_id(_config(**stairs)) != run_id(cfg)
-    # a later staircase: the pushes wait for both
-    late = _config(**stairs, phase1_floor_from=2, phase1_push_from=3)
-    assert [plan.evaluated_in(late, 1, g).robustness.perturbed_episodes for g in (1, 2, 3)] == [0, 1, 3]
-    assert plan.undrawn(plan.evaluated_in(late, 1, 2)) in plan.simulated_under(late)
+    assert [plan.evaluated_in(cfg, 1, g).robustness.perturbed_episodes for g in (1, 2, 3)] == [1, 1, 3]
+    assert plan.undrawn(plan.evaluated_in(cfg, 1, 3)) in plan.simulated_under(cfg)
 
 
 def test_phase1_pushed_floor_steps_adds_staircases_with_the_pushes_the_first_the_one_drawn_anyway() -> None:
@@ -764,10 +566,6 @@ def test_phase1_push_from_needs_push_episodes_a_redraw_and_a_phase_1_generation_
     for wrong, message in (
         (stairs, r"set robustness\.phase1_push_episodes above 0 \(it is 0\)"),
         ({**stairs, "phase1_push_episodes": 2, "redraw": "never"}, r'robustness\.redraw to "phase1"'),
-        (
-            {**stairs, "phase1_push_episodes": 2, "phase1_floor_from": 5},
-            r"before robustness\.phase1_floor_from = 5",
-        ),
         ({**stairs, "phase1_push_episodes": 2, "phase1_push_from": 100}, r"past phase 1's last generation"),
     ):
         with pytest.raises(

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bipedevo.evolution import genome, objectives, operators, plan, scenarios
+from bipedevo.evolution import genome, operators, plan, scenarios
 from bipedevo.evolution.evaluators import LocalEvaluator
 from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.evolution.two_phase import Evolution, phase2_seeds
@@ -309,83 +309,6 @@ def test_redraw_phase1_evaluates_phase_1_s_elites_again_and_phase_2_s_parents_no
     assert counts["never"] == [12, 10, 10, 10, 12, 12, 12]
     assert counts["phase1"] == [12, 12, 12, 12, 12, 12, 12]  # the elites again, the parents not
     assert counts["generation"] == [12, 12, 12, 12, 12, 24, 24]
-
-
-def test_phase1_floor_from_runs_the_paper_s_phase_1_then_the_staircase(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))  # within tiny's few cm
-    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005}
-    flat = run(tiny(robustness=robust), tmp_path / "flat")
-    stairs = {**robust, "phase1_floor_steps": 1, "floor_rises": 2, "redraw": "phase1"}
-    late = run(tiny(robustness={**stairs, "phase1_floor_from": 2}), tmp_path / "late")
-
-    def phase1(name: str, where: str) -> list[tuple]:
-        query = f"SELECT generation, idx, genome, distance FROM individuals WHERE phase = 1 AND {where}"
-        return [tuple(r) for r in RunStore(tmp_path / name).query(query + " ORDER BY generation, idx")]
-
-    # generations 0 and 1: the paper's phase 1, bit for bit; from 2 on the staircase's
-    assert phase1("late", "generation < 2") == phase1("flat", "generation < 2")
-    assert phase1("late", "generation >= 2") != phase1("flat", "generation >= 2")
-    assert late["phase1_best"] != flat["phase1_best"]
-    rows = RunStore(tmp_path / "late").query(
-        "SELECT phase, evaluations FROM generations ORDER BY phase, generation"
-    )
-    totals = [r["evaluations"] for r in rows]
-    # tiny: 12 a generation, its 2 elites carried; at the switch and after they are evaluated again
-    assert [b - a for a, b in zip([0, *totals], totals, strict=False)] == [12, 10, 12, 12, 12, 12, 12]
-    # the switch's generation evaluates every member on its staircase: the stored distances are
-    # the mean of the nominal and the stepped episode, elites included
-    cfg = tiny(robustness={**stairs, "phase1_floor_from": 2})
-    switch = RunStore(tmp_path / "late").query(
-        "SELECT genome, distance FROM individuals WHERE phase = 1 AND generation = 2 ORDER BY idx"
-    )
-    bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in switch])
-    _, combined = scenarios.simulate(plan.evaluated_in(cfg, 1, 2), bits, 1)
-    assert [r["distance"] for r in switch] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
-
-
-def test_more_episodes_in_phase_2_keep_phase_1_and_evaluate_phase_2_over_them_all(tmp_path: Path) -> None:
-    robust = {"episodes": 2, "factors": "one", "preferred": "validated", "validation_episodes": 2}
-    both = run(tiny(robustness=robust), tmp_path / "both")
-    more = run(tiny(robustness={**robust, "phase2_episodes": 5}), tmp_path / "more")
-
-    def rows(name: str, phase: int) -> list[tuple]:
-        return _individuals(tmp_path / name, phase)
-
-    assert rows("more", 1) == rows("both", 1)  # phase 1: K = 2, bit for bit
-    assert more["phase1_best"] == both["phase1_best"]
-    # phase 2 starts from the same chromosomes and evaluates them over 5 + 1 episodes
-    start_both, start_more = ([r for r in rows(n, 2) if r[0] == 0] for n in ("both", "more"))
-    assert [r[2] for r in start_both] == [r[2] for r in start_more]
-    assert [r[4:] for r in start_both] != [r[4:] for r in start_more]
-    # the validation replays the episodes phase 2 evolved on, and its fresh ones come after them
-    assert more["validation"]["episodes"] == {"nominal": 1, "evolved_on": 5, "fresh": 2}
-    assert both["validation"]["episodes"]["evolved_on"] == 2
-
-
-def test_phase_2_s_worst_distance_is_its_worst_episode_s_and_leaves_phase_1_as_it_was(tmp_path: Path) -> None:
-    robust = {"episodes": 3, "factors": "one", "combine": "worst-in-phase-2", "falls": "scaled"}
-    mean = run(tiny(robustness=robust), tmp_path / "mean")
-    cfg = tiny(robustness={**robust, "phase2_combine": "worst"})
-    worst = run(cfg, tmp_path / "worst")
-
-    def first_of_phase_2(name: str) -> list[tuple]:  # genome, distance, efficiency, movability
-        return [r[2:] for r in _individuals(tmp_path / name, 2) if r[0] == 0]
-
-    assert _individuals(tmp_path / "worst", 1) == _individuals(tmp_path / "mean", 1)
-    assert worst["phase1_best"] == mean["phase1_best"]
-    # phase 2's first generation: the same chromosomes, the same worst efficiency and movability,
-    # and the distance of each one's worst episode, which is below the mean wherever they differ
-    first_mean, first_worst = first_of_phase_2("mean"), first_of_phase_2("worst")
-    assert [r[0] for r in first_worst] == [r[0] for r in first_mean]
-    assert [r[2:] for r in first_worst] == [r[2:] for r in first_mean]
-    assert all(w[1] <= m[1] + 1e-12 for w, m in zip(first_worst, first_mean, strict=True))
-    assert any(w[1] < m[1] - 1e-6 for w, m in zip(first_worst, first_mean, strict=True))
-    bits = np.array([genome.from_hex(r[0], Blueprint(cfg).layout.total_bits) for r in first_worst])
-    nominal, perturbed = scenarios.episodes(plan.evaluated_in(cfg, 2), bits, 1)
-    each = [objectives.evaluate(r)["distance"] for r in (nominal, *perturbed)]  # a fall is not scaled
-    assert [r[1] for r in first_worst] == pytest.approx(np.min(each, axis=0).tolist(), rel=1e-12)
 
 
 def test_a_redrawn_run_evaluates_every_member_of_a_generation_on_that_generation_s_episodes(

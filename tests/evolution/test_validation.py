@@ -95,8 +95,6 @@ def test_by_the_weakest_share_a_member_that_keeps_fewer_episodes_but_every_kind_
     assert validation.choose(walked, distance, kept) == 0  # the most kept
     assert validation.choose(walked, distance, kept, weakest=[0.0, 0.5, 0.5]) == 2  # tie: the longer
     assert validation.choose(walked, distance, kept, weakest=[0.0, 0.75, 0.5]) == 1
-    # the nominal walk still comes first where it is asked
-    assert validation.choose(walked, distance, kept, [True, False, True], [0.0, 0.75, 0.5]) == 2
     assert validation.choose([0, 0], [0.3, 0.9], [0, 0], weakest=[0.0, 0.0]) == 0  # nobody walks
 
 
@@ -339,7 +337,7 @@ def test_the_grid_is_the_full_push_both_ways_at_even_times_then_the_full_step_at
     # nothing else perturbed: every other quantity at scenarios.NOMINAL's value
     for s in grid:
         rest = {k: v for k, v in scenarios.NOMINAL.items() if k not in ("push_impulse", "floor_step")}
-        assert {k: getattr(s, k) for k in rest} == rest and s.push_count == 1
+        assert {k: getattr(s, k) for k in rest} == rest
     # the validation's episodes: the run's own and the fresh ones, then the grid
     drawn = scenarios.scenarios(validation.validation_config(cfg))
     assert validation.validation_scenarios(cfg) == drawn + grid and len(drawn) == 4
@@ -435,40 +433,3 @@ def test_the_grid_s_keys_are_refused_where_they_cannot_act() -> None:
     assert run_id(gridded) != run_id(
         config_mod.load(preset="quick", overrides={"robustness": {**GRID, "validation_steps": 4}})
     )
-
-
-def test_with_the_nominal_walk_asked_a_robot_that_stands_unperturbed_is_chosen_only_where_all_do() -> None:
-    walked, distance, kept = [58, 33, 40], [0.56, 0.85, 0.9], [58, 33, 40]
-    assert validation.choose(walked, distance, kept) == 0  # the most kept, though it stands
-    assert validation.choose(walked, distance, kept, [False, True, True]) == 2  # the walkers' best
-    assert validation.choose(walked, distance, kept, [False, True, False]) == 1
-    assert validation.choose(walked, distance, kept, [False, False, False]) == 0  # none walks: as before
-    assert validation.choose([0, 0], [0.3, 0.9], [0, 0], [False, True]) == 0  # nobody walks any
-
-
-def test_a_front_validated_with_the_nominal_walk_records_it_and_chooses_a_nominal_walker() -> None:
-    # on the soft floor it was evolved on (the defaults before the hard floor) the shipped walker
-    # walks its nominal episode; on the hard floor it walks one perturbed episode and not that one
-    cfg, bits = _walker_and_others(5, {"contact_timeconst": 0.02, "touch_margin": 0.0})
-    plain = dataclasses.replace(cfg, robustness=dataclasses.replace(cfg.robustness, preferred="validated"))
-    asked = dataclasses.replace(
-        plain, robustness=dataclasses.replace(plain.robustness, validation_nominal_walk=True)
-    )
-    members = [{"phase": 2, "generation": 0, "idx": i} for i in range(len(bits))]
-    # each front's validation once: its record holds every member's counts and nominal flag
-    chosen, record = validation.validate_front(asked, members, bits, 1)
-    walkers = [i for i, m in enumerate(record["members"]) if m["walked_nominal"]]
-    assert walkers == [2] and chosen["idx"] == 2  # the shipped walker, the one nominal walker
-    hard, hard_bits = _walker_and_others(5)
-    hard = dataclasses.replace(hard, robustness=asked.robustness)
-    hard_chosen, hard_record = validation.validate_front(hard, members, hard_bits, 1)
-    assert not any(m["walked_nominal"] for m in hard_record["members"])
-    assert hard_record["members"][2]["walked"] >= 1
-    assert hard_chosen["idx"] == 2  # nobody walks the nominal episode: the choice as without the key
-    assert record["rule"].startswith("among the front members that walk their nominal episode")
-    _, plain_record = validation.validate_front(plain, members, bits, 1)
-    assert "walked_nominal" not in plain_record["members"][0]  # the key off: the record as before
-    neutral = dataclasses.replace(
-        asked, robustness=dataclasses.replace(asked.robustness, validation_nominal_walk=False)
-    )
-    assert run_id(neutral) == run_id(plain) != run_id(asked)  # off: every earlier run keeps its id

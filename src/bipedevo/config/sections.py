@@ -330,14 +330,6 @@ class RobustnessConfig:
     # or "worst-in-phase-2": the mean distance (phase 1's objective) and the worst efficiency
     # and movability (phase 2's)
     combine: Literal["mean", "worst", "worst-in-phase-2"] = "mean"
-    # phase 2's own `combine` ("same": `combine`'s). "worst" with "worst-in-phase-2" above
-    # keeps phase 1 on the mean distance and takes phase 2's distance, too, as its worst episode's:
-    # with phase2.min_distance, a member then goes the distance only if it goes it in every one
-    # of its episodes, so that a walker a push or the floor step stops ranks behind the rest.
-    # Measured with two and with eight push episodes: the fixed pushes are fitted, and the target
-    # is met in fewer seeds than with the mean (studies/LOG.md, "Every episode's distance beside
-    # the pushes")
-    phase2_combine: Literal["same", "mean", "worst", "worst-in-phase-2"] = "same"
     # each episode draws every quantity below uniformly (the robustness suite's, docs/robustness.md)
     mass: float = field(default=0.05, metadata=_range(0.0, 0.9))  # link masses x [1 - m, 1 + m]
     upper_body_mass: float = field(default=0.10, metadata=_range(0.0, 0.9))  # model B's, on top
@@ -345,15 +337,6 @@ class RobustnessConfig:
     torque_limit: float = field(default=0.1, metadata=_range(0.0, 0.9))  # motors' limit x [1 - t, 1]
     push: float = field(default=0.05, metadata=_range(0.0, 10.0))  # forward impulse in [-p, p] N·s
     push_window: tuple[float, float] = (0.5, 3.0)  # s: when the push comes
-    # how a drawn push time lies in push_window: its place u in [0, 1] (uniform) becomes u ** s,
-    # so that s > 1 draws early pushes more often (s = 2: 63 % of them in the default window's
-    # first 1 s, against 40 %). A walker settles from its evolved initial state into its gait in
-    # its first second, where a push stops it most often (studies/LOG.md, "When a push stops a
-    # walker"). 1: uniform, as before the key came. The validation's fresh episodes are drawn
-    # and skewed as the run's; its grid is laid, not drawn, and stays. Measured at s = 2: fewer
-    # seeds meet the target, the walkers fitted to the time they are pushed at wherever it is
-    # (studies/LOG.md, "Pushes in the start-up")
-    push_skew: float = field(default=1.0, metadata=_range(0.25, 8.0))
     # how strong each episode's push is: drawn in [-p, p], or "alternating": the full p, forward
     # in even episodes and backward in odd ones (at its drawn time), so that K >= 2 sees the
     # strongest push both ways: a uniform draw of a few episodes seldom does; or "separate":
@@ -361,28 +344,10 @@ class RobustnessConfig:
     # push), the push in the `push_episodes` alone: what phase 1's push episodes
     # (`phase1_push_episodes`) are evaluated under, beside its floor steps
     pushes: Literal["drawn", "alternating", "separate"] = "drawn"
-    # how many pushes an episode's push is: 1, or a train of n, evenly over push_window (the
-    # window cut into n equal parts, one push in each at the same place, the first part's at the
-    # drawn time moved into it), each of the episode's impulse. One episode then pushes a gait
-    # at n phases of its step: fixed episodes hold one push time each, and a walker can be
-    # fitted to it (studies/LOG.md, "Pushes and steps only")
-    push_count: int = field(default=1, metadata=_range(1, 16))
-    # when a push comes: "clock", at its time; "gait", at a phase of the robot's own step: its
-    # time arms it, and it comes at the robot's first touchdown after, the drawn time's place in
-    # push_window (0-1) of the robot's last step later (a train's pushes 1 / push_count of a step
-    # apart: a train of n pushes every robot at n phases of its step). By the clock a fixed
-    # episode lets a walker be fitted to its push, its step putting that time in a phase it
-    # recovers from (studies/LOG.md, "Pushes in the start-up"); by the gait it cannot be. The
-    # suite and the validation grid push by the clock either way (studies/LOG.md, "Pushes by
-    # the step")
-    push_timing: Literal["clock", "gait"] = "clock"
     noise: float = field(default=0.01, metadata=_range(0.0, 1.0))  # sensor noise sd in [0, n]
     delay: int = field(default=1, metadata=_range(0, 10))  # control periods of delay in 0..d
     # the timestep is divided by a power of two up to this (1: the run's timestep only)
     finest_timestep_divisor: int = field(default=4, metadata=_range(1, 64))
-    # how each episode's divisor is chosen: drawn, or "cycled" (episode i takes the i-th of the
-    # divisors finest-first, ..., 2, 1, so that K >= their number covers every one of them)
-    timesteps: Literal["drawn", "cycled"] = "drawn"
     # a step up in the floor, U(0, h) m high, U(0.1, 0.5) m ahead of the robot's start in the
     # direction its nominal episode went (0: a flat floor, as before the key came)
     floor_step: float = field(default=0.0, metadata=_range(0.0, 0.05))
@@ -416,34 +381,15 @@ class RobustnessConfig:
     # gait a run's walkers have (phase 2 starts from its walkers); a gait that drags its feet
     # is then out before phase 2. Costs phase 1 (1 + n) times its nominal episodes
     phase1_floor_steps: int = field(default=0, metadata=_range(0, 64))
-    # the phase-1 generation from which its floor-step episodes count (0: from its first): the
-    # generations before it evaluate the nominal episode alone, the paper's phase 1. A staircase
-    # from generation 0 can leave phase 1 no walker to select (it must find one first, "What
-    # made phase 1 walk"); flat first, phase 1 finds walkers and the staircase then selects
-    # among them those that lift their feet. Needs `phase1_floor_steps` and a `redraw` other
-    # than "never", so that the elites carried over the switch are evaluated again on it
-    phase1_floor_from: int = field(default=0, metadata=_range(0, 100_000))
-    # phase 1's full-push episodes beside its floor steps (0: none, phase 1 as before the key
-    # came): n episodes of the push alone, forward and backward in turn, as `push_episodes`
-    # draws them (each at a time drawn in push_window, skewed, gait-timed and trained as the
-    # run's other pushes, the full push with magnitudes = "bounds"), from `phase1_push_from`
-    # (0: `phase1_floor_from`) on and drawn anew by generation where `redraw` draws phase 1's
-    # episodes, its distance combined over them as over its floor steps. Phase 1 decides the
-    # gait phase 2 starts from; a seed whose walkers all fall to the same push at one phase of
-    # their step has it decided there (studies/LOG.md, "Pushes in phase 1"). Needs
-    # `phase1_floor_steps` above 0 (a phase 1 without the floor drags its feet, "Feet that
-    # drag") and a push. Costs phase 1 (1 + phase1_floor_steps + n) times its nominal episodes
+    # phase 1's full-push episodes beside its floor steps: the push alone, forward and backward
+    # in turn, as `push_episodes` draws them, from `phase1_push_from` on. Phase 1 decides the gait
+    # phase 2 starts from, so a gait that one push stops is better dropped there. Needs
+    # `phase1_floor_steps` (without the floor phase 1's walkers drag their feet) and a push
     phase1_push_episodes: int = field(default=0, metadata=_range(0, 64))
-    # the phase-1 generation from which its push episodes count (0: with its floor steps, from
-    # `phase1_floor_from`): the generations before it evaluate the floor steps alone. Pushes from
-    # generation 0 can leave phase 1 no walker of its whole episode, a lunge scoring the mean
-    # over pushed episodes best (studies/LOG.md, "Pushes in phase 1"); later, phase 1 has found
-    # walkers on its staircase first and the pushes select among them. Needs
-    # `phase1_push_episodes`, a value at or past `phase1_floor_from` (the push episodes come
-    # beside the floor steps) and a `redraw` other than "never" (the elites carried over the
-    # switch are evaluated again). Measured at 50: seed 0 keeps its walkers, and phase 1's
-    # walkers drag in every seed, the staircase one episode of four (studies/LOG.md, "Pushes
-    # after phase 1's walkers")
+    # the phase-1 generation from which its push episodes count (0: from the first): phase 1
+    # finds walkers on its staircase first, and the pushes then select among them; pushes from
+    # the start can leave it no walker. Needs a `redraw` other than "never", so that the elites
+    # carried over the switch are evaluated again
     phase1_push_from: int = field(default=0, metadata=_range(0, 100_000))
     # phase 1's floor-step episodes from `phase1_push_from` on (0: `phase1_floor_steps`, as
     # before the key came): the first the staircase the generation draws anyway, the rest drawn
@@ -454,12 +400,6 @@ class RobustnessConfig:
     # (without it the pushes come with the floor steps: set `phase1_floor_steps` itself). Costs
     # phase 1 (1 + n + phase1_push_episodes) times its nominal episodes from then on
     phase1_pushed_floor_steps: int = field(default=0, metadata=_range(0, 64))
-    # phase 2's perturbed episodes where it should have more than phase 1 (0: `episodes`, the
-    # same as phase 1): its first `episodes` are phase 1's, the same draws, and the rest are
-    # drawn after them (with `factors = "one"`, K = 18 takes each kind twice: two push times
-    # each way, two places of the floor step). Phase 1 is 100 of the quick preset's 140
-    # generations: phase 2's worst case then covers more episodes for a fraction of their cost
-    phase2_episodes: int = field(default=0, metadata=_range(0, 64))
     # full-push episodes beside the `episodes` (0: none, as before the key came): n more, the
     # push alone perturbed, forward in the first and backward in the next, in turn, each at a
     # time drawn in push_window (skewed, gait-timed and trained as the others are), of the full
@@ -493,12 +433,6 @@ class RobustnessConfig:
     # front trades eq. 5 against eq. 6 on the episodes evolution saw, and a member behind it can
     # be the one that walks on through what stops every front member
     validation_pool: Literal["front", "population"] = "front"
-    # whether the choice takes only the front members that walk their own nominal episode (the
-    # whole of it, >= 4 steps, >= 10 cm), the others only where none does: perturbations can set
-    # going a robot that stands unperturbed, which then walks, and with "kept" keeps half of its
-    # few millimetres, in most validation episodes (studies/LOG.md, "The distance floor with a
-    # new draw each generation": 1 step and 0.02 m in its nominal episode, 58 of 82 kept)
-    validation_nominal_walk: bool = False
     # a grid of episodes the validated choice counts beside the drawn ones: the full push
     # (`push`) forward and backward at `validation_pushes` times evenly over the push window, and
     # the full floor step (`floor_step`) at `validation_steps` places (0: none, as before the keys
@@ -537,12 +471,6 @@ class RobustnessConfig:
             raise ConfigError(f"robustness.finest_timestep_divisor = {d} must be a power of two")
         if self.factors == "one" and not self.perturbed_kinds("B"):  # any model: its upper body counts
             raise ConfigError(NOTHING_TO_PERTURB)
-        if self.phase2_episodes and not 0 < self.episodes <= self.phase2_episodes:
-            raise ConfigError(
-                f"robustness.phase2_episodes = {self.phase2_episodes} needs robustness.episodes "
-                f"between 1 and it (it is {self.episodes}): phase 2 evaluates phase 1's episodes and "
-                "more (0 keeps phase 2 at robustness.episodes)"
-            )
         if self.draw and self.redraw != "never":
             raise ConfigError(
                 f'robustness.draw = {self.draw} with robustness.redraw = "{self.redraw}": each '
@@ -559,11 +487,6 @@ class RobustnessConfig:
                 f"evaluation: it needs robustness.episodes above 0 (it is {self.episodes}) and "
                 f"robustness.push above 0 (it is {self.push})"
             )
-        if self.phase2_combine != "same" and self.episodes == 0:
-            raise ConfigError(
-                f'robustness.phase2_combine = "{self.phase2_combine}" combines phase 2\'s episodes: set '
-                "robustness.episodes above 0 (the paper's nominal evaluation has one episode)"
-            )
         if self.falls == "scaled" and self.episodes == 0:
             raise ConfigError(
                 'robustness.falls = "scaled" acts on robust evaluation only: set robustness.episodes '
@@ -573,16 +496,6 @@ class RobustnessConfig:
             raise ConfigError(
                 f"robustness.push_window = {list(self.push_window)} starts before the episode: its "
                 "start must be >= 0 s"
-            )
-        if self.push_timing != "clock" and self.episodes == 0:
-            raise ConfigError(
-                f'robustness.push_timing = "{self.push_timing}" times robust evaluation\'s pushes: set '
-                "robustness.episodes above 0 (the paper's nominal evaluation pushes nothing)"
-            )
-        if self.push_skew != 1.0 and self.episodes == 0:
-            raise ConfigError(
-                f"robustness.push_skew = {self.push_skew} moves robust evaluation's push times: set "
-                "robustness.episodes above 0 (the paper's nominal evaluation pushes nothing)"
             )
         self._check_grid()
         self._check_phase1_floor_steps()
@@ -640,12 +553,6 @@ class RobustnessConfig:
                 "phase 1 has none (set robustness.episodes above 0 with robustness.phase1 = true, or "
                 "robustness.phase1_floor_steps above 0)"
             )
-        if self.phase1_floor_from and not (n and self.redraw != "never"):
-            raise ConfigError(
-                f"robustness.phase1_floor_from = {self.phase1_floor_from} is where phase 1's floor-step "
-                "episodes begin: set robustness.phase1_floor_steps above 0 and robustness.redraw to "
-                '"phase1" or "generation" (the elites carried over the switch are then evaluated again)'
-            )
         pushes = self.phase1_push_episodes
         if pushes and not (n and self.push > 0):
             raise ConfigError(
@@ -666,12 +573,6 @@ class RobustnessConfig:
                 "floor-step episodes from robustness.phase1_push_from on: set robustness.phase1_push_from "
                 "above 0 (without it the pushes come with the floor steps, and "
                 "robustness.phase1_floor_steps is the count for every generation)"
-            )
-        if start and start < self.phase1_floor_from:
-            raise ConfigError(
-                f"robustness.phase1_push_from = {start} is before robustness.phase1_floor_from = "
-                f"{self.phase1_floor_from}: phase 1's push episodes come beside its floor steps, so "
-                "they begin with them or after"
             )
         if self.floor_rises > 1 and self.floor_step <= 0:
             raise ConfigError(
@@ -734,10 +635,9 @@ class Config:
 
     def _check(self) -> None:
         generations = self.phase1.generations
-        for key, episodes in (("phase1_floor_from", "floor-step"), ("phase1_push_from", "push")):
-            start = getattr(self.robustness, key)
-            if start and start >= generations:
-                raise ConfigError(
-                    f"robustness.{key} = {start} is past phase 1's last generation "
-                    f"(phase1.generations = {generations}): its {episodes} episodes would never count"
-                )
+        start = self.robustness.phase1_push_from
+        if start and start >= generations:
+            raise ConfigError(
+                f"robustness.phase1_push_from = {start} is past phase 1's last generation "
+                f"(phase1.generations = {generations}): its push episodes would never count"
+            )

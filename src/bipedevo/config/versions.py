@@ -80,7 +80,21 @@ V1_LATER_KEYS: dict[tuple[str, ...], Any] = {
 
 # keys no version has any more: (the neutral value, the commit that last had them). An old config
 # at the neutral value loads without the key; another value is refused naming the commit
-RETIRED: dict[tuple[str, ...], tuple[Any, str]] = {}
+RETIRED: dict[tuple[str, ...], tuple[Any, str]] = {
+    # robustness variants measured once, on which no configuration of docs/results.md builds
+    # (studies/LOG.md: "Three episodes at every timestep", "Pushes in the start-up", "A train of
+    # three pushes", "Pushes by the step", "At the ends of the ranges, in both phases", "Every
+    # episode's distance beside the pushes", "The distance floor with a new draw each
+    # generation", "A staircase after a flat start")
+    ("robustness", "timesteps"): ("drawn", "6fe0844"),
+    ("robustness", "push_skew"): (1.0, "6fe0844"),
+    ("robustness", "push_count"): (1, "6fe0844"),
+    ("robustness", "push_timing"): ("clock", "6fe0844"),
+    ("robustness", "phase2_episodes"): (0, "6fe0844"),
+    ("robustness", "phase2_combine"): ("same", "6fe0844"),
+    ("robustness", "validation_nominal_walk"): (False, "6fe0844"),
+    ("robustness", "phase1_floor_from"): (0, "6fe0844"),
+}
 
 
 def defaults(version: int) -> dict[str, Any]:

@@ -24,31 +24,25 @@ def evaluated_in(config: Config, phase: int, generation: int | None = None) -> C
     """The config generation `generation` of `phase` is simulated under (None: the phase's
     last, whose members the phase ends with): this one, or with `robustness.phase1 = false`
     phase 1's without its perturbed episodes (with `phase1_floor_steps`, with its floor-step
-    episodes only, from generation `phase1_floor_from` on), or with `robustness.phase2_episodes` phase 2's
-    with that many (with `robustness.phase2_combine`, combined its way), and with
-    `robustness.redraw = "generation"` the generation's own draw (with "phase1", in phase 1 only)."""
+    episodes only, and its push episodes from `phase1_push_from` on), and with `robustness.redraw
+    = "generation"` the generation's own draw (with "phase1", in phase 1 only)."""
     rb = config.robustness
     if generation is None:
         generation = (config.phase1 if phase == 1 else config.phase2).generations - 1
     if phase == 1 and not rb.phase1 and rb.episodes > 0:
-        if rb.phase1_floor_steps and generation >= rb.phase1_floor_from:
+        if rb.phase1_floor_steps:
             # and drawn anew by generation below, as phase 2's
             rb = phase1_perturbed(rb, pushed=generation >= rb.phase1_push_from)
         else:
             nominal = dataclasses.replace(
                 rb,
                 episodes=0,
-                phase2_episodes=0,
                 push_episodes=0,
                 phase1_push_episodes=0,
                 phase1_push_from=0,
                 phase1_pushed_floor_steps=0,
             )
             return dataclasses.replace(config, robustness=nominal)
-    if phase == 2 and rb.phase2_episodes > 0:
-        rb = dataclasses.replace(rb, episodes=rb.phase2_episodes, phase2_episodes=0)
-    if phase == 2 and rb.phase2_combine != "same":
-        rb = dataclasses.replace(rb, combine=rb.phase2_combine, phase2_combine="same")
     if phase == 1 and rb.redraw == "phase1":
         rb = dataclasses.replace(rb, redraw="generation")  # phase 1's own: drawn by generation
     if rb.redrawn:
@@ -58,13 +52,12 @@ def evaluated_in(config: Config, phase: int, generation: int | None = None) -> C
 
 def simulated_under(config: Config) -> tuple[Config, ...]:
     """Every config this run's generations are simulated under (evaluated_in), each with the
-    scenario stream's own draw: the run's, phase 1's at its first generation, at the one its
-    floor steps begin at and at its last (they differ with `phase1_floor_from` and
-    `phase1_push_from`), and phase 2's (one for all its generations, draws aside)."""
+    scenario stream's own draw: the run's, phase 1's at its first generation and at its last
+    (they differ with `phase1_push_from`), and phase 2's (one for all its generations, draws
+    aside)."""
     return (
         config,
         undrawn(evaluated_in(config, 1, 0)),
-        undrawn(evaluated_in(config, 1, config.robustness.phase1_floor_from)),
         undrawn(evaluated_in(config, 1)),
         undrawn(evaluated_in(config, 2)),
     )
@@ -88,8 +81,6 @@ def phase1_perturbed(rb: RobustnessConfig, pushed: bool = True) -> RobustnessCon
         episodes=(rb.phase1_pushed_floor_steps if pushed else 0) or rb.phase1_floor_steps,
         phase1=True,
         phase1_floor_steps=0,
-        phase1_floor_from=0,
-        phase2_episodes=0,
         push_episodes=0,
         factors="one",
         mass=0.0,
@@ -97,9 +88,6 @@ def phase1_perturbed(rb: RobustnessConfig, pushed: bool = True) -> RobustnessCon
         friction=0.0,
         torque_limit=0.0,
         push=0.0,
-        push_count=1,
-        push_skew=1.0,
-        push_timing="clock",
         pushes="drawn",  # none to alternate or keep apart: the push is 0
         noise=0.0,
         delay=0,
@@ -113,13 +101,10 @@ def phase1_perturbed(rb: RobustnessConfig, pushed: bool = True) -> RobustnessCon
     )
     if not pushed:
         return floor_steps
-    # the push kept as the run has it (its time, skew, timing, train), in its own episodes only
+    # the run's push, in its own episodes only
     return dataclasses.replace(
         floor_steps,
         push=rb.push,
-        push_skew=rb.push_skew,
-        push_timing=rb.push_timing,
-        push_count=rb.push_count,
         pushes="separate",
         push_episodes=rb.phase1_push_episodes,
     )

@@ -78,36 +78,13 @@ class Scenario:
     floor_step_ahead: float = 0.0  # m from the robot's start, in the direction it went
     floor_step_more: tuple[float, ...] = ()  # m ahead: a staircase's further rises (robustness.floor_rises)
     kind: str = "all"  # what the episode perturbs: "all" drawn quantities, or one factors() names
-    push_count: int = 1  # pushes of push_impulse: the first at push_time, one every push_every s
-    push_every: float = 0.0  # s between two pushes of a train (robustness.push_count > 1)
-    # where in the robot's step the first push falls, in [0, 1) (robustness.push_timing = "gait";
-    # None: each push at its time); a train's others follow it at 1 / push_count of a step apart
-    push_phase: float | None = None
-
-    def push_times(self) -> tuple[float, ...]:
-        """When each of the episode's pushes starts (gait-timed: when each is armed)."""
-        return tuple(self.push_time + j * self.push_every for j in range(self.push_count))
-
-    def push_phases(self) -> tuple[float, ...]:
-        """Where in the robot's step each push falls (none: by the clock)."""
-        if self.push_phase is None:
-            return ()
-        return tuple((self.push_phase + j / self.push_count) % 1.0 for j in range(self.push_count))
 
     def describe(self) -> str:
-        train = (
-            f" and {self.push_count - 1} more every {self.push_every:.3f} s" if self.push_count > 1 else ""
-        )
-        phase = (
-            f" (the first touchdown after, {self.push_phase:.2f} of a step later)"
-            if self.push_phase is not None and self.push_impulse != 0.0
-            else ""
-        )
         return (
             f"masses x{self.mass:.3f} (upper body x{self.upper_body_mass:.3f}), friction "
             f"x{self.friction:.3f}, torque limit x{self.torque_limit:.3f}, timestep / "
             f"{self.timestep_divisor}, push {self.push_impulse:+.4f} N·s at {self.push_time:.2f} s"
-            f"{phase}{train}, noise {self.noise:.4f}, delay {self.delay}"
+            f", noise {self.noise:.4f}, delay {self.delay}"
             + (
                 f", a {self.floor_step * 1000:.2f} mm floor step {self.floor_step_ahead:.3f} m ahead"
                 + "".join(f", another {a:.3f} m ahead" for a in self.floor_step_more)
@@ -123,7 +100,6 @@ def scenarios(config: Config) -> list[Scenario]:
     # draw 0 is the run's fixed list; another (a generation's under redraw) a stream of its own
     rng = np.random.default_rng([config.seed, SCENARIO_STREAM, *([rb.draw] if rb.draw else [])])
     divisors = timestep_divisors(rb)
-    cycle = divisors[1:][::-1] + divisors[:1]  # finest first: the nominal episode has the run's own
     kinds = factors(config) if rb.factors == "one" and rb.episodes > 0 else []
     out = []
     for i in range(rb.episodes):
@@ -140,9 +116,6 @@ def scenarios(config: Config) -> list[Scenario]:
             delay=int(rng.integers(rb.delay + 1)),
             noise_seed=int(rng.integers(2**63)),
         )
-        s = placed_push(s, rb)
-        if rb.timesteps == "cycled":  # drawn all the same: the other quantities stay as "drawn" has them
-            s = dataclasses.replace(s, timestep_divisor=cycle[i % len(cycle)])
         if rb.pushes == "alternating":  # likewise: only the impulse's value changes
             s = dataclasses.replace(s, push_impulse=rb.push if i % 2 == 0 else -rb.push)
         elif rb.pushes == "separate":  # the push in the push episodes alone
@@ -160,10 +133,10 @@ def scenarios(config: Config) -> list[Scenario]:
 
 def push_episodes(config: Config) -> list[Scenario]:
     """The run's `robustness.push_episodes`: the push alone perturbed, forward and backward in
-    turn, each at a time drawn in the push window (skewed, gait-timed and trained as the run's
-    other pushes), of the full push with `magnitudes = "bounds"` and else of a strength drawn
-    up to it. Their own stream (of the run's seed and draw), so that the other episodes are the
-    draws they were without them, and the validation's (K + V drawn) holds these same ones."""
+    turn, each at a time drawn in the push window, of the full push with `magnitudes = "bounds"`
+    and else of a strength drawn up to it. Their own stream (of the run's seed and draw), so
+    that the other episodes are the draws they were without them, and the validation's (K + V
+    drawn) holds these same ones."""
     rb = config.robustness
     rng = np.random.default_rng([config.seed, SCENARIO_STREAM, PUSH_EPISODE_STREAM, rb.draw])
     out = []
@@ -177,21 +150,8 @@ def push_episodes(config: Config) -> list[Scenario]:
             push_impulse=(rb.push if rb.magnitudes == "bounds" else strength) * (1.0 if forward else -1.0),
             kind="push forward" if forward else "push backward",
         )
-        out.append(placed_push(s, rb))
+        out.append(s)
     return out
-
-
-def placed_push(s: Scenario, rb: RobustnessConfig) -> Scenario:
-    """Scenario s with its drawn push time where the config puts the push: moved early by
-    `push_skew`, made a phase of the robot's step by `push_timing = "gait"`, the first of a
-    train by `push_count`. None of them draws: the stream stays the uniform, one-push run's."""
-    if rb.push_skew != 1.0:
-        s = dataclasses.replace(s, push_time=skewed(s.push_time, rb))
-    if rb.push_timing == "gait":  # the drawn time's place in the window is the phase
-        s = gait_timed(s, rb)
-    if rb.push_count > 1:  # the drawn time becomes the train's first
-        s = push_train(s, rb)
-    return s
 
 
 # a scenario that perturbs nothing: what a grid episode (below) starts from
@@ -231,42 +191,6 @@ def validation_grid(rb: RobustnessConfig) -> list[Scenario]:
     times = offset_grid(*rb.push_window, rb.validation_pushes)  # n = 0: empty
     aheads = offset_grid(*FLOOR_STEP_AHEAD, rb.validation_steps)
     return grid_scenarios(rb.grid_push, times, rb.floor_step, aheads)
-
-
-def skewed(time: float, rb: RobustnessConfig) -> float:
-    """A push time drawn uniformly over the push window, moved to where `push_skew` puts it:
-    its place u in the window (0 at its start, 1 at its end) becomes u ** push_skew. A monotone
-    map of the same draw, so the stream and every other quantity stay the uniform run's, and
-    the order of two episodes' push times stays."""
-    start, end = rb.push_window
-    u = (time - start) / (end - start)
-    return float(start + (end - start) * u**rb.push_skew)
-
-
-def gait_timed(s: Scenario, rb: RobustnessConfig) -> Scenario:
-    """Scenario s with its push at a phase of the robot's step (`push_timing = "gait"`): the push
-    comes at the robot's first touchdown after the drawn time, the drawn time's place in the push
-    window (0 at its start, 1 at its end) of its step later. Fixed episodes by the clock let a
-    gait be fitted to the time it is pushed at (studies/LOG.md, "Pushes in the start-up"): a walker
-    whose step puts that time in a phase it recovers from. By its own step, a robot is pushed at
-    the phase the episode asks, whenever its steps fall; a train's pushes (push_count) fall
-    1 / push_count of a step apart, so that a train of n covers the step at n phases for every
-    robot. The phase is a function of the same draw, so the stream stays the clock run's."""
-    start, end = rb.push_window
-    place = min(max((s.push_time - start) / (end - start), 0.0), 1.0)
-    return dataclasses.replace(s, push_phase=place % 1.0)
-
-
-def push_train(s: Scenario, rb: RobustnessConfig) -> Scenario:
-    """Scenario s with `rb.push_count` pushes evenly over the push window in place of one: the
-    window cut into push_count equal parts, the drawn time moved to the same place in the first
-    part, and one push in each of the others after it, one part's length apart. The pushes then
-    cover the window (a gait's phases at each of them differ, as its period is not the spacing),
-    and the draw is the one-push run's: the same stream, the same other quantities."""
-    start, end = rb.push_window
-    every = (end - start) / rb.push_count
-    first = start + (s.push_time - start) / rb.push_count
-    return dataclasses.replace(s, push_time=first, push_count=rb.push_count, push_every=every)
 
 
 def staircase(s: Scenario, rises: int, rng: np.random.Generator) -> Scenario:
@@ -358,7 +282,7 @@ def _episode(
             for m in models
         ]
         noise = noise_table(s.noise_seed, s.noise, sim.control_steps, models[0].nu)
-        disturbance = Disturbance(noise, s.delay, s.push_times(), s.push_impulse, s.push_phases())
+        disturbance = Disturbance(noise, s.delay, (s.push_time,), s.push_impulse)
     return engine.rollout_models(
         models,
         ph.initial,

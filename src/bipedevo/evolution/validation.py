@@ -28,9 +28,6 @@ and the V after them are fresh draws of the same distribution; with `validation_
 over the push window, and the full floor step at evenly spaced places (scenarios.validation_grid),
 so that the count sees a push at every phase of a gait, which a few drawn times do not. The count
 is over the nominal episode, the K, the V and the grid.
-With `validation_nominal_walk` the choice is among the members that walk their own nominal
-episode, where any does: a robot that stands unperturbed can be set going by a push and then
-walk, and keep half its few millimetres, in most validation episodes.
 
 The robustness suite (assess/robustness.py: one perturbation at a time, fixed pushes at 1 s and
 2 s, a 5 mm floor step 0.3 m ahead) is seen by neither evolution nor this choice (the grid's
@@ -157,27 +154,23 @@ def choose(
     walked_episodes: Sequence[int],
     mean_distance: Sequence[float],
     kept_episodes: Sequence[int] | None = None,
-    walked_nominal: Sequence[bool] | None = None,
     weakest: Sequence[float] | None = None,
 ) -> int:
     """The index of the member that walked the most episodes (given kept_episodes: that kept the
     most, ties to the most walked), ties to the longer mean distance, then to the earlier member
     (the front comes sorted by the paper's rule: best f_movability, then f_efficiency, then
     slot); given weakest (each member's smallest share kept over what the episodes perturb),
-    the member whose share is the greatest first, ties as before; given walked_nominal, among
-    the members that walked their nominal episode where any did. A front in which nobody walked
-    any keeps the paper's choice."""
+    the member whose share is the greatest first, ties as before. A front in which nobody
+    walked any keeps the paper's choice."""
     if len(walked_episodes) == 0:
         raise ValueError("an empty front has no preferred solution")
     if max(walked_episodes) == 0:
         return 0
     first = walked_episodes if kept_episodes is None else kept_episodes
-    nominal = [True] * len(walked_episodes) if walked_nominal is None else walked_nominal
     share = [0.0] * len(walked_episodes) if weakest is None else weakest
     return max(
         range(len(walked_episodes)),
         key=lambda j: (
-            bool(nominal[j]),
             float(share[j]),
             int(first[j]),
             int(walked_episodes[j]),
@@ -202,14 +195,13 @@ def _counts(rb: RobustnessConfig) -> tuple[bool, bool]:
 
 
 def choose_by(found: dict[str, Any], rb: RobustnessConfig) -> int:
-    """The member validate()'s counts found prefer by rb's rule (validation_criterion,
-    validation_nominal_walk): choose() given what the rule counts."""
+    """The member validate()'s counts found prefer by rb's rule (validation_criterion): choose()
+    given what the rule counts."""
     by_kept, by_weakest = _counts(rb)
     return choose(
         list(found["walked"]),
         list(found["mean_distance"]),
         list(found["kept"]) if by_kept else None,
-        list(found["walked_nominal"]) if rb.validation_nominal_walk else None,
         list(found["weakest"]) if by_weakest else None,
     )
 
@@ -223,7 +215,6 @@ def validate_front(
     found = validate(config, bits, threads)
     chosen = choose_by(found, config.robustness)
     by_kept, by_weakest = _counts(config.robustness)
-    nominal_walk = config.robustness.validation_nominal_walk
     pool = config.robustness.validation_pool == "population"
     who = "member of the front or the final population" if pool else "front member"
     if by_weakest:
@@ -242,8 +233,6 @@ def validate_front(
             f"the {who} that walks ({WALKED}) in the most validation episodes; ties: the "
             "longer mean distance, then the best f_movability"
         )
-    if nominal_walk:
-        rule = f"among the front members that walk their nominal episode where any does: {rule}"
     rb = config.robustness
     grid = {"grid_pushes": 2 * rb.validation_pushes, "grid_steps": rb.validation_steps} if grid_on(rb) else {}
     record = {
@@ -264,15 +253,13 @@ def validate_front(
                 "walked": int(w),
                 "kept": int(k),
                 "mean_distance": float(d),
-                **({"walked_nominal": bool(n)} if nominal_walk else {}),
                 **({"weakest": float(share), "weakest_of": str(of)} if by_weakest else {}),
             }
-            for m, w, k, d, n, share, of in zip(
+            for m, w, k, d, share, of in zip(
                 members,
                 found["walked"],
                 found["kept"],
                 found["mean_distance"],
-                found["walked_nominal"],
                 found["weakest"],
                 found["weakest_of"],
                 strict=True,
