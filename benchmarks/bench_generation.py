@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from bipedevo.evolution.ray_evaluator import bench_evaluators
+from bipedevo.evaluation.ray_evaluator import bench_evaluators
 
 
 def main() -> None:

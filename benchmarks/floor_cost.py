@@ -20,7 +20,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo import engine
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.phenotype import Blueprint
 
 FLOORS = {"soft": {"contact_timeconst": 0.02, "touch_margin": 0.0}, "hard": {}}
 

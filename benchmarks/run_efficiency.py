@@ -28,7 +28,7 @@ from mujoco import batch as mjbatch
 
 from bipedevo import config as config_mod
 from bipedevo import engine
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.simulation.morphology import compile_model
 from bipedevo.simulation.readout import Readout
 from bipedevo.store import RunStore

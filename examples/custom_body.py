@@ -12,7 +12,7 @@ import numpy as np
 
 from bipedevo import InitialState, Morphology, rollout
 from bipedevo.config import SimConfig
-from bipedevo.evolution.objectives import evaluate
+from bipedevo.simulation.objectives import evaluate
 
 
 def main() -> dict[str, list[float]]:

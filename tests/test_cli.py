@@ -8,8 +8,8 @@ import pytest
 
 from bipedevo import config
 from bipedevo.cli import _print_outcome, main
-from bipedevo.evolution.phenotype import Blueprint
-from bipedevo.evolution.ray_evaluator import EvaluationError
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.evaluation.ray_evaluator import EvaluationError
 
 
 def test_info_json_lists_every_field_and_the_total(capsys: pytest.CaptureFixture[str]) -> None:

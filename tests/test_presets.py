@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from bipedevo import config
-from bipedevo.evolution import genome, objectives
-from bipedevo.evolution.evaluators import simulate
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo import config, genome
+from bipedevo.evaluation.evaluators import simulate
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.simulation import objectives
 from bipedevo.simulation.status import Status
 
 # the best phase-1 robot of `bipedevo run --preset quick --seed 0` on the hard floor (studies/LOG.md)

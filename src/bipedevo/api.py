@@ -265,7 +265,7 @@ class Evaluation:
 def evaluate(config: Config, bits: np.ndarray, workers: int | None = None) -> Evaluation:
     """Simulate chromosomes (an (n, bits) 0/1 array; `bipedevo info` gives the layout) exactly as a
     run would, for an optimiser of your own (ask: make bits; tell: these scores)."""
-    from bipedevo.evolution.evaluators import LocalEvaluator
+    from bipedevo.evaluation.evaluators import LocalEvaluator
     from bipedevo.simulation.status import Status
 
     ev = LocalEvaluator(config, workers).evaluate(np.atleast_2d(np.asarray(bits)))
@@ -283,7 +283,7 @@ def evaluate(config: Config, bits: np.ndarray, workers: int | None = None) -> Ev
 
 def genome_length(config: Config) -> int:
     """Bits in one chromosome of this config."""
-    from bipedevo.evolution.phenotype import Blueprint
+    from bipedevo.evaluation.phenotype import Blueprint
 
     return int(Blueprint(config).layout.total_bits)
 

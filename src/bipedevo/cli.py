@@ -24,8 +24,8 @@ class UsageError(Exception):
 def _known_errors() -> tuple[type[BaseException], ...]:
     """Errors a user can cause (bad input, damaged or missing files, a full disk, a lost
     cluster): one line each, no traceback."""
-    from bipedevo.evolution.genome import GenomeError
-    from bipedevo.evolution.ray_evaluator import EvaluationError
+    from bipedevo.evaluation.ray_evaluator import EvaluationError
+    from bipedevo.genome import GenomeError
     from bipedevo.interop.render import RenderError
     from bipedevo.interop.schema import ExportError
     from bipedevo.interop.viewer import ViewerError
@@ -210,7 +210,7 @@ def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    from bipedevo.evolution.phenotype import Blueprint
+    from bipedevo.evaluation.phenotype import Blueprint
 
     cfg = _config(args, default_preset="paper-nn")
     layout = Blueprint(cfg).layout.describe()
@@ -256,7 +256,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
             workers=args.threads,
         )
     elif args.evaluator == "ray":
-        from bipedevo.evolution.ray_evaluator import bench_evaluators
+        from bipedevo.evaluation.ray_evaluator import bench_evaluators
 
         result = bench_evaluators(
             args.controller,

@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo.config import Config
-from bipedevo.evolution.evaluators import Evaluator, LocalEvaluator
+from bipedevo.evaluation.evaluators import Evaluator, LocalEvaluator
 from bipedevo.evolution.two_phase import Evolution, EvolutionState, GenerationReport
 from bipedevo.progress import Progress
 from bipedevo.store import RunLock, RunStore, StoreError, engine_versions, individual_id
@@ -15,7 +15,7 @@ from bipedevo.store import RunLock, RunStore, StoreError, engine_versions, indiv
 def make_evaluator(config: Config, workers: int | None = None) -> Evaluator:
     """The evaluator config.evaluator names; Ray is imported only when asked for."""
     if config.evaluator.kind == "ray":
-        from bipedevo.evolution.ray_evaluator import RayEvaluator
+        from bipedevo.evaluation.ray_evaluator import RayEvaluator
 
         return RayEvaluator(config, workers)
     return LocalEvaluator(config, workers)
@@ -79,7 +79,7 @@ def loop_in_use(config: Config) -> str:
     if config.sim.loop != "compiled":
         return "python"
     from bipedevo import engine
-    from bipedevo.evolution.phenotype import Blueprint
+    from bipedevo.evaluation.phenotype import Blueprint
 
     problem = engine.compiled_loop_problem(Blueprint(config).controller)
     return "compiled" if problem is None else f"python ({problem})"

@@ -21,7 +21,7 @@ from typing import Any
 from bipedevo import config as config_mod
 from bipedevo.assess.run_summary import walks_whole
 from bipedevo.config import Config, ConfigError
-from bipedevo.evolution.lockstep import Lockstep
+from bipedevo.evaluation.lockstep import Lockstep
 from bipedevo.evolution.two_phase import GenerationReport
 from bipedevo.progress import Progress
 from bipedevo.runner import drive, make_evaluator

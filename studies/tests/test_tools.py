@@ -25,10 +25,11 @@ from types import ModuleType
 import numpy as np
 import pytest
 
-from bipedevo import config
-from bipedevo.evolution import genome, scenarios, validation
-from bipedevo.evolution.evaluators import LocalEvaluator
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo import config, genome
+from bipedevo.evaluation import scenarios
+from bipedevo.evaluation.evaluators import LocalEvaluator
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.evolution import validation
 from bipedevo.evolution.two_phase import Evolution
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 from bipedevo.runner import run

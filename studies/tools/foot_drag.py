@@ -30,7 +30,7 @@ from typing import Any
 from bipedevo.assess.gait_metrics import foot_drag, foot_paths
 from bipedevo.assess.robustness import Perturbation, run_perturbed
 from bipedevo.assess.run_summary import finished_run, walks_whole
-from bipedevo.evolution.scenarios import FLOOR_STEP_AHEAD, offset_grid
+from bipedevo.evaluation.scenarios import FLOOR_STEP_AHEAD, offset_grid
 from bipedevo.interop.robot import EvolvedRobot, from_run
 from bipedevo.simulation.disturbance import step_place
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept

@@ -28,8 +28,9 @@ import numpy as np
 
 from bipedevo.assess.run_summary import finished_run, walks_whole
 from bipedevo.config import Config
-from bipedevo.evolution import scenarios, validation
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation import scenarios
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.evolution import validation
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
 from bipedevo.store import StoreError, individual_id
 

@@ -37,10 +37,11 @@ from pathlib import Path
 import numpy as np
 
 from bipedevo import config as config_mod
+from bipedevo import genome
 from bipedevo.config import Config
-from bipedevo.evolution import genome, plan
-from bipedevo.evolution.evaluators import LocalEvaluator
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation import plan
+from bipedevo.evaluation.evaluators import LocalEvaluator
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution.two_phase import (
     Evolution,
     EvolutionState,

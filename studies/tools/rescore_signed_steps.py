@@ -23,9 +23,9 @@ from pathlib import Path
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo.evolution import objectives
-from bipedevo.evolution.evaluators import simulate
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.evaluators import simulate
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.simulation import objectives
 
 
 def main() -> None:

@@ -23,8 +23,8 @@ from typing import Any
 from bipedevo import config as config_mod
 from bipedevo.assess.robustness import assess, below_line
 from bipedevo.assess.run_summary import finished_pool, finished_run
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution import validation
-from bipedevo.evolution.phenotype import Blueprint
 from bipedevo.interop.robot import from_run
 from bipedevo.store import StoreError, individual_id
 

@@ -25,8 +25,9 @@ from typing import Any
 import numpy as np
 
 from bipedevo.config import Config
-from bipedevo.evolution import plan, scenarios, validation
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation import plan, scenarios
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.evolution import validation
 from bipedevo.interop.robot import find_individual
 from bipedevo.store import RunStore, individual_id
 

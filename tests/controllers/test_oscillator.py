@@ -131,7 +131,7 @@ def test_torques_stay_within_the_limit_and_rows_are_independent(rng) -> None:
 
 def test_genome_size_is_near_the_papers_three_hundred_bits() -> None:
     from bipedevo.config import BodyConfig, Config, ControllerConfig
-    from bipedevo.evolution.phenotype import Blueprint
+    from bipedevo.evaluation.phenotype import Blueprint
 
     bp = Blueprint(Config(body=BodyConfig(model="B"), controller=ControllerConfig(kind="oscillator")))
     assert bp.layout.total_bits == 310

@@ -17,10 +17,10 @@ import pytest
 from bipedevo import config as config_mod
 from bipedevo import engine
 from bipedevo.engine import kernels, verify
-from bipedevo.evolution import objectives
-from bipedevo.evolution.evaluators import simulate
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.evaluators import simulate
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
+from bipedevo.simulation import objectives
 
 SERVO_ALL = {
     "drive": "servo",

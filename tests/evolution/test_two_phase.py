@@ -6,9 +6,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bipedevo.evolution import genome, operators, plan, scenarios
-from bipedevo.evolution.evaluators import LocalEvaluator
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo import genome
+from bipedevo.evaluation import plan, scenarios
+from bipedevo.evaluation.evaluators import LocalEvaluator
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.evolution import operators
 from bipedevo.evolution.two_phase import Evolution, phase2_seeds
 from bipedevo.runner import run
 from bipedevo.store import RunStore, deterministic_dump

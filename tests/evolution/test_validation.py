@@ -11,9 +11,11 @@ import numpy as np
 import pytest
 
 from bipedevo import config as config_mod
+from bipedevo import genome
 from bipedevo.config import ConfigError
-from bipedevo.evolution import genome, scenarios, two_phase, validation
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation import scenarios
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.evolution import two_phase, validation
 from bipedevo.interop.robot import EXAMPLE_WALKER
 from bipedevo.report import html
 from bipedevo.report.data import load

@@ -22,7 +22,7 @@ from typing import Any
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config
-from bipedevo.evolution.evaluators import LocalEvaluator
+from bipedevo.evaluation.evaluators import LocalEvaluator
 from bipedevo.evolution.two_phase import Evolution
 from bipedevo.runner import run
 from bipedevo.store import RunStore, content_digest, individual_id

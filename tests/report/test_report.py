@@ -91,7 +91,7 @@ def test_report_html_embeds_everything(finished: Path) -> None:
 
 
 def test_a_run_still_in_phase1_gets_a_report_without_the_phase2_figures(tmp_path: Path) -> None:
-    from bipedevo.evolution.evaluators import LocalEvaluator
+    from bipedevo.evaluation.evaluators import LocalEvaluator
     from bipedevo.evolution.two_phase import Evolution
     from bipedevo.store import RunStore
 

@@ -9,9 +9,9 @@ import pytest
 
 from bipedevo import config as config_mod
 from bipedevo import engine
-from bipedevo.evolution import objectives
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
+from bipedevo.simulation import objectives
 from bipedevo.simulation.disturbance import (
     LONGEST_STEP_S,
     Disturbance,

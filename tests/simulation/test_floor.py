@@ -104,10 +104,9 @@ QUICK_SEED0_PREFERRED = "a811283d87ae89607468c03433dcc8b036246554138e276730"
 
 @pytest.mark.parametrize("divisor", [2, 4])
 def test_the_quick_seed0_walker_keeps_its_gait_at_a_finer_timestep(divisor: int) -> None:
-    from bipedevo import config
-    from bipedevo.evolution import genome
-    from bipedevo.evolution.evaluators import simulate
-    from bipedevo.evolution.phenotype import Blueprint
+    from bipedevo import config, genome
+    from bipedevo.evaluation.evaluators import simulate
+    from bipedevo.evaluation.phenotype import Blueprint
 
     cfg = config.load(preset="quick")
     bits = genome.from_hex(QUICK_SEED0_PREFERRED, Blueprint(cfg).layout.total_bits)[None]
@@ -131,10 +130,9 @@ PAPER_OSCILLATOR_SEED2_PREFERRED = (
 def test_a_shank_that_skims_the_floor_between_two_control_steps_ends_the_episode_at_every_physics_step(
     loop: str,
 ) -> None:
-    from bipedevo import config
-    from bipedevo.evolution import genome
-    from bipedevo.evolution.evaluators import simulate
-    from bipedevo.evolution.phenotype import Blueprint
+    from bipedevo import config, genome
+    from bipedevo.evaluation.evaluators import simulate
+    from bipedevo.evaluation.phenotype import Blueprint
 
     cfg = config.load(preset="paper-oscillator", overrides={"sim": {"loop": loop}})
     bits = genome.from_hex(PAPER_OSCILLATOR_SEED2_PREFERRED, Blueprint(cfg).layout.total_bits)[None]
@@ -148,8 +146,8 @@ def test_a_shank_that_skims_the_floor_between_two_control_steps_ends_the_episode
 
 def test_checking_every_physics_step_only_ends_episodes_sooner_and_both_loops_agree() -> None:
     from bipedevo import config
-    from bipedevo.evolution.evaluators import simulate
-    from bipedevo.evolution.phenotype import Blueprint
+    from bipedevo.evaluation.evaluators import simulate
+    from bipedevo.evaluation.phenotype import Blueprint
 
     ends = {}
     for loop in ("python", "compiled"):
@@ -177,10 +175,9 @@ QUICK_ROBUST_SEED1_PREFERRED = "36c9f5d60b735aae70fdbc703fab40c220254fd36815d1d7
 
 @pytest.mark.parametrize("divisor", [2, 4])
 def test_a_walker_evolved_at_every_timestep_keeps_its_steps_and_distance_at_finer_ones(divisor: int) -> None:
-    from bipedevo import config
-    from bipedevo.evolution import genome
-    from bipedevo.evolution.evaluators import simulate
-    from bipedevo.evolution.phenotype import Blueprint
+    from bipedevo import config, genome
+    from bipedevo.evaluation.evaluators import simulate
+    from bipedevo.evaluation.phenotype import Blueprint
 
     cfg = config.load(preset="quick")  # the nominal episode: the [robustness] keys change no robot
     bits = genome.from_hex(QUICK_ROBUST_SEED1_PREFERRED, Blueprint(cfg).layout.total_bits)[None]

@@ -13,7 +13,7 @@ import pytest
 
 from bipedevo import config
 from bipedevo.cli import main
-from bipedevo.evolution.evaluators import LocalEvaluator
+from bipedevo.evaluation.evaluators import LocalEvaluator
 from bipedevo.evolution.two_phase import Evolution
 from bipedevo.runner import resume, run
 from bipedevo.store import RunStore, StoreError, deterministic_dump

@@ -228,7 +228,7 @@ def test_a_hand_edited_controller_json_is_refused_naming_the_key(
 
 def _interrupted(tmp_path: Path) -> Path:
     """A run stopped after two generations, as a kill leaves it."""
-    from bipedevo.evolution.evaluators import LocalEvaluator
+    from bipedevo.evaluation.evaluators import LocalEvaluator
     from bipedevo.evolution.two_phase import Evolution
 
     cfg, out = tiny(), tmp_path / "cut"

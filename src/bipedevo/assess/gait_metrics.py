@@ -18,9 +18,9 @@ import mujoco
 import numpy as np
 
 from bipedevo.config import SimConfig
-from bipedevo.evolution.objectives import cost_of_transport
 from bipedevo.interop.robot import EvolvedRobot
 from bipedevo.simulation.morphology import FOOT_GEOMS
+from bipedevo.simulation.objectives import cost_of_transport
 from bipedevo.simulation.readout import actuated_joint_ids
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status

@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from bipedevo.config import Config
-from bipedevo.evolution import plan
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation import plan
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution.two_phase import pool_members
 from bipedevo.evolution.validation import WALKED_STEPS
 from bipedevo.store import RunStore, StoreError

@@ -28,7 +28,7 @@ from bipedevo import config as config_mod
 from bipedevo import engine
 from bipedevo.bench.rollout import engine_floor
 from bipedevo.config import Config
-from bipedevo.evolution.phenotype import Blueprint, Phenotypes
+from bipedevo.evaluation.phenotype import Blueprint, Phenotypes
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 from bipedevo.simulation.morphology import compile_model
 from bipedevo.simulation.results import InitialState

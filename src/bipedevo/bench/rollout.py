@@ -22,7 +22,7 @@ import numpy as np
 from mujoco import batch as mjbatch
 
 from bipedevo.config import BodyConfig, Config, ControllerConfig, SimConfig
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.simulation.morphology import Morphology, compile_model
 from bipedevo.simulation.numpy_loop import Act, rollout
 from bipedevo.simulation.readout import Readout

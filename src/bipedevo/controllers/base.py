@@ -13,7 +13,7 @@ from typing import Any, Protocol, TypeVar
 
 import numpy as np
 
-from bipedevo.evolution.genome import GenomeField
+from bipedevo.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
 from bipedevo.simulation.readout import observation_width
 

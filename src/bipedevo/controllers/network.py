@@ -46,7 +46,7 @@ import numpy as np
 from bipedevo.config import NetworkConfig
 from bipedevo.controllers.base import matvec, mirror_maps
 from bipedevo.controllers.servo import placement_feedback
-from bipedevo.evolution.genome import GenomeField
+from bipedevo.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
 from bipedevo.simulation.readout import observation_names
 

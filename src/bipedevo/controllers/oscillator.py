@@ -38,7 +38,7 @@ import numpy as np
 
 from bipedevo.config import OscillatorConfig
 from bipedevo.controllers import servo
-from bipedevo.evolution.genome import GenomeField
+from bipedevo.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
 
 JOINTS = ("left_knee", "left_hip", "right_hip", "right_knee")

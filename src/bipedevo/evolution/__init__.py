@@ -1,2 +1,2 @@
-"""Evolution: the chromosome, its decoding into robots, the genetic operators, the objectives,
-the evaluators that simulate a generation (local, Ray, a sweep's lockstep) and the two-phase GA."""
+"""Evolution: the genetic algorithm. The operators, the two phases (distance, then the Pareto
+search over efficiency and regularity) and the validated choice of the preferred robot."""

@@ -18,12 +18,13 @@ from typing import Any
 
 import numpy as np
 
-from bipedevo import provenance
+from bipedevo import genome, provenance
 from bipedevo.config import Config, Phase1Config, Phase2Config
-from bipedevo.evolution import genome, operators, plan, validation
-from bipedevo.evolution.evaluators import Evaluation, Evaluator
-from bipedevo.evolution.objectives import cost_of_transport
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation import plan
+from bipedevo.evaluation.evaluators import Evaluation, Evaluator
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.evolution import operators, validation
+from bipedevo.simulation.objectives import cost_of_transport
 from bipedevo.simulation.status import Status
 from bipedevo.store import RunStore, StoreError, integrity, run_id
 

@@ -44,7 +44,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, RobustnessConfig
-from bipedevo.evolution import plan, scenarios
+from bipedevo.evaluation import plan, scenarios
 from bipedevo.simulation.kept import KEPT_LINE, keeps_line
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status

@@ -16,10 +16,11 @@ from typing import Any
 
 import numpy as np
 
+from bipedevo import genome
 from bipedevo.config import SimConfig
-from bipedevo.evolution import genome, objectives
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.interop.robot import EvolvedRobot, controller_document, find_individual, from_export, robot_xml
+from bipedevo.simulation import objectives
 from bipedevo.simulation.morphology import Morphology, to_mjcf
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status

@@ -18,11 +18,10 @@ import mujoco
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo import engine
+from bipedevo import engine, genome
 from bipedevo.config import Config, SimConfig
 from bipedevo.controllers import Controller, make_controller
-from bipedevo.evolution import genome
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.interop.schema import SCHEMA, ExportError, check_document
 from bipedevo.simulation.morphology import Morphology, to_mjcf
 from bipedevo.simulation.numpy_loop import EpisodeStepper

@@ -56,7 +56,7 @@ def check_document(doc: Any) -> tuple[Config, SimConfig]:
     """The document's config and the simulation it states, once the whole document has been
     checked against the config. The simulation table lies over the config's sim section: a key
     it lacks (one that came after the export was written) takes the config's version's value."""
-    from bipedevo.evolution.phenotype import Blueprint  # the exporter's own decoder gives the reference
+    from bipedevo.evaluation.phenotype import Blueprint  # the exporter's own decoder gives the reference
 
     if not isinstance(doc, dict):
         raise ExportError("controller.json must hold a JSON object")

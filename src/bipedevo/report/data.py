@@ -10,10 +10,10 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from bipedevo import genome
 from bipedevo.config import Config
-from bipedevo.evolution import genome
-from bipedevo.evolution.evaluators import simulate
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.evaluators import simulate
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.simulation.morphology import FOOT_GEOMS, Morphology, compile_model
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.store import RunStore

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo import config as config_mod
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution.validation import KEPT, WALKED
 from bipedevo.report.data import RunData
 from bipedevo.store import individual_id

@@ -17,8 +17,8 @@ import threading
 import numpy as np
 
 from bipedevo.config import Config
-from bipedevo.evolution import plan
-from bipedevo.evolution.evaluators import Evaluation, Evaluator, assemble
+from bipedevo.evaluation import plan
+from bipedevo.evaluation.evaluators import Evaluation, Evaluator, assemble
 from bipedevo.simulation.results import RolloutResult
 
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bipedevo.evolution import objectives
+from bipedevo.simulation import objectives
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
 

@@ -16,8 +16,9 @@ import numpy as np
 
 from bipedevo import engine
 from bipedevo.config import Config
-from bipedevo.evolution import objectives, scenarios
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation import scenarios
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.simulation import objectives
 from bipedevo.simulation.results import RolloutResult
 
 # the local evaluator runs at most this many robots in one batch (memory of the records)

@@ -100,7 +100,7 @@ def test_a_killed_worker_is_retried_and_changes_nothing(ray_local, tmp_path: Pat
 
 
 def test_a_chunk_that_keeps_failing_stops_the_run_resumably(ray_local, tmp_path: Path) -> None:
-    from bipedevo.evolution.ray_evaluator import EvaluationError
+    from bipedevo.evaluation.ray_evaluator import EvaluationError
 
     cfg = _cfg(max_retries=0)
     # a process title can lag behind a finished task: keep killing until a chunk in flight dies

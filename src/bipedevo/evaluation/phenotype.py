@@ -17,7 +17,7 @@ import numpy as np
 
 from bipedevo.config import Config, ConfigError
 from bipedevo.controllers import Controller, make_controller
-from bipedevo.evolution.genome import GenomeField, GenomeLayout, from_hex
+from bipedevo.genome import GenomeField, GenomeLayout, from_hex
 from bipedevo.simulation.morphology import Morphology
 from bipedevo.simulation.results import InitialState
 

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from bipedevo import config
-from bipedevo.evolution import genome
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo import config, genome
+from bipedevo.evaluation.phenotype import Blueprint
 
 
 def test_a_blueprint_reads_the_chromosomes_of_stored_rows_back_in_order() -> None:

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from bipedevo.evolution.genome import GenomeError, GenomeField, GenomeLayout, from_hex, to_hex
+from bipedevo.genome import GenomeError, GenomeField, GenomeLayout, from_hex, to_hex
 
 LAYOUT = GenomeLayout(
     [

@@ -10,12 +10,14 @@ import numpy as np
 import pytest
 
 from bipedevo import config as config_mod
+from bipedevo import genome
 from bipedevo.config import ConfigError
-from bipedevo.evolution import genome, objectives, plan, scenarios
-from bipedevo.evolution.evaluators import LocalEvaluator, simulate
-from bipedevo.evolution.lockstep import Lockstep
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation import plan, scenarios
+from bipedevo.evaluation.evaluators import LocalEvaluator, simulate
+from bipedevo.evaluation.lockstep import Lockstep
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.interop.robot import EXAMPLE_WALKER, EvolvedRobot
+from bipedevo.simulation import objectives
 from bipedevo.simulation.status import Status
 from bipedevo.store.directory import run_id
 

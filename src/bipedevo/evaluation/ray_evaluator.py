@@ -22,7 +22,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, ConfigError
-from bipedevo.evolution.evaluators import (
+from bipedevo.evaluation.evaluators import (
     Evaluation,
     LocalEvaluator,
     Objectives,
@@ -116,7 +116,7 @@ def bench_evaluators(
         "evaluator": {"workers": threads, "ray_address": ray_address, "kind": "ray"},
     }
     cfg = config_mod.load(preset=preset, overrides=overrides)
-    from bipedevo.evolution.phenotype import Blueprint
+    from bipedevo.evaluation.phenotype import Blueprint
 
     bits = Blueprint(cfg).layout.random(nsim, np.random.default_rng(0))
     local, ray_ev = LocalEvaluator(cfg, threads), RayEvaluator(cfg, threads)

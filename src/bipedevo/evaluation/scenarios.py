@@ -29,8 +29,8 @@ import numpy as np
 
 from bipedevo import engine
 from bipedevo.config import NOTHING_TO_PERTURB, Config, ConfigError, RobustnessConfig, SimConfig
-from bipedevo.evolution import objectives
-from bipedevo.evolution.phenotype import Blueprint, Phenotypes
+from bipedevo.evaluation.phenotype import Blueprint, Phenotypes
+from bipedevo.simulation import objectives
 from bipedevo.simulation.disturbance import (
     Disturbance,
     noise_table,

@@ -8,10 +8,11 @@ import dataclasses
 import numpy as np
 import pytest
 
-from bipedevo.evolution import objectives, plan
-from bipedevo.evolution.evaluators import LocalEvaluator
-from bipedevo.evolution.lockstep import Lockstep
-from bipedevo.evolution.phenotype import Blueprint
+from bipedevo.evaluation import plan
+from bipedevo.evaluation.evaluators import LocalEvaluator
+from bipedevo.evaluation.lockstep import Lockstep
+from bipedevo.evaluation.phenotype import Blueprint
+from bipedevo.simulation import objectives
 from tests.helpers import tiny
 
 
