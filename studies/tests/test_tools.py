@@ -6,8 +6,7 @@ touch_check.py (the episode with the touch rule at every physics step), validate
 perturbation_scan.py (the suite's push at every time of a grid or every phase of the robot's step, its
 floor step at every place),
 front_robustness.py (the suite over a run's final front) and front_push_grid.py (a front under the
-full push at every time of a grid and the floor step at every place, in one batch) and
-placement_probe.py (a robot's full pushes with the network's foot placement path added),
+full push at every time of a grid and the floor step at every place, in one batch),
 foot_drag.py (a front's foot drag beside the floor step at every place) and choice_rules.py (four
 validated choices from one validation of the final population)."""
 
@@ -468,18 +467,6 @@ def test_the_front_grid_is_offset_from_the_suites_times() -> None:
     grid = scenarios.offset_grid(0.5, 3.0, 20)
     assert grid[0] == pytest.approx(0.5625) and grid[-1] == pytest.approx(2.9375)
     assert np.min(np.abs(grid[:, None] - np.array([1.0, 2.0]))) == pytest.approx(0.0625)
-
-
-def test_the_placement_probe_at_zero_gains_is_the_suites_push_rows_and_gains_move_them() -> None:
-    from bipedevo.assess.robustness import assess
-
-    robot = load_robot(EXAMPLE_WALKER)
-    rows = _script("placement_probe").probe(robot, (0.0, 0.1))
-    suite = {p["name"]: p["distance_kept"] for p in assess(robot)["perturbations"]}
-    zero = rows[0]
-    assert (zero["g_d"], zero["g_v"]) == (0.0, 0.0) and zero["walks"] and zero["steps"] == 23
-    assert zero["kept"] == {name: suite[name] for name in zero["kept"]}  # the path at 0 changes nothing
-    assert len(rows) == 4 and any(r["kept"] != zero["kept"] for r in rows[1:])
 
 
 def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Path) -> None:

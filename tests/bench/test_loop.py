@@ -29,8 +29,8 @@ def test_the_walkers_sit_at_random_rows() -> None:
 
 
 def test_the_loop_bench_takes_set_keys_and_leaves_out_a_walker_that_does_not_fit() -> None:
-    balance = {"controller": {"network": {"inputs": "paper+balance"}}}
-    assert walkers_fit(load(preset="quick")) and not walkers_fit(load(preset="quick", overrides=balance))
+    wider = {"controller": {"network": {"hidden": 4}}}
+    assert walkers_fit(load(preset="quick")) and not walkers_fit(load(preset="quick", overrides=wider))
     assert not walkers_fit(load(preset="quick-oscillator"))
-    r = bench_loop("quick", nsim=12, walkers=3, seconds=0.5, threads=1, repeats=1, overrides=balance)
-    assert r["generation_same_endings"] is True and r["walkers"] == 0 and r["overrides"] == balance
+    r = bench_loop("quick", nsim=12, walkers=3, seconds=0.5, threads=1, repeats=1, overrides=wider)
+    assert r["generation_same_endings"] is True and r["walkers"] == 0 and r["overrides"] == wider

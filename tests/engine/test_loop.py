@@ -31,18 +31,7 @@ SERVO_ALL = {
 }
 VARIANTS = {
     "network (model A)": ("quick", {}),
-    "network with balance inputs (model B)": (
-        "quick",
-        {"body": {"model": "B", "torque_limit": 2.0}, "controller": {"network": {"inputs": "paper+balance"}}},
-    ),
-    "network with foot placement (model A)": ("quick", {"controller": {"network": {"placement": True}}}),
-    "network with balance inputs and foot placement (model B)": (
-        "quick",
-        {
-            "body": {"model": "B", "torque_limit": 2.0},
-            "controller": {"network": {"inputs": "paper+balance", "placement": True}},
-        },
-    ),
+    "network (model B)": ("quick", {"body": {"model": "B", "torque_limit": 2.0}}),
     "torque oscillator (model B)": ("quick-oscillator", {}),
     "oscillator, absolute thighs": (
         "quick-oscillator",
@@ -84,13 +73,7 @@ def test_the_self_check_passes_here():
     assert verify.problem() is None
 
 
-# random robots with the network's foot placement path are more chaotic (its speed gain feeds
-# back on the motion): an ulp's difference in a torque grew to 2e-9 rad of pose at 0.5 s and 1e-4
-# rad at 1 s (robot 3 of this draw, measured), so they are compared over half a second
-SECONDS = {
-    "network with foot placement (model A)": 0.5,
-    "network with balance inputs and foot placement (model B)": 0.5,
-}
+SECONDS: dict[str, float] = {}
 
 
 @pytest.mark.parametrize("name", list(VARIANTS))

@@ -22,10 +22,6 @@ SERVO = {
 def tiny_config(kind: str):
     if kind == "network":
         return tiny(sim={"episode_seconds": 2.0})
-    if kind == "balance-network":
-        return tiny(controller={"network": {"inputs": "paper+balance"}}, sim={"episode_seconds": 2.0})
-    if kind == "placement-network":
-        return tiny(controller={"network": {"placement": True}}, sim={"episode_seconds": 2.0})
     oscillator = SERVO if kind == "servo-oscillator" else {}
     return tiny(
         body={"model": "B", "torque_limit": 2.0},
@@ -36,7 +32,7 @@ def tiny_config(kind: str):
 
 @pytest.fixture(
     scope="package",
-    params=["network", "balance-network", "placement-network", "oscillator", "servo-oscillator"],
+    params=["network", "oscillator", "servo-oscillator"],
 )
 def exported(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Path:
     base = tmp_path_factory.mktemp(request.param)

@@ -36,17 +36,6 @@ def _network(c: dict, order: list[str]):
         hidden = sigmoid(np.matmul(both, w_hidden[None]))
         u = np.matmul(hidden, w_out[None])[0]
         a = u[0] + u[1][out_perm] * out_sign
-        if "placement" in c:  # the foot placement path
-            p = c["placement"]
-            f = obs[[order.index(name) for name in p["reads"]]]
-            left, right = max(f[0], 0.0), max(f[1], 0.0)
-            total = max(left + right, p["stance_force"])
-            share = np.array([left / total, right / total])
-            d = -(share[0] * f[3] + share[1] * f[4]) / p["leg_length"]
-            v = f[2] / p["leg_length"]
-            g_d, g_v = p["gains"]
-            w = np.array(p["share_weights"])
-            a = a + (share[0] * w[:, 0] + share[1] * w[:, 1]) * (g_d * d + g_v * v)
         return limit * np.tanh(0.5 * a), state
 
     return act

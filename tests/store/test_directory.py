@@ -199,15 +199,12 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
         for name in tables:
             table = table.get(name, {})
         table.pop(key, None)  # as a config written before these keys existed
-    assert "inputs" not in content["controller"]["network"]  # a key two tables deep goes too
+    assert "touch_threshold" not in content["controller"]["oscillator"]  # two tables deep too
     older = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
     assert run_id(cfg) == older
     moved = config_mod.load(preset="quick", overrides={"version": 1, "sim": {"planted_start": True}})
     assert run_id(moved) != older
     assert run_id(config_mod.load(preset="quick", overrides={"sim": neutral})) != older  # version 2
-    balance_inputs = {"controller": {"network": {"inputs": "paper+balance"}}}
-    balance = config_mod.load(preset="quick", overrides=balance_inputs)
-    assert run_id(balance) != run_id(config_mod.load(preset="quick"))
     touch = {"controller": {"oscillator": {"touch_threshold": 0.05}}}
     threshold = config_mod.load(preset="quick-oscillator", overrides=touch)
     assert run_id(threshold) != run_id(config_mod.load(preset="quick-oscillator"))

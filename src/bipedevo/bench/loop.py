@@ -36,7 +36,7 @@ from bipedevo.simulation.results import InitialState
 
 def walkers_fit(cfg: Config) -> bool:
     """Whether the shipped walker (the quick preset's network, model A) is a robot of cfg: the
-    same body model, controller and network shape (balance inputs or another size are not)."""
+    same body model, controller and network shape (another size is not)."""
     if cfg.body.model != "A" or cfg.controller.kind != "network":
         return False
     bp = Blueprint(cfg)

@@ -160,19 +160,6 @@ class NetworkConfig:
     # hidden -> output weights span +-output_range: a smaller span makes gentle torques,
     # which a robot of 0.18 kg with 1 N·m joints needs, as likely as saturated ones
     output_range: float = field(default=1.0, metadata=_range(0.0, 1000.0, open_lo=True))
-    # what the network reads: "paper" (joint angles and the feet's forces, Sec. II-B) or
-    # "paper+balance", which adds the hip's forward speed and each foot's distance ahead of
-    # the hip, the d and v of SIMBICON's balance feedback, so that a push is felt before the
-    # joints or feet feel it (docs/controllers.md)
-    inputs: Literal["paper", "paper+balance"] = "paper"
-    # foot placement (SIMBICON's balance feedback) as a direct path beside the hidden layers:
-    # the swing hip's activation gains g_d d + g_v v, d the hip's distance ahead of the stance
-    # feet and v its forward speed, both in leg lengths (per second), each hip weighted by the
-    # other foot's share of the floor force; g_d, g_v evolved in +-placement_range; +2 genes
-    # (docs/controllers.md). 0.5: on the quick preset's walkers (1 N·m joints, 0.18 kg) gains
-    # of 0.05-0.1 already move a step, and 5-bit genes over +-0.5 resolve 0.03
-    placement: bool = False
-    placement_range: float = field(default=0.5, metadata=_range(0.0, 1000.0, open_lo=True))
 
 
 @dataclass(frozen=True)

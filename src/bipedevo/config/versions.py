@@ -94,6 +94,12 @@ RETIRED: dict[tuple[str, ...], tuple[Any, str]] = {
     ("robustness", "phase2_combine"): ("same", "6fe0844"),
     ("robustness", "validation_nominal_walk"): (False, "6fe0844"),
     ("robustness", "phase1_floor_from"): (0, "6fe0844"),
+    # the network's balance inputs and foot placement path: no seed more met the robustness
+    # target with either (studies/LOG.md, "One perturbation per episode", "Foot placement in
+    # the network")
+    ("controller", "network", "inputs"): ("paper", "6fe0844"),
+    ("controller", "network", "placement"): (False, "6fe0844"),
+    ("controller", "network", "placement_range"): (0.5, "6fe0844"),
 }
 
 

@@ -19,7 +19,7 @@ from typing import Any
 import numba
 import numpy as np
 
-from bipedevo.controllers.network import STANCE_FORCE, MirroredNetwork, NetworkParams
+from bipedevo.controllers.network import MirroredNetwork, NetworkParams
 from bipedevo.controllers.oscillator import (
     _MIRROR,
     _OTHER_FOOT,
@@ -62,9 +62,8 @@ def unsupported_reason(controller: Any) -> str | None:
 def pack(controller: Any, params: Any) -> Kernel:
     """The kernel of a supported controller (unsupported_reason() is None) with its parameters.
 
-    Slots 0-8 are the network's, 9-24 the oscillator's, 25-28 the network's placement path
-    (an empty gains array when it is off); the other kind's slots hold empty arrays of the
-    right types, so that one compiled loop serves both."""
+    Slots 0-8 are the network's, 9-24 the oscillator's; the other kind's slots hold empty
+    arrays of the right types, so that one compiled loop serves both."""
     if isinstance(controller, MirroredNetwork):
         p: NetworkParams = params
         network: tuple[np.ndarray, ...] = (
@@ -78,14 +77,8 @@ def pack(controller: Any, params: Any) -> Kernel:
             np.ascontiguousarray(controller.tau_sign, float),
             np.ascontiguousarray(controller.obs_columns, np.int64),
         )
-        placement = (
-            np.ascontiguousarray(p.placement if p.placement is not None else np.zeros((0, 2)), float),
-            np.ascontiguousarray(controller.placement_columns, np.int64),
-            np.ascontiguousarray(controller.placement_weights, float),
-            np.array([controller.leg_length], float),
-        )
         width = max(p.w_hidden.shape[1], p.w_hidden.shape[2], p.w_out.shape[2])
-        return Kernel(NETWORK, network + _NO_OSCILLATOR + placement, width, np.zeros(5, np.int64))
+        return Kernel(NETWORK, network + _NO_OSCILLATOR, width, np.zeros(5, np.int64))
     q: OscillatorParams = params
     c, n = controller.cfg, q.tau_u.shape[0]
 
@@ -112,7 +105,7 @@ def pack(controller: Any, params: Any) -> Kernel:
     )
     switches = (c.thigh_angle == "absolute", c.drive == "servo", c.posture, c.phase_reset, c.placement)
     # the neurons' state (16) and the observation (15) are the widest rows
-    slots = _NO_NETWORK + oscillator + _NO_PLACEMENT
+    slots = _NO_NETWORK + oscillator
     return Kernel(OSCILLATOR, slots, 2 * NEURONS + 16, np.array(switches, np.int64))
 
 
@@ -151,15 +144,11 @@ def network_act(
     tau_perm: np.ndarray,
     tau_sign: np.ndarray,
     columns: np.ndarray,
-    placement: np.ndarray,
-    placement_columns: np.ndarray,
-    placement_weights: np.ndarray,
-    leg_length: np.ndarray,
     work: np.ndarray,
 ) -> None:
-    """MirroredNetwork.act for robot i: the two hidden layers on the state and its mirror,
-    then the placement path where placement has rows (columns: the observation column of each
-    input; work: scratch rows, so that a control step allocates nothing)."""
+    """MirroredNetwork.act for robot i: the two hidden layers on the state and its mirror
+    (columns: the observation column of each input; work: scratch rows, so that a control step
+    allocates nothing)."""
     n_in = scale.shape[0]
     hidden = w_hidden.shape[2]
     nj = w_out.shape[2]
@@ -188,19 +177,8 @@ def network_act(
             s2 += h2[h] * w_out[i, h, o]
         u1[o] = s1
         u2[o] = s2
-    feedback, share_l, share_r = 0.0, 0.0, 0.0
-    if placement.shape[0] > 0:  # MirroredNetwork.placement_activation, in its order
-        left, right = max(obs[placement_columns[0]], 0.0), max(obs[placement_columns[1]], 0.0)
-        stance_total = max(left + right, STANCE_FORCE)
-        share_l, share_r = left / stance_total, right / stance_total
-        x_l, x_r, speed = obs[placement_columns[3]], obs[placement_columns[4]], obs[placement_columns[2]]
-        feedback = _placement_feedback(
-            placement[i, 0], placement[i, 1], share_l, share_r, x_l, x_r, speed, leg_length[0]
-        )
     for o in range(nj):
         a = u1[o] + u2[tau_perm[o]] * tau_sign[o]
-        if placement.shape[0] > 0:
-            a = a + (share_l * placement_weights[o, 0] + share_r * placement_weights[o, 1]) * feedback
         torque[o] = limit[i] * math.tanh(0.5 * a)
 
 
@@ -213,7 +191,6 @@ _INDEX = np.zeros(0, np.int64)
 _NO_NETWORK = (_empty(3), _empty(3), _empty(1), _empty(1), _INDEX, _empty(1), _INDEX, _empty(1), _INDEX)
 _NO_OSCILLATOR: tuple[np.ndarray, ...] = (_empty(3), _empty(2), _empty(2), _empty(3), _empty(2), _empty(1))
 _NO_OSCILLATOR += (_NO_SOURCES, *(_empty(2),) * 6, _empty(2), _INDEX, _empty(1))
-_NO_PLACEMENT = (_empty(2), _INDEX, _empty(2), _empty(1))
 # observation columns (readout.observation_names) of model B
 _PITCH, _PITCH_RATE, _RATES, _SPEED, _LEFT_FOOT_X, _RIGHT_FOOT_X = 6, 7, 8, 12, 13, 14
 
@@ -418,10 +395,6 @@ def act(
             slots[6],
             slots[7],
             slots[8],
-            slots[25],
-            slots[26],
-            slots[27],
-            slots[28],
             work,
         )
     else:
