@@ -60,8 +60,7 @@ class SimConfig:
     link_radius: float = field(default=0.01, metadata=_range(0.0, 0.1, open_lo=True))
     foot_radius: float = field(default=0.012, metadata=_range(0.0, 0.1, open_lo=True))
     # viscous friction of a geared servo (0.1 N·m at 5 rad/s, a tenth of model A's torque):
-    # with a near-frictionless 0.002 the GA's phase 1 found walking in 1 of 5 quick runs,
-    # with 0.02 in 4 of 5 (docs/paper.md)
+    # near-frictionless joints make walkers too rare for phase 1 to find (docs/paper.md)
     joint_damping: float = field(default=0.02, metadata=_range(0.0, 10.0))
     armature: float = field(default=1e-5, metadata=_range(0.0, 1.0))
     # time constant of the joint-limit constraint: MuJoCo's default (0.02 s) lets a 1 N·m
@@ -73,13 +72,10 @@ class SimConfig:
     # a foot must have been off the floor this long for its landing to be a touchdown: a
     # shorter lift is a bounce or a tap, not a swing (a 0.28 m leg swings in ~0.3-0.5 s)
     min_swing_time: float = field(default=0.1, metadata=_range(0.0, 10.0))
-    # a step's length for eq. 6: "absolute", |x_landing - x_other| (the first behaviour and the
-    # network presets'), or "signed" (the oscillator presets'), the landing foot's lead over the
-    # other in the direction the robot went (the sign of its displacement), negative when it lands
-    # behind.
-    # The absolute length lets a split stance that lifts each foot in turn score regular steps of
-    # its width without moving: what phase 2 found at the paper's budget on the hard floor
-    # (studies/LOG.md; studies/tools/rescore_signed_steps.py)
+    # a step's length for eq. 6: "absolute", |x_landing - x_other| (the paper's reading), or
+    # "signed", the landing foot's lead over the other in the direction the robot went, negative
+    # when it lands behind: an absolute length lets a split stance that lifts each foot in turn
+    # score regular steps of its width without moving (docs/paper.md, "a step")
     step_length: Literal["absolute", "signed"] = "absolute"
     # time constant of every contact with the floor (MuJoCo's solref, damping ratio 1): 2 ms is
     # the stiffest MuJoCo resolves at the 1 ms step, and the same floor at any finer step, where
@@ -90,7 +86,7 @@ class SimConfig:
     # a shank or a trunk ends the episode, a foot is on the floor. 0.5 mm is a quarter of the
     # 2 mm a foot's sphere reaches below its shank's end; 0 counts MuJoCo's contacts only
     touch_margin: float = field(default=0.0005, metadata=_range(0.0, 0.1))
-    # when "only the feet touch" is decided: "control_step" (the first behaviour) reads the
+    # when "only the feet touch" is decided: "control_step" reads the
     # state after each control period's physics steps; "physics_step" also ends the episode
     # ("fell", at that control step) for a part other than a foot that touched at any physics
     # step in between: a landing's deepest instant lasts about a millisecond, less than the 5 ms
@@ -102,7 +98,7 @@ class SimConfig:
     loop: Literal["python", "compiled"] = "compiled"
     # true: the root's vertical speed at t = 0 is the one that holds the supporting foot still
     # vertically, so that the evolved initial velocities neither lift it off nor drive it into
-    # the floor; false (the first behaviour): the root starts with no vertical speed
+    # the floor; false: the root starts with no vertical speed
     planted_start: bool = False
     # false runs every robot for the whole episode whatever it does (benchmarks, studies of
     # failures); the paper terminates on a fall or when both feet leave the floor
@@ -336,13 +332,13 @@ class RobustnessConfig:
     # the timestep is divided by a power of two up to this (1: the run's timestep only)
     finest_timestep_divisor: int = field(default=4, metadata=_range(1, 64))
     # a step up in the floor, U(0, h) m high, U(0.1, 0.5) m ahead of the robot's start in the
-    # direction its nominal episode went (0: a flat floor, as before the key came)
+    # direction its nominal episode went (0: a flat floor)
     floor_step: float = field(default=0.0, metadata=_range(0.0, 0.05))
     # how many rises an episode's floor step has: 1, one step up; n, a staircase of n rises of
     # the episode's height, one in each of n equal parts of the 0.1-0.5 m ahead (the first part's
     # at the drawn place moved into it, the others drawn after the episode's other draws). One
     # step tests a gait at one place, which a fixed episode lets evolution fit; a walker that
-    # drags a foot along the floor trips on one of n (studies/LOG.md, "Feet that drag")
+    # drags a foot along the floor trips on one of n
     floor_rises: int = field(default=1, metadata=_range(1, 16))
     # what one perturbed episode perturbs: "all" the quantities above at once, or "one": episode
     # i perturbs the i-th of them in turn (timestep, push forward, push backward, masses, ...,
@@ -356,9 +352,8 @@ class RobustnessConfig:
     # time, the step's place, the noise's values
     magnitudes: Literal["drawn", "bounds"] = "drawn"
     # whether phase 1 evaluates under perturbation too; false: phase 1 evaluates the nominal
-    # episode only, as the paper (and as a run without [robustness]: the same phase 1, bit
-    # for bit), and phase 2 under perturbation. Phase 1 is 100 of the quick preset's 140
-    # generations, so a run costs (9 802 + 4 000 (K + 1)) episodes instead of 13 802 (K + 1)
+    # episode only, as the paper (the same phase 1 as a run without [robustness], bit for
+    # bit), and phase 2 under perturbation: phase 1 is most of a run's generations
     phase1: bool = True
     # with phase1 = false, phase 1 evaluates this many floor-step episodes beside the nominal one
     # (0: the nominal only, the paper's phase 1): the floor step (`floor_step`, `floor_rises`)
@@ -378,25 +373,17 @@ class RobustnessConfig:
     # the start can leave it no walker. Needs a `redraw` other than "never", so that the elites
     # carried over the switch are evaluated again
     phase1_push_from: int = field(default=0, metadata=_range(0, 100_000))
-    # phase 1's floor-step episodes from `phase1_push_from` on (0: `phase1_floor_steps`, as
-    # before the key came): the first the staircase the generation draws anyway, the rest drawn
-    # after it. The pushes join the mean over phase 1's episodes and shrink the staircase's share
-    # of it (one episode of four with one staircase and two pushes, half before them); phase 1's
-    # walkers then drag in every seed (studies/LOG.md, "Pushes after phase 1's walkers"). With
-    # two pushes, n = 3 keeps it at half (3 of 1 + 3 + 2 episodes). Needs `phase1_push_from`
-    # (without it the pushes come with the floor steps: set `phase1_floor_steps` itself). Costs
-    # phase 1 (1 + n + phase1_push_episodes) times its nominal episodes from then on
+    # phase 1's floor-step episodes from `phase1_push_from` on (0: `phase1_floor_steps`): the
+    # first the staircase the generation draws anyway, the rest drawn after it. The pushes join
+    # the mean over phase 1's episodes and would shrink the staircase's share of it; with two
+    # pushes, n = 3 keeps it at half (3 of 1 + 3 + 2 episodes). Needs `phase1_push_from`
     phase1_pushed_floor_steps: int = field(default=0, metadata=_range(0, 64))
-    # full-push episodes beside the `episodes` (0: none, as before the key came): n more, the
-    # push alone perturbed, forward in the first and backward in the next, in turn, each at a
-    # time drawn in push_window (skewed, gait-timed and trained as the others are), of the full
-    # push with magnitudes = "bounds" (else of a strength drawn up to it), on a stream of their
-    # own, so that the other episodes stay the draws they were. A push, both ways, stops the
-    # walkers most (studies/LOG.md, "Where the robustness target stands"), and one-factor
+    # full-push episodes beside the `episodes` (0: none): the push alone perturbed, forward and
+    # backward in turn, each at a time drawn in push_window, of the full push with magnitudes =
+    # "bounds" (else a strength drawn up to it), on a stream of their own so that the other
+    # episodes stay the draws they were. A push both ways stops walkers most, and one-factor
     # episodes give it 2 of K + 1; n = 6 with K = 9 gives it 8 of 16. Counts wherever the
-    # episodes do (with phase1 = false, phase 2 only; the validation's drawn episodes too), and
-    # costs as many episodes more. Measured at n = 6 and 12: no more seeds meet the target, and
-    # most fronts shrink to one member (studies/LOG.md, "More of phase 2 on the push")
+    # episodes do (with phase1 = false, phase 2 only; the validation's drawn episodes too)
     push_episodes: int = field(default=0, metadata=_range(0, 64))
     # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
     # "movability", the paper's (its best f_movability), or "validated": the member that walks
@@ -407,13 +394,10 @@ class RobustnessConfig:
     validation_episodes: int = field(default=24, metadata=_range(1, 64))
     # what a validation episode counts for the validated choice: "walked" (the whole episode,
     # >= 4 steps, >= 10 cm), or "kept": walked and at least half the robot's nominal distance
-    # kept, the suite's own threshold on each perturbation, for walkers that walk on through a
-    # push with less than half their way (on the falls sweep's fronts it chooses the same
-    # robots: the walkers a push stops fall; studies/LOG.md, "Counting the distance kept"), or
-    # "weakest": kept, counted per perturbation (the nominal episode, each one-factor kind, the
-    # grid's pushes each way and its floor steps), the member whose smallest share is the
-    # greatest preferred: the target is a minimum over perturbations, which a count over all
-    # episodes trades away (studies/LOG.md, "The weakest perturbation in the choice")
+    # kept, the suite's own threshold on each perturbation, or "weakest": kept, counted per
+    # perturbation (the nominal episode, each one-factor kind, the grid's pushes each way and its
+    # floor steps), the member whose smallest share is the greatest preferred: the target is a
+    # minimum over perturbations, which a count over all episodes trades away
     validation_criterion: Literal["walked", "kept", "weakest"] = "walked"
     # whom the validated choice takes from: "front", the final front (the paper's Pareto set), or
     # "population": the front, then the final population's other distinct chromosomes; the
@@ -422,9 +406,9 @@ class RobustnessConfig:
     validation_pool: Literal["front", "population"] = "front"
     # a grid of episodes the validated choice counts beside the drawn ones: the full push
     # (`push`) forward and backward at `validation_pushes` times evenly over the push window, and
-    # the full floor step (`floor_step`) at `validation_steps` places (0: none, as before the keys
-    # came). A drawn episode sees a push at one phase of a gait; the grid at every phase, held
-    # out from the suite's 1 s, 2 s and 0.3 m (studies/LOG.md, "A choice over a grid")
+    # the full floor step (`floor_step`) at `validation_steps` places (0: none). A drawn episode
+    # sees a push at one phase of a gait; the grid at every phase, held out from the suite's
+    # 1 s, 2 s and 0.3 m
     validation_pushes: int = field(default=0, metadata=_range(0, 64))
     # the grid's push, N·s (0: `push`, the full push of evolution's range): evolution may push
     # harder than the robot is asked to take, and the choice then tests what it is asked
