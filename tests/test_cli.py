@@ -153,3 +153,25 @@ def test_version_and_every_run_name_the_code_that_made_it(
     assert main(["summary", str(out), "--json"]) == 0
     shown = json.loads(capsys.readouterr().out)
     assert shown["config_version"] == 2 and shown["code"]["started"] == summary["code"]
+
+
+def test_every_robot_command_takes_robot_and_an_unfinished_run_names_that_flag(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from bipedevo.evaluation.evaluators import LocalEvaluator
+    from bipedevo.evolution.two_phase import Evolution
+    from bipedevo.store import RunStore
+    from tests.helpers import tiny
+
+    cfg = tiny()
+    store = RunStore(tmp_path / "r")
+    store.create(cfg)
+    evaluator = LocalEvaluator(cfg, 1)
+    Evolution(cfg, evaluator, store).start()
+    evaluator.close()
+    store.close()
+    for command in ("gait", "robustness"):
+        assert main([command, str(tmp_path / "r")]) == 2
+        assert "--robot PHASE:GENERATION:IDX" in capsys.readouterr().err
+    assert main(["export", str(tmp_path / "r"), "--robot", "1:0:0", "--out", str(tmp_path / "e")]) == 0
+    assert (tmp_path / "e" / "controller.json").exists()

@@ -137,3 +137,10 @@ def test_a_circle_of_extends_is_refused(tmp_path: Path) -> None:
     (tmp_path / "c.toml").write_text('extends = "nowhere"\n')
     with pytest.raises(config.ConfigError, match=r"neither a preset .* nor a file"):
         config.load(tmp_path / "c.toml")
+
+
+def test_a_config_file_that_is_not_utf8_is_one_line_naming_it(tmp_path: Path) -> None:
+    latin = tmp_path / "latin.toml"
+    latin.write_bytes("# Matsuoka–Taga\nseed = 1\n".encode("cp1252", errors="replace") + b"\xe9\n")
+    with pytest.raises(ConfigError, match=r"latin.toml is not a UTF-8 text file \(byte \d+\)"):
+        config.load(latin)

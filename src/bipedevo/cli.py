@@ -521,7 +521,13 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("dir")
     which = p.add_mutually_exclusive_group()
     which.add_argument("--preferred", action="store_true", help="the preferred solution (default)")
-    which.add_argument("--individual", help="PHASE:GENERATION:IDX of a row of the individuals table")
+    which.add_argument(
+        "--robot",
+        "--individual",
+        dest="individual",
+        metavar="PHASE:GENERATION:IDX",
+        help="a row of the individuals table (--individual: the same)",
+    )
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_export)
 

@@ -164,6 +164,8 @@ def read_file(path: str | Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
         text = where.read_text("utf-8")
     except OSError as exc:
         raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from exc
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path} is not a UTF-8 text file (byte {exc.start}): TOML is UTF-8") from exc
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -128,7 +128,7 @@ def find_individual(store: RunStore, individual: str | None) -> dict[str, Any]:
         if summary is None:
             raise StoreError(
                 f"{store.dir} has no summary.json yet (the run is not finished); "
-                "name an individual with --individual PHASE:GENERATION:IDX"
+                "name a robot with --robot PHASE:GENERATION:IDX"
             )
         chosen = summary.get("preferred") or summary.get("phase1_best")
         if chosen is None:
