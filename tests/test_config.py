@@ -144,3 +144,17 @@ def test_a_config_file_that_is_not_utf8_is_one_line_naming_it(tmp_path: Path) ->
     latin.write_bytes("# Matsuoka–Taga\nseed = 1\n".encode("cp1252", errors="replace") + b"\xe9\n")
     with pytest.raises(ConfigError, match=r"latin.toml is not a UTF-8 text file \(byte \d+\)"):
         config.load(latin)
+
+
+def test_version_2_changes_exactly_the_defaults_its_ledger_names() -> None:
+    from bipedevo.config import versions
+
+    def flat(table: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, value in table.items():
+            out |= flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value}
+        return out
+
+    old, new = flat(versions.defaults(1)), flat(config.to_dict(config.Config()))
+    changed = {k: (old[k], new[k]) for k in old.keys() & new.keys() if old[k] != new[k]}
+    assert changed == versions.CHANGED_IN[2]

@@ -60,11 +60,11 @@ def _movability(hex_genome: str, step_length: str | None) -> tuple[float, float]
     return float(values["movability"][0]), float(values["distance"][0])
 
 
-def test_the_oscillator_presets_score_signed_steps_and_the_network_presets_absolute_ones() -> None:
-    for name in ("paper-oscillator", "quick-oscillator"):
+def test_every_preset_scores_signed_steps_and_a_version_1_config_absolute_ones() -> None:
+    for name in config.PRESETS:
         assert config.load(preset=name).sim.step_length == "signed"
-    for name in ("paper-nn", "quick"):
-        assert config.load(preset=name).sim.step_length == "absolute"
+    assert config.load(preset="quick", overrides={"version": 1}).sim.step_length == "absolute"
+    assert config.loads("seed = 0\n").sim.step_length == "absolute"  # a version-1 file: its default
 
 
 def test_signed_steps_give_a_split_stance_no_regularity_and_a_walker_all_of_it() -> None:

@@ -40,7 +40,7 @@ from bipedevo.store import RunStore, StoreError, individual_id
 STEP = Perturbation("a 5 mm step in the floor", floor_step=True)
 
 
-def drag_of(robot: EvolvedRobot) -> tuple[float, Any]:
+def drag_of(robot: EvolvedRobot) -> tuple[float | None, Any]:
     """robot's foot drag, and its traced nominal episode."""
     result = robot.rollout(trace=True)
     return foot_drag(robot.model(), result, robot.sim), result
@@ -102,7 +102,8 @@ def foot_drag_of_run(run_dir: Path, places: int) -> dict[str, Any]:
         if walks_whole(m["n_steps"], m["status"])
     ]
     walkers = phase1_walkers(run_dir)
-    phase1 = [drag_of(from_run(run_dir, r))[0] for r in walkers or []]
+    drags = [drag_of(from_run(run_dir, r))[0] for r in walkers or []]
+    phase1 = [d for d in drags if d is not None]  # a walker travels, so its share is defined
     return {
         "run": str(run_dir),
         "places": places,

@@ -81,8 +81,9 @@ def test_a_walker_lands_each_foot_ahead_so_its_signed_steps_are_its_absolute_one
     signed = robot.rollout(sim=replace(robot.sim, step_length="signed")).step_lengths[0]
     assert len(absolute) == 23
     np.testing.assert_array_equal(signed, absolute)
-    # the default leaves every earlier run's id as it was; the other value is another experiment
-    cfg = tiny()
+    # version 1's default leaves every earlier run's id as it was; the other value is another experiment
+    v2 = tiny()
+    cfg = replace(v2, version=1, sim=replace(v2.sim, step_length="absolute"))
     assert run_id(cfg) == run_id(replace(cfg, sim=replace(cfg.sim, step_length="absolute")))
     assert run_id(cfg) != run_id(replace(cfg, sim=replace(cfg.sim, step_length="signed")))
     with pytest.raises(ConfigError, match="step_length"):

@@ -95,13 +95,14 @@ def foot_paths(
     return x, lowest
 
 
-def foot_drag(model: mujoco.MjModel, result: RolloutResult, sim: SimConfig, i: int = 0) -> float:
+def foot_drag(model: mujoco.MjModel, result: RolloutResult, sim: SimConfig, i: int = 0) -> float | None:
     """The share of the feet's forward travel (in the direction robot i went) that they make
     with their lowest point within DRAG_HEIGHT of the floor (a flat floor at z = 0, the nominal
     episode's): 0 for feet that lift off and set down in place, near 1 for feet that slide or
     skim forward. A 5 mm step stops a walker whose edge one of its feet meets so low; on the
     fronts of studies/LOG.md ("Feet that drag") the walkers with a share of 0.03-0.04 pass it
-    at 6-8 of 8 places and those of 0.40-0.98 at 0-5. result must carry a trace."""
+    at 6-8 of 8 places and those of 0.40-0.98 at 0-5. None where the feet travel nothing
+    forward (a share of nothing; JSON's null). result must carry a trace."""
     x, lowest = foot_paths(model, result, sim, i)
     low = lowest < DRAG_HEIGHT
     direction = 1.0 if result.com_end[i] >= result.com_start[i] else -1.0
@@ -109,7 +110,7 @@ def foot_drag(model: mujoco.MjModel, result: RolloutResult, sim: SimConfig, i: i
     travel = float(ahead.sum())
     # a control step's travel drags when the foot is low at both its ends
     dragged = float((ahead * (low[1:] & low[:-1])).sum())
-    return dragged / travel if travel > 0 else math.nan
+    return dragged / travel if travel > 0 else None
 
 
 def of_robot(robot: EvolvedRobot) -> dict[str, Any]:

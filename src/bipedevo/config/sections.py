@@ -76,7 +76,7 @@ class SimConfig:
     # "signed", the landing foot's lead over the other in the direction the robot went, negative
     # when it lands behind: an absolute length lets a split stance that lifts each foot in turn
     # score regular steps of its width without moving (docs/paper.md, "a step")
-    step_length: Literal["absolute", "signed"] = "absolute"
+    step_length: Literal["absolute", "signed"] = "signed"
     # time constant of every contact with the floor (MuJoCo's solref, damping ratio 1): 2 ms is
     # the stiffest MuJoCo resolves at the 1 ms step, and the same floor at any finer step, where
     # MuJoCo's 20 ms lets a landing foot sink ~2 mm (docs/paper.md, "The floor")

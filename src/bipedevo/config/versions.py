@@ -23,13 +23,16 @@ from bipedevo.config.fields import ConfigError
 
 VERSION = 2
 
-# what version 2 changed against version 1, for CHANGELOG.md and `bipedevo info`: the loop and the
-# floor every preset had set since 0.1.0's hard-floor runs (docs/paper.md, "The floor")
+# what version 2 changed against version 1 (docs/config.md): the loop and the floor every preset
+# had set since 0.1.0's hard-floor runs (docs/paper.md, "The floor"), and signed step lengths
 CHANGED_IN: dict[int, dict[str, tuple[Any, Any]]] = {
     2: {
         "sim.loop": ("python", "compiled"),
         "sim.contact_timeconst": (0.02, 0.002),
         "sim.touch_margin": (0.0, 0.0005),
+        # eq. 6 with signed step lengths: phase 2 at the paper's budget keeps the walk
+        # (docs/results.md, section 1)
+        "sim.step_length": ("absolute", "signed"),
     },
 }
 
