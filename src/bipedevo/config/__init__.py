@@ -6,8 +6,8 @@
 - fields.py: the error type and range metadata.
 """
 
-from bipedevo.config.fields import ConfigError
-from bipedevo.config.io import dumps, from_dict, load, loads, merge, parse_override, preset_dict, to_dict
+from bipedevo.config.fields import ConfigError, merge
+from bipedevo.config.io import dumps, from_dict, load, loads, parse_override, preset_dict, to_dict
 from bipedevo.config.sections import (
     NOTHING_TO_PERTURB,
     PRESETS,

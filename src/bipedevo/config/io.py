@@ -16,7 +16,7 @@ from typing import Any, Literal, TypeVar, get_args, get_origin
 import tomli_w
 
 from bipedevo.config import versions
-from bipedevo.config.fields import ConfigError
+from bipedevo.config.fields import ConfigError, merge
 from bipedevo.config.sections import PRESETS, Config
 
 T = TypeVar("T")
@@ -127,17 +127,6 @@ def to_dict(obj: Any) -> dict[str, Any]:
             out[f.name] = list(value)
         else:
             out[f.name] = value
-    return out
-
-
-def merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
-    """base with override's keys laid over it, table by table."""
-    out = dict(base)
-    for key, value in override.items():
-        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
-            out[key] = merge(out[key], value)
-        else:
-            out[key] = value
     return out
 
 

@@ -19,7 +19,7 @@ from collections.abc import Mapping
 from importlib import resources
 from typing import Any
 
-from bipedevo.config.fields import ConfigError
+from bipedevo.config.fields import ConfigError, merge
 
 VERSION = 2
 
@@ -127,16 +127,6 @@ def version_of(data: Mapping[str, Any], absent: int = 1) -> int:
     return version
 
 
-def _merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
-    out = dict(base)
-    for key, value in override.items():
-        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
-            out[key] = _merge(out[key], value)
-        else:
-            out[key] = value
-    return out
-
-
 def _pop(table: dict[str, Any], path: tuple[str, ...]) -> tuple[bool, Any]:
     *parents, key = path
     for name in parents:
@@ -153,7 +143,7 @@ def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
     """A config table of any version as the current sections read it: an old version's
     defaults laid under it, its retired keys checked and dropped, `version` kept."""
     version = version_of(data, absent)
-    table = _merge(defaults(version), data) if version < VERSION else dict(data)
+    table = merge(defaults(version), data) if version < VERSION else dict(data)
     for path, (neutral, commit) in RETIRED.items():
         found, value = _pop(table, path)
         if found and value != neutral:

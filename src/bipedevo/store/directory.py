@@ -389,28 +389,26 @@ class RunStore:
         rows = self.query("SELECT value FROM meta WHERE key = 'run'")
         return str(rows[0]["value"]) if rows else None
 
+    def _stored_record(self, key: str) -> dict[str, Any] | None:
+        """The JSON object meta holds under key; None where the run predates the record."""
+        rows = self.query("SELECT value FROM meta WHERE key = ?", (key,))
+        if not rows:
+            return None
+        try:
+            record = json.loads(str(rows[0]["value"]))
+        except json.JSONDecodeError as exc:
+            raise StoreError(f"{self.dir / self.DB}: the run's {key} record is damaged ({exc})") from exc
+        return record if isinstance(record, dict) else None
+
     def stored_code(self) -> dict[str, Any] | None:
         """The bipedevo that started the run (provenance.identity); None for a run made before
         runs recorded it (bipedevo 0.1.0)."""
-        rows = self.query("SELECT value FROM meta WHERE key = 'code'")
-        if not rows:
-            return None
-        try:
-            code = json.loads(str(rows[0]["value"]))
-        except json.JSONDecodeError as exc:
-            raise StoreError(f"{self.dir / self.DB}: the run's code record is damaged ({exc})") from exc
-        return code if isinstance(code, dict) else None
+        return self._stored_record("code")
 
     def stored_engine(self) -> dict[str, str] | None:
         """The engine versions the run started on; None for a run made before they were recorded."""
-        rows = self.query("SELECT value FROM meta WHERE key = 'engine'")
-        if not rows:
-            return None
-        try:
-            versions = json.loads(str(rows[0]["value"]))
-        except json.JSONDecodeError as exc:
-            raise StoreError(f"{self.dir / self.DB}: the run's engine record is damaged ({exc})") from exc
-        return {str(k): str(v) for k, v in versions.items()}
+        versions = self._stored_record("engine")
+        return None if versions is None else {str(k): str(v) for k, v in versions.items()}
 
     def query(self, sql: str, params: Iterable[Any] = ()) -> list[sqlite3.Row]:
         db = self.db()
