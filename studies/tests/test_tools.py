@@ -85,6 +85,11 @@ def test_phase2_again_with_another_phase2_setting_is_the_run_made_with_it(
     rows = _phase2_rows(tmp_path / "again")
     assert len(rows) == 12 * 3 and rows == _phase2_rows(tmp_path / "made")
     assert rows != _phase2_rows(absolute_run)  # the setting did change phase 2
+    lineage = RunStore(tmp_path / "again", readonly=True).stored_lineage()  # read only, left to gc
+    assert lineage is not None and lineage["parent_dir"] == str(absolute_run)
+    assert (lineage["phase1_from"], lineage["phase2_stream"]) == ("rows", "own")
+    assert lineage["keys"] == ["phase2.mutation_rate=0.2"]
+    assert RunStore(tmp_path / "made", readonly=True).stored_lineage() is None  # made whole
 
 
 def test_a_phase1_that_is_not_the_runs_own_is_refused(absolute_run: Path, tmp_path: Path) -> None:

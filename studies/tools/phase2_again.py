@@ -219,7 +219,19 @@ def main() -> None:
     else:
         state = phase1_from_rows(source, own, cfg, args.fresh_stream)
     store = RunStore(out)
-    store.create(cfg)
+    parent = RunStore(source, readonly=True)
+    try:
+        parent_id = parent.stored_run_id()
+    finally:
+        parent.close()
+    lineage = {
+        "parent": parent_id,
+        "parent_dir": str(source),
+        "phase1_from": "checkpoint" if args.from_checkpoint else "rows",
+        "phase2_stream": "fresh" if args.fresh_stream else "own",
+        "keys": list(args.keys),
+    }
+    store.create(cfg, lineage=lineage)
     evo = Evolution(cfg, LocalEvaluator(cfg), store, Progress("quiet"))
     while not state.done:
         state = evo.step(state)

@@ -79,6 +79,7 @@ def summarize_run(directory: str | Path) -> dict[str, Any]:
         "config_version": config.version,
         # who started the run and who finished it (a resumed run may differ); None before 1.0.0
         "code": {"started": store.stored_code(), "finished": summary.get("code")},
+        "lineage": store.stored_lineage(),
         "preset_body": config.body.model,
         "controller": config.controller.kind,
         "seed": config.seed,

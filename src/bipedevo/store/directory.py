@@ -157,7 +157,7 @@ class RunStore:
     def exists(self) -> bool:
         return any((self.dir / name).exists() for name in (self.CONFIG, self.DB, self.CHECKPOINT))
 
-    def create(self, config: Config, force: bool = False) -> None:
+    def create(self, config: Config, force: bool = False, lineage: dict[str, Any] | None = None) -> None:
         """Start a new run here; refuse a directory holding one unless force."""
         if self.exists():
             if not force:
@@ -191,6 +191,8 @@ class RunStore:
                         ("schema", "1"),
                         ("engine", json.dumps(engine_versions(), sort_keys=True)),
                         ("code", json.dumps(provenance.identity(), sort_keys=True)),
+                        # a run made from another run's phase 1 names it (studies/tools/phase2_again.py)
+                        *([("lineage", json.dumps(lineage, sort_keys=True))] if lineage else []),
                     ],
                 )
         except sqlite3.Error as exc:
@@ -404,6 +406,12 @@ class RunStore:
         """The bipedevo that started the run (provenance.identity); None for a run made before
         runs recorded it (bipedevo 0.1.0)."""
         return self._stored_record("code")
+
+    def stored_lineage(self) -> dict[str, Any] | None:
+        """Where a run's phase 1 came from, for a run made from another run's (its parent run id
+        and directory, from its rows or its checkpoint, on its own stream or a fresh one); None
+        for a run made whole."""
+        return self._stored_record("lineage")
 
     def stored_engine(self) -> dict[str, str] | None:
         """The engine versions the run started on; None for a run made before they were recorded."""
