@@ -32,3 +32,16 @@ def generations_written(db: Path) -> int:
             con.close()
     except sqlite3.Error:
         return 0
+
+
+def robust(flat: dict[str, Any]) -> dict[str, Any]:
+    """A flat table of robust-evaluation settings as a config's sections: the choice's keys under
+    their version-1 names (robustness.preferred, validation_*; config/versions.py's MOVED) go to
+    `[choice]` under their own, the rest stay `[robustness]`'s. The tests of the choice were
+    written over one flat table of both, and read better so."""
+    from bipedevo.config.versions import MOVED
+
+    moved = {old[-1]: new[-1] for old, new in MOVED.items()}
+    robustness = {k: v for k, v in flat.items() if k not in moved}
+    choice = {moved[k]: v for k, v in flat.items() if k in moved}
+    return {"robustness": robustness, "choice": choice}

@@ -97,8 +97,8 @@ def test_every_version_1_default_is_a_current_key_or_retired() -> None:
 
     current = leaves(config.to_dict(config.Config()))
     old = leaves(versions.defaults(1))
-    assert old - current <= set(versions.RETIRED)
-    assert current - old == {("version",)}
+    assert old - current == set(versions.RETIRED) | set(versions.MOVED)
+    assert current - old == {("version",)} | set(versions.MOVED.values())
 
 
 def test_a_version_this_bipedevo_does_not_know_is_refused(tmp_path: Path) -> None:

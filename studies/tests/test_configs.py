@@ -22,11 +22,11 @@ STAIRS = [
     "robustness.push=0.07",
     "robustness.phase1_floor_steps=1",
     "robustness.floor_rises=2",
-    'robustness.preferred="validated"',
-    'robustness.validation_criterion="kept"',
-    "robustness.validation_pushes=20",
-    "robustness.validation_steps=8",
-    "robustness.validation_push=0.05",
+    'choice.rule="validated"',
+    'choice.criterion="kept"',
+    "choice.pushes=20",
+    "choice.steps=8",
+    "choice.push=0.05",
 ]
 OSC_ROBUST = [
     *STAIRS,
@@ -59,5 +59,5 @@ def test_a_study_config_is_its_sweeps_flags(name: str) -> None:
 
 
 def test_the_robust_preset_is_the_fresh_seed_sweeps_flags() -> None:
-    flags = [*SWEEPS["oscillator-robust-front.toml"][1], 'robustness.validation_pool="population"']
+    flags = [*SWEEPS["oscillator-robust-front.toml"][1], 'choice.pool="population"']
     assert config.load(preset="quick-oscillator-robust") == _flags("quick-oscillator", flags)

@@ -207,7 +207,8 @@ def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> 
         preset="quick",
         overrides={
             **short,
-            "robustness": {"episodes": 1, "preferred": "validated", "validation_episodes": 3},
+            "robustness": {"episodes": 1},
+            "choice": {"rule": "validated", "episodes": 3},
         },
     )
     run(plain, tmp_path / "plain")
@@ -288,7 +289,7 @@ def test_validated_preferred_chooses_as_a_validated_run_does(tmp_path: Path) -> 
         g["walked"] >= m["walked"] for g, m in zip(grid["validation"]["members"], members, strict=True)
     )
     refused = subprocess.run([*command, "--steps", "2", "--json"], capture_output=True, text=True)
-    assert refused.returncode != 0 and "robustness.validation_steps = 2 needs a floor step" in refused.stderr
+    assert refused.returncode != 0 and "choice.steps = 2 needs a floor step" in refused.stderr
 
 
 def _script(name: str) -> ModuleType:
@@ -302,20 +303,18 @@ def _script(name: str) -> ModuleType:
 def test_choice_rules_make_the_choices_a_run_and_validated_preferred_make(tmp_path: Path) -> None:
     script = _script("choice_rules")
     rules = {
-        "episodes": 1,
-        "floor_step": 0.005,
-        "push": 0.04,
-        "preferred": "validated",
-        "validation_episodes": 2,
-        "validation_pushes": 2,
-        "validation_steps": 2,
-        "validation_push": 0.04,
-        "validation_criterion": "weakest",
-        "validation_pool": "population",
+        "robustness": {"episodes": 1, "floor_step": 0.005, "push": 0.04},
+        "choice": {
+            "rule": "validated",
+            "episodes": 2,
+            "pushes": 2,
+            "steps": 2,
+            "push": 0.04,
+            "criterion": "weakest",
+            "pool": "population",
+        },
     }
-    cfg = config.load(
-        preset="quick", overrides={**SMALL, "sim": {"episode_seconds": 1.0}, "robustness": rules}
-    )
+    cfg = config.load(preset="quick", overrides={**SMALL, "sim": {"episode_seconds": 1.0}, **rules})
     run(cfg, tmp_path / "r")
     row = script.choice_rules(tmp_path / "r", 2, 2, 2, 0.04, 1)
     summary = json.loads((tmp_path / "r" / "summary.json").read_text())
@@ -352,8 +351,9 @@ def test_choice_rules_make_the_choices_a_run_and_validated_preferred_make(tmp_pa
 def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> None:
     # the shipped walker (23 steps, 2.04 m) under one-factor episodes: two it "evolved on", six fresh
     robot = load_robot(EXAMPLE_WALKER)
-    rb = dataclasses.replace(robot.config.robustness, episodes=2, factors="one", validation_episodes=6)
-    cfg = dataclasses.replace(robot.config, robustness=rb)
+    rb = dataclasses.replace(robot.config.robustness, episodes=2, factors="one")
+    choice = dataclasses.replace(robot.config.choice, episodes=6)
+    cfg = dataclasses.replace(robot.config, robustness=rb, choice=choice)
     bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
     (row,) = _script("walk_rates").rates(cfg, bits, 6, 1)
     expected = validation.validate(cfg, bits, 1)["walked"][0]
@@ -370,10 +370,9 @@ def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> No
 
 def test_walk_rates_count_the_run_s_push_episodes_as_evolved_on() -> None:
     robot = load_robot(EXAMPLE_WALKER)
-    rb = dataclasses.replace(
-        robot.config.robustness, episodes=2, factors="one", validation_episodes=3, push_episodes=2
-    )
-    cfg = dataclasses.replace(robot.config, robustness=rb)
+    rb = dataclasses.replace(robot.config.robustness, episodes=2, factors="one", push_episodes=2)
+    choice = dataclasses.replace(robot.config.choice, episodes=3)
+    cfg = dataclasses.replace(robot.config, robustness=rb, choice=choice)
     bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
     (row,) = _script("walk_rates").rates(cfg, bits, 3, 1)
     assert row["evolved_on"]["episodes"] == 5 and row["fresh"]["episodes"] == 3

@@ -5,11 +5,11 @@ each robot chosen, and how much of the full pushes the whole final population ke
         [--push P] [--workers W] [--json]
 
 For each run directory: its front and the final population's other distinct members
-(`robustness.validation_pool = "population"`, assess/run_summary.py's finished_pool) validated
-once over the episodes `robustness.preferred = "validated"` gives them (the nominal one, the
+(`choice.pool = "population"`, assess/run_summary.py's finished_pool) validated
+once over the episodes `choice.rule = "validated"` gives them (the nominal one, the
 run's own, V fresh ones and the grid of N full pushes each way and M floor-step places; the
 defaults are the grid choice's 24, 20, 8 and 0.05 N·s), and from the same counts the choice
-by the episodes kept (`validation_criterion = "kept"`) and by the weakest perturbation
+by the episodes kept (`choice.criterion = "kept"`) and by the weakest perturbation
 (`"weakest"`), each over the front and over the population. The choices are validation.choose_by's,
 the ones studies/tools/validated_preferred.py and a run make (tests/test_scripts.py). Printed for each
 robot chosen: the suite's result (bipedevo robustness), its share of the validation's pushes
@@ -31,7 +31,7 @@ import numpy as np
 from bipedevo import config as config_mod
 from bipedevo.assess.robustness import assess, below_line
 from bipedevo.assess.run_summary import finished_pool, finished_run
-from bipedevo.config import RobustnessConfig
+from bipedevo.config import ChoiceConfig
 from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution import validation
 from bipedevo.interop.robot import from_run
@@ -42,10 +42,10 @@ RULES = ("kept/front", "weakest/front", "kept/population", "weakest/population")
 SHOWN = ("push forward", "push backward", "floor step")
 
 
-def _choose(found: dict[str, Any], n: int, rb: RobustnessConfig, criterion: str) -> int:
+def _choose(found: dict[str, Any], n: int, choice: ChoiceConfig, criterion: str) -> int:
     """validation.choose_by over the first n members, by criterion ("kept" or "weakest")."""
     first = {k: found[k][:n] for k in ("walked", "mean_distance", "kept", "walked_nominal", "weakest")}
-    return validation.choose_by(first, dataclasses.replace(rb, validation_criterion=criterion))
+    return validation.choose_by(first, dataclasses.replace(choice, criterion=criterion))
 
 
 def _suite(run_dir: Path, robot: str) -> dict[str, Any]:
@@ -65,12 +65,12 @@ def choice_rules(
     try:  # through the checked loader: a grid on a run with no push or floor step is refused
         config = validation.choice_config(
             config,
-            validation_episodes=episodes,
-            validation_criterion="weakest",
-            validation_pushes=pushes,
-            validation_steps=steps,
-            validation_push=push,
-            validation_pool="population",
+            episodes=episodes,
+            criterion="weakest",
+            pushes=pushes,
+            steps=steps,
+            push=push,
+            pool="population",
         )
     except config_mod.ConfigError as err:
         raise SystemExit(f"{run_dir}: {err}") from None
@@ -82,7 +82,7 @@ def choice_rules(
     for rule in RULES:
         criterion, pool = rule.split("/")
         upto = n_front if pool == "front" else len(ids)
-        chosen[rule] = ids[_choose(found, upto, config.robustness, criterion)]
+        chosen[rule] = ids[_choose(found, upto, config.choice, criterion)]
     shares = {k: v for k, v in found["shares"].items() if k in SHOWN}
     walkers = np.asarray(found["walked_nominal"], dtype=bool)
     robots = {}

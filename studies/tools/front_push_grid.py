@@ -12,8 +12,8 @@ at M places evenly spaced where evaluation draws it. The grids are offset by hal
 defaults (0.125 s, 0.05 m) none of them is the suite's own 1 s, 2 s or 0.3 m: the suite stays
 held out. Each episode counts as kept where the robot keeps at least half its nominal distance,
 the suite's line. The grid's choice: the member that keeps the most, ties to the longer nominal
-distance. The grid is evolution/scenarios.py's, the one `robustness.validation_pushes` and
-`validation_steps` add to the validated choice. studies/LOG.md, "Pushes and steps only", comes
+distance. The grid is evolution/scenarios.py's, the one `choice.pushes` and
+`choice.steps` add to the validated choice. studies/LOG.md, "Pushes and steps only", comes
 from here; nothing changes on disk.
 """
 

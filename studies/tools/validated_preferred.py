@@ -4,7 +4,7 @@
         [--pushes N] [--steps M] [--push P] [--pool population] [--json]
 
 For each run directory: its final front re-simulated over the validation episodes that
-`robustness.preferred = "validated"` would have given it (its nominal episode, its own perturbed
+`choice.rule = "validated"` would have given it (its nominal episode, its own perturbed
 episodes and V fresh ones; evolution/validation.py; with --pool population, the final population's
 other members after it), the member that choice prefers, and the robustness suite's result
 (bipedevo robustness) for it and for the run's own preferred robot (the paper's rule). Nothing in
@@ -60,12 +60,12 @@ def rechoose(
     try:
         config = validation.choice_config(
             config,
-            validation_episodes=episodes,
-            validation_criterion=criterion,
-            validation_pushes=pushes,
-            validation_steps=steps,
-            validation_push=push,
-            validation_pool=pool,
+            episodes=episodes,
+            criterion=criterion,
+            pushes=pushes,
+            steps=steps,
+            push=push,
+            pool=pool,
         )
     except config_mod.ConfigError as err:
         raise SystemExit(f"{run_dir}: {err}") from None
@@ -100,7 +100,7 @@ def main() -> None:
         "--criterion",
         choices=("walked", "kept", "weakest"),
         default="walked",
-        help="what a validation episode counts (robustness.validation_criterion; default walked)",
+        help="what a validation episode counts (choice.criterion; default walked)",
     )
     grid = "the validation grid's"
     parser.add_argument("--pushes", type=int, default=0, help=f"{grid} push times each way (default 0)")
@@ -110,7 +110,7 @@ def main() -> None:
         "--pool",
         choices=("front", "population"),
         default="front",
-        help="whom the choice takes from (robustness.validation_pool; default front)",
+        help="whom the choice takes from (choice.pool; default front)",
     )
     parser.add_argument("--workers", type=int, default=0, help="threads (0: every core)")
     parser.add_argument("--json", action="store_true")

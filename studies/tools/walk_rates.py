@@ -6,7 +6,7 @@ what each fresh episode perturbed.
 For each robot (default: the run's preferred one) the episodes of the run's own scenario stream
 (evolution/scenarios.py): the nominal episode and the K perturbed ones it evolved on, then N
 fresh ones drawn after them (the validation's, evolution/validation.py, when N is
-`robustness.validation_episodes`: its count is the sum of the two printed here). "Walked" is
+`choice.episodes`: its count is the sum of the two printed here). "Walked" is
 the validation's: the whole episode, >= 4 steps, >= 10 cm. The fresh episodes are then split
 by what they perturbed: with `robustness.factors = "all"` by each drawn quantity, the lower
 and the upper half of its values (a quantity that decides falls shows two different rates);
@@ -71,8 +71,8 @@ def rates(config: Config, bits: np.ndarray, fresh: int, workers: int) -> list[di
     """Each chromosome's episodes walked among those the run's config evolves on and among
     `fresh` ones after them, and the fresh ones' split by what they perturbed."""
     k = plan.evaluated_in(config, 2).robustness.episodes  # the front's: phase 2's episodes
-    rb = dataclasses.replace(config.robustness, validation_episodes=fresh)
-    vconfig = validation.validation_config(dataclasses.replace(config, robustness=rb))
+    choice = dataclasses.replace(config.choice, episodes=fresh)
+    vconfig = validation.validation_config(dataclasses.replace(config, choice=choice))
     nominal, perturbed = scenarios.episodes(vconfig, bits, workers)
     walked = np.stack([validation.walked(r) for r in (nominal, *perturbed)])  # episodes x robots
     # the nominal episode, the K, the fresh ones, then the run's push_episodes (evolved on)

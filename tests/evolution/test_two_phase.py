@@ -316,8 +316,8 @@ def test_redraw_phase1_evaluates_phase_1_s_elites_again_and_phase_2_s_parents_no
 def test_a_redrawn_run_evaluates_every_member_of_a_generation_on_that_generation_s_episodes(
     tmp_path: Path,
 ) -> None:
-    robust = {"episodes": 2, "factors": "one", "redraw": "generation", "preferred": "validated"}
-    cfg = tiny(robustness={**robust, "validation_episodes": 2})
+    robust = {"episodes": 2, "factors": "one", "redraw": "generation"}
+    cfg = tiny(robustness=robust, choice={"rule": "validated", "episodes": 2})
     one = run(cfg, tmp_path / "one", workers=1)
     two = run(cfg, tmp_path / "two", workers=2)
     assert one == two and deterministic_dump(tmp_path / "one") == deterministic_dump(tmp_path / "two")

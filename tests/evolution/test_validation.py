@@ -25,13 +25,13 @@ from bipedevo.simulation.status import Status
 from bipedevo.store import RunStore, deterministic_dump, individual_id
 from bipedevo.store.directory import run_id
 from bipedevo.sweep import seed_dir, sweep
-from tests.helpers import tiny
+from tests.helpers import robust, tiny
 
 VALIDATED = {"episodes": 1, "preferred": "validated", "validation_episodes": 3}
 
 
 def test_the_validation_episodes_continue_the_run_s_own_stream() -> None:
-    cfg = tiny(robustness={"episodes": 2, "validation_episodes": 5, "floor_step": 0.005})
+    cfg = tiny(**robust({"episodes": 2, "validation_episodes": 5, "floor_step": 0.005}))
     own = scenarios.scenarios(cfg)
     checked = scenarios.scenarios(validation.validation_config(cfg))
     assert len(own) == 2 and len(checked) == 7
@@ -40,7 +40,7 @@ def test_the_validation_episodes_continue_the_run_s_own_stream() -> None:
 
 
 def test_the_validation_holds_the_run_s_push_episodes_as_evolution_saw_them() -> None:
-    cfg = tiny(robustness={"episodes": 2, "validation_episodes": 5, "push_episodes": 4, "factors": "one"})
+    cfg = tiny(**robust({"episodes": 2, "validation_episodes": 5, "push_episodes": 4, "factors": "one"}))
     own = scenarios.scenarios(cfg)
     checked = scenarios.scenarios(validation.validation_config(cfg))
     assert len(own) == 6 and len(checked) == 11
@@ -101,7 +101,7 @@ def test_by_the_weakest_share_a_member_that_keeps_fewer_episodes_but_every_kind_
 
 
 def test_the_validation_episodes_are_grouped_by_what_they_perturb() -> None:
-    cfg = tiny(robustness={**GRID, "factors": "one", "episodes": 3})
+    cfg = tiny(**robust({**GRID, "factors": "one", "episodes": 3}))
     checked = validation.validation_scenarios(cfg)
     groups = validation.perturbation_groups(checked)
     assert groups[0] == "nominal" and len(groups) == len(checked) + 1
@@ -114,7 +114,7 @@ def test_the_validation_episodes_are_grouped_by_what_they_perturb() -> None:
 def _walker_and_others(n: int, sim: dict[str, float] | None = None) -> tuple[config_mod.Config, np.ndarray]:
     """The shipped walker's chromosome (the quick preset's seed 0, 5 s episodes) among n random ones."""
     doc = json.loads((EXAMPLE_WALKER / "controller.json").read_text())
-    overrides = {"sim": sim or {}, "robustness": {"episodes": 1, "validation_episodes": 3}}
+    overrides = {"sim": sim or {}, "robustness": {"episodes": 1}, "choice": {"episodes": 3}}
     cfg = config_mod.load(preset="quick", overrides=overrides)
     layout = Blueprint(cfg).layout
     bits = layout.random(n, np.random.default_rng(4))
@@ -157,7 +157,7 @@ def test_the_episodes_walked_are_counted_episode_by_episode_and_the_walker_is_ch
 @pytest.fixture(scope="module")
 def validated_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("validated") / "r"
-    run(tiny(robustness=VALIDATED), out, workers=1)
+    run(tiny(**robust(VALIDATED)), out, workers=1)
     return out
 
 
@@ -181,7 +181,7 @@ def test_a_validated_run_records_its_choice_by_the_rule(validated_run: Path) -> 
 
 
 def test_the_same_run_with_the_paper_s_rule_has_the_same_front(validated_run: Path, tmp_path: Path) -> None:
-    paper = tiny(robustness={**VALIDATED, "preferred": "movability"})
+    paper = tiny(**robust({**VALIDATED, "preferred": "movability"}))
     run(paper, tmp_path / "p", workers=2)
     validated = json.loads((validated_run / "summary.json").read_text())
     plain = json.loads((tmp_path / "p" / "summary.json").read_text())
@@ -198,7 +198,7 @@ def test_the_report_shows_each_member_s_worst_distance_and_the_rule(validated_ru
 def test_a_run_validated_by_the_distance_kept_chooses_by_it_from_the_same_front(
     validated_run: Path, tmp_path: Path
 ) -> None:
-    run(tiny(robustness={**VALIDATED, "validation_criterion": "kept"}), tmp_path / "k", workers=2)
+    run(tiny(**robust({**VALIDATED, "validation_criterion": "kept"})), tmp_path / "k", workers=2)
     by_walked = json.loads((validated_run / "summary.json").read_text())
     by_kept = json.loads((tmp_path / "k" / "summary.json").read_text())
     assert by_kept["front"] == by_walked["front"]
@@ -222,7 +222,7 @@ def test_a_run_validated_by_the_weakest_share_records_it_and_chooses_by_it_from_
     validated_run: Path, tmp_path: Path
 ) -> None:
     robustness = {**GRID, "factors": "one", "episodes": 2, "validation_criterion": "weakest"}
-    run(tiny(robustness=robustness), tmp_path / "w", workers=2)
+    run(tiny(**robust(robustness)), tmp_path / "w", workers=2)
     summary = json.loads((tmp_path / "w" / "summary.json").read_text())
     record = summary["validation"]
     assert record["criterion"] == "weakest" and "smallest share" in record["rule"]
@@ -254,7 +254,7 @@ def test_a_run_validated_by_the_weakest_share_records_it_and_chooses_by_it_from_
 def test_a_run_validated_over_its_final_population_takes_the_front_then_the_other_members(
     validated_run: Path, tmp_path: Path
 ) -> None:
-    run(tiny(robustness={**VALIDATED, "validation_pool": "population"}), tmp_path / "p", workers=2)
+    run(tiny(**robust({**VALIDATED, "validation_pool": "population"})), tmp_path / "p", workers=2)
     summary = json.loads((tmp_path / "p" / "summary.json").read_text())
     front_only = json.loads((validated_run / "summary.json").read_text())
     assert summary["front"] == front_only["front"]  # the pool moves nothing but the choice
@@ -290,7 +290,7 @@ def cfg_population(run_dir: Path) -> int:
 
 
 def test_a_sweep_validates_each_seed_as_its_own_run_does(tmp_path: Path) -> None:
-    cfg = tiny(robustness=VALIDATED)
+    cfg = tiny(**robust(VALIDATED))
     sweep(cfg, [7, 8], tmp_path / "s")
     run(dataclasses.replace(cfg, seed=8), tmp_path / "alone")
     assert deterministic_dump(seed_dir(tmp_path / "s", 8)) == deterministic_dump(tmp_path / "alone")
@@ -302,35 +302,35 @@ def test_a_sweep_validates_each_seed_as_its_own_run_does(tmp_path: Path) -> None
 def test_the_rule_s_keys_at_their_defaults_keep_the_run_id() -> None:
     plain = config_mod.load(preset="quick")
     same = config_mod.load(
-        preset="quick", overrides={"robustness": {"preferred": "movability", "validation_episodes": 24}}
+        preset="quick", overrides=robust({"preferred": "movability", "validation_episodes": 24})
     )
-    other = config_mod.load(preset="quick", overrides={"robustness": {"preferred": "validated"}})
+    other = config_mod.load(preset="quick", overrides=robust({"preferred": "validated"}))
     assert run_id(plain) == run_id(same) != run_id(other)
-    with pytest.raises(ConfigError, match=r"robustness\.preferred"):
-        config_mod.load(preset="quick", overrides={"robustness": {"preferred": "best"}})
-    with pytest.raises(ConfigError, match=r"robustness\.validation_episodes"):
-        config_mod.load(preset="quick", overrides={"robustness": {"validation_episodes": 0}})
+    with pytest.raises(ConfigError, match=r"choice\.rule"):
+        config_mod.load(preset="quick", overrides=robust({"preferred": "best"}))
+    with pytest.raises(ConfigError, match=r"choice\.episodes"):
+        config_mod.load(preset="quick", overrides=robust({"validation_episodes": 0}))
     walked = config_mod.load(
-        preset="quick", overrides={"robustness": {"preferred": "validated", "validation_criterion": "walked"}}
+        preset="quick", overrides=robust({"preferred": "validated", "validation_criterion": "walked"})
     )
     by_kept = config_mod.load(
-        preset="quick", overrides={"robustness": {"preferred": "validated", "validation_criterion": "kept"}}
+        preset="quick", overrides=robust({"preferred": "validated", "validation_criterion": "kept"})
     )
     by_weakest = config_mod.load(
         preset="quick",
-        overrides={"robustness": {"preferred": "validated", "validation_criterion": "weakest"}},
+        overrides=robust({"preferred": "validated", "validation_criterion": "weakest"}),
     )
     assert run_id(walked) == run_id(other) != run_id(by_kept) != run_id(by_weakest)
-    with pytest.raises(ConfigError, match=r"robustness\.validation_criterion"):
-        config_mod.load(preset="quick", overrides={"robustness": {"validation_criterion": "distance"}})
+    with pytest.raises(ConfigError, match=r"choice\.criterion"):
+        config_mod.load(preset="quick", overrides=robust({"validation_criterion": "distance"}))
 
 
 GRID = {**VALIDATED, "validation_pushes": 3, "validation_steps": 2, "floor_step": 0.005, "push": 0.04}
 
 
 def test_the_grid_is_the_full_push_both_ways_at_even_times_then_the_full_step_at_even_places() -> None:
-    cfg = tiny(robustness={**GRID, "push_window": [0.5, 2.0]})
-    grid = scenarios.validation_grid(cfg.robustness)
+    cfg = tiny(**robust({**GRID, "push_window": [0.5, 2.0]}))
+    grid = scenarios.validation_grid(cfg)
     assert [s.kind for s in grid] == ["push forward", "push backward"] * 3 + ["floor step"] * 2
     assert [s.push_time for s in grid[:6]] == pytest.approx([0.75, 0.75, 1.25, 1.25, 1.75, 1.75])
     assert [s.push_impulse for s in grid[:6]] == [0.04, -0.04] * 3
@@ -343,7 +343,7 @@ def test_the_grid_is_the_full_push_both_ways_at_even_times_then_the_full_step_at
     # the validation's episodes: the run's own and the fresh ones, then the grid
     drawn = scenarios.scenarios(validation.validation_config(cfg))
     assert validation.validation_scenarios(cfg) == drawn + grid and len(drawn) == 4
-    assert scenarios.validation_grid(tiny(robustness=VALIDATED).robustness) == []
+    assert scenarios.validation_grid(tiny(**robust(VALIDATED))) == []
 
 
 def test_over_the_default_window_no_grid_push_is_at_the_suite_s_times() -> None:
@@ -357,7 +357,7 @@ def test_over_the_default_window_no_grid_push_is_at_the_suite_s_times() -> None:
 def test_a_run_validated_over_a_grid_counts_it_and_keeps_the_front(
     validated_run: Path, tmp_path: Path
 ) -> None:
-    cfg = tiny(robustness=GRID)
+    cfg = tiny(**robust(GRID))
     run(cfg, tmp_path / "g", workers=2)
     summary = json.loads((tmp_path / "g" / "summary.json").read_text())
     record = summary["validation"]
@@ -374,14 +374,14 @@ def test_a_run_validated_over_a_grid_counts_it_and_keeps_the_front(
     assert individual_id(summary["preferred"]) == members[chosen]["robot"]
     # the grid's counts, episode by episode: those of the validation without it, plus the grid's
     bits = Blueprint(cfg).chromosomes(summary["front"])
-    _, on_grid = scenarios.episodes(cfg, bits, 1, scenarios.validation_grid(cfg.robustness))
+    _, on_grid = scenarios.episodes(cfg, bits, 1, scenarios.validation_grid(cfg))
     plain = validation.validate(
-        tiny(robustness={**GRID, "validation_pushes": 0, "validation_steps": 0}), bits, 1
+        tiny(**robust({**GRID, "validation_pushes": 0, "validation_steps": 0})), bits, 1
     )
     walked_on_grid = np.sum([validation.walked(r) for r in on_grid], axis=0)
     assert [m["walked"] for m in members] == (plain["walked"] + walked_on_grid).tolist()
     # the grid acts on the choice alone: the same front as without it
-    without = tiny(robustness={**GRID, "validation_pushes": 0, "validation_steps": 0})
+    without = tiny(**robust({**GRID, "validation_pushes": 0, "validation_steps": 0}))
     run(without, tmp_path / "w", workers=1)
     assert json.loads((tmp_path / "w" / "summary.json").read_text())["front"] == summary["front"]
     assert (
@@ -395,43 +395,37 @@ def test_a_run_validated_over_a_grid_counts_it_and_keeps_the_front(
     assert pushes_only.summary is not None
     pushes_only.summary["validation"]["episodes"]["grid_steps"] = 0  # the text names what the grid holds
     table = html._front_table(pushes_only)
-    assert "6 pushes of 0.04 N·s over the push window (robustness" in table and "floor-step" not in table
+    assert "6 pushes of 0.04 N·s over the push window (choice.rule" in table and "floor-step" not in table
     # the grid's own push: the same draws, its pushes of validation_push
-    harder = tiny(robustness={**GRID, "validation_push": 0.06})
+    harder = tiny(**robust({**GRID, "validation_push": 0.06}))
     drawn = scenarios.scenarios(validation.validation_config(cfg))
     assert scenarios.scenarios(validation.validation_config(harder)) == drawn
-    assert [s.push_impulse for s in scenarios.validation_grid(harder.robustness)[:6]] == [0.06, -0.06] * 3
+    assert [s.push_impulse for s in scenarios.validation_grid(harder)[:6]] == [0.06, -0.06] * 3
 
 
 def test_the_grid_s_keys_are_refused_where_they_cannot_act() -> None:
     quick = {"episodes": 1, "floor_step": 0.005}
-    with pytest.raises(
-        ConfigError, match=r"robustness\.validation_pushes = 4 acts on the validated choice only"
-    ):
-        config_mod.load(preset="quick", overrides={"robustness": {**quick, "validation_pushes": 4}})
-    with pytest.raises(
-        ConfigError, match=r"robustness\.validation_pushes = 4 needs a push.*robustness\.push and"
-    ):
-        config_mod.load(
-            preset="quick", overrides={"robustness": {**GRID, "validation_pushes": 4, "push": 0.0}}
-        )
+    with pytest.raises(ConfigError, match=r"choice\.pushes = 4 acts on the validated choice only"):
+        config_mod.load(preset="quick", overrides=robust({**quick, "validation_pushes": 4}))
+    with pytest.raises(ConfigError, match=r"choice\.pushes = 4 needs a push.*robustness\.push and"):
+        config_mod.load(preset="quick", overrides=robust({**GRID, "validation_pushes": 4, "push": 0.0}))
     lone = {**GRID, "validation_pushes": 0, "validation_push": 0.05}
-    with pytest.raises(ConfigError, match=r"robustness\.validation_push = 0\.05 is the grid's push"):
-        config_mod.load(preset="quick", overrides={"robustness": lone})
+    with pytest.raises(ConfigError, match=r"choice\.push = 0\.05 is the grid's push"):
+        config_mod.load(preset="quick", overrides=robust(lone))
     only_grid = {**GRID, "validation_pushes": 4, "push": 0.0, "validation_push": 0.05}
-    assert config_mod.load(preset="quick", overrides={"robustness": only_grid}).robustness.grid_push == 0.05
-    with pytest.raises(ConfigError, match=r"robustness\.validation_steps = 2 needs a floor step"):
-        config_mod.load(preset="quick", overrides={"robustness": {**GRID, "floor_step": 0.0}})
-    with pytest.raises(ConfigError, match=r"robustness\.validation_steps = 3 must be even.*0\.3 m ahead"):
-        config_mod.load(preset="quick", overrides={"robustness": {**GRID, "validation_steps": 3}})
-    with pytest.raises(ConfigError, match=r"robustness\.validation_pushes = 65 is out of range"):
-        config_mod.load(preset="quick", overrides={"robustness": {**GRID, "validation_pushes": 65}})
-    validated = config_mod.load(preset="quick", overrides={"robustness": VALIDATED})
+    assert config_mod.load(preset="quick", overrides=robust(only_grid)).grid_push == 0.05
+    with pytest.raises(ConfigError, match=r"choice\.steps = 2 needs a floor step"):
+        config_mod.load(preset="quick", overrides=robust({**GRID, "floor_step": 0.0}))
+    with pytest.raises(ConfigError, match=r"choice\.steps = 3 must be even.*0\.3 m ahead"):
+        config_mod.load(preset="quick", overrides=robust({**GRID, "validation_steps": 3}))
+    with pytest.raises(ConfigError, match=r"choice\.pushes = 65 is out of range"):
+        config_mod.load(preset="quick", overrides=robust({**GRID, "validation_pushes": 65}))
+    validated = config_mod.load(preset="quick", overrides=robust(VALIDATED))
     zero = config_mod.load(
-        preset="quick", overrides={"robustness": {**VALIDATED, "validation_pushes": 0, "validation_steps": 0}}
+        preset="quick", overrides=robust({**VALIDATED, "validation_pushes": 0, "validation_steps": 0})
     )
-    gridded = config_mod.load(preset="quick", overrides={"robustness": GRID})
+    gridded = config_mod.load(preset="quick", overrides=robust(GRID))
     assert run_id(validated) == run_id(zero)
     assert run_id(gridded) != run_id(
-        config_mod.load(preset="quick", overrides={"robustness": {**GRID, "validation_steps": 4}})
+        config_mod.load(preset="quick", overrides=robust({**GRID, "validation_steps": 4}))
     )

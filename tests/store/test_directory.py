@@ -192,7 +192,7 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     neutral = {path[1]: value for path, value in V1_LATER_KEYS.items() if path[0] == "sim"}
     cfg = config_mod.load(preset="quick", overrides={"version": 1, "sim": neutral})
     content = config_mod.to_dict(cfg)
-    for key in ("version", "evaluator", "robustness"):  # robustness: a section that came later, off
+    for key in ("version", "evaluator", "robustness", "choice"):  # robustness: came later, off
         content.pop(key)
     for *tables, key in V1_LATER_KEYS:
         table = content

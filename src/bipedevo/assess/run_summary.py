@@ -54,7 +54,7 @@ def finished_run(run_dir: Path) -> tuple[Config, dict[str, Any]]:
 
 def finished_pool(run_dir: Path, front: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """A finished run's front and then its stored final population's other distinct members,
-    read only: what `robustness.validation_pool = "population"` chooses from (pool_members)."""
+    read only: what `choice.pool = "population"` chooses from (pool_members)."""
     store = RunStore(run_dir, readonly=True)
     try:
         return pool_members(store, front)

@@ -385,35 +385,6 @@ class RobustnessConfig:
     # episodes give it 2 of K + 1; n = 6 with K = 9 gives it 8 of 16. Counts wherever the
     # episodes do (with phase1 = false, phase 2 only; the validation's drawn episodes too)
     push_episodes: int = field(default=0, metadata=_range(0, 64))
-    # how phase 2's preferred solution is chosen from the final front (evolution/validation.py):
-    # "movability", the paper's (its best f_movability), or "validated": the member that walks
-    # (the whole episode, >= 4 steps, >= 10 cm) in the most of its nominal episode, the run's own
-    # perturbed episodes and `validation_episodes` fresh ones drawn after them. Either way the
-    # robustness suite (bipedevo robustness) is never seen by the choice
-    preferred: Literal["movability", "validated"] = "movability"
-    validation_episodes: int = field(default=24, metadata=_range(1, 64))
-    # what a validation episode counts for the validated choice: "walked" (the whole episode,
-    # >= 4 steps, >= 10 cm), or "kept": walked and at least half the robot's nominal distance
-    # kept, the suite's own threshold on each perturbation, or "weakest": kept, counted per
-    # perturbation (the nominal episode, each one-factor kind, the grid's pushes each way and its
-    # floor steps), the member whose smallest share is the greatest preferred: the target is a
-    # minimum over perturbations, which a count over all episodes trades away
-    validation_criterion: Literal["walked", "kept", "weakest"] = "walked"
-    # whom the validated choice takes from: "front", the final front (the paper's Pareto set), or
-    # "population": the front, then the final population's other distinct chromosomes; the
-    # front trades eq. 5 against eq. 6 on the episodes evolution saw, and a member behind it can
-    # be the one that walks on through what stops every front member
-    validation_pool: Literal["front", "population"] = "front"
-    # a grid of episodes the validated choice counts beside the drawn ones: the full push
-    # (`push`) forward and backward at `validation_pushes` times evenly over the push window, and
-    # the full floor step (`floor_step`) at `validation_steps` places (0: none). A drawn episode
-    # sees a push at one phase of a gait; the grid at every phase, held out from the suite's
-    # 1 s, 2 s and 0.3 m
-    validation_pushes: int = field(default=0, metadata=_range(0, 64))
-    # the grid's push, N·s (0: `push`, the full push of evolution's range): evolution may push
-    # harder than the robot is asked to take, and the choice then tests what it is asked
-    validation_push: float = field(default=0.0, metadata=_range(0.0, 10.0))
-    validation_steps: int = field(default=0, metadata=_range(0, 64))
     # when the perturbed episodes are drawn: "never" again (once for the run: every generation
     # sees the same K), or "generation": each generation draws K of its own, and the members it
     # carries over (phase 1's elites, phase 2's parents) are evaluated again on them beside its
@@ -468,42 +439,11 @@ class RobustnessConfig:
                 f"robustness.push_window = {list(self.push_window)} starts before the episode: its "
                 "start must be >= 0 s"
             )
-        self._check_grid()
         self._check_phase1_floor_steps()
         if self.magnitudes == "bounds" and self.factors != "one":
             raise ConfigError(
                 'robustness.magnitudes = "bounds" needs robustness.factors = "one": every quantity at '
                 "the end of its range at once is not an episode the suite asks a robot to walk"
-            )
-
-    def _check_grid(self) -> None:
-        grid = {"validation_pushes": self.validation_pushes, "validation_steps": self.validation_steps}
-        for key, n in grid.items():
-            if n and self.preferred != "validated":
-                raise ConfigError(
-                    f"robustness.{key} = {n} acts on the validated choice only: set "
-                    f'robustness.preferred = "validated" (it is "{self.preferred}")'
-                )
-        if self.validation_push and not self.validation_pushes:
-            raise ConfigError(
-                f"robustness.validation_push = {self.validation_push} is the grid's push: set "
-                "robustness.validation_pushes above 0 (it is 0)"
-            )
-        if self.validation_pushes and self.grid_push <= 0:
-            raise ConfigError(
-                f"robustness.validation_pushes = {self.validation_pushes} needs a push to lay over "
-                "the window: robustness.push and robustness.validation_push are 0"
-            )
-        if self.validation_steps and self.floor_step <= 0:
-            raise ConfigError(
-                f"robustness.validation_steps = {self.validation_steps} needs a floor step: "
-                "robustness.floor_step is 0"
-            )
-        if self.validation_steps % 2:
-            raise ConfigError(
-                f"robustness.validation_steps = {self.validation_steps} must be even: an odd count puts its "
-                "middle place 0.3 m ahead, where the robustness suite's floor step is, and the choice "
-                "would see the test"
             )
 
     def _check_phase1_floor_steps(self) -> None:
@@ -558,11 +498,6 @@ class RobustnessConfig:
         return self.episodes + self.push_episodes if self.episodes > 0 else 0
 
     @property
-    def grid_push(self) -> float:
-        """The validation grid's push, N·s: validation_push, or where it is 0 the full push."""
-        return self.validation_push or self.push
-
-    @property
     def redrawn(self) -> bool:
         """Whether each generation draws its own perturbed episodes: redraw = "generation" and
         there are episodes to draw (phase 1 of `phase1 = false` has none)."""
@@ -587,6 +522,35 @@ class RobustnessConfig:
         return [name for name, on in candidates.items() if on]
 
 
+@dataclass(frozen=True)
+class ChoiceConfig:
+    """How phase 2's preferred robot is chosen at the end of the run (evolution/validation.py,
+    docs/robustness.md). The robustness suite (bipedevo robustness) is never seen by the choice."""
+
+    # "movability", the paper's (the final front's best f_movability), or "validated": the member
+    # that walks (the whole episode, >= 4 steps, >= 10 cm) in the most of its nominal episode, the
+    # run's own perturbed episodes and `episodes` fresh ones drawn after them
+    rule: Literal["movability", "validated"] = "movability"
+    episodes: int = field(default=24, metadata=_range(1, 64))
+    # what a validation episode counts: "walked", or "kept": walked and at least half the robot's
+    # nominal distance kept (the suite's threshold on each perturbation), or "weakest": kept,
+    # counted per kind of perturbation, the member whose smallest share is the greatest preferred
+    # (the robustness target is a minimum over perturbations, which a count over all trades away)
+    criterion: Literal["walked", "kept", "weakest"] = "walked"
+    # whom the choice takes from: "front", the final front (the paper's Pareto set), or
+    # "population": the front, then the final population's other distinct chromosomes (the
+    # front trades eq. 5 against eq. 6 on the episodes evolution saw)
+    pool: Literal["front", "population"] = "front"
+    # a grid the choice counts beside the drawn episodes: a full push forward and backward at
+    # `pushes` times evenly over the push window, of `push` N·s (0: robustness.push), and the full
+    # floor step at `steps` places (even: an odd count puts one at the suite's 0.3 m). A drawn
+    # episode sees a push at one phase of a gait; the grid at every phase, held out from the
+    # suite's 1 s, 2 s and 0.3 m
+    pushes: int = field(default=0, metadata=_range(0, 64))
+    push: float = field(default=0.0, metadata=_range(0.0, 10.0))
+    steps: int = field(default=0, metadata=_range(0, 64))
+
+
 NOTHING_TO_PERTURB = 'robustness.factors = "one" needs at least one quantity with a range above 0 to perturb'
 
 
@@ -602,13 +566,45 @@ class Config:
     phase1: Phase1Config = Phase1Config()
     phase2: Phase2Config = Phase2Config()
     robustness: RobustnessConfig = RobustnessConfig()
+    choice: ChoiceConfig = ChoiceConfig()
     evaluator: EvaluatorConfig = EvaluatorConfig()
 
+    @property
+    def grid_push(self) -> float:
+        """The choice's grid push, N·s: choice.push, or where it is 0 robustness.push."""
+        return self.choice.push or self.robustness.push
+
     def _check(self) -> None:
+        self._check_grid()
         generations = self.phase1.generations
         start = self.robustness.phase1_push_from
         if start and start >= generations:
             raise ConfigError(
                 f"robustness.phase1_push_from = {start} is past phase 1's last generation "
                 f"(phase1.generations = {generations}): its push episodes would never count"
+            )
+
+    def _check_grid(self) -> None:
+        c, rb = self.choice, self.robustness
+        for key, n in (("pushes", c.pushes), ("steps", c.steps)):
+            if n and c.rule != "validated":
+                raise ConfigError(
+                    f'choice.{key} = {n} acts on the validated choice only: set choice.rule = "validated" '
+                    f'(it is "{c.rule}")'
+                )
+        if c.push and not c.pushes:
+            raise ConfigError(
+                f"choice.push = {c.push} is the grid's push: set choice.pushes above 0 (it is 0)"
+            )
+        if c.pushes and self.grid_push <= 0:
+            raise ConfigError(
+                f"choice.pushes = {c.pushes} needs a push to lay over the window: robustness.push and "
+                "choice.push are 0"
+            )
+        if c.steps and rb.floor_step <= 0:
+            raise ConfigError(f"choice.steps = {c.steps} needs a floor step: robustness.floor_step is 0")
+        if c.steps % 2:
+            raise ConfigError(
+                f"choice.steps = {c.steps} must be even: an odd count puts its middle place 0.3 m ahead, "
+                "where the robustness suite's floor step is, and the choice would see the test"
             )

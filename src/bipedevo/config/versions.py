@@ -106,6 +106,19 @@ RETIRED: dict[tuple[str, ...], tuple[Any, str]] = {
 }
 
 
+# keys that moved: (version 1's path, the current path). The choice of the preferred robot has a
+# section of its own since version 2 (it acts with or without robust evaluation)
+MOVED: dict[tuple[str, ...], tuple[str, ...]] = {
+    ("robustness", "preferred"): ("choice", "rule"),
+    ("robustness", "validation_episodes"): ("choice", "episodes"),
+    ("robustness", "validation_criterion"): ("choice", "criterion"),
+    ("robustness", "validation_pool"): ("choice", "pool"),
+    ("robustness", "validation_pushes"): ("choice", "pushes"),
+    ("robustness", "validation_push"): ("choice", "push"),
+    ("robustness", "validation_steps"): ("choice", "steps"),
+}
+
+
 def defaults(version: int) -> dict[str, Any]:
     """Every default of an older version as a nested table (the current one's are the dataclasses')."""
     if version != 1:
@@ -139,11 +152,32 @@ def _pop(table: dict[str, Any], path: tuple[str, ...]) -> tuple[bool, Any]:
     return True, table.pop(key)
 
 
+def _put(table: dict[str, Any], path: tuple[str, ...], value: Any) -> None:
+    *parents, key = path
+    for name in parents:
+        table = table.setdefault(name, {})
+    table[key] = value
+
+
 def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
     """A config table of any version as the current sections read it: an old version's
-    defaults laid under it, its retired keys checked and dropped, `version` kept."""
+    defaults laid under it and its moved keys moved, retired keys checked and dropped,
+    `version` kept."""
     version = version_of(data, absent)
-    table = merge(defaults(version), data) if version < VERSION else dict(data)
+    table = json.loads(json.dumps(data))  # a deep copy of plain data: the caller's stays as it was
+    for old, new in MOVED.items():
+        found, value = _pop(table, old)
+        if found and version >= 2:
+            raise ConfigError(f"{'.'.join(old)} is {'.'.join(new)} since config version 2")
+        if found:
+            _put(table, new, value)
+    if version < VERSION:
+        older = defaults(version)
+        for old, new in MOVED.items():
+            found, value = _pop(older, old)
+            if found:
+                _put(older, new, value)
+        table = merge(older, table)
     for path, (neutral, commit) in RETIRED.items():
         found, value = _pop(table, path)
         if found and value != neutral:
@@ -170,6 +204,11 @@ def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
             for name in parents:
                 inner = inner.setdefault(name, {})
             inner[key] = neutral
+        for old, new in MOVED.items():  # back where version 1 had them
+            found, value = _pop(table, new)
+            if found:
+                _put(table, old, value)
+        table.pop("choice", None)
     rb = table.get("robustness", {})
     neutral_rule = V1_LATER_KEYS[("robustness", "preferred")]  # the one key that acts with K = 0
     if rb.get("episodes", 0) == 0 and rb.get("preferred", neutral_rule) == neutral_rule:

@@ -180,17 +180,18 @@ def grid_scenarios(push: float, times: np.ndarray, floor_step: float, aheads: np
     return out
 
 
-def validation_grid(rb: RobustnessConfig) -> list[Scenario]:
-    """The validated choice's grid (`validation_pushes`, `validation_steps`): the full push of
-    the run's range (robustness.push; robustness.validation_push where set) forward and backward
-    at validation_pushes times evenly over the push window, and the full floor step
-    (robustness.floor_step) at validation_steps places evenly over FLOOR_STEP_AHEAD. Fixed
+def validation_grid(config: Config) -> list[Scenario]:
+    """The validated choice's grid (`choice.pushes`, `choice.steps`): the full push of the run's
+    range (robustness.push; choice.push where set) forward and backward at choice.pushes times
+    evenly over the push window, and the full floor step (robustness.floor_step) at choice.steps
+    places evenly over FLOOR_STEP_AHEAD. Fixed
     episodes draw a push's time and a step's place once, and a gait can pass at those and fail
     between them (studies/LOG.md, "How hard a push the walkers take at every phase"); the grid
     looks at every phase."""
-    times = offset_grid(*rb.push_window, rb.validation_pushes)  # n = 0: empty
-    aheads = offset_grid(*FLOOR_STEP_AHEAD, rb.validation_steps)
-    return grid_scenarios(rb.grid_push, times, rb.floor_step, aheads)
+    rb, choice = config.robustness, config.choice
+    times = offset_grid(*rb.push_window, choice.pushes)  # n = 0: empty
+    aheads = offset_grid(*FLOOR_STEP_AHEAD, choice.steps)
+    return grid_scenarios(config.grid_push, times, rb.floor_step, aheads)
 
 
 def staircase(s: Scenario, rises: int, rng: np.random.Generator) -> Scenario:

@@ -388,9 +388,9 @@ class Evolution:
         one robust generation, and the count needs each episode's ending, which an evaluator's
         combined objectives do not keep."""
         summary = {**summarize(self.store, state), "code": provenance.identity()}
-        if self.config.robustness.preferred == "validated" and summary["front"]:
+        if self.config.choice.rule == "validated" and summary["front"]:
             candidates = summary["front"]
-            if self.config.robustness.validation_pool == "population":
+            if self.config.choice.pool == "population":
                 candidates = pool_members(self.store, summary["front"])
             slots = [m["slot"] for m in candidates]
             # a local evaluator's threads (a resume's --workers included); Ray's: every core here
@@ -428,7 +428,7 @@ def final_population(store: RunStore) -> list[tuple[int, int, int]]:
 def pool_members(
     store: RunStore, front: list[dict[str, Any]], population: list[tuple[int, int, int]] | None = None
 ) -> list[dict[str, Any]]:
-    """What `robustness.validation_pool = "population"` chooses from: the front, in the paper's
+    """What `choice.pool = "population"` chooses from: the front, in the paper's
     order, then the final population's other distinct chromosomes ((slot, generation, idx)
     each; by default the store's, final_population()), by the same order (best f_movability,
     then f_efficiency, then slot). The front is the trade-off between eq. 5 and 6 on the

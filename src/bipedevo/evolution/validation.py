@@ -1,4 +1,4 @@
-"""Choosing the preferred solution by validation (`robustness.preferred = "validated"`).
+"""Choosing the preferred solution by validation (`choice.rule = "validated"`).
 
 The paper takes the final front's best f_movability as its preferred solution (Sec. III).
 Under evaluation with perturbations that rule can prefer a robot that steps most regularly in
@@ -8,13 +8,13 @@ than evolution saw and prefers the one that walks (the whole episode, at least f
 10 cm) in the most of them; ties go to the longer mean distance over them,
 then to the paper's order. Counting walked episodes, not distances: a robot that lunges forward
 and falls covers as much ground in a second as a walker in three, and a robot that stands
-still is unaffected by a push but does not walk. With `validation_criterion = "kept"` an
+still is unaffected by a push but does not walk. With `choice.criterion = "kept"` an
 episode counts where the robot walked it and kept at least half its nominal distance, the
 threshold the robustness suite's target puts on each perturbation: a walker pushed back that
 steps on and covers a tenth of its way walked, and kept nothing (ties then go to the episodes
 walked, then as before). Measured on the falls sweep's fronts it chooses the same robots: the
 walkers a push stops fall (studies/LOG.md, "Counting the distance kept"). With
-`validation_criterion = "weakest"` the episodes are grouped by what they perturb (the nominal
+`choice.criterion = "weakest"` the episodes are grouped by what they perturb (the nominal
 episode, each kind of a one-factor episode, the grid's pushes forward, backward and its floor
 steps: Scenario.kind) and the member whose smallest share of a group's episodes kept is the
 greatest is preferred (ties: the most kept, then as before). The target asks that no single
@@ -23,8 +23,8 @@ episodes can trade away, 40 grid pushes against the 8 places of a floor step it 
 
 The validation episodes are the run's scenario stream continued (evolution/scenarios.py):
 drawn with `episodes = K + V`, the first K are the run's own perturbed episodes, bit for bit,
-and the V after them are fresh draws of the same distribution; with `validation_pushes` and
-`validation_steps` a grid follows them: the full push forward and backward at evenly spaced times
+and the V after them are fresh draws of the same distribution; with `choice.pushes` and
+`choice.steps` a grid follows them: the full push forward and backward at evenly spaced times
 over the push window, and the full floor step at evenly spaced places (scenarios.validation_grid),
 so that the count sees a push at every phase of a gait, which a few drawn times do not. The count
 is over the nominal episode, the K, the V and the grid.
@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo.config import Config, RobustnessConfig
+from bipedevo.config import ChoiceConfig, Config
 from bipedevo.evaluation import plan, scenarios
 from bipedevo.simulation.kept import KEPT_LINE, keeps_line
 from bipedevo.simulation.results import RolloutResult
@@ -65,7 +65,7 @@ def validation_config(config: Config) -> Config:
     2's; with `redraw = "generation"`, its last generation's draw) and the V drawn after them."""
     rb = plan.evaluated_in(config, 2).robustness
     return dataclasses.replace(
-        config, robustness=dataclasses.replace(rb, episodes=rb.episodes + rb.validation_episodes)
+        config, robustness=dataclasses.replace(rb, episodes=rb.episodes + config.choice.episodes)
     )
 
 
@@ -90,13 +90,13 @@ def kept(result: RolloutResult, nominal: RolloutResult) -> np.ndarray:
 
 def validation_scenarios(config: Config) -> list[scenarios.Scenario]:
     """The validation's perturbed episodes: the run's K and V drawn after them, then the grid
-    (`validation_pushes`, `validation_steps`; scenarios.validation_grid)."""
-    return scenarios.scenarios(validation_config(config)) + scenarios.validation_grid(config.robustness)
+    (`choice.pushes`, `choice.steps`; scenarios.validation_grid)."""
+    return scenarios.scenarios(validation_config(config)) + scenarios.validation_grid(config)
 
 
-def grid_on(rb: RobustnessConfig) -> bool:
+def grid_on(choice: ChoiceConfig) -> bool:
     """Whether the validation counts a grid (a summary.json from before the keys has none)."""
-    return rb.validation_pushes + rb.validation_steps > 0
+    return choice.pushes + choice.steps > 0
 
 
 def perturbation_groups(checked: Sequence[scenarios.Scenario]) -> list[str]:
@@ -181,23 +181,23 @@ def choose(
 
 
 def choice_config(config: Config, **keys: Any) -> Config:
-    """config with the validated choice's `robustness` keys (preferred, validation_*) set to keys,
-    through the checked loader, so that a finished run chosen from again is refused what a
-    config would be (a grid on a run with no push or floor step, say): ConfigError naming it."""
-    rb = dataclasses.replace(config.robustness, preferred="validated", **keys)
-    return config_mod.loads(config_mod.dumps(dataclasses.replace(config, robustness=rb)))
+    """config with the validated choice's keys (`[choice]`) set to keys, through the checked
+    loader, so that a finished run chosen from again is refused what a config would be (a grid on
+    a run with no push or floor step, say): ConfigError naming it."""
+    choice = dataclasses.replace(config.choice, rule="validated", **keys)
+    return config_mod.loads(config_mod.dumps(dataclasses.replace(config, choice=choice)))
 
 
-def _counts(rb: RobustnessConfig) -> tuple[bool, bool]:
-    """Whether rb's rule counts the episodes kept, and whether by the weakest kind's share."""
-    by_weakest = rb.validation_criterion == "weakest"
-    return rb.validation_criterion == "kept" or by_weakest, by_weakest
+def _counts(choice: ChoiceConfig) -> tuple[bool, bool]:
+    """Whether the rule counts the episodes kept, and whether by the weakest kind's share."""
+    by_weakest = choice.criterion == "weakest"
+    return choice.criterion == "kept" or by_weakest, by_weakest
 
 
-def choose_by(found: dict[str, Any], rb: RobustnessConfig) -> int:
-    """The member validate()'s counts found prefer by rb's rule (validation_criterion): choose()
+def choose_by(found: dict[str, Any], choice: ChoiceConfig) -> int:
+    """The member validate()'s counts found prefer by the choice's rule (its criterion): choose()
     given what the rule counts."""
-    by_kept, by_weakest = _counts(rb)
+    by_kept, by_weakest = _counts(choice)
     return choose(
         list(found["walked"]),
         list(found["mean_distance"]),
@@ -213,9 +213,10 @@ def validate_front(
     chromosomes bits) and summary.json's record of the choice: the rule, the episodes, the
     paper's own choice and every member's episodes walked, episodes kept and mean distance."""
     found = validate(config, bits, threads)
-    chosen = choose_by(found, config.robustness)
-    by_kept, by_weakest = _counts(config.robustness)
-    pool = config.robustness.validation_pool == "population"
+    choice = config.choice
+    chosen = choose_by(found, choice)
+    by_kept, by_weakest = _counts(choice)
+    pool = choice.pool == "population"
     who = "member of the front or the final population" if pool else "front member"
     if by_weakest:
         rule = (
@@ -233,18 +234,17 @@ def validate_front(
             f"the {who} that walks ({WALKED}) in the most validation episodes; ties: the "
             "longer mean distance, then the best f_movability"
         )
-    rb = config.robustness
-    grid = {"grid_pushes": 2 * rb.validation_pushes, "grid_steps": rb.validation_steps} if grid_on(rb) else {}
+    grid = {"grid_pushes": 2 * choice.pushes, "grid_steps": choice.steps} if grid_on(choice) else {}
     record = {
         "rule": rule,
-        "criterion": config.robustness.validation_criterion,
+        "criterion": choice.criterion,
         "episodes": {
             "nominal": 1,
             "evolved_on": plan.evaluated_in(config, 2).robustness.perturbed_episodes,
-            "fresh": config.robustness.validation_episodes,
+            "fresh": choice.episodes,
             **grid,
         },
-        **({"grid_push": rb.grid_push} if rb.validation_pushes else {}),  # N·s
+        **({"grid_push": config.grid_push} if choice.pushes else {}),  # N·s
         **({"pool": "population"} if pool else {}),
         "movability_choice": individual_id(members[0]),
         "members": [

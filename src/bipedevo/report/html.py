@@ -61,7 +61,7 @@ def _front_table(run: RunData) -> str:
     )
     validation = (run.summary or {}).get("validation")
     checked = {v["robot"]: v for v in validation["members"]} if validation else {}
-    # "kept" counts: recorded since robustness.validation_criterion came (older runs: walked only)
+    # "kept" counts: recorded since choice.criterion came (older runs: walked only)
     criterion = validation.get("criterion") if validation else None
     by_weakest = criterion == "weakest"  # recorded with each member's weakest share since it came
     by_kept = criterion in ("kept", "weakest")
@@ -114,7 +114,7 @@ def _front_table(run: RunData) -> str:
         rule = (
             f"{lead} "
             f"validation episodes: its nominal one, the {episodes['evolved_on']} perturbed ones it "
-            f"evolved on, {episodes['fresh']} fresh ones{grid} (robustness.preferred = 'validated'; "
+            f"evolved on, {episodes['fresh']} fresh ones{grid} (choice.rule = 'validated'; "
             "the paper's rule, the best f_movability, would have chosen "
             f"{html.escape(validation['movability_choice'])})"
         )
@@ -122,7 +122,7 @@ def _front_table(run: RunData) -> str:
             others = len(validation["members"]) - len(front)
             rule += (
                 f"; chosen from the front and the final population's other {others} distinct "
-                "members (robustness.validation_pool = 'population')"
+                "members (choice.pool = 'population')"
             )
             on_front = any(m["genome"] == pref.get("genome") for m in front)
             if not on_front and pref:

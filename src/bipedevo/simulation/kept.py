@@ -3,7 +3,7 @@
 One definition for the two stages that compare an episode with its robot's
 nominal one: the robustness suite (assess/robustness.py), which reports each
 perturbation's fraction kept, and the validated choice of the preferred robot
-(evolution/validation.py), which with `validation_criterion = "kept"` counts
+(evolution/validation.py), which with `choice.criterion = "kept"` counts
 the episodes that keep at least KEPT_LINE of it. Both used to hold their own
 copy; this module sits in the earliest stage so that neither imports the other.
 """
