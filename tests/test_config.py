@@ -158,3 +158,14 @@ def test_version_2_changes_exactly_the_defaults_its_ledger_names() -> None:
     old, new = flat(versions.defaults(1)), flat(config.to_dict(config.Config()))
     changed = {k: (old[k], new[k]) for k in old.keys() & new.keys() if old[k] != new[k]}
     assert changed == versions.CHANGED_IN[2]
+
+
+def test_a_moved_key_loads_from_a_version_1_file_and_is_named_anew_in_a_version_2_one(tmp_path: Path) -> None:
+    old = tmp_path / "old.toml"
+    old.write_text('[robustness]\npreferred = "validated"\nvalidation_episodes = 5\n')
+    v1 = config.load(old)
+    assert (v1.choice.rule, v1.choice.episodes) == ("validated", 5)
+    new = tmp_path / "new.toml"
+    new.write_text('version = 2\n[robustness]\npreferred = "validated"\n')
+    with pytest.raises(ConfigError, match=r"robustness\.preferred is choice\.rule since config version 2"):
+        config.load(new)

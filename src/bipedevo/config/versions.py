@@ -15,7 +15,7 @@ from __future__ import annotations
 import hashlib
 import json
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from importlib import resources
 from typing import Any
 
@@ -159,24 +159,30 @@ def _put(table: dict[str, Any], path: tuple[str, ...], value: Any) -> None:
     table[key] = value
 
 
+def _move(table: dict[str, Any], moves: Iterable[tuple[tuple[str, ...], tuple[str, ...]]]) -> list[str]:
+    """Each (from, to) key of moves that table holds moved there, in place; the keys it moved."""
+    moved = []
+    for old, new in moves:
+        found, value = _pop(table, old)
+        if found:
+            _put(table, new, value)
+            moved.append(".".join(old))
+    return moved
+
+
 def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
     """A config table of any version as the current sections read it: an old version's
     defaults laid under it and its moved keys moved, retired keys checked and dropped,
     `version` kept."""
     version = version_of(data, absent)
     table = json.loads(json.dumps(data))  # a deep copy of plain data: the caller's stays as it was
-    for old, new in MOVED.items():
-        found, value = _pop(table, old)
-        if found and version >= 2:
-            raise ConfigError(f"{'.'.join(old)} is {'.'.join(new)} since config version 2")
-        if found:
-            _put(table, new, value)
+    moved = _move(table, MOVED.items())
+    if moved and version >= 2:
+        new = ".".join(MOVED[tuple(moved[0].split("."))])
+        raise ConfigError(f"{moved[0]} is {new} since config version 2")
     if version < VERSION:
         older = defaults(version)
-        for old, new in MOVED.items():
-            found, value = _pop(older, old)
-            if found:
-                _put(older, new, value)
+        _move(older, MOVED.items())
         table = merge(older, table)
     for path, (neutral, commit) in RETIRED.items():
         found, value = _pop(table, path)
@@ -199,15 +205,9 @@ def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
     version = table.get("version", 1)
     if version == 1:
         table.pop("version", None)
-        for (*parents, key), (neutral, _) in RETIRED.items():
-            inner = table
-            for name in parents:
-                inner = inner.setdefault(name, {})
-            inner[key] = neutral
-        for old, new in MOVED.items():  # back where version 1 had them
-            found, value = _pop(table, new)
-            if found:
-                _put(table, old, value)
+        for path, (neutral, _) in RETIRED.items():
+            _put(table, path, neutral)
+        _move(table, ((new, old) for old, new in MOVED.items()))  # back where version 1 had them
         table.pop("choice", None)
     rb = table.get("robustness", {})
     neutral_rule = V1_LATER_KEYS[("robustness", "preferred")]  # the one key that acts with K = 0
