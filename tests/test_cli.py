@@ -152,7 +152,7 @@ def test_version_and_every_run_name_the_code_that_made_it(
     con.close()
     assert main(["summary", str(out), "--json"]) == 0
     shown = json.loads(capsys.readouterr().out)
-    assert shown["config_version"] == 2 and shown["code"]["started"] == summary["code"]
+    assert shown["config_version"] == bipedevo.config.VERSION and shown["code"]["started"] == summary["code"]
 
 
 def test_every_robot_command_takes_robot_and_an_unfinished_run_names_that_flag(

@@ -79,11 +79,11 @@ def test_a_file_without_a_version_loads_as_version_1_with_its_defaults(tmp_path:
     assert v1.version == 1 and v1.seed == 3
     assert (v1.sim.loop, v1.sim.contact_timeconst, v1.sim.touch_margin) == ("python", 0.02, 0.0)
     new = tmp_path / "new.toml"
-    new.write_text("version = 2\nseed = 3\n")
-    v2 = config.load(new)
-    assert (v2.sim.loop, v2.sim.contact_timeconst, v2.sim.touch_margin) == ("compiled", 0.002, 0.0005)
-    assert config.load(overrides={"seed": 3}) == v2  # no file, no preset: the current version
-    assert config.loads(config.dumps(v1)) == v1 and config.loads(config.dumps(v2)) == v2
+    new.write_text(f"version = {config.VERSION}\nseed = 3\n")
+    now = config.load(new)
+    assert (now.sim.loop, now.sim.contact_timeconst, now.sim.touch_margin) == ("compiled", 0.002, 0.0005)
+    assert config.load(overrides={"seed": 3}) == now  # no file, no preset: the current version
+    assert config.loads(config.dumps(v1)) == v1 and config.loads(config.dumps(now)) == now
 
 
 def test_every_version_1_default_is_a_current_key_or_retired() -> None:
@@ -104,7 +104,7 @@ def test_every_version_1_default_is_a_current_key_or_retired() -> None:
 def test_a_version_this_bipedevo_does_not_know_is_refused(tmp_path: Path) -> None:
     future = tmp_path / "future.toml"
     future.write_text("version = 9\n")
-    with pytest.raises(config.ConfigError, match=r"version = 9 .* reads 1 to 2 .*newer bipedevo"):
+    with pytest.raises(config.ConfigError, match=r"version = 9 .* reads 1 to 3 .*newer bipedevo"):
         config.load(future)
 
 
@@ -146,7 +146,7 @@ def test_a_config_file_that_is_not_utf8_is_one_line_naming_it(tmp_path: Path) ->
         config.load(latin)
 
 
-def test_version_2_changes_exactly_the_defaults_its_ledger_names() -> None:
+def test_each_version_changes_exactly_the_defaults_its_ledger_names() -> None:
     from bipedevo.config import versions
 
     def flat(table: dict[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -155,17 +155,21 @@ def test_version_2_changes_exactly_the_defaults_its_ledger_names() -> None:
             out |= flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value}
         return out
 
-    old, new = flat(versions.defaults(1)), flat(config.to_dict(config.Config()))
-    changed = {k: (old[k], new[k]) for k in old.keys() & new.keys() if old[k] != new[k]}
-    assert changed == versions.CHANGED_IN[2]
+    tables = [flat(versions.defaults(v)) for v in range(1, config.VERSION)]
+    tables.append(flat(config.to_dict(config.Config())))
+    for version in range(2, config.VERSION + 1):
+        old, new = tables[version - 2], tables[version - 1]
+        changed = {k: (old[k], new[k]) for k in old.keys() & new.keys() if old[k] != new[k]}
+        assert changed == versions.CHANGED_IN[version], version
 
 
-def test_a_moved_key_loads_from_a_version_1_file_and_is_named_anew_in_a_version_2_one(tmp_path: Path) -> None:
-    old = tmp_path / "old.toml"
-    old.write_text('[robustness]\npreferred = "validated"\nvalidation_episodes = 5\n')
-    v1 = config.load(old)
-    assert (v1.choice.rule, v1.choice.episodes) == ("validated", 5)
+def test_a_moved_key_loads_from_an_older_file_and_is_named_anew_in_a_current_one(tmp_path: Path) -> None:
+    for version in ("", "version = 2\n"):
+        old = tmp_path / "old.toml"
+        old.write_text(version + '[robustness]\npreferred = "validated"\nvalidation_episodes = 5\n')
+        loaded = config.load(old)
+        assert (loaded.choice.rule, loaded.choice.episodes) == ("validated", 5)
     new = tmp_path / "new.toml"
-    new.write_text('version = 2\n[robustness]\npreferred = "validated"\n')
-    with pytest.raises(ConfigError, match=r"robustness\.preferred is choice\.rule since config version 2"):
+    new.write_text('version = 3\n[robustness]\npreferred = "validated"\n')
+    with pytest.raises(ConfigError, match=r"robustness\.preferred is choice\.rule since config version 3"):
         config.load(new)

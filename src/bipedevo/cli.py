@@ -408,6 +408,9 @@ def _progress_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, help="simulation threads (0: every core)")
 
 
+TARGET_HELP = "a run directory (its preferred robot), an export, or 'example' / 'example-b' (shipped walkers)"
+
+
 def parser() -> argparse.ArgumentParser:
     top = argparse.ArgumentParser(
         prog="bipedevo",
@@ -534,13 +537,19 @@ def parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "gait", help="a robot's gait in numbers: steps, period, speed, duty factor, ranges, CoT"
     )
-    p.add_argument("target", help="a run directory (its preferred robot), an export, or 'example'")
+    p.add_argument(
+        "target",
+        help="a run directory (its preferred robot), an export, or 'example' / 'example-b' (shipped walkers)",
+    )
     p.add_argument("--robot", metavar="PHASE:GENERATION:IDX", help=robot_help)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_gait)
 
     p = sub.add_parser("robustness", help="a robot's episode under a fixed suite of perturbations")
-    p.add_argument("target", help="a run directory (its preferred robot), an export, or 'example'")
+    p.add_argument(
+        "target",
+        help="a run directory (its preferred robot), an export, or 'example' / 'example-b' (shipped walkers)",
+    )
     p.add_argument("--robot", metavar="PHASE:GENERATION:IDX", help=robot_help)
     p.add_argument("--seed", type=int, default=0, help="of the sensor noise")
     p.add_argument("--json", action="store_true")

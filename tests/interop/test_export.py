@@ -109,3 +109,13 @@ def test_bad_exports_are_clear_errors(finished: Path, tmp_path: Path) -> None:
         export(finished, tmp_path / "e", individual="1:999:0")
     with pytest.raises(StoreError, match="cannot load"):
         replay(tmp_path / "missing")
+
+
+def test_the_shipped_model_b_walker_replays_its_run_s_walk(capsys: pytest.CaptureFixture[str]) -> None:
+    from bipedevo.cli import main
+
+    # the quick-oscillator preset's seed-0 preferred robot (today's preset): 38 steps, 5.351 m
+    assert main(["replay", "example-b", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["n_steps"] == 38 and out["status"] == "time_limit"
+    assert out["distance"] == pytest.approx(5.3511260891, abs=1e-9)

@@ -1,10 +1,11 @@
 """Config versions: each version's defaults, so that a config loads as it was made.
 
-A changed default is a new version, as Gymnasium's Walker2d-v5 stands beside -v4: a config file
-states `version = N`; one without it is version 1, bipedevo 0.1.0's, and loads over v1.toml (every
-default as 0.1.0 had it) and hashes by 0.1.0's run-id rule, so every run directory made before
-versions existed keeps its id, resumes and replays. The dataclasses' defaults (sections.py) are
-the current version's.
+A changed default or a moved key is a new version, as Gymnasium's Walker2d-v5 stands beside -v4: a
+config file states `version = N`; one without it is version 1, bipedevo 0.1.0's, and loads over
+v1.toml (every default as 0.1.0 had it) and hashes by 0.1.0's run-id rule, so every run directory
+made before versions existed keeps its id, resumes and replays. An older version N loads over
+vN.toml and keeps its own run-id rule likewise. The dataclasses' defaults (sections.py) are the
+current version's.
 
 A key that leaves the config is retired: an old config holding its neutral value (the one that
 changes nothing) loads without it; any other value is refused with the commit that last had it.
@@ -21,7 +22,7 @@ from typing import Any
 
 from bipedevo.config.fields import ConfigError, merge
 
-VERSION = 2
+VERSION = 3
 
 # what version 2 changed against version 1 (docs/config.md): the loop and the floor every preset
 # had set since 0.1.0's hard-floor runs (docs/paper.md, "The floor"), and signed step lengths
@@ -34,6 +35,7 @@ CHANGED_IN: dict[int, dict[str, tuple[Any, Any]]] = {
         # (docs/results.md, section 1)
         "sim.step_length": ("absolute", "signed"),
     },
+    3: {},  # no default changed: the choice's keys moved to [choice] (MOVED)
 }
 
 # version 1's keys that came after runs existed, with the value that reproduces those runs: a v1
@@ -106,8 +108,10 @@ RETIRED: dict[tuple[str, ...], tuple[Any, str]] = {
 }
 
 
-# keys that moved: (version 1's path, the current path). The choice of the preferred robot has a
-# section of its own since version 2 (it acts with or without robust evaluation)
+# keys that moved: (the path before version MOVED_IN, the current path). The choice of the
+# preferred robot has a section of its own since version 3 (it acts with or without robust
+# evaluation)
+MOVED_IN = 3
 MOVED: dict[tuple[str, ...], tuple[str, ...]] = {
     ("robustness", "preferred"): ("choice", "rule"),
     ("robustness", "validation_episodes"): ("choice", "episodes"),
@@ -121,9 +125,9 @@ MOVED: dict[tuple[str, ...], tuple[str, ...]] = {
 
 def defaults(version: int) -> dict[str, Any]:
     """Every default of an older version as a nested table (the current one's are the dataclasses')."""
-    if version != 1:
+    if not 1 <= version < VERSION:
         raise ValueError(f"no stored defaults for config version {version}")
-    text = resources.files("bipedevo.config").joinpath("v1.toml").read_text("utf-8")
+    text = resources.files("bipedevo.config").joinpath(f"v{version}.toml").read_text("utf-8")
     return tomllib.loads(text)
 
 
@@ -177,9 +181,9 @@ def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
     version = version_of(data, absent)
     table = json.loads(json.dumps(data))  # a deep copy of plain data: the caller's stays as it was
     moved = _move(table, MOVED.items())
-    if moved and version >= 2:
+    if moved and version >= MOVED_IN:
         new = ".".join(MOVED[tuple(moved[0].split("."))])
-        raise ConfigError(f"{moved[0]} is {new} since config version 2")
+        raise ConfigError(f"{moved[0]} is {new} since config version {MOVED_IN}")
     if version < VERSION:
         older = defaults(version)
         _move(older, MOVED.items())
@@ -198,8 +202,9 @@ def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
 def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
     """What a run's id hashes, from the config as a nested table (to_dict): the config less the
     evaluator (where and on how many workers it runs changes nothing) and robust evaluation's
-    section when it is off; for version 1, 0.1.0's table (no `version`, retired keys back at
-    their neutral values, later keys at theirs left out), so its runs keep their ids."""
+    section when it is off; for an older version, the table its bipedevo hashed (version 1:
+    0.1.0's, no `version`, retired keys back at their neutral values, later keys at theirs left
+    out; before version 3 the choice's keys in [robustness]), so its runs keep their ids."""
     table = json.loads(json.dumps(content))  # a deep copy of plain data
     table.pop("evaluator", None)
     version = table.get("version", 1)
@@ -207,7 +212,8 @@ def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
         table.pop("version", None)
         for path, (neutral, _) in RETIRED.items():
             _put(table, path, neutral)
-        _move(table, ((new, old) for old, new in MOVED.items()))  # back where version 1 had them
+    if version < MOVED_IN:
+        _move(table, ((new, old) for old, new in MOVED.items()))  # back where the version had them
         table.pop("choice", None)
     rb = table.get("robustness", {})
     neutral_rule = V1_LATER_KEYS[("robustness", "preferred")]  # the one key that acts with K = 0

@@ -30,17 +30,23 @@ from bipedevo.simulation.results import InitialState, RolloutResult
 from bipedevo.store import RunStore, StoreError, individual_id
 
 CONTROLLER_FILE, ROBOT_FILE = "controller.json", "robot.xml"
-# a walker shipped with the package: the quick preset's seed-0 preferred robot (model A, the
-# network; 23 steps, 2.04 m in 5 s), so that a new user can watch one at once (`example`)
+# walkers shipped with the package, so that a new user can watch one at once: `example`, the
+# quick preset's seed-0 preferred robot of 0.1.0 (model A, the network; 23 steps, 2.04 m in 5 s,
+# version 1's soft floor), and `example-b`, the quick-oscillator preset's seed-0 preferred robot
+# (model B, the oscillator, today's preset; 38 steps, 5.35 m in 5 s)
 EXAMPLE = "example"
-EXAMPLE_WALKER = Path(__file__).resolve().parents[1] / "examples_data" / "quick-seed0-walker"
+EXAMPLE_DATA = Path(__file__).resolve().parents[1] / "examples_data"
+EXAMPLE_WALKER = EXAMPLE_DATA / "quick-seed0-walker"
+EXAMPLE_WALKER_B = EXAMPLE_DATA / "quick-oscillator-seed0-walker"
+EXAMPLES = {EXAMPLE: EXAMPLE_WALKER, "example-b": EXAMPLE_WALKER_B}
 
 
 def resolve_target(target: str | Path) -> Path:
-    """target as a path; the word `example` names the shipped walker unless such a folder exists."""
+    """target as a path; the words `example` and `example-b` name the shipped walkers unless
+    such a folder exists."""
     path = Path(target)
-    if str(target) == EXAMPLE and not path.exists():
-        return EXAMPLE_WALKER
+    if str(target) in EXAMPLES and not path.exists():
+        return EXAMPLES[str(target)]
     return path
 
 

@@ -1,0 +1,62 @@
+<mujoco model="bipedevo_model_B">
+  <compiler angle="radian"/>
+
+  <option timestep="0.001" integrator="implicitfast">
+    <flag autoreset="disable"/>
+  </option>
+
+  <size nkey="1"/>
+
+  <default>
+    <geom solref="0.002"/>
+  </default>
+
+  <worldbody>
+    <geom name="floor" size="0 0 0.05" type="plane" contype="0" rgba="0.85 0.85 0.8 1"/>
+    <light pos="0 -1 2" dir="0 0.447214 -0.894427"/>
+    <body name="upper_body" pos="0 0 0.292">
+      <joint name="root_x" type="slide" axis="1 0 0"/>
+      <joint name="root_z" type="slide"/>
+      <joint name="root_pitch" axis="0 1 0"/>
+      <geom name="upper_body" size="0.01 0.15" pos="0 0 0.15" quat="0 1 0 0" type="capsule" conaffinity="0" rgba="0.8 0.45 0.3 1" mass="1"/>
+      <site name="head" size="0.01" pos="0 0 0.3"/>
+      <body name="left_thigh">
+        <joint name="left_hip" solreflimit="0.002" solimplimit="0.95 0.99" range="-1.5708 1.5708" armature="1e-05" damping="0.02" axis="0 -1 0" limited="true"/>
+        <geom name="left_thigh" size="0.01 0.113263" pos="0 0 -0.113263" type="capsule" conaffinity="0" rgba="0.3 0.5 0.8 1" mass="0.071129"/>
+        <body name="left_shank" pos="0 0 -0.226525">
+          <joint name="left_knee" solreflimit="0.002" solimplimit="0.95 0.99" range="0 1.5708" armature="1e-05" damping="0.02" axis="0 1 0" limited="true"/>
+          <geom name="left_shank" size="0.01 0.0267373" pos="0 0 -0.0267373" type="capsule" conaffinity="0" rgba="0.3 0.5 0.8 1" mass="0.016791"/>
+          <geom name="left_foot" size="0.012" pos="0 0 -0.0534745" conaffinity="0" rgba="0.2 0.2 0.2 1" mass="0"/>
+          <site name="left_foot" size="0.012" pos="0 0 -0.0534745"/>
+        </body>
+      </body>
+      <body name="right_thigh">
+        <joint name="right_hip" solreflimit="0.002" solimplimit="0.95 0.99" range="-1.5708 1.5708" armature="1e-05" damping="0.02" axis="0 -1 0" limited="true"/>
+        <geom name="right_thigh" size="0.01 0.113263" pos="0 0 -0.113263" type="capsule" conaffinity="0" rgba="0.8 0.45 0.3 1" mass="0.071129"/>
+        <body name="right_shank" pos="0 0 -0.226525">
+          <joint name="right_knee" solreflimit="0.002" solimplimit="0.95 0.99" range="0 1.5708" armature="1e-05" damping="0.02" axis="0 1 0" limited="true"/>
+          <geom name="right_shank" size="0.01 0.0267373" pos="0 0 -0.0267373" type="capsule" conaffinity="0" rgba="0.8 0.45 0.3 1" mass="0.016791"/>
+          <geom name="right_foot" size="0.012" pos="0 0 -0.0534745" conaffinity="0" rgba="0.2 0.2 0.2 1" mass="0"/>
+          <site name="right_foot" size="0.012" pos="0 0 -0.0534745"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+
+  <actuator>
+    <general name="left_knee" joint="left_knee" ctrlrange="-2 2" ctrllimited="true"/>
+    <general name="left_hip" joint="left_hip" ctrlrange="-2 2" ctrllimited="true"/>
+    <general name="right_hip" joint="right_hip" ctrlrange="-2 2" ctrllimited="true"/>
+    <general name="right_knee" joint="right_knee" ctrlrange="-2 2" ctrllimited="true"/>
+  </actuator>
+
+  <sensor>
+    <contact geom1="left_foot" geom2="floor" data="found force" reduce="netforce" name="left_foot"/>
+    <contact geom1="right_foot" geom2="floor" data="found force" reduce="netforce" name="right_foot"/>
+    <contact subtree1="upper_body" geom2="floor" name="any_contact"/>
+  </sensor>
+
+  <keyframe>
+    <key name="initial" qpos="0 -0.00225929 0.0825397 0.211933 0.0124666 -0.361532 0.124666" qvel="0.388889 0.0195706 2 1.1746 -1.55556 0.412698 0.47619"/>
+  </keyframe>
+</mujoco>
