@@ -11,9 +11,7 @@ Two mechanisms the paper does not describe and the literature it cites uses
   oscillator itself still sees no velocity (paper Sec. IV).
 - **Foot placement** (SIMBICON's balance feedback): the hip targets move
   with the hip's distance ahead of the stance foot and its forward speed, so
-  that a robot falling forward reaches further with its swing leg. The
-  network's placement path adds the same feedback (placement_feedback) to its
-  hips' activations.
+  that a robot falling forward reaches further with its swing leg.
 - **A posture reflex** (Taga 1995's posture controller beside the rhythm
   generator): the stance hip holds the trunk at a pitch phi0 with
   tau_trunk = -(k_p (phi - phi0) + k_d phi_dot), from a trunk angle sensor and
@@ -81,15 +79,13 @@ def with_posture(torque: np.ndarray, obs: np.ndarray, posture: np.ndarray, share
 
 
 def placement_feedback(
-    gains: np.ndarray, share: np.ndarray, foot_x: np.ndarray, speed: np.ndarray, length: float = 1.0
+    gains: np.ndarray, share: np.ndarray, foot_x: np.ndarray, speed: np.ndarray
 ) -> np.ndarray:
-    """(n,) SIMBICON's c_d d + c_v v: d the hip's distance ahead of the stance feet (each foot's
-    distance ahead of the hip, foot_x (n, 2), weighted by its stance share), v the hip's forward
-    speed, both divided by length (the network's leg lengths; 1 keeps metres, exactly); gains
-    rows are (c_d, c_v). The oscillator's servo targets and the network's hip activations both
-    take it."""
-    d = -(share[:, 0] * foot_x[:, 0] + share[:, 1] * foot_x[:, 1]) / length
-    return gains[:, 0] * d + gains[:, 1] * (speed / length)
+    """(n,) SIMBICON's c_d d + c_v v, in metres: d the hip's distance ahead of the stance feet
+    (each foot's distance ahead of the hip, foot_x (n, 2), weighted by its stance share), v the
+    hip's forward speed; gains rows are (c_d, c_v)."""
+    d = -(share[:, 0] * foot_x[:, 0] + share[:, 1] * foot_x[:, 1])
+    return gains[:, 0] * d + gains[:, 1] * speed
 
 
 def placement_offset(obs: np.ndarray, placement: np.ndarray, share: np.ndarray) -> np.ndarray:

@@ -123,11 +123,10 @@ def _placement_feedback(
     x_l: float,
     x_r: float,
     speed: float,
-    length: float,
 ) -> float:
-    """servo.placement_feedback for one robot: c_d d + c_v v in units of length (1: metres)."""
-    d = -(share_l * x_l + share_r * x_r) / length
-    return g_d * d + g_v * (speed / length)
+    """servo.placement_feedback for one robot: c_d d + c_v v in metres."""
+    d = -(share_l * x_l + share_r * x_r)
+    return g_d * d + g_v * speed
 
 
 @numba.njit(cache=True, nogil=True)
@@ -347,7 +346,7 @@ def oscillator_act(
             if with_placement:
                 x_l, x_r, speed = obs[_LEFT_FOOT_X], obs[_RIGHT_FOOT_X], obs[_SPEED]
                 offset = _placement_feedback(
-                    placement[i, 0], placement[i, 1], share_l, share_r, x_l, x_r, speed, 1.0
+                    placement[i, 0], placement[i, 1], share_l, share_r, x_l, x_r, speed
                 )
                 target = target + offset * (1.0 if j == 1 or j == 2 else 0.0)
             angle, rate = obs[j], obs[_RATES + j]

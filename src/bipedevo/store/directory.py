@@ -455,17 +455,18 @@ def deterministic_dump(directory: str | Path) -> dict[str, list[tuple[Any, ...]]
         db.close()
 
 
-def generation_digest(db: sqlite3.Connection, phase: int, generation: int) -> str:
-    """sha256 of one generation's rows as the database holds them (wall-clock columns left out)."""
-    h = hashlib.sha256()
+def generation_digest(
+    db: sqlite3.Connection, phase: int, generation: int, h: Any = None, skip: tuple[str, ...] = ()
+) -> str:
+    """sha256 of one generation's rows as the database holds them (wall-clock columns and the
+    columns skip names left out), continuing the hash h where one is given."""
+    h = h or hashlib.sha256()
     for table, order in (("individuals", "idx"), ("population", "slot"), ("generations", "generation")):
+        columns = ", ".join(c for c in deterministic_columns(db, table).split(", ") if c not in skip)
         where = f"WHERE phase = ? AND generation = ? ORDER BY {order}"
-        rows = db.execute(
-            f"SELECT {deterministic_columns(db, table)} FROM {table} {where}", (phase, generation)
-        )
-        for row in rows:
+        for row in db.execute(f"SELECT {columns} FROM {table} {where}", (phase, generation)):
             h.update(repr(row).encode())
-    return h.hexdigest()
+    return str(h.hexdigest())
 
 
 def content_digest(directory: str | Path) -> str:
@@ -475,14 +476,9 @@ def content_digest(directory: str | Path) -> str:
     try:
         h = hashlib.sha256()
         keys = db.execute("SELECT phase, generation FROM generations ORDER BY phase, generation")
-        tables = (("individuals", "idx"), ("population", "slot"), ("generations", "generation"))
         for phase, generation in keys.fetchall():
-            for table, order in tables:
-                columns = ", ".join(c for c in deterministic_columns(db, table).split(", ") if c != "run")
-                where = f"WHERE phase = ? AND generation = ? ORDER BY {order}"
-                for row in db.execute(f"SELECT {columns} FROM {table} {where}", (phase, generation)):
-                    h.update(repr(row).encode())
-        return h.hexdigest()
+            generation_digest(db, phase, generation, h, skip=("run",))
+        return str(h.hexdigest())
     finally:
         db.close()
 
