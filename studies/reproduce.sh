@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Regenerate every number and figure of studies/LOG.md (several hours on a quiet 2-core machine).
 #   bash studies/reproduce.sh [RUNS_DIR]
+# Its robustness sweeps set version 3's [robustness] keys, which config version 4 made a named plan
+# (docs/robustness.md): run it from a checkout of 6ca9f8b (`git checkout 6ca9f8b && pip install -e .`),
+# where every flag below is a key. The headline runs of docs/results.md have their commands there.
 set -euo pipefail
 runs=${1:-runs}
 mkdir -p "$runs"

@@ -35,13 +35,21 @@ def generations_written(db: Path) -> int:
 
 
 def robust(flat: dict[str, Any]) -> dict[str, Any]:
-    """A flat table of robust-evaluation settings as a config's sections: the choice's keys under
-    their version-1 names (robustness.preferred, validation_*; config/versions.py's MOVED) go to
-    `[choice]` under their own, the rest stay `[robustness]`'s. The tests of the choice were
-    written over one flat table of both, and read better so."""
-    from bipedevo.config.versions import MOVED
+    """A flat table of robust-evaluation settings under version 3's names as version 4's
+    sections: the choice's keys (robustness.preferred, validation_*; config/versions.py's
+    MOVED) to `[choice]` under their own, the ranges to `[robustness.ranges]`, and `episodes`
+    with `factors` as the plan ("one": the curriculum, else drawn episodes). The tests of the
+    choice were written over one flat table of both, and read better so."""
+    from bipedevo.config.versions import MOVED, RANGE_KEYS
 
     moved = {old[-1]: new[-1] for old, new in MOVED.items()}
-    robustness = {k: v for k, v in flat.items() if k not in moved}
+    rest = {k: v for k, v in flat.items() if k not in moved}
     choice = {moved[k]: v for k, v in flat.items() if k in moved}
+    ranges = {k: rest.pop(k) for k in RANGE_KEYS if k in rest}
+    factors, episodes = rest.pop("factors", "all"), rest.pop("episodes", 0)
+    if rest:
+        raise ValueError(f"no plan of config version 4 is {rest}")
+    robustness: dict[str, Any] = {"ranges": ranges}
+    if episodes:
+        robustness.update(plan="curriculum-v1" if factors == "one" else "drawn-v1", episodes=episodes)
     return {"robustness": robustness, "choice": choice}

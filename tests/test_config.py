@@ -97,14 +97,18 @@ def test_every_version_1_default_is_a_current_key_or_retired() -> None:
 
     current = leaves(config.to_dict(config.Config()))
     old = leaves(versions.defaults(1))
-    assert old - current == set(versions.RETIRED) | set(versions.MOVED)
-    assert current - old == {("version",)} | set(versions.MOVED.values())
+    # version 4: the schedule keys became the plan, the ranges a sub-table
+    schedule = {("robustness", k) for k in versions._schedule("nominal", 0, 0) if k != "episodes"}
+    ranges = {("robustness", k) for k in versions.RANGE_KEYS}
+    assert old - current == set(versions.RETIRED) | set(versions.MOVED) | schedule | ranges
+    planned = {("robustness", "plan")} | {("robustness", "ranges", k) for k in versions.RANGE_KEYS}
+    assert current - old == {("version",)} | set(versions.MOVED.values()) | planned
 
 
 def test_a_version_this_bipedevo_does_not_know_is_refused(tmp_path: Path) -> None:
     future = tmp_path / "future.toml"
     future.write_text("version = 9\n")
-    with pytest.raises(config.ConfigError, match=r"version = 9 .* reads 1 to 3 .*newer bipedevo"):
+    with pytest.raises(config.ConfigError, match=r"version = 9 .* reads 1 to 4 .*newer bipedevo"):
         config.load(future)
 
 
@@ -155,8 +159,13 @@ def test_each_version_changes_exactly_the_defaults_its_ledger_names() -> None:
             out |= flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value}
         return out
 
+    def as_planned(table: dict[str, Any]) -> dict[str, Any]:
+        """An older table's [robustness] in version 4's shape (its keys moved, not changed)."""
+        return {**table, "robustness": versions.robustness_v4(table["robustness"], 0, 3)}
+
     tables = [flat(versions.defaults(v)) for v in range(1, config.VERSION)]
     tables.append(flat(config.to_dict(config.Config())))
+    tables[versions.PLAN_IN - 2] = flat(as_planned(versions.defaults(versions.PLAN_IN - 1)))
     for version in range(2, config.VERSION + 1):
         old, new = tables[version - 2], tables[version - 1]
         changed = {k: (old[k], new[k]) for k in old.keys() & new.keys() if old[k] != new[k]}

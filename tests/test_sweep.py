@@ -113,11 +113,14 @@ def test_the_report_of_a_sweep_shows_the_seeds_side_by_side(swept, tmp_path: Pat
     assert page.count("<img") >= 2 * len(result["seeds"])  # gait and joints of every seed at least
 
 
-def test_a_sweep_whose_phase_1_is_nominal_is_each_seeds_own_run_bit_for_bit(tmp_path: Path) -> None:
-    cfg = tiny(robustness={"episodes": 1, "factors": "one", "phase1": False})
+def test_a_robust_sweep_is_each_seeds_own_run_bit_for_bit_in_a_batch_a_seed(tmp_path: Path) -> None:
+    cfg = tiny(
+        robustness={"plan": "curriculum-v1", "episodes": 1, "ranges": {"floor_step": 0.005, "push": 0.07}}
+    )
     result = sweep(cfg, [3, 4], tmp_path / "s")
     alone = tmp_path / "alone-4"
     run(dataclasses.replace(cfg, seed=4), alone)
     assert deterministic_dump(seed_dir(tmp_path / "s", 4)) == deterministic_dump(alone)
-    # phase 1's nominal generations share one batch; phase 2's perturbed ones one batch a seed
-    assert result["lockstep"]["batches"] == cfg.phase1.generations + 2 * cfg.phase2.generations
+    # each seed perturbs its episodes its own way: every generation one batch a seed
+    generations = cfg.phase1.generations + cfg.phase2.generations
+    assert result["lockstep"]["batches"] == 2 * generations

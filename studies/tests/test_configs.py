@@ -3,6 +3,7 @@ studies/reproduce.sh, written as a file that extends another."""
 
 from __future__ import annotations
 
+import dataclasses
 from functools import reduce
 from pathlib import Path
 
@@ -49,13 +50,28 @@ SWEEPS = {  # each file's sweep as reproduce.sh ran it: preset and --set flags
 
 
 def _flags(preset: str, flags: list[str]) -> config.Config:
+    """The preset with the sweep's flags, as the sweep ran them: in version 3's keys (the flags
+    name [robustness]'s schedule keys, which version 4 made a plan), read as version 4 reads a
+    version-3 config, then stated at version 4 to compare with the file's."""
     overrides = reduce(config.merge, map(config.parse_override, flags), {})
-    return config.load(preset=preset, overrides=overrides)
+    table = config.merge({**config.preset_dict(preset), "version": 3}, overrides)
+    return dataclasses.replace(config.from_dict(config.Config, table), version=config.VERSION)
 
 
-@pytest.mark.parametrize("name", sorted(SWEEPS))
+@pytest.mark.parametrize("name", sorted(set(SWEEPS) - {"network-stairs.toml"}))
 def test_a_study_config_is_its_sweeps_flags(name: str) -> None:
     assert config.load(CONFIGS / name) == _flags(*SWEEPS[name])
+
+
+def test_the_staircase_study_is_a_schedule_of_its_commit() -> None:
+    # no plan of version 4 is its schedule (phase 1's staircase fixed, no pushes): both the
+    # file and its sweep's flags name the commit that runs them
+    for load in (
+        lambda: config.load(CONFIGS / "network-stairs.toml"),
+        lambda: _flags(*SWEEPS["network-stairs.toml"]),
+    ):
+        with pytest.raises(config.ConfigError, match=r"no plan of version 4 runs .*git checkout 6ca9f8b"):
+            load()
 
 
 def test_the_robust_preset_is_the_fresh_seed_sweeps_flags() -> None:

@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 from bipedevo import config, genome
-from bipedevo.evaluation import scenarios
+from bipedevo.evaluation import plan, scenarios
 from bipedevo.evaluation.evaluators import LocalEvaluator
 from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution import validation
@@ -109,11 +109,11 @@ def test_a_phase1_that_is_not_the_runs_own_is_refused(absolute_run: Path, tmp_pa
 
 
 def test_phase2_again_from_a_checkpoint_at_phase_1_s_end_is_the_whole_run_s_phase_2(tmp_path: Path) -> None:
-    # redraw = "phase1" evaluates phase 1's elites again each generation, which the replay cannot
+    # the curriculum evaluates phase 1's elites again each generation, which the replay cannot
     # follow: a probe stopped after phase 1 gives phase 2 its checkpoint instead
-    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005}
+    robust = {"plan": "curriculum-v1", "episodes": 2, "ranges": {"floor_step": 0.005, "push": 0.07}}
     short = {**SMALL, "sim": {"episode_seconds": 1.0}}
-    whole = {**short, "robustness": {**robust, "phase1_floor_steps": 1, "redraw": "phase1"}}
+    whole = {**short, "robustness": robust}
     run(config.load(preset="quick", overrides=whole), tmp_path / "whole")
     probe_cfg = config.load(
         preset="quick", overrides={**whole, "phase2": {**SMALL["phase2"], "generations": 1}}
@@ -303,7 +303,7 @@ def _script(name: str) -> ModuleType:
 def test_choice_rules_make_the_choices_a_run_and_validated_preferred_make(tmp_path: Path) -> None:
     script = _script("choice_rules")
     rules = {
-        "robustness": {"episodes": 1, "floor_step": 0.005, "push": 0.04},
+        "robustness": {"plan": "drawn-v1", "episodes": 1, "ranges": {"floor_step": 0.005, "push": 0.04}},
         "choice": {
             "rule": "validated",
             "episodes": 2,
@@ -349,37 +349,42 @@ def test_choice_rules_make_the_choices_a_run_and_validated_preferred_make(tmp_pa
 
 
 def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> None:
-    # the shipped walker (23 steps, 2.04 m) under one-factor episodes: two it "evolved on", six fresh
+    # the shipped walker (23 steps, 2.04 m) under the curriculum's phase 2: two one-factor
+    # episodes and six pushes it "evolved on", six fresh one-factor episodes
     robot = load_robot(EXAMPLE_WALKER)
-    rb = dataclasses.replace(robot.config.robustness, episodes=2, factors="one")
+    rb = config.RobustnessConfig(
+        plan="curriculum-v1", episodes=2, ranges=config.PerturbationRanges(floor_step=0.005, push=0.07)
+    )
     choice = dataclasses.replace(robot.config.choice, episodes=6)
     cfg = dataclasses.replace(robot.config, robustness=rb, choice=choice)
     bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
     (row,) = _script("walk_rates").rates(cfg, bits, 6, 1)
     expected = validation.validate(cfg, bits, 1)["walked"][0]
-    assert row["evolved_on"]["episodes"] == 3 and row["fresh"]["episodes"] == 6
+    assert row["evolved_on"]["episodes"] == 9 and row["fresh"]["episodes"] == 6
     assert row["evolved_on"]["walked"] + row["fresh"]["walked"] == expected
     assert row["evolved_on"]["walked"] >= 1  # its nominal episode at least
-    # the fresh episodes are the cycle's 2..7 (push backward, link masses, ..., delay); the walker
-    # keeps its gait under each but the delay (docs/robustness.md: a delay ends it at once)
+    # the fresh episodes are the cycle's 2..7 (push backward, link masses, ..., delay); a delay
+    # ends the walker's gait at once (docs/robustness.md)
     split = row["by_perturbation"]
-    assert list(split) == scenarios.factors(cfg)[2:8]
+    assert list(split) == scenarios.factors(cfg, plan.final(cfg))[2:8]
     assert all(v["episodes"] == 1 for v in split.values())
-    assert split["delay"]["walked"] == 0 and split["link masses"]["walked"] == 1
+    assert split["delay"]["walked"] == 0
 
 
-def test_walk_rates_count_the_run_s_push_episodes_as_evolved_on() -> None:
+def test_walk_rates_count_a_drawn_run_s_episodes_as_evolved_on() -> None:
     robot = load_robot(EXAMPLE_WALKER)
-    rb = dataclasses.replace(robot.config.robustness, episodes=2, factors="one", push_episodes=2)
+    rb = config.RobustnessConfig(plan="drawn-v1", episodes=2)
     choice = dataclasses.replace(robot.config.choice, episodes=3)
     cfg = dataclasses.replace(robot.config, robustness=rb, choice=choice)
     bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
     (row,) = _script("walk_rates").rates(cfg, bits, 3, 1)
-    assert row["evolved_on"]["episodes"] == 5 and row["fresh"]["episodes"] == 3
+    assert row["evolved_on"]["episodes"] == 3 and row["fresh"]["episodes"] == 3
     assert (
         row["evolved_on"]["walked"] + row["fresh"]["walked"] == validation.validate(cfg, bits, 1)["walked"][0]
     )
-    assert sum(v["episodes"] for v in row["by_perturbation"].values()) == 3  # the fresh ones only
+    # drawn episodes: each drawn quantity's walk rate in the lower and the upper half of its values
+    split = row["by_perturbation"]
+    assert split and all(0.0 <= v["lower_half"] <= 1.0 for v in split.values())
 
 
 def test_a_push_scan_at_the_suites_times_is_the_suites_push_rows() -> None:

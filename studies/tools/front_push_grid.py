@@ -6,8 +6,8 @@ pushes at many times prefer a walker that passes the suite?
 
 For each run directory, each member of its final front (summary.json) that walks its nominal
 episode whole (>= 4 alternating steps) is re-simulated, all members in one batch, with the full
-push of the run's phase-2 range (robustness.push; --push P N·s instead) forward and backward at
-N times evenly spaced over the push window, and with the full floor step (robustness.floor_step)
+push of the run's phase-2 range (robustness.ranges.push; --push P N·s instead) forward and backward at
+N times evenly spaced over the push window, and with the full floor step (robustness.ranges.floor_step)
 at M places evenly spaced where evaluation draws it. The grids are offset by half a spacing, so that with the
 defaults (0.125 s, 0.05 m) none of them is the suite's own 1 s, 2 s or 0.3 m: the suite stays
 held out. Each episode counts as kept where the robot keeps at least half its nominal distance,
@@ -28,7 +28,7 @@ import numpy as np
 
 from bipedevo.assess.run_summary import finished_run, walks_whole
 from bipedevo.config import Config
-from bipedevo.evaluation import scenarios
+from bipedevo.evaluation import plan, scenarios
 from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution import validation
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
@@ -40,7 +40,7 @@ def kept_on_grid(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each robot's nominal distance, whether it walked its nominal episode whole, and its
     distance kept (the suite's fraction_kept: capped at 1) in each of these: (episodes, robots)."""
-    nominal, perturbed = scenarios.episodes(config, bits, workers, these)
+    nominal, perturbed = scenarios.episodes(config, plan.NOMINAL, bits, workers, these)
     whole = validation.walked_whole(nominal)
     base = np.asarray(nominal.distance, dtype=float)
     kept = np.array(
@@ -54,10 +54,10 @@ def front_push_grid(
 ) -> dict[str, Any]:
     """The grid's results for run_dir's front walkers; push (N·s) in place of the run's full push."""
     config, summary = finished_run(run_dir)
-    rb = config.robustness
+    rb = config.robustness.ranges
     push = rb.push if push is None else push
     if push <= 0 or rb.floor_step <= 0:
-        raise SystemExit(f"{run_dir}: a grid needs a push and robustness.floor_step above 0")
+        raise SystemExit(f"{run_dir}: a grid needs a push and robustness.ranges.floor_step above 0")
     members = [m for m in summary["front"] if walks_whole(m["n_steps"], m["status"])]
     preferred = individual_id(summary["preferred"])
     if not members:
@@ -106,7 +106,9 @@ def main() -> None:
     parser.add_argument("--times", type=int, default=20, help="push times each way (default 20)")
     parser.add_argument("--places", type=int, default=8, help="floor-step places (default 8)")
     parser.add_argument("--workers", type=int, default=0, help="simulation threads (0: every core)")
-    parser.add_argument("--push", type=float, help="the impulse (N·s; default the run's robustness.push)")
+    parser.add_argument(
+        "--push", type=float, help="the impulse (N·s; default the run's robustness.ranges.push)"
+    )
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     try:

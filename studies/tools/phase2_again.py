@@ -17,8 +17,8 @@ on the source run's own phase 2: its generation 0 must be the chromosomes the re
 draws). --fresh-stream draws phase 2's stream afresh from [seed, 2] instead (the first A/B did).
 --from-checkpoint takes phase 1's last population and generator from RUN_DIR's checkpoint, which
 must be at the end of phase 1 (a run of phase 1 only, `--set phase2.generations=0`, or one
-stopped before its first phase-2 generation): the only way where the replay cannot follow phase 1, as with
-`robustness.redraw = "phase1"`, which evaluates the elites again each generation; phase 2 is
+stopped before its first phase-2 generation): the only way where the replay cannot follow phase 1, as
+under a plan that draws phase 1's episodes anew (curriculum-v1) and evaluates the elites again; phase 2 is
 then, bit for bit, the run's with KEY=VALUE as well. Both flags together take the checkpoint's population
 and draw phase 2's stream afresh from [seed, 2]: the same phase 1 and the same episodes (they are drawn on
 streams of their own), another draw of phase 2's operators, the spread of one configuration's result.
@@ -160,7 +160,7 @@ def phase1_from_rows(source: Path, own: Config, cfg: Config, fresh_stream: bool)
     """Phase 1's last population from the source's rows, with the generator replayed (checked
     chromosome by chromosome and against the source's own phase 2) or, with fresh_stream, drawn
     afresh from [seed, 2]."""
-    if not fresh_stream and plan.evaluated_in(own, 1).robustness.redrawn:
+    if not fresh_stream and plan.episodes(own, 1).redrawn:
         raise SystemExit(
             f"{source} draws phase 1's episodes anew each generation and evaluates its elites again:"
             " the replay cannot follow it; --from-checkpoint takes phase 1 from a checkpoint at its end"

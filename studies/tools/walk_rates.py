@@ -8,10 +8,11 @@ For each robot (default: the run's preferred one) the episodes of the run's own 
 fresh ones drawn after them (the validation's, evolution/validation.py, when N is
 `choice.episodes`: its count is the sum of the two printed here). "Walked" is
 the validation's: the whole episode, >= 4 steps, >= 10 cm. The fresh episodes are then split
-by what they perturbed: with `robustness.factors = "all"` by each drawn quantity, the lower
-and the upper half of its values (a quantity that decides falls shows two different rates);
-with "one" by the quantity each episode perturbed. studies/LOG.md, "One perturbation per
-episode", comes from here. Nothing in the run directory changes.
+by what they perturbed: under a plan that draws every quantity at once (drawn-v1) by each
+drawn quantity, the lower and the upper half of its values (a quantity that decides falls
+shows two different rates); under one-factor episodes (curriculum-v1) by the quantity each
+episode perturbed. studies/LOG.md, "One perturbation per episode", comes from here.
+Nothing in the run directory changes.
 """
 
 from __future__ import annotations
@@ -70,15 +71,15 @@ def _split(fresh: list[scenarios.Scenario], walked: np.ndarray) -> dict[str, Any
 def rates(config: Config, bits: np.ndarray, fresh: int, workers: int) -> list[dict[str, Any]]:
     """Each chromosome's episodes walked among those the run's config evolves on and among
     `fresh` ones after them, and the fresh ones' split by what they perturbed."""
-    k = plan.evaluated_in(config, 2).robustness.episodes  # the front's: phase 2's episodes
+    k = plan.final(config).episodes  # the front's: phase 2's episodes
     choice = dataclasses.replace(config.choice, episodes=fresh)
-    vconfig = validation.validation_config(dataclasses.replace(config, choice=choice))
-    nominal, perturbed = scenarios.episodes(vconfig, bits, workers)
+    vepisodes = validation.validation_episodes(dataclasses.replace(config, choice=choice))
+    nominal, perturbed = scenarios.episodes(config, vepisodes, bits, workers)
     walked = np.stack([validation.walked(r) for r in (nominal, *perturbed)])  # episodes x robots
     # the nominal episode, the K, the fresh ones, then the run's push_episodes (evolved on)
     fresh_rows = np.arange(1 + k, 1 + k + fresh)
     evolved_rows = np.setdiff1d(np.arange(len(walked)), fresh_rows)
-    fresh_drawn = scenarios.scenarios(vconfig)[k : k + fresh]
+    fresh_drawn = scenarios.scenarios(config, vepisodes)[k : k + fresh]
     return [
         {
             "evolved_on": {"walked": int(walked[evolved_rows, j].sum()), "episodes": len(evolved_rows)},

@@ -189,180 +189,88 @@ def test_failed_simulations_are_counted(tmp_path: Path) -> None:
     assert state.evaluations == cfg.phase1.population
 
 
-def test_robust_phase_2_only_keeps_the_plain_runs_phase_1_bit_for_bit(tmp_path: Path) -> None:
-    robust = {"robustness": {"episodes": 2, "factors": "one"}}
-    plain = run(tiny(), tmp_path / "plain")
-    run(tiny(**robust), tmp_path / "both")
-    phase2_only = run(tiny(robustness={**robust["robustness"], "phase1": False}), tmp_path / "p2")
-
-    def phase1(name: str) -> list[tuple]:
-        rows = RunStore(tmp_path / name).query(
-            "SELECT generation, idx, genome, distance, efficiency, movability FROM individuals "
-            "WHERE phase = 1"
-        )
-        return [tuple(r) for r in rows]
-
-    assert phase1("p2") == phase1("plain") != phase1("both")
-    assert phase2_only["phase1_best"] == plain["phase1_best"]
-    # phase 2 starts from the same chromosomes as the plain run and evaluates them perturbed
-    start = "SELECT genome, distance FROM individuals WHERE phase = 2 AND generation = 0 ORDER BY idx"
-    plain_start, p2_start = (RunStore(tmp_path / n).query(start) for n in ("plain", "p2"))
-    assert [r["genome"] for r in plain_start] == [r["genome"] for r in p2_start]
-    assert [r["distance"] for r in plain_start] != [r["distance"] for r in p2_start]
+def test_a_drawn_run_evaluates_both_phases_perturbed_from_the_plain_run_s_first_population(
+    tmp_path: Path,
+) -> None:
+    run(tiny(), tmp_path / "plain")
+    run(tiny(robustness={"plan": "drawn-v1", "episodes": 2}), tmp_path / "drawn")
+    query = "SELECT genome, distance FROM individuals WHERE phase = 1 AND generation = 0 ORDER BY idx"
+    plain, drawn = (RunStore(tmp_path / n).query(query) for n in ("plain", "drawn"))
+    assert [r["genome"] for r in plain] == [r["genome"] for r in drawn]
+    assert [r["distance"] for r in plain] != [r["distance"] for r in drawn]
 
 
-def test_phase_1_s_floor_steps_change_phase_1_s_selection_and_keep_its_first_population(
+# the curriculum on tiny: 4 phase-1 generations, its pushes from generation 2 on
+CURRICULUM = {"plan": "curriculum-v1", "episodes": 2, "ranges": {"floor_step": 0.005, "push": 0.07}}
+
+
+def test_the_curriculum_s_phase_1_is_the_mean_over_its_staircases_and_then_its_pushes(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     # the steps within a few cm: tiny's 1 s robots of a few generations seldom go 10 cm
     monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))
-    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005}
-    p2 = run(tiny(robustness=robust), tmp_path / "p2")
-    stepped = run(
-        tiny(robustness={**robust, "phase1_floor_steps": 1, "floor_rises": 2}), tmp_path / "stepped"
-    )
-    query = "SELECT genome, distance FROM individuals WHERE phase = 1 AND generation = 0 ORDER BY idx"
-    before, after = (RunStore(tmp_path / n).query(query) for n in ("p2", "stepped"))
-    # the same first population, its distance now the mean over the nominal and the stepped episode
-    assert [r["genome"] for r in before] == [r["genome"] for r in after]
-    assert [r["distance"] for r in before] != [r["distance"] for r in after]
-    assert p2["phase1_best"] != stepped["phase1_best"]
-    cfg = tiny(robustness={**robust, "phase1_floor_steps": 1, "floor_rises": 2})
-    bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in after])
-    _, combined = scenarios.simulate(plan.evaluated_in(cfg, 1, 0), bits, 1)
-    assert [r["distance"] for r in after] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
-
-
-# phase 1 on its staircase and, with phase1_push_episodes, the push episodes beside it
-PUSHED_STAIRS = {
-    "episodes": 2,
-    "factors": "one",
-    "magnitudes": "bounds",
-    "phase1": False,
-    "floor_step": 0.005,
-    "phase1_floor_steps": 1,
-    "push": 0.07,
-    "push_window": [0.1, 0.6],  # within tiny's 1 s episodes
-}
-
-
-def test_phase1_push_episodes_change_phase_1_s_selection_by_the_mean_over_its_pushes(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))  # within tiny's few cm
-    stairs = PUSHED_STAIRS
-    plain = run(tiny(robustness=stairs), tmp_path / "stairs")
-    pushed = run(tiny(robustness={**stairs, "phase1_push_episodes": 2}), tmp_path / "pushed")
-    query = "SELECT genome, distance FROM individuals WHERE phase = 1 AND generation = 0 ORDER BY idx"
-    before, after = (RunStore(tmp_path / n).query(query) for n in ("stairs", "pushed"))
-    assert [r["genome"] for r in before] == [r["genome"] for r in after]  # the same first population
-    assert [r["distance"] for r in before] != [r["distance"] for r in after]
-    assert plain["phase1_best"] != pushed["phase1_best"]
-    # each stored distance the mean over the nominal episode, the floor step and the two pushes
-    cfg = tiny(robustness={**stairs, "phase1_push_episodes": 2})
-    bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in after])
-    nominal, perturbed = scenarios.episodes(plan.evaluated_in(cfg, 1, 0), bits, 1)
-    assert [s.kind for s in scenarios.scenarios(plan.evaluated_in(cfg, 1, 0))] == [
-        "floor step",
-        "push forward",
-        "push backward",
-    ]
-    assert all((e.distance != nominal.distance).any() for e in perturbed[1:])  # the pushes act
-    mean = (nominal.distance + sum(e.distance for e in perturbed)) / 4
-    assert [r["distance"] for r in after] == pytest.approx(mean.tolist(), rel=1e-9)
-
-
-def test_phase1_push_from_runs_phase_1_on_its_staircase_alone_until_then_and_on_its_pushes_after(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))  # within tiny's few cm
-    stairs = {**PUSHED_STAIRS, "redraw": "phase1"}
-    pushes = {**stairs, "phase1_push_episodes": 2}
-    for name, keys in (("stairs", stairs), ("pushed", pushes), ("later", {**pushes, "phase1_push_from": 2})):
-        run(tiny(robustness=keys), tmp_path / name)
+    cfg = tiny(robustness=CURRICULUM)
+    run(tiny(), tmp_path / "plain")
+    run(cfg, tmp_path / "curriculum")
     query = "SELECT generation, genome, distance FROM individuals WHERE phase = 1 ORDER BY generation, idx"
-    rows = {n: RunStore(tmp_path / n).query(query) for n in ("stairs", "pushed", "later")}
+    plain, rows = (RunStore(tmp_path / n).query(query) for n in ("plain", "curriculum"))
+    first = [r for r in rows if r["generation"] == 0]
+    assert [r["genome"] for r in first] == [r["genome"] for r in plain if r["generation"] == 0]
+    for generation, kinds in (
+        (0, ["floor step"]),
+        (2, ["floor step"] * 3 + ["push forward", "push backward"]),
+    ):
+        under = plan.episodes(cfg, 1, generation)
+        assert [s.kind for s in scenarios.scenarios(cfg, under)] == kinds
+        these = [r for r in rows if r["generation"] == generation]
+        bits = np.array([genome.from_hex(r["genome"], Blueprint(cfg).layout.total_bits) for r in these])
+        nominal, perturbed = scenarios.episodes(cfg, under, bits, 1)
+        mean = (nominal.distance + sum(e.distance for e in perturbed)) / (1 + len(perturbed))
+        assert [r["distance"] for r in these] == pytest.approx(mean.tolist(), rel=1e-9)
+        assert [r["distance"] for r in these] != pytest.approx(nominal.distance.tolist(), rel=1e-9)
 
-    def by_generation(name: str, generations: range) -> list[tuple[str, float]]:
-        return [(r["genome"], r["distance"]) for r in rows[name] if r["generation"] in generations]
 
-    # generations 0 and 1 as the staircase alone, bit for bit; from 2 on the pushes count
-    assert by_generation("later", range(2)) == by_generation("stairs", range(2))
-    assert by_generation("later", range(2)) != by_generation("pushed", range(2))
-    later = tiny(robustness={**pushes, "phase1_push_from": 2})
-    at2 = [r for r in rows["later"] if r["generation"] == 2]
-    bits = np.array([genome.from_hex(r["genome"], Blueprint(later).layout.total_bits) for r in at2])
-    _, combined = scenarios.simulate(plan.evaluated_in(later, 1, 2), bits, 1)
-    assert [r["distance"] for r in at2] == pytest.approx(combined["distance"].tolist(), rel=1e-12)
-    assert plan.evaluated_in(later, 1, 2).robustness.perturbed_episodes == 3
-
-
-def test_redraw_phase1_evaluates_phase_1_s_elites_again_and_phase_2_s_parents_not(tmp_path: Path) -> None:
-    robust = {"episodes": 2, "factors": "one", "phase1": False, "floor_step": 0.005, "phase1_floor_steps": 1}
+def test_a_redrawn_phase_evaluates_its_carried_members_again_and_a_fixed_one_not(tmp_path: Path) -> None:
     counts = {}
-    for redraw in ("never", "phase1", "generation"):
-        run(tiny(robustness={**robust, "redraw": redraw}), tmp_path / redraw)
-        rows = RunStore(tmp_path / redraw).query(
+    for name, robustness in (("drawn", {"plan": "drawn-v1", "episodes": 2}), ("curriculum", CURRICULUM)):
+        run(tiny(robustness=robustness), tmp_path / name)
+        rows = RunStore(tmp_path / name).query(
             "SELECT phase, evaluations FROM generations ORDER BY phase, generation"
         )
         totals = [r["evaluations"] for r in rows]
-        counts[redraw] = [b - a for a, b in zip([0, *totals], totals, strict=False)]
+        counts[name] = [b - a for a, b in zip([0, *totals], totals, strict=False)]
     # tiny: 12 a generation in phase 1 (2 elites carried), phase 2 12 children of 12 parents
-    assert counts["never"] == [12, 10, 10, 10, 12, 12, 12]
-    assert counts["phase1"] == [12, 12, 12, 12, 12, 12, 12]  # the elites again, the parents not
-    assert counts["generation"] == [12, 12, 12, 12, 12, 24, 24]
+    assert counts["drawn"] == [12, 10, 10, 10, 12, 12, 12]
+    assert counts["curriculum"] == [12, 12, 12, 12, 12, 12, 12]  # phase 1's elites again, the parents not
 
 
-def test_a_redrawn_run_evaluates_every_member_of_a_generation_on_that_generation_s_episodes(
-    tmp_path: Path,
+def test_a_redrawn_generation_evaluates_every_member_on_that_generation_s_episodes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    robust = {"episodes": 2, "factors": "one", "redraw": "generation"}
-    cfg = tiny(robustness=robust, choice={"rule": "validated", "episodes": 2})
+    monkeypatch.setattr(scenarios, "FLOOR_STEP_AHEAD", (0.01, 0.05))  # within tiny's few cm
+    cfg = tiny(robustness=CURRICULUM, choice={"rule": "validated", "episodes": 2})
     one = run(cfg, tmp_path / "one", workers=1)
     two = run(cfg, tmp_path / "two", workers=2)
     assert one == two and deterministic_dump(tmp_path / "one") == deterministic_dump(tmp_path / "two")
     store = RunStore(tmp_path / "one")
-    p1, p2 = cfg.phase1, cfg.phase2
-    counts = {
-        (r["phase"], r["generation"]): r["n"]
-        for r in store.query(
-            "SELECT phase, generation, COUNT(*) AS n FROM individuals GROUP BY phase, generation"
-        )
-    }
-    # phase 1's elites and phase 2's parents are evaluated again beside the children
-    assert counts == {
-        **{(1, g): p1.population for g in range(p1.generations)},
-        (2, 0): p2.population,
-        **{(2, g): 2 * p2.population for g in range(1, p2.generations)},
-    }
     members = store.query(
         "SELECT p.phase, p.generation, p.src_generation, d.genome, d.distance, d.efficiency, d.movability "
         "FROM population p JOIN individuals d ON d.phase = p.phase AND d.generation = p.src_generation "
-        "AND d.idx = p.src_idx ORDER BY p.phase, p.generation, p.slot"
+        "AND d.idx = p.src_idx WHERE p.phase = 1 ORDER BY p.generation, p.slot"
     )
     assert all(m["src_generation"] == m["generation"] for m in members)  # nobody keeps an old value
     # a member's objectives are those of its genes on its generation's episodes, which differ
     # from generation to generation (the same chromosome scores differently in two of them)
     evaluator = LocalEvaluator(cfg, workers=1)
-    scores: dict[str, set[tuple[float, float, float]]] = {}
-    for phase, generation in ((1, 1), (2, 2)):
-        rows = [m for m in members if (m["phase"], m["generation"]) == (phase, generation)]
+    for generation in (1, 3):
+        rows = [m for m in members if m["generation"] == generation]
         bits = np.array([genome.from_hex(m["genome"], Blueprint(cfg).layout.total_bits) for m in rows])
-        ev = evaluator.evaluate(bits, plan.evaluated_in(cfg, phase, generation))
+        ev = evaluator.evaluate(bits, episodes=plan.episodes(cfg, 1, generation))
         for name in ("distance", "efficiency", "movability"):
             np.testing.assert_array_equal(ev.objectives[name], [m[name] for m in rows])
+    scores: dict[str, set[float]] = {}
     for m in members:
-        scores.setdefault(m["genome"], set()).add((m["distance"], m["efficiency"], m["movability"]))
+        scores.setdefault(m["genome"], set()).add(m["distance"])
     assert any(len(s) > 1 for s in scores.values())
-    # the validation replays the front's episodes: those of phase 2's last generation
-    assert one["validation"]["episodes"] == {"nominal": 1, "evolved_on": 2, "fresh": 2}
-    # another fixed draw is a run like any fixed one: its carried members keep their values
-    run(tiny(robustness={**robust, "redraw": "never", "draw": 3}), tmp_path / "other-draw")
-    fixed = RunStore(tmp_path / "other-draw").query(
-        "SELECT phase, generation, COUNT(*) AS n FROM individuals GROUP BY phase, generation"
-    )
-    assert {(r["phase"], r["generation"]): r["n"] for r in fixed} == {
-        (1, 0): p1.population,
-        **{(1, g): p1.population - p1.elites for g in range(1, p1.generations)},
-        **{(2, g): p2.population for g in range(p2.generations)},
-    }
+    # the validation replays the front's episodes: phase 2's two and its six pushes
+    assert one["validation"]["episodes"] == {"nominal": 1, "evolved_on": 8, "fresh": 2}

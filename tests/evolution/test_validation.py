@@ -13,7 +13,7 @@ import pytest
 from bipedevo import config as config_mod
 from bipedevo import genome
 from bipedevo.config import ConfigError
-from bipedevo.evaluation import scenarios
+from bipedevo.evaluation import plan, scenarios
 from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution import two_phase, validation
 from bipedevo.interop.robot import EXAMPLE_WALKER
@@ -32,21 +32,22 @@ VALIDATED = {"episodes": 1, "preferred": "validated", "validation_episodes": 3}
 
 def test_the_validation_episodes_continue_the_run_s_own_stream() -> None:
     cfg = tiny(**robust({"episodes": 2, "validation_episodes": 5, "floor_step": 0.005}))
-    own = scenarios.scenarios(cfg)
-    checked = scenarios.scenarios(validation.validation_config(cfg))
+    own = scenarios.scenarios(cfg, plan.final(cfg))
+    checked = scenarios.scenarios(cfg, validation.validation_episodes(cfg))
     assert len(own) == 2 and len(checked) == 7
     assert checked[:2] == own  # the episodes evolution saw, bit for bit
     assert all(s not in own for s in checked[2:])  # and five it did not
 
 
 def test_the_validation_holds_the_run_s_push_episodes_as_evolution_saw_them() -> None:
-    cfg = tiny(**robust({"episodes": 2, "validation_episodes": 5, "push_episodes": 4, "factors": "one"}))
-    own = scenarios.scenarios(cfg)
-    checked = scenarios.scenarios(validation.validation_config(cfg))
-    assert len(own) == 6 and len(checked) == 11
-    assert checked[:2] == own[:2] and checked[-4:] == own[-4:]  # the episodes evolution saw
+    curriculum = {"episodes": 2, "factors": "one", "floor_step": 0.005, "push": 0.07}
+    cfg = tiny(**robust({**curriculum, "validation_episodes": 5}))
+    own = scenarios.scenarios(cfg, plan.final(cfg))  # the curriculum's phase 2: two and six pushes
+    checked = scenarios.scenarios(cfg, validation.validation_episodes(cfg))
+    assert len(own) == 8 and len(checked) == 13
+    assert checked[:2] == own[:2] and checked[-6:] == own[-6:]  # the episodes evolution saw
     assert all(s not in own for s in checked[2:7])  # and five it did not
-    assert [s.kind for s in own[2:]] == ["push forward", "push backward"] * 2
+    assert [s.kind for s in own[2:]] == ["push forward", "push backward"] * 3
 
 
 def test_the_choice_is_the_most_episodes_walked_then_the_mean_distance_then_the_paper_s_order() -> None:
@@ -108,13 +109,17 @@ def test_the_validation_episodes_are_grouped_by_what_they_perturb() -> None:
     assert groups[1:] == [s.kind for s in checked]
     # the grid's kinds are the one-factor episodes' own: a push forward is one group wherever drawn
     assert groups[-8:] == ["push forward", "push backward"] * 3 + ["floor step"] * 2
-    assert set(groups[1:-8]) <= set(scenarios.factors(cfg))
+    assert set(groups[1:-8]) <= set(scenarios.factors(cfg, plan.final(cfg)))
 
 
 def _walker_and_others(n: int, sim: dict[str, float] | None = None) -> tuple[config_mod.Config, np.ndarray]:
     """The shipped walker's chromosome (the quick preset's seed 0, 5 s episodes) among n random ones."""
     doc = json.loads((EXAMPLE_WALKER / "controller.json").read_text())
-    overrides = {"sim": sim or {}, "robustness": {"episodes": 1}, "choice": {"episodes": 3}}
+    overrides = {
+        "sim": sim or {},
+        "robustness": {"plan": "drawn-v1", "episodes": 1},
+        "choice": {"episodes": 3},
+    }
     cfg = config_mod.load(preset="quick", overrides=overrides)
     layout = Blueprint(cfg).layout
     bits = layout.random(n, np.random.default_rng(4))
@@ -125,11 +130,13 @@ def test_the_episodes_walked_are_counted_episode_by_episode_and_the_walker_is_ch
     cfg, bits = _walker_and_others(5)
     found = validation.validate(cfg, bits, 2)
     # each episode on its own, from the scenarios' own episode function
-    vcfg = validation.validation_config(cfg)
-    bp = Blueprint(vcfg)
+    vcfg = validation.validation_episodes(cfg)
+    bp = Blueprint(cfg)
     ph = bp.decode(bits)
-    models = compile_batch(ph.morphologies, vcfg.sim)
-    results = [scenarios._episode(bp, ph, models, vcfg.sim, 1, s) for s in (None, *scenarios.scenarios(vcfg))]
+    models = compile_batch(ph.morphologies, cfg.sim)
+    results = [
+        scenarios._episode(bp, ph, models, cfg.sim, 1, s) for s in (None, *scenarios.scenarios(cfg, vcfg))
+    ]
     steps = np.array([[len(x) for x in r.step_lengths] for r in results])
     status = np.array([[Status(int(x)) for x in r.status] for r in results])
     distance = np.array([r.distance for r in results])
@@ -329,10 +336,11 @@ GRID = {**VALIDATED, "validation_pushes": 3, "validation_steps": 2, "floor_step"
 
 
 def test_the_grid_is_the_full_push_both_ways_at_even_times_then_the_full_step_at_even_places() -> None:
-    cfg = tiny(**robust({**GRID, "push_window": [0.5, 2.0]}))
+    cfg = tiny(**robust(GRID))
     grid = scenarios.validation_grid(cfg)
     assert [s.kind for s in grid] == ["push forward", "push backward"] * 3 + ["floor step"] * 2
-    assert [s.push_time for s in grid[:6]] == pytest.approx([0.75, 0.75, 1.25, 1.25, 1.75, 1.75])
+    times = [0.5 + 2.5 / 6, 0.5 + 2.5 / 2, 0.5 + 2.5 * 5 / 6]  # the middles of the window's thirds
+    assert [s.push_time for s in grid[:6]] == pytest.approx([t for t in times for _ in (0, 1)])
     assert [s.push_impulse for s in grid[:6]] == [0.04, -0.04] * 3
     assert [s.floor_step_ahead for s in grid[6:]] == pytest.approx([0.2, 0.4])  # between the suite's 0.3
     assert all(s.floor_step == 0.005 and s.push_impulse == 0.0 for s in grid[6:])
@@ -341,7 +349,7 @@ def test_the_grid_is_the_full_push_both_ways_at_even_times_then_the_full_step_at
         rest = {k: v for k, v in scenarios.NOMINAL.items() if k not in ("push_impulse", "floor_step")}
         assert {k: getattr(s, k) for k in rest} == rest
     # the validation's episodes: the run's own and the fresh ones, then the grid
-    drawn = scenarios.scenarios(validation.validation_config(cfg))
+    drawn = scenarios.scenarios(cfg, validation.validation_episodes(cfg))
     assert validation.validation_scenarios(cfg) == drawn + grid and len(drawn) == 4
     assert scenarios.validation_grid(tiny(**robust(VALIDATED))) == []
 
@@ -374,7 +382,7 @@ def test_a_run_validated_over_a_grid_counts_it_and_keeps_the_front(
     assert individual_id(summary["preferred"]) == members[chosen]["robot"]
     # the grid's counts, episode by episode: those of the validation without it, plus the grid's
     bits = Blueprint(cfg).chromosomes(summary["front"])
-    _, on_grid = scenarios.episodes(cfg, bits, 1, scenarios.validation_grid(cfg))
+    _, on_grid = scenarios.episodes(cfg, plan.NOMINAL, bits, 1, scenarios.validation_grid(cfg))
     plain = validation.validate(
         tiny(**robust({**GRID, "validation_pushes": 0, "validation_steps": 0})), bits, 1
     )
@@ -398,16 +406,19 @@ def test_a_run_validated_over_a_grid_counts_it_and_keeps_the_front(
     assert "6 pushes of 0.04 N·s over the push window (choice.rule" in table and "floor-step" not in table
     # the grid's own push: the same draws, its pushes of validation_push
     harder = tiny(**robust({**GRID, "validation_push": 0.06}))
-    drawn = scenarios.scenarios(validation.validation_config(cfg))
-    assert scenarios.scenarios(validation.validation_config(harder)) == drawn
-    assert [s.push_impulse for s in scenarios.validation_grid(harder)[:6]] == [0.06, -0.06] * 3
+    drawn = scenarios.scenarios(cfg, validation.validation_episodes(cfg))
+    assert scenarios.scenarios(harder, validation.validation_episodes(harder)) == drawn
+    assert [s.push_impulse for s in scenarios.validation_grid(harder)[:6]] == [
+        0.06,
+        -0.06,
+    ] * 3
 
 
 def test_the_grid_s_keys_are_refused_where_they_cannot_act() -> None:
     quick = {"episodes": 1, "floor_step": 0.005}
     with pytest.raises(ConfigError, match=r"choice\.pushes = 4 acts on the validated choice only"):
         config_mod.load(preset="quick", overrides=robust({**quick, "validation_pushes": 4}))
-    with pytest.raises(ConfigError, match=r"choice\.pushes = 4 needs a push.*robustness\.push and"):
+    with pytest.raises(ConfigError, match=r"choice\.pushes = 4 needs a push.*robustness\.ranges\.push"):
         config_mod.load(preset="quick", overrides=robust({**GRID, "validation_pushes": 4, "push": 0.0}))
     lone = {**GRID, "validation_pushes": 0, "validation_push": 0.05}
     with pytest.raises(ConfigError, match=r"choice\.push = 0\.05 is the grid's push"):

@@ -63,10 +63,12 @@ def test_a_directory_holding_a_run_is_refused_without_force(tmp_path: Path, caps
     run(cfg, tmp_path / "r", force=True)
 
 
-# redrawn: each generation's episodes come from its number, so a resumed run draws the same ones
-@pytest.mark.parametrize(
-    "robustness", [{}, {"episodes": 1, "factors": "one", "redraw": "generation"}], ids=["paper", "redrawn"]
-)
+# redrawn: each phase-1 generation of the curriculum draws its episodes from its number, so a
+# resumed run draws the same ones
+CURRICULUM = {"plan": "curriculum-v1", "episodes": 1, "ranges": {"floor_step": 0.005, "push": 0.07}}
+
+
+@pytest.mark.parametrize("robustness", [{}, CURRICULUM], ids=["paper", "redrawn"])
 def test_resume_after_rows_newer_than_the_checkpoint_matches_an_uninterrupted_run(
     tmp_path: Path, robustness: dict
 ) -> None:

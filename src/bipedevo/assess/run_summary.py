@@ -88,7 +88,7 @@ def summarize_run(directory: str | Path) -> dict[str, Any]:
         "wall_seconds": timing.get("wall_seconds"),
         "evaluations_per_second": timing.get("evaluations_per_second"),
         # phase 2's: the preferred robot's objectives are combined over them
-        "robustness_episodes": plan.evaluated_in(config, 2).robustness.perturbed_episodes,
+        "robustness_episodes": plan.final(config).perturbed_episodes,
     }
     if summary.get("robustness"):
         out["robustness"] = summary["robustness"]

@@ -9,7 +9,7 @@
 from bipedevo.config.fields import ConfigError, merge
 from bipedevo.config.io import dumps, from_dict, load, loads, parse_override, preset_dict, to_dict
 from bipedevo.config.sections import (
-    NOTHING_TO_PERTURB,
+    PLANS,
     PRESETS,
     BodyConfig,
     ChoiceConfig,
@@ -19,6 +19,7 @@ from bipedevo.config.sections import (
     GenomeConfig,
     NetworkConfig,
     OscillatorConfig,
+    PerturbationRanges,
     Phase1Config,
     Phase2Config,
     RobustnessConfig,
@@ -27,7 +28,7 @@ from bipedevo.config.sections import (
 from bipedevo.config.versions import VERSION
 
 __all__ = [
-    "NOTHING_TO_PERTURB",
+    "PLANS",
     "PRESETS",
     "VERSION",
     "BodyConfig",
@@ -39,6 +40,7 @@ __all__ = [
     "GenomeConfig",
     "NetworkConfig",
     "OscillatorConfig",
+    "PerturbationRanges",
     "Phase1Config",
     "Phase2Config",
     "RobustnessConfig",

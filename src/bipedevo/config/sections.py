@@ -301,225 +301,58 @@ class EvaluatorConfig:
     max_retries: int = field(default=3, metadata=_range(0, 100))
 
 
-@dataclass(frozen=True)
-class RobustnessConfig:
-    """Evaluation under perturbation (evolution/scenarios.py, docs/robustness.md). Off by default: the
-    paper evaluates each chromosome on one nominal episode."""
+# robust evaluation's plans (evaluation/plan.py's registry): "nominal", the paper's one episode;
+# "drawn-v1", `episodes` drawn episodes of every quantity at once in both phases; "curriculum-v1",
+# the schedule that met the robustness target (docs/robustness.md)
+PLANS = ("nominal", "drawn-v1", "curriculum-v1")
 
-    # perturbed episodes per chromosome, drawn once from the run's seed; the nominal episode
-    # runs as well and counts with them. 0: off. A generation costs (episodes + 1) times as much
-    episodes: int = field(default=0, metadata=_range(0, 64))
-    # how the objectives of the episodes become a chromosome's: their mean, the worst of each,
-    # or "worst-in-phase-2": the mean distance (phase 1's objective) and the worst efficiency
-    # and movability (phase 2's)
-    combine: Literal["mean", "worst", "worst-in-phase-2"] = "mean"
-    # each episode draws every quantity below uniformly (the robustness suite's, docs/robustness.md)
+
+@dataclass(frozen=True)
+class PerturbationRanges:
+    """How far a perturbed episode moves each quantity (the robustness suite's ranges by default,
+    docs/robustness.md): each is drawn within its range, or set at its end, as the plan says."""
+
     mass: float = field(default=0.05, metadata=_range(0.0, 0.9))  # link masses x [1 - m, 1 + m]
     upper_body_mass: float = field(default=0.10, metadata=_range(0.0, 0.9))  # model B's, on top
     friction: float = field(default=0.3, metadata=_range(0.0, 0.9))  # floor friction x [1 - f, 1 + f]
     torque_limit: float = field(default=0.1, metadata=_range(0.0, 0.9))  # motors' limit x [1 - t, 1]
     push: float = field(default=0.05, metadata=_range(0.0, 10.0))  # forward impulse in [-p, p] N·s
-    push_window: tuple[float, float] = (0.5, 3.0)  # s: when the push comes
-    # how strong each episode's push is: drawn in [-p, p], or "alternating": the full p, forward
-    # in even episodes and backward in odd ones (at its drawn time), so that K >= 2 sees the
-    # strongest push both ways: a uniform draw of a few episodes seldom does; or "separate":
-    # none in the `episodes` (a one-factor cycle without the push kinds, drawn episodes with no
-    # push), the push in the `push_episodes` alone: what phase 1's push episodes
-    # (`phase1_push_episodes`) are evaluated under, beside its floor steps
-    pushes: Literal["drawn", "alternating", "separate"] = "drawn"
     noise: float = field(default=0.01, metadata=_range(0.0, 1.0))  # sensor noise sd in [0, n]
     delay: int = field(default=1, metadata=_range(0, 10))  # control periods of delay in 0..d
     # the timestep is divided by a power of two up to this (1: the run's timestep only)
     finest_timestep_divisor: int = field(default=4, metadata=_range(1, 64))
-    # a step up in the floor, U(0, h) m high, U(0.1, 0.5) m ahead of the robot's start in the
+    # a step up in the floor, U(0, h) m high, 0.1-0.5 m ahead of the robot's start in the
     # direction its nominal episode went (0: a flat floor)
     floor_step: float = field(default=0.0, metadata=_range(0.0, 0.05))
-    # how many rises an episode's floor step has: 1, one step up; n, a staircase of n rises of
-    # the episode's height, one in each of n equal parts of the 0.1-0.5 m ahead (the first part's
-    # at the drawn place moved into it, the others drawn after the episode's other draws). One
-    # step tests a gait at one place, which a fixed episode lets evolution fit; a walker that
-    # drags a foot along the floor trips on one of n
-    floor_rises: int = field(default=1, metadata=_range(1, 16))
-    # what one perturbed episode perturbs: "all" the quantities above at once, or "one": episode
-    # i perturbs the i-th of them in turn (timestep, push forward, push backward, masses, ...,
-    # floor step; evolution/scenarios.py's factors()) and keeps the rest nominal, as the
-    # robustness suite does; K >= their number covers each
-    factors: Literal["all", "one"] = "all"
-    # the value a one-factor episode gives its quantity: "drawn" from the range above, or
-    # "bounds": the range's end, as the suite tests it (masses and friction low in a kind's
-    # first episode and high in its second, the torque limit low, the full noise, delay,
-    # push and floor step); only what is drawn within an episode stays drawn: the push's
-    # time, the step's place, the noise's values
-    magnitudes: Literal["drawn", "bounds"] = "drawn"
-    # whether phase 1 evaluates under perturbation too; false: phase 1 evaluates the nominal
-    # episode only, as the paper (the same phase 1 as a run without [robustness], bit for
-    # bit), and phase 2 under perturbation: phase 1 is most of a run's generations
-    phase1: bool = True
-    # with phase1 = false, phase 1 evaluates this many floor-step episodes beside the nominal one
-    # (0: the nominal only, the paper's phase 1): the floor step (`floor_step`, `floor_rises`)
-    # and nothing else perturbed, drawn from the scenario stream as phase 2's are (full height
-    # with magnitudes = "bounds"), and its distance combined over them as `combine` says (the
-    # mean with "mean" or "worst-in-phase-2", the worst with "worst"). Phase 1 decides the
-    # gait a run's walkers have (phase 2 starts from its walkers); a gait that drags its feet
-    # is then out before phase 2. Costs phase 1 (1 + n) times its nominal episodes
-    phase1_floor_steps: int = field(default=0, metadata=_range(0, 64))
-    # phase 1's full-push episodes beside its floor steps: the push alone, forward and backward
-    # in turn, as `push_episodes` draws them, from `phase1_push_from` on. Phase 1 decides the gait
-    # phase 2 starts from, so a gait that one push stops is better dropped there. Needs
-    # `phase1_floor_steps` (without the floor phase 1's walkers drag their feet) and a push
-    phase1_push_episodes: int = field(default=0, metadata=_range(0, 64))
-    # the phase-1 generation from which its push episodes count (0: from the first): phase 1
-    # finds walkers on its staircase first, and the pushes then select among them; pushes from
-    # the start can leave it no walker. Needs a `redraw` other than "never", so that the elites
-    # carried over the switch are evaluated again
-    phase1_push_from: int = field(default=0, metadata=_range(0, 100_000))
-    # phase 1's floor-step episodes from `phase1_push_from` on (0: `phase1_floor_steps`): the
-    # first the staircase the generation draws anyway, the rest drawn after it. The pushes join
-    # the mean over phase 1's episodes and would shrink the staircase's share of it; with two
-    # pushes, n = 3 keeps it at half (3 of 1 + 3 + 2 episodes). Needs `phase1_push_from`
-    phase1_pushed_floor_steps: int = field(default=0, metadata=_range(0, 64))
-    # full-push episodes beside the `episodes` (0: none): the push alone perturbed, forward and
-    # backward in turn, each at a time drawn in push_window, of the full push with magnitudes =
-    # "bounds" (else a strength drawn up to it), on a stream of their own so that the other
-    # episodes stay the draws they were. A push both ways stops walkers most, and one-factor
-    # episodes give it 2 of K + 1; n = 6 with K = 9 gives it 8 of 16. Counts wherever the
-    # episodes do (with phase1 = false, phase 2 only; the validation's drawn episodes too)
-    push_episodes: int = field(default=0, metadata=_range(0, 64))
-    # when the perturbed episodes are drawn: "never" again (once for the run: every generation
-    # sees the same K), or "generation": each generation draws K of its own, and the members it
-    # carries over (phase 1's elites, phase 2's parents) are evaluated again on them beside its
-    # children, so that selection compares every member on the same episodes. K fixed episodes
-    # can be fitted (a gait that passes its one floor step's place and fails 2 cm beside it);
-    # new ones each generation cannot. Costs the carried members' evaluations again (phase 2:
-    # twice its episodes). "phase1": phase 1's episodes drawn anew each generation (its two
-    # elites evaluated again, next to nothing) and phase 2's fixed: phase 1 then cannot fit its
-    # floor steps' places (`phase1_floor_steps`), and phase 2 keeps the fixed episodes
-    redraw: Literal["never", "generation", "phase1"] = "never"
-    # which draw of the scenario stream an evaluation uses: 0, the run's own; others, another
-    # draw of the same distribution. With redraw = "generation" the GA sets it for each
-    # generation (evolution/plan.py), so it is refused there
-    draw: int = field(default=0, metadata=_range(0, 2**31 - 1))
-    # what a fall costs phase 2's objectives in an episode: "kept", the paper's (a robot that fell
-    # or left the floor keeps the objectives of what it did until then), or "scaled": its
-    # efficiency and movability in that episode times the fraction of the episode it stayed up
-    # (a departure from eq. 5-6, docs/paper.md). Kept, a robot that steps regularly and falls
-    # at 4 s loses little to one that walks on, and one that falls early spends less torque, so
-    # its f_efficiency rises: the worst case over pushed episodes then rewards falling
-    falls: Literal["kept", "scaled"] = "kept"
 
     def _check(self) -> None:
         d = self.finest_timestep_divisor
         if d & (d - 1):
-            raise ConfigError(f"robustness.finest_timestep_divisor = {d} must be a power of two")
-        if self.factors == "one" and not self.perturbed_kinds("B"):  # any model: its upper body counts
-            raise ConfigError(NOTHING_TO_PERTURB)
-        if self.draw and self.redraw != "never":
-            raise ConfigError(
-                f'robustness.draw = {self.draw} with robustness.redraw = "{self.redraw}": each '
-                "generation takes its own draw, so a draw of the run's is not used (leave it 0)"
-            )
-        if self.pushes == "separate" and not self.push_episodes:
-            raise ConfigError(
-                'robustness.pushes = "separate" pushes in the push episodes alone: set '
-                "robustness.push_episodes above 0 (it is 0), or robustness.push = 0 for no push"
-            )
-        if self.push_episodes and (self.episodes == 0 or self.push <= 0):
-            raise ConfigError(
-                f"robustness.push_episodes = {self.push_episodes} adds push episodes to robust "
-                f"evaluation: it needs robustness.episodes above 0 (it is {self.episodes}) and "
-                f"robustness.push above 0 (it is {self.push})"
-            )
-        if self.falls == "scaled" and self.episodes == 0:
-            raise ConfigError(
-                'robustness.falls = "scaled" acts on robust evaluation only: set robustness.episodes '
-                "above 0 (the paper's nominal evaluation keeps a fallen robot's objectives)"
-            )
-        if self.push_window[0] < 0:  # low < high is every pair's check (_coerce)
-            raise ConfigError(
-                f"robustness.push_window = {list(self.push_window)} starts before the episode: its "
-                "start must be >= 0 s"
-            )
-        self._check_phase1_floor_steps()
-        if self.magnitudes == "bounds" and self.factors != "one":
-            raise ConfigError(
-                'robustness.magnitudes = "bounds" needs robustness.factors = "one": every quantity at '
-                "the end of its range at once is not an episode the suite asks a robot to walk"
-            )
+            raise ConfigError(f"robustness.ranges.finest_timestep_divisor = {d} must be a power of two")
 
-    def _check_phase1_floor_steps(self) -> None:
-        n = self.phase1_floor_steps
-        if n and (self.phase1 or self.episodes == 0):
-            raise ConfigError(
-                f"robustness.phase1_floor_steps = {n} is phase 1's episodes where phase 2 has its own: "
-                "set robustness.phase1 = false and robustness.episodes above 0 (with phase1 = true "
-                "phase 1 evaluates every episode already)"
-            )
-        if n and self.floor_step <= 0:
-            raise ConfigError(
-                f"robustness.phase1_floor_steps = {n} needs a floor step: robustness.floor_step is 0"
-            )
-        if self.redraw == "phase1" and not (self.episodes and (self.phase1 or n)):
-            raise ConfigError(
-                'robustness.redraw = "phase1" draws phase 1\'s perturbed episodes anew each generation: '
-                "phase 1 has none (set robustness.episodes above 0 with robustness.phase1 = true, or "
-                "robustness.phase1_floor_steps above 0)"
-            )
-        pushes = self.phase1_push_episodes
-        if pushes and not (n and self.push > 0):
-            raise ConfigError(
-                f"robustness.phase1_push_episodes = {pushes} adds push episodes to phase 1's floor "
-                f"steps: set robustness.phase1_floor_steps above 0 (it is {n}) and robustness.push "
-                f"above 0 (it is {self.push})"
-            )
-        start = self.phase1_push_from
-        if start and not (pushes and self.redraw != "never"):
-            raise ConfigError(
-                f"robustness.phase1_push_from = {start} is where phase 1's push episodes begin: set "
-                f"robustness.phase1_push_episodes above 0 (it is {pushes}) and robustness.redraw to "
-                '"phase1" or "generation" (the elites carried over the switch are then evaluated again)'
-            )
-        if self.phase1_pushed_floor_steps and not start:
-            raise ConfigError(
-                f"robustness.phase1_pushed_floor_steps = {self.phase1_pushed_floor_steps} is phase 1's "
-                "floor-step episodes from robustness.phase1_push_from on: set robustness.phase1_push_from "
-                "above 0 (without it the pushes come with the floor steps, and "
-                "robustness.phase1_floor_steps is the count for every generation)"
-            )
-        if self.floor_rises > 1 and self.floor_step <= 0:
-            raise ConfigError(
-                f"robustness.floor_rises = {self.floor_rises} is the floor step's rises: "
-                "robustness.floor_step is 0"
-            )
 
-    @property
-    def perturbed_episodes(self) -> int:
-        """How many perturbed episodes a chromosome runs beside its nominal one: `episodes` and
-        the `push_episodes` after them (none where robust evaluation is off)."""
-        return self.episodes + self.push_episodes if self.episodes > 0 else 0
+@dataclass(frozen=True)
+class RobustnessConfig:
+    """Evaluation under perturbation (evaluation/plan.py, evaluation/scenarios.py,
+    docs/robustness.md). Off by default: the paper evaluates each chromosome on one nominal
+    episode. Which episodes each phase and generation sees is the plan's, a named schedule in
+    code: a config picks one by name and sets its size and ranges."""
 
-    @property
-    def redrawn(self) -> bool:
-        """Whether each generation draws its own perturbed episodes: redraw = "generation" and
-        there are episodes to draw (phase 1 of `phase1 = false` has none)."""
-        return self.redraw == "generation" and self.episodes > 0
+    plan: Literal["nominal", "drawn-v1", "curriculum-v1"] = "nominal"
+    # perturbed episodes per chromosome beside its nominal one: "drawn-v1"'s drawn episodes,
+    # "curriculum-v1"'s one-factor episodes of phase 2. A generation costs (episodes + 1) times
+    # as much
+    episodes: int = field(default=9, metadata=_range(1, 64))
+    ranges: PerturbationRanges = PerturbationRanges()
 
-    def perturbed_kinds(self, model: str) -> list[str]:
-        """What a `factors = "one"` episode of a robot of body `model` can perturb, in the order
-        episodes take them: the quantities whose range is above 0."""
-        pushed = self.push > 0 and self.pushes != "separate"  # "separate": in push_episodes alone
-        candidates = {
-            "timestep": self.finest_timestep_divisor > 1,
-            "push forward": pushed,
-            "push backward": pushed,
-            "link masses": self.mass > 0,
-            "upper body mass": self.upper_body_mass > 0 and model == "B",
-            "friction": self.friction > 0,
-            "torque limit": self.torque_limit > 0,
-            "sensor noise": self.noise > 0,
-            "delay": self.delay > 0,
-            "floor step": self.floor_step > 0,
-        }
-        return [name for name, on in candidates.items() if on]
+    def _check(self) -> None:
+        r = self.ranges
+        if self.plan == "curriculum-v1" and (r.floor_step <= 0 or r.push <= 0):
+            raise ConfigError(
+                'robustness.plan = "curriculum-v1" evolves on staircases and pushes: it needs '
+                f"robustness.ranges.floor_step above 0 (it is {r.floor_step}) and "
+                f"robustness.ranges.push above 0 (it is {r.push})"
+            )
 
 
 @dataclass(frozen=True)
@@ -542,16 +375,13 @@ class ChoiceConfig:
     # front trades eq. 5 against eq. 6 on the episodes evolution saw)
     pool: Literal["front", "population"] = "front"
     # a grid the choice counts beside the drawn episodes: a full push forward and backward at
-    # `pushes` times evenly over the push window, of `push` N·s (0: robustness.push), and the full
+    # `pushes` times evenly over the push window, of `push` N·s (0: robustness.ranges.push), and the full
     # floor step at `steps` places (even: an odd count puts one at the suite's 0.3 m). A drawn
     # episode sees a push at one phase of a gait; the grid at every phase, held out from the
     # suite's 1 s, 2 s and 0.3 m
     pushes: int = field(default=0, metadata=_range(0, 64))
     push: float = field(default=0.0, metadata=_range(0.0, 10.0))
     steps: int = field(default=0, metadata=_range(0, 64))
-
-
-NOTHING_TO_PERTURB = 'robustness.factors = "one" needs at least one quantity with a range above 0 to perturb'
 
 
 @dataclass(frozen=True)
@@ -571,21 +401,14 @@ class Config:
 
     @property
     def grid_push(self) -> float:
-        """The choice's grid push, N·s: choice.push, or where it is 0 robustness.push."""
-        return self.choice.push or self.robustness.push
+        """The choice's grid push, N·s: choice.push, or where it is 0 robustness.ranges.push."""
+        return self.choice.push or self.robustness.ranges.push
 
     def _check(self) -> None:
         self._check_grid()
-        generations = self.phase1.generations
-        start = self.robustness.phase1_push_from
-        if start and start >= generations:
-            raise ConfigError(
-                f"robustness.phase1_push_from = {start} is past phase 1's last generation "
-                f"(phase1.generations = {generations}): its push episodes would never count"
-            )
 
     def _check_grid(self) -> None:
-        c, rb = self.choice, self.robustness
+        c, rb = self.choice, self.robustness.ranges
         for key, n in (("pushes", c.pushes), ("steps", c.steps)):
             if n and c.rule != "validated":
                 raise ConfigError(
@@ -598,11 +421,13 @@ class Config:
             )
         if c.pushes and self.grid_push <= 0:
             raise ConfigError(
-                f"choice.pushes = {c.pushes} needs a push to lay over the window: robustness.push and "
-                "choice.push are 0"
+                f"choice.pushes = {c.pushes} needs a push to lay over the window: robustness.ranges.push "
+                "and choice.push are 0"
             )
         if c.steps and rb.floor_step <= 0:
-            raise ConfigError(f"choice.steps = {c.steps} needs a floor step: robustness.floor_step is 0")
+            raise ConfigError(
+                f"choice.steps = {c.steps} needs a floor step: robustness.ranges.floor_step is 0"
+            )
         if c.steps % 2:
             raise ConfigError(
                 f"choice.steps = {c.steps} must be even: an odd count puts its middle place 0.3 m ahead, "

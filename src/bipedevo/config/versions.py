@@ -22,7 +22,7 @@ from typing import Any
 
 from bipedevo.config.fields import ConfigError, merge
 
-VERSION = 3
+VERSION = 4
 
 # what version 2 changed against version 1 (docs/config.md): the loop and the floor every preset
 # had set since 0.1.0's hard-floor runs (docs/paper.md, "The floor"), and signed step lengths
@@ -36,6 +36,7 @@ CHANGED_IN: dict[int, dict[str, tuple[Any, Any]]] = {
         "sim.step_length": ("absolute", "signed"),
     },
     3: {},  # no default changed: the choice's keys moved to [choice] (MOVED)
+    4: {},  # no default changed: robust evaluation's schedule became a named plan (PLAN_KEYS)
 }
 
 # version 1's keys that came after runs existed, with the value that reproduces those runs: a v1
@@ -123,6 +124,110 @@ MOVED: dict[tuple[str, ...], tuple[str, ...]] = {
 }
 
 
+# version 4: robust evaluation's schedule is a named plan (evaluation/plan.py) and its ranges a
+# sub-table. Before it, [robustness] held the ranges and 14 keys of schedule, which every plan
+# fixes; an older config maps onto the plan whose keys it holds exactly, and any other schedule
+# (a research variant of studies/LOG.md) is refused naming the last commit that ran it
+PLAN_IN = 4
+PLAN_COMMIT = "6ca9f8b"
+RANGE_KEYS = (
+    "mass",
+    "upper_body_mass",
+    "friction",
+    "torque_limit",
+    "push",
+    "noise",
+    "delay",
+    "finest_timestep_divisor",
+    "floor_step",
+)
+PUSH_WINDOW = [0.5, 3.0]  # s: when a push comes; a constant of every plan since version 4
+
+
+def _schedule(plan: str, episodes: int, phase1_generations: int) -> dict[str, Any]:
+    """The 16 schedule keys of version 3's [robustness] that a plan is."""
+    out: dict[str, Any] = {
+        "episodes": 0 if plan == "nominal" else episodes,
+        "combine": "mean",
+        "falls": "kept",
+        "factors": "all",
+        "magnitudes": "drawn",
+        "pushes": "drawn",
+        "push_window": PUSH_WINDOW,
+        "floor_rises": 1,
+        "phase1": True,
+        "phase1_floor_steps": 0,
+        "phase1_push_episodes": 0,
+        "phase1_push_from": 0,
+        "phase1_pushed_floor_steps": 0,
+        "push_episodes": 0,
+        "redraw": "never",
+        "draw": 0,
+    }
+    if plan == "curriculum-v1":  # evaluation/plan.py's curriculum, in version 3's keys
+        out.update(
+            combine="worst-in-phase-2",
+            falls="scaled",
+            factors="one",
+            magnitudes="bounds",
+            floor_rises=2,
+            phase1=False,
+            phase1_floor_steps=1,
+            phase1_push_episodes=2,
+            phase1_push_from=phase1_generations // 2,
+            phase1_pushed_floor_steps=3,
+            push_episodes=6,
+            redraw="phase1",
+        )
+    return out
+
+
+PLAN_NAMES = ("nominal", "drawn-v1", "curriculum-v1")
+
+
+def robustness_v4(old: Mapping[str, Any], phase1_generations: int, version: int) -> dict[str, Any]:
+    """Version 3's [robustness] (every key present, older defaults beneath) as version 4's:
+    its plan, its episodes, its ranges; keys of neither left in for the unknown-key error."""
+    rest = dict(old)
+    ranges = {k: rest.pop(k) for k in RANGE_KEYS if k in rest}
+    episodes = rest.get("episodes", 0)
+    best: tuple[int, str, list[tuple[str, Any, Any]]] | None = None
+    for plan in PLAN_NAMES:
+        if (plan == "nominal") != (episodes == 0):
+            continue
+        wanted = _schedule(plan, episodes, phase1_generations)
+        differ = [(k, rest.get(k), v) for k, v in wanted.items() if k in rest and _plain(rest[k]) != v]
+        if not differ:
+            new = {k: v for k, v in rest.items() if k not in wanted}
+            new.update(plan=plan, ranges=ranges)
+            if plan != "nominal":
+                new["episodes"] = episodes
+            return new
+        if best is None or len(differ) < best[0]:
+            best = (len(differ), plan, differ)
+    assert best is not None
+    _, plan, differ = best
+    key, value, wanted_value = differ[0]
+    raise ConfigError(
+        f"robustness.{key} = {value!r} (config version {version}) is a schedule of robust evaluation "
+        f"that no plan of version {PLAN_IN} runs (the nearest, robustness.plan = {plan!r}, has "
+        f"{wanted_value!r}): it ran at {PLAN_COMMIT}: `git checkout {PLAN_COMMIT} && pip install -e .` "
+        "reruns that config"
+    )
+
+
+def robustness_v3(new: Mapping[str, Any], phase1_generations: int) -> dict[str, Any]:
+    """Version 4's [robustness] as version 3 held it (robustness_v4's inverse): what an older
+    version's run id hashes."""
+    rest = dict(new)
+    plan, episodes = rest.pop("plan", "nominal"), rest.pop("episodes", 9)
+    return {**rest.pop("ranges", {}), **rest, **_schedule(plan, episodes, phase1_generations)}
+
+
+def _plain(value: Any) -> Any:
+    return list(value) if isinstance(value, tuple) else value
+
+
 def defaults(version: int) -> dict[str, Any]:
     """Every default of an older version as a nested table (the current one's are the dataclasses')."""
     if not 1 <= version < VERSION:
@@ -176,18 +281,36 @@ def _move(table: dict[str, Any], moves: Iterable[tuple[tuple[str, ...], tuple[st
 
 def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
     """A config table of any version as the current sections read it: an old version's
-    defaults laid under it and its moved keys moved, retired keys checked and dropped,
-    `version` kept."""
+    defaults laid under it and its moved keys moved, retired keys checked and dropped, an older
+    [robustness] as its plan, `version` kept."""
     version = version_of(data, absent)
     table = json.loads(json.dumps(data))  # a deep copy of plain data: the caller's stays as it was
     moved = _move(table, MOVED.items())
     if moved and version >= MOVED_IN:
         new = ".".join(MOVED[tuple(moved[0].split("."))])
         raise ConfigError(f"{moved[0]} is {new} since config version {MOVED_IN}")
+    rb = table.get("robustness")
+    # a table in version 4's shape (a config of an older version written by this bipedevo)
+    planned = not isinstance(rb, dict) or "plan" in rb or "ranges" in rb
+    if version >= PLAN_IN and isinstance(rb, dict):
+        _refuse_old_robustness(rb)
     if version < VERSION:
         older = defaults(version)
         _move(older, MOVED.items())
+        _retire(older)
+        if planned and version < PLAN_IN:
+            older["robustness"] = robustness_v4(older["robustness"], 0, version)
         table = merge(older, table)
+    _retire(table)
+    if version < PLAN_IN and not planned:
+        generations = table.get("phase1", {}).get("generations", 0)
+        table["robustness"] = robustness_v4(table["robustness"], generations, version)
+    table["version"] = version
+    return table
+
+
+def _retire(table: dict[str, Any]) -> None:
+    """The retired keys out of table, in place: refused where not at their neutral value."""
     for path, (neutral, commit) in RETIRED.items():
         found, value = _pop(table, path)
         if found and value != neutral:
@@ -195,8 +318,18 @@ def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
                 f"{'.'.join(path)} = {value!r} was retired after {commit}: "
                 f"`git checkout {commit} && pip install -e .` reruns that config"
             )
-    table["version"] = version
-    return table
+
+
+def _refuse_old_robustness(rb: Mapping[str, Any]) -> None:
+    """A version-4 [robustness] holding a key of version 3's: told where it went."""
+    for key in rb:
+        if key in RANGE_KEYS:
+            raise ConfigError(f"robustness.{key} is robustness.ranges.{key} since config version {PLAN_IN}")
+        if key in _schedule("nominal", 0, 0) and key != "episodes":
+            raise ConfigError(
+                f"robustness.{key} is part of the plan since config version {PLAN_IN}: set "
+                f"robustness.plan to one of {', '.join(map(repr, PLAN_NAMES))} (docs/robustness.md)"
+            )
 
 
 def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
@@ -208,6 +341,9 @@ def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
     table = json.loads(json.dumps(content))  # a deep copy of plain data
     table.pop("evaluator", None)
     version = table.get("version", 1)
+    if version < PLAN_IN and "robustness" in table:
+        generations = table.get("phase1", {}).get("generations", 0)
+        table["robustness"] = robustness_v3(table["robustness"], generations)
     if version == 1:
         table.pop("version", None)
         for path, (neutral, _) in RETIRED.items():
@@ -217,8 +353,12 @@ def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
         table.pop("choice", None)
     rb = table.get("robustness", {})
     neutral_rule = V1_LATER_KEYS[("robustness", "preferred")]  # the one key that acts with K = 0
-    if rb.get("episodes", 0) == 0 and rb.get("preferred", neutral_rule) == neutral_rule:
-        table.pop("robustness", None)  # off: the section changes nothing
+    if version >= PLAN_IN:
+        # off, the section changes nothing, unless the validated choice draws from its ranges
+        if rb.get("plan", "nominal") == "nominal" and table.get("choice", {}).get("rule") != "validated":
+            table.pop("robustness", None)
+    elif rb.get("episodes", 0) == 0 and rb.get("preferred", neutral_rule) == neutral_rule:
+        table.pop("robustness", None)
     if version == 1:
         for (*parents, key), neutral in V1_LATER_KEYS.items():
             inner = table

@@ -16,7 +16,7 @@ import numpy as np
 
 from bipedevo import engine
 from bipedevo.config import Config
-from bipedevo.evaluation import scenarios
+from bipedevo.evaluation import plan, scenarios
 from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.simulation import objectives
 from bipedevo.simulation.results import RolloutResult
@@ -33,8 +33,11 @@ class Evaluation:
 
 
 class Evaluator(Protocol):
-    def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
-        """bits simulated under the evaluator's config, or under config (a sweep's seats differ)."""
+    def evaluate(
+        self, bits: np.ndarray, config: Config | None = None, episodes: plan.Episodes | None = None
+    ) -> Evaluation:
+        """bits simulated under the evaluator's config, or under config (a sweep's seats differ),
+        on `episodes` (None: the config's final ones, plan.final)."""
         ...
 
     def close(self) -> None: ...
@@ -60,11 +63,13 @@ def simulate(config: Config, bits: np.ndarray, threads: int, trace: bool = False
 Objectives = dict[str, np.ndarray]
 
 
-def simulate_objectives(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, Objectives]:
+def simulate_objectives(
+    config: Config, episodes: plan.Episodes, bits: np.ndarray, threads: int
+) -> tuple[RolloutResult, Objectives]:
     """The work of one chunk, wherever it runs: the nominal episode of every chromosome and its
-    objectives, over the perturbed episodes too when `[robustness]` asks for them."""
-    if config.robustness.episodes > 0:
-        return scenarios.simulate(config, bits, threads)
+    objectives, over the perturbed episodes too where `episodes` has them."""
+    if episodes.episodes > 0:
+        return scenarios.simulate(config, episodes, bits, threads)
     result = simulate(config, bits, threads)
     return result, objectives.evaluate(result)
 
@@ -89,10 +94,13 @@ class LocalEvaluator:
         self.config = config
         self.threads = config.evaluator.workers if workers is None else workers
 
-    def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
+    def evaluate(
+        self, bits: np.ndarray, config: Config | None = None, episodes: plan.Episodes | None = None
+    ) -> Evaluation:
         config = config or self.config
+        episodes = plan.final(config) if episodes is None else episodes
         parts = [
-            simulate_objectives(config, bits[start : start + LOCAL_BATCH], self.threads)
+            simulate_objectives(config, episodes, bits[start : start + LOCAL_BATCH], self.threads)
             for start in range(0, len(bits), LOCAL_BATCH)
         ]
         return assemble(config, bits, *join(parts))

@@ -29,7 +29,7 @@ class Lockstep:
         self.shared, self.configs = shared, configs
         self._cv = threading.Condition()
         self._live = set(range(len(configs)))
-        self._asked: dict[int, tuple[np.ndarray, Config]] = {}
+        self._asked: dict[int, tuple[np.ndarray, plan.Episodes]] = {}
         self._answers: dict[int, Evaluation] = {}
         self._failure: BaseException | None = None
         self.batches = 0  # calls of the shared evaluator
@@ -45,10 +45,10 @@ class Lockstep:
             self._maybe_evaluate()
             self._cv.notify_all()
 
-    def ask(self, i: int, bits: np.ndarray, config: Config | None = None) -> Evaluation:
-        """Run i's generation bits, simulated under its config or (a phase's) config."""
+    def ask(self, i: int, bits: np.ndarray, episodes: plan.Episodes) -> Evaluation:
+        """Run i's generation bits, simulated under its config on `episodes`."""
         with self._cv:
-            self._asked[i] = (bits, config or self.configs[i])
+            self._asked[i] = (bits, episodes)
             self._maybe_evaluate()
             while i not in self._answers and self._failure is None:
                 self._cv.wait()
@@ -62,16 +62,16 @@ class Lockstep:
             return
         order = sorted(self._asked)
         asked = [self._asked.pop(i) for i in order]
-        parts, configs = [bits for bits, _ in asked], [config for _, config in asked]
+        parts, eps = [bits for bits, _ in asked], [ep for _, ep in asked]
         try:
-            if any(c.robustness.episodes > 0 for c in configs):
+            if any(ep.episodes > 0 for ep in eps):
                 # each seed perturbs its episodes its own way: one batch per seat
-                for i, bits, config in zip(order, parts, configs, strict=True):
-                    self._answers[i] = self.shared.evaluate(bits, config)
+                for i, bits, ep in zip(order, parts, eps, strict=True):
+                    self._answers[i] = self.shared.evaluate(bits, self.configs[i], ep)
                     self.batches += 1
             else:
                 # every seat's nominal episode: the seeds' configs differ in nothing it depends on
-                ev = self.shared.evaluate(np.concatenate(parts), configs[0])
+                ev = self.shared.evaluate(np.concatenate(parts), self.configs[order[0]], plan.NOMINAL)
                 self.batches += 1
                 start = 0
                 for i, bits in zip(order, parts, strict=True):
@@ -93,11 +93,14 @@ class Seat:
     def __init__(self, table: Lockstep, i: int):
         self.table, self.i = table, i
 
-    def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
+    def evaluate(
+        self, bits: np.ndarray, config: Config | None = None, episodes: plan.Episodes | None = None
+    ) -> Evaluation:
         own = self.table.configs[self.i]
-        if config is not None and plan.undrawn(config) not in plan.simulated_under(own):
-            raise ValueError("a sweep's seat evaluates under its own run's config (or one phase's) only")
-        return self.table.ask(self.i, bits, config)
+        episodes = plan.final(own) if episodes is None else episodes
+        if (config is not None and config != own) or plan.undrawn(episodes) not in plan.simulated_under(own):
+            raise ValueError("a sweep's seat evaluates its own run's robots on its own episodes only")
+        return self.table.ask(self.i, bits, episodes)
 
     def close(self) -> None:
         self.table.leave(self.i)

@@ -22,6 +22,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, ConfigError
+from bipedevo.evaluation import plan
 from bipedevo.evaluation.evaluators import (
     Evaluation,
     LocalEvaluator,
@@ -48,12 +49,12 @@ def _ray() -> Any:
 
 
 def _chunk_task(
-    config_text: str, packed: np.ndarray, n: int, total_bits: int
+    config_text: str, episodes: plan.Episodes, packed: np.ndarray, n: int, total_bits: int
 ) -> tuple[RolloutResult, Objectives]:
     """One chunk, on a Ray worker: unpack, simulate on one core, return the quantities only."""
     bits = np.unpackbits(packed, axis=1)[:, :total_bits]
     assert bits.shape[0] == n
-    return simulate_objectives(config_mod.loads(config_text), bits, threads=1)
+    return simulate_objectives(config_mod.loads(config_text), episodes, bits, threads=1)
 
 
 class RayEvaluator:
@@ -71,14 +72,17 @@ class RayEvaluator:
                 ray.init(num_cpus=cpus, include_dashboard=False, log_to_driver=False)
         self.task = ray.remote(num_cpus=1, max_retries=ev.max_retries, retry_exceptions=False)(_chunk_task)
 
-    def evaluate(self, bits: np.ndarray, config: Config | None = None) -> Evaluation:
+    def evaluate(
+        self, bits: np.ndarray, config: Config | None = None, episodes: plan.Episodes | None = None
+    ) -> Evaluation:
         text = self.text if config is None else config_mod.dumps(config)
+        episodes = plan.final(config or self.config) if episodes is None else episodes
         size = self.config.evaluator.chunk_size
         total = bits.shape[1]
         refs = []
         for start in range(0, len(bits), size):
             chunk = bits[start : start + size]
-            refs.append(self.task.remote(text, np.packbits(chunk, axis=1), len(chunk), total))
+            refs.append(self.task.remote(text, episodes, np.packbits(chunk, axis=1), len(chunk), total))
         parts = []
         for k, ref in enumerate(refs):
             try:

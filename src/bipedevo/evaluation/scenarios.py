@@ -1,20 +1,17 @@
 """Evaluation under perturbation (`[robustness]`, docs/robustness.md): each chromosome runs its
-nominal episode and `robustness.episodes` perturbed ones, and its objectives are the mean or
-the worst over them.
+nominal episode and the perturbed ones its generation's `Episodes` name (plan.py), and its
+objectives are combined over them.
 
-The perturbed episodes (scenarios) are drawn once from the run's seed, on a stream of their
-own, and are the same for every chromosome of the run: a robot's objectives then depend on
-nothing but its genes, so that elites keep their values across generations, a resumed run
-goes on exactly, and a result is bit-identical at any worker count and on Ray. With
-`robustness.redraw = "generation"` each generation draws its own, from the run's seed and the
-generation's number (`robustness.draw`, plan.evaluated_in), which keeps all three. Each scenario
-draws every quantity of the robustness suite: link and upper-body masses, floor friction,
-torque limit, timestep, a push, sensor noise, a delay, and with `robustness.floor_step` a step
-up in the floor (in the direction each robot's nominal episode went: a model of its own; with
-`robustness.floor_rises` a staircase); with
-`robustness.factors = "one"` an episode perturbs one of them, in turn, as the suite does; with
-`robustness.push_episodes` P more follow that push alone, forward and backward in turn (with
-`robustness.pushes = "separate"` the push is in those alone: phase 1's `phase1_push_episodes`).
+The perturbed episodes (scenarios) are drawn from the run's seed, on a stream of their own, and
+are the same for every chromosome of a generation: a robot's objectives then depend on nothing
+but its genes and its generation's episodes, so that a resumed run goes on exactly, and a
+result is bit-identical at any worker count and on Ray. A redrawn generation (`Episodes.draw`)
+takes its own draw of the stream. Each scenario draws every quantity of the robustness suite:
+link and upper-body masses, floor friction, torque limit, timestep, a push, sensor noise, a
+delay, and with a floor step a step up in the floor (in the direction each robot's nominal
+episode went: a model of its own; with `floor_rises` a staircase); with `factors = "one"` an
+episode perturbs one of them, in turn, as the suite does; `push_episodes` more follow with that
+push alone, forward and backward in turn (with `pushes = "separate"` the push is in those alone).
 """
 
 from __future__ import annotations
@@ -28,8 +25,10 @@ import mujoco
 import numpy as np
 
 from bipedevo import engine
-from bipedevo.config import NOTHING_TO_PERTURB, Config, ConfigError, RobustnessConfig, SimConfig
+from bipedevo.config import Config, ConfigError, SimConfig
+from bipedevo.evaluation import plan
 from bipedevo.evaluation.phenotype import Blueprint, Phenotypes
+from bipedevo.evaluation.plan import Episodes
 from bipedevo.simulation import objectives
 from bipedevo.simulation.disturbance import (
     Disturbance,
@@ -44,8 +43,9 @@ from bipedevo.simulation.results import RolloutResult
 
 # the scenarios' own stream of the run's seed: drawing them takes nothing from the GA's generator
 SCENARIO_STREAM = 0x5CE7A210
-PUSH_EPISODE_STREAM = 0x9054  # robustness.push_episodes' own, within the scenarios' stream
+PUSH_EPISODE_STREAM = 0x9054  # the push episodes' own, within the scenarios' stream
 FLOOR_STEP_AHEAD = (0.1, 0.5)  # m: where a drawn floor step begins, from the robot's start
+NOTHING_TO_PERTURB = "one-factor episodes need at least one quantity with a range above 0 to perturb"
 # a Scenario's quantities at the values that perturb nothing (a one-factor episode's others)
 NOMINAL: dict[str, Any] = {
     "mass": 1.0,
@@ -76,7 +76,7 @@ class Scenario:
     noise_seed: int
     floor_step: float = 0.0  # m high; 0: a flat floor
     floor_step_ahead: float = 0.0  # m from the robot's start, in the direction it went
-    floor_step_more: tuple[float, ...] = ()  # m ahead: a staircase's further rises (robustness.floor_rises)
+    floor_step_more: tuple[float, ...] = ()  # m ahead: a staircase's further rises (Episodes.floor_rises)
     kind: str = "all"  # what the episode perturbs: "all" drawn quantities, or one factors() names
 
     def describe(self) -> str:
@@ -94,13 +94,13 @@ class Scenario:
         )
 
 
-def scenarios(config: Config) -> list[Scenario]:
-    """The run's perturbed episodes: the same list for a config wherever it is evaluated."""
-    rb = config.robustness
+def scenarios(config: Config, rb: Episodes) -> list[Scenario]:
+    """The perturbed episodes of `rb` for the run of `config` (its seed, its body): the same list
+    wherever they are evaluated."""
     # draw 0 is the run's fixed list; another (a generation's under redraw) a stream of its own
     rng = np.random.default_rng([config.seed, SCENARIO_STREAM, *([rb.draw] if rb.draw else [])])
     divisors = timestep_divisors(rb)
-    kinds = factors(config) if rb.factors == "one" and rb.episodes > 0 else []
+    kinds = factors(config, rb) if rb.factors == "one" and rb.episodes > 0 else []
     out = []
     for i in range(rb.episodes):
         upper = rng.uniform(1 - rb.upper_body_mass, 1 + rb.upper_body_mass)
@@ -116,9 +116,7 @@ def scenarios(config: Config) -> list[Scenario]:
             delay=int(rng.integers(rb.delay + 1)),
             noise_seed=int(rng.integers(2**63)),
         )
-        if rb.pushes == "alternating":  # likewise: only the impulse's value changes
-            s = dataclasses.replace(s, push_impulse=rb.push if i % 2 == 0 else -rb.push)
-        elif rb.pushes == "separate":  # the push in the push episodes alone
+        if rb.pushes == "separate":  # the push in the push episodes alone
             s = dataclasses.replace(s, push_impulse=0.0)
         if rb.floor_step > 0:  # drawn only then: runs from before the key draw what they drew
             height, ahead = rng.uniform(0.0, rb.floor_step), rng.uniform(*FLOOR_STEP_AHEAD)
@@ -126,18 +124,17 @@ def scenarios(config: Config) -> list[Scenario]:
             if rb.floor_rises > 1:  # its draws after the episode's others: one rise draws as before
                 s = staircase(s, rb.floor_rises, rng)
         if kinds:  # drawn all the same, so that "one" keeps the stream "all" draws
-            s = one_factor(s, kinds[i % len(kinds)], i // len(kinds), config)
+            s = one_factor(s, kinds[i % len(kinds)], i // len(kinds), rb)
         out.append(s)
-    return out + push_episodes(config) if rb.episodes > 0 else out
+    return out + push_episodes(config, rb) if rb.episodes > 0 else out
 
 
-def push_episodes(config: Config) -> list[Scenario]:
-    """The run's `robustness.push_episodes`: the push alone perturbed, forward and backward in
+def push_episodes(config: Config, rb: Episodes) -> list[Scenario]:
+    """The `push_episodes` of rb: the push alone perturbed, forward and backward in
     turn, each at a time drawn in the push window, of the full push with `magnitudes = "bounds"`
     and else of a strength drawn up to it. Their own stream (of the run's seed and draw), so
     that the other episodes are the draws they were without them, and the validation's (K + V
     drawn) holds these same ones."""
-    rb = config.robustness
     rng = np.random.default_rng([config.seed, SCENARIO_STREAM, PUSH_EPISODE_STREAM, rb.draw])
     out = []
     for j in range(rb.push_episodes):
@@ -182,13 +179,13 @@ def grid_scenarios(push: float, times: np.ndarray, floor_step: float, aheads: np
 
 def validation_grid(config: Config) -> list[Scenario]:
     """The validated choice's grid (`choice.pushes`, `choice.steps`): the full push of the run's
-    range (robustness.push; choice.push where set) forward and backward at choice.pushes times
-    evenly over the push window, and the full floor step (robustness.floor_step) at choice.steps
+    range (robustness.ranges.push; choice.push where set) forward and backward at choice.pushes
+    times evenly over the push window, and the full floor step of its ranges at choice.steps
     places evenly over FLOOR_STEP_AHEAD. Fixed
     episodes draw a push's time and a step's place once, and a gait can pass at those and fail
     between them (studies/LOG.md, "How hard a push the walkers take at every phase"); the grid
     looks at every phase."""
-    rb, choice = config.robustness, config.choice
+    choice, rb = config.choice, plan.ranged(config)
     times = offset_grid(*rb.push_window, choice.pushes)  # n = 0: empty
     aheads = offset_grid(*FLOOR_STEP_AHEAD, choice.steps)
     return grid_scenarios(config.grid_push, times, rb.floor_step, aheads)
@@ -206,22 +203,20 @@ def staircase(s: Scenario, rises: int, rng: np.random.Generator) -> Scenario:
     return dataclasses.replace(s, floor_step_ahead=first, floor_step_more=more)
 
 
-def factors(config: Config) -> list[str]:
-    """The quantities a `robustness.factors = "one"` episode of this config's robots can perturb,
-    in the order episodes take them (RobustnessConfig.perturbed_kinds)."""
-    kinds = config.robustness.perturbed_kinds(config.body.model)
-    if not kinds:  # the config's own check passes a model-A config that perturbs its upper body only
+def factors(config: Config, rb: Episodes) -> list[str]:
+    """The quantities a one-factor episode of rb for this config's robots can perturb, in the
+    order episodes take them (Episodes.perturbed_kinds)."""
+    kinds = rb.perturbed_kinds(config.body.model)
+    if not kinds:  # a model-A robot whose ranges perturb its upper body only
         raise ConfigError(NOTHING_TO_PERTURB)
     return kinds
 
 
-def one_factor(s: Scenario, kind: str, occurrence: int, config: Config) -> Scenario:
+def one_factor(s: Scenario, kind: str, occurrence: int, rb: Episodes) -> Scenario:
     """Scenario s with every quantity nominal but `kind`, its `occurrence`-th episode: the drawn
     value where one was drawn, or with `magnitudes = "bounds"` its range's end (FACTORS); the
     timestep's divisors finest first over its episodes (÷ 1 is no perturbation); the push
-    forward or backward, of the drawn strength or with "alternating" pushes the full one; the
-    full delay (0..d may draw none)."""
-    rb = config.robustness
+    forward or backward, of the drawn strength; the full delay (0..d may draw none)."""
     if kind == "timestep":
         finer = timestep_divisors(rb)[1:][::-1]
         value: dict[str, Any] = {"timestep_divisor": finer[occurrence % len(finer)] if finer else 1}
@@ -235,17 +230,17 @@ def one_factor(s: Scenario, kind: str, occurrence: int, config: Config) -> Scena
     return dataclasses.replace(s, **{**NOMINAL, **value}, kind=kind)
 
 
-def timestep_divisors(rb: RobustnessConfig) -> list[int]:
+def timestep_divisors(rb: Episodes) -> list[int]:
     """The timestep's divisors an episode can take, 1 (the run's own step) first."""
     return [2**k for k in range(rb.finest_timestep_divisor.bit_length())]
 
 
-def _push_strength(s: Scenario, rb: RobustnessConfig) -> float:
-    return rb.push if rb.pushes == "alternating" else abs(s.push_impulse)
+def _push_strength(s: Scenario, rb: Episodes) -> float:
+    return abs(s.push_impulse)
 
 
-Drawn = Callable[[Scenario, RobustnessConfig], Any]
-Bound = Callable[[RobustnessConfig, float], Any]
+Drawn = Callable[[Scenario, Episodes], Any]
+Bound = Callable[[Episodes, float], Any]
 # each one-factor kind but the timestep: the Scenario field it sets, its value drawn (from the
 # episode's draws), and its value at the end of its range on a side (-1: low, +1: high)
 FACTORS: dict[str, tuple[str, Drawn, Bound]] = {
@@ -311,9 +306,9 @@ def _stepped(xmls: Sequence[str], nominal: RolloutResult, s: Scenario) -> list[m
 
 
 def episodes(
-    config: Config, bits: np.ndarray, threads: int, these: Sequence[Scenario] | None = None
+    config: Config, rb: Episodes, bits: np.ndarray, threads: int, these: Sequence[Scenario] | None = None
 ) -> tuple[RolloutResult, list[RolloutResult]]:
-    """The nominal episode of every chromosome and, in the order scenarios() draws them (or in
+    """The nominal episode of every chromosome and, in the order scenarios() draws rb's (or in
     the order of `these`, a list of scenarios laid out by hand), its perturbed ones."""
     bp = Blueprint(config)
     ph = bp.decode(bits)  # once: every episode runs the same robots
@@ -321,7 +316,7 @@ def episodes(
     nominal = _episode(bp, ph, models, config.sim, threads, None)
     perturbed = []
     xmls: list[str] = []  # the robots' MJCF, written once for every scenario with a floor step
-    for s in scenarios(config) if these is None else these:
+    for s in scenarios(config, rb) if these is None else these:
         episode_models = models
         if s.floor_step > 0:
             xmls = xmls or [to_mjcf(m, config.sim) for m in ph.morphologies]
@@ -330,16 +325,18 @@ def episodes(
     return nominal, perturbed
 
 
-def simulate(config: Config, bits: np.ndarray, threads: int) -> tuple[RolloutResult, dict[str, np.ndarray]]:
+def simulate(
+    config: Config, rb: Episodes, bits: np.ndarray, threads: int
+) -> tuple[RolloutResult, dict[str, np.ndarray]]:
     """The nominal episode of every chromosome (what the run's records describe, what a replay
-    shows) and the objectives combined over it and the perturbed ones."""
-    nominal, perturbed = episodes(config, bits, threads)
+    shows) and the objectives combined over it and rb's perturbed ones."""
+    nominal, perturbed = episodes(config, rb, bits, threads)
     everyone = (nominal, *perturbed)
     runs = [objectives.evaluate(r) for r in everyone]
-    if config.robustness.falls == "scaled":
+    if rb.falls == "scaled":
         seconds = config.sim.episode_seconds
         runs = [objectives.scaled_by_time_up(v, r, seconds) for v, r in zip(runs, everyone, strict=True)]
-    return nominal, combine(runs, config.robustness.combine)
+    return nominal, combine(runs, rb.combine)
 
 
 # combine = "worst-in-phase-2": phase 1's objective by the mean, phase 2's by the worst

@@ -248,13 +248,12 @@ class Evolution:
     ) -> EvolutionState:
         """Evaluate new_bits, form the population, write its rows, checkpoint."""
         t0 = time.perf_counter()
-        # phase 1 of `robustness.phase1 = false`: nominal; with redraw, the generation's episodes
-        under = plan.evaluated_in(self.config, phase, generation)
-        if carried is not None and under.robustness.redrawn:
+        under = plan.episodes(self.config, phase, generation)
+        if carried is not None and under.redrawn:
             # the carried members' objectives are of another generation's episodes: evaluated
             # again on this one's beside the children, as rows of this generation
             new_bits, carried = np.concatenate([carried[0], new_bits]), None
-        ev = self.evaluator.evaluate(new_bits, None if under is self.config else under)
+        ev = self.evaluator.evaluate(new_bits, episodes=under)
         new_obj = _objective_matrix(ev)
         offset = 0 if carried is None or survival else len(carried[0])
         rows = self._individual_rows(phase, generation, new_bits, ev, offset)

@@ -60,13 +60,11 @@ KEPT = f"walked and ≥ {KEPT_LINE:g} of its nominal distance kept"
 NOMINAL_GROUP = "nominal"  # the unperturbed episode's group for the "weakest" criterion
 
 
-def validation_config(config: Config) -> Config:
-    """The config whose scenarios are the K perturbed episodes the run's front evolved on (phase
-    2's; with `redraw = "generation"`, its last generation's draw) and the V drawn after them."""
-    rb = plan.evaluated_in(config, 2).robustness
-    return dataclasses.replace(
-        config, robustness=dataclasses.replace(rb, episodes=rb.episodes + config.choice.episodes)
-    )
+def validation_episodes(config: Config) -> plan.Episodes:
+    """The K perturbed episodes the run's front evolved on (phase 2's last generation's) and the
+    V drawn after them."""
+    rb = plan.final(config)
+    return dataclasses.replace(rb, episodes=rb.episodes + config.choice.episodes)
 
 
 def walked_whole(result: RolloutResult) -> np.ndarray:
@@ -91,7 +89,8 @@ def kept(result: RolloutResult, nominal: RolloutResult) -> np.ndarray:
 def validation_scenarios(config: Config) -> list[scenarios.Scenario]:
     """The validation's perturbed episodes: the run's K and V drawn after them, then the grid
     (`choice.pushes`, `choice.steps`; scenarios.validation_grid)."""
-    return scenarios.scenarios(validation_config(config)) + scenarios.validation_grid(config)
+    rb = validation_episodes(config)
+    return scenarios.scenarios(config, rb) + scenarios.validation_grid(config)
 
 
 def grid_on(choice: ChoiceConfig) -> bool:
@@ -133,7 +132,7 @@ def validate(config: Config, bits: np.ndarray, threads: int) -> dict[str, Any]:
     episodes, whether it walked its nominal episode, its share of episodes kept of each kind of
     perturbation (group_shares) and the smallest of them (weakest_shares) with its kind."""
     checked = validation_scenarios(config)
-    nominal, perturbed = scenarios.episodes(config, bits, threads, checked)
+    nominal, perturbed = scenarios.episodes(config, plan.NOMINAL, bits, threads, checked)
     everyone = (nominal, *perturbed)
     walked_each = [walked(r) for r in everyone]  # the nominal episode's first
     kept_each = np.array([kept(r, nominal) for r in everyone])
@@ -240,7 +239,7 @@ def validate_front(
         "criterion": choice.criterion,
         "episodes": {
             "nominal": 1,
-            "evolved_on": plan.evaluated_in(config, 2).robustness.perturbed_episodes,
+            "evolved_on": plan.final(config).perturbed_episodes,
             "fresh": choice.episodes,
             **grid,
         },

@@ -60,7 +60,7 @@ def scaled_by_time_up(
 ) -> dict[str, np.ndarray]:
     """Phase 2's objectives (efficiency, movability) times the fraction of the episode each robot
     stayed up: 1 for a robot that ran the whole episode, end_time / episode for one that fell or
-    left the floor (robustness.falls = "scaled", a departure from eq. 5-6). Distance, phase 1's
+    left the floor (the curriculum plan's, a departure from eq. 5-6). Distance, phase 1's
     objective, already counts a fall."""
     whole = np.asarray(result.status) == int(Status.TIME_LIMIT)
     up = np.where(whole, 1.0, np.clip(np.asarray(result.end_time, float) / episode_seconds, 0.0, 1.0))
