@@ -22,10 +22,10 @@ def test_paper_presets_carry_the_papers_numbers() -> None:
         assert (cfg.phase2.population, cfg.phase2.generations) == (200, 300)
         assert cfg.phase1.crossover_rate == 0.6 and cfg.phase1.mutation_rate == 0.01
         assert cfg.phase2.mutation_rate == 0.01 and cfg.phase2.seeds_from_phase1 == 20
-        assert cfg.body.leg_length == 0.28 and cfg.body.link_density == 0.314
+        assert cfg.body.dimensions.leg_length == 0.28 and cfg.body.dimensions.link_density == 0.314
     assert (nn.body.model, nn.controller.kind, nn.body.max_torque) == ("A", "network", 1.0)
     assert (osc.body.model, osc.controller.kind, osc.body.max_torque) == ("B", "oscillator", 2.0)
-    assert osc.body.upper_body_length == 0.3 and osc.body.upper_body_mass == 1.0
+    assert osc.body.dimensions.upper_body_length == 0.3 and osc.body.dimensions.upper_body_mass == 1.0
 
 
 def test_unknown_keys_are_rejected_with_a_suggestion(tmp_path: Path) -> None:
@@ -52,10 +52,10 @@ def test_unknown_keys_are_rejected_with_a_suggestion(tmp_path: Path) -> None:
         ({"body": {"model": "C"}}, "choose one of 'A', 'B'"),
         ({"phase1": {"population": "many"}}, "must be an integer"),
         ({"phase1": {"elites": 300}}, "elites"),
-        ({"body": {"shank_min": 0.8, "shank_max": 0.2}}, "shank_min"),
+        ({"body": {"dimensions": {"shank": [0.8, 0.2]}}}, "low < high"),
         (
             {"controller": {"oscillator": {"touch_threshold": 0.05}}},
-            r"touch_threshold = 0.05 is the phase reset's touchdown test: it needs .*phase_reset = true",
+            r"touch_threshold = 0.05 is the phase reset's touchdown test: it needs .*variant = \"servo-v1\"",
         ),
         ({"controller": {"oscillator": {"touch_threshold": 2.0}}}, r"touch_threshold = 2.0 is out of range"),
     ],
@@ -68,7 +68,7 @@ def test_out_of_range_values_name_key_value_and_range(override: dict, message: s
 def test_overrides_parse_toml_values() -> None:
     assert config.parse_override("phase1.generations=12") == {"phase1": {"generations": 12}}
     assert config.parse_override("body.model=B") == {"body": {"model": "B"}}
-    assert config.parse_override("sim.friction=0.8") == {"sim": {"friction": 0.8}}
+    assert config.parse_override("sim.physics.friction=0.8") == {"sim": {"physics": {"friction": 0.8}}}
     assert Config().sim.substeps == 5
 
 
@@ -77,11 +77,19 @@ def test_a_file_without_a_version_loads_as_version_1_with_its_defaults(tmp_path:
     old.write_text("seed = 3\n")
     v1 = config.load(old)
     assert v1.version == 1 and v1.seed == 3
-    assert (v1.sim.loop, v1.sim.contact_timeconst, v1.sim.touch_margin) == ("python", 0.02, 0.0)
+    assert (v1.sim.loop, v1.sim.physics.contact_timeconst, v1.sim.detection.touch_margin) == (
+        "python",
+        0.02,
+        0.0,
+    )
     new = tmp_path / "new.toml"
     new.write_text(f"version = {config.VERSION}\nseed = 3\n")
     now = config.load(new)
-    assert (now.sim.loop, now.sim.contact_timeconst, now.sim.touch_margin) == ("compiled", 0.002, 0.0005)
+    assert (now.sim.loop, now.sim.physics.contact_timeconst, now.sim.detection.touch_margin) == (
+        "compiled",
+        0.002,
+        0.0005,
+    )
     assert config.load(overrides={"seed": 3}) == now  # no file, no preset: the current version
     assert config.loads(config.dumps(v1)) == v1 and config.loads(config.dumps(now)) == now
 
@@ -100,9 +108,15 @@ def test_every_version_1_default_is_a_current_key_or_retired() -> None:
     # version 4: the schedule keys became the plan, the ranges a sub-table
     schedule = {("robustness", k) for k in versions._schedule("nominal", 0, 0) if k != "episodes"}
     ranges = {("robustness", k) for k in versions.RANGE_KEYS}
-    assert old - current == set(versions.RETIRED) | set(versions.MOVED) | schedule | ranges
+    # the shank's two ends became a pair, the oscillator's mechanisms its variant
+    osc = ("controller", "oscillator")
+    pairs = {("body", "shank_min"), ("body", "shank_max")} | {(*osc, k) for k in versions.MECHANISMS["paper"]}
+    moved = set(versions.MOVED) | set(versions.MOVED_4)
+    assert old - current == set(versions.RETIRED) | moved | schedule | ranges | pairs
     planned = {("robustness", "plan")} | {("robustness", "ranges", k) for k in versions.RANGE_KEYS}
-    assert current - old == {("version",)} | set(versions.MOVED.values()) | planned
+    made = {("body", "dimensions", "shank"), (*osc, "variant")}
+    new = set(versions.MOVED.values()) | set(versions.MOVED_4.values())
+    assert current - old == {("version",)} | new | planned | made
 
 
 def test_a_version_this_bipedevo_does_not_know_is_refused(tmp_path: Path) -> None:
@@ -182,3 +196,23 @@ def test_a_moved_key_loads_from_an_older_file_and_is_named_anew_in_a_current_one
     new.write_text('version = 3\n[robustness]\npreferred = "validated"\n')
     with pytest.raises(ConfigError, match=r"robustness\.preferred is choice\.rule since config version 3"):
         config.load(new)
+
+
+def test_the_config_stays_lean() -> None:
+    # issue 58's targets: at most 100 keys, at most 50 outside the expert sub-tables, at most 12
+    # for robust evaluation
+    import dataclasses
+
+    expert = {"dimensions", "physics", "detection", "ranges"}
+
+    def keys(obj: Any, path: tuple[str, ...] = ()) -> list[tuple[str, ...]]:
+        out: list[tuple[str, ...]] = []
+        for f in dataclasses.fields(obj):
+            value = getattr(obj, f.name)
+            out += keys(value, (*path, f.name)) if dataclasses.is_dataclass(value) else [(*path, f.name)]
+        return out
+
+    every = keys(Config())
+    met = [k for k in every if not expert & set(k[:-1])]
+    assert len(every) <= 100 and len(met) <= 50
+    assert len([k for k in every if k[0] == "robustness"]) <= 12

@@ -15,7 +15,7 @@ QUICK_SEED0_WALKER = "aa1328bd83a68d603468c2a5b37cc0b225748efc5798a7ef38"
 
 
 def _walk(damping: float) -> tuple[int, float, float, Status]:
-    cfg = config.load(preset="quick", overrides={"sim": {"joint_damping": damping}})
+    cfg = config.load(preset="quick", overrides={"sim": {"physics": {"joint_damping": damping}}})
     bits = genome.from_hex(QUICK_SEED0_WALKER, Blueprint(cfg).layout.total_bits)[None]
     r = simulate(cfg, bits, threads=1)
     return len(r.step_lengths[0]), float(r.distance[0]), float(r.end_time[0]), Status(int(r.status[0]))
@@ -23,7 +23,7 @@ def _walk(damping: float) -> tuple[int, float, float, Status]:
 
 def test_the_quick_preset_is_the_small_network_on_the_damped_body() -> None:
     cfg = config.load(preset="quick")
-    assert cfg.sim.joint_damping == pytest.approx(0.02)
+    assert cfg.sim.physics.joint_damping == pytest.approx(0.02)
     assert Blueprint(cfg).layout.total_bits == 197
     assert Blueprint(config.load(preset="paper-nn")).layout.total_bits == 962
 

@@ -8,12 +8,17 @@ from typing import Literal
 
 import pytest
 
-from bipedevo.config import SimConfig
+from bipedevo.config import Detection, Physics, SimConfig
 from bipedevo.interop.robot import load_robot
 from landing import drop_depth, episode_depth
 
-HARD = SimConfig(episode_seconds=1.0, contact_timeconst=0.002, touch_margin=0.0005)
-SOFT = SimConfig(episode_seconds=1.0, contact_timeconst=0.02, touch_margin=0.0)  # MuJoCo's default
+HARD = SimConfig(
+    episode_seconds=1.0, physics=Physics(contact_timeconst=0.002), detection=Detection(touch_margin=0.0005)
+)
+# MuJoCo's default floor
+SOFT = SimConfig(
+    episode_seconds=1.0, physics=Physics(contact_timeconst=0.02), detection=Detection(touch_margin=0.0)
+)
 
 
 def _drop(model_name: Literal["A", "B"], sim: SimConfig, height: float) -> float:

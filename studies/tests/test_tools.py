@@ -495,7 +495,7 @@ def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Pa
     # studies/LOG.md, "Feet that drag")
     found = script.flights(robot)
     assert [f["time"] for f in found] == sorted(f["time"] for f in found)
-    swings = [f for f in found if f["duration"] >= robot.sim.min_swing_time - 1e-9]
+    swings = [f for f in found if f["duration"] >= robot.sim.detection.min_swing_time - 1e-9]
     assert len(swings) == 22
     assert all(0.17 < f["forward"] < 0.19 and 0.006 < f["peak"] < 0.010 for f in swings)
     cfg = config.load(preset="quick", overrides={**SMALL, "sim": {"episode_seconds": 1.0}})

@@ -36,7 +36,7 @@ def drop_depth(
     deepest = 0.0
     for _ in range(round(seconds / sim.timestep)):
         mujoco.mj_step(model, data)
-        deepest = max(deepest, sim.foot_radius - float(data.geom_xpos[feet, 2].min()))
+        deepest = max(deepest, sim.physics.foot_radius - float(data.geom_xpos[feet, 2].min()))
     return deepest
 
 

@@ -37,7 +37,7 @@ def main() -> None:
     base = config_mod.load(preset="quick-oscillator").sim
     rows = []
     for name, timestep, timeconst, solimp in FLOORS:
-        sim = replace(base, timestep=timestep, contact_timeconst=timeconst)
+        sim = replace(base, timestep=timestep, physics=replace(base.physics, contact_timeconst=timeconst))
         depths = [drop_depth(args.model, sim, h, solimp) for h in HEIGHTS]
         rows.append({"floor": name, "deepest_mm": [round(1000 * d, 3) for d in depths]})
     speeds = [round((2 * 9.81 * h) ** 0.5, 2) for h in HEIGHTS]

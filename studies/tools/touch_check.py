@@ -3,7 +3,7 @@
     python studies/tools/touch_check.py TARGET [TARGET ...] [--robot PHASE:GENERATION:IDX] [--json]
 
 TARGET: a run directory (its preferred robot, or the --robot one), an export folder or `example`.
-The episode runs with `sim.touch_check` = "control_step" (the presets') and "physics_step", at
+The episode runs with `sim.detection.touch_check` = "control_step" (the presets') and "physics_step", at
 the run's timestep and at 1/2 and 1/4 of it, on the run's own loop; each line gives the steps,
 the distance and how the episode ended. docs/paper.md ("when 'only the feet touch' is checked")
 quotes it.
@@ -25,7 +25,8 @@ DIVISORS = (1, 2, 4)
 
 
 def episode(robot: EvolvedRobot, check: str, divisor: int) -> dict[str, Any]:
-    checked = dataclasses.replace(robot, sim=dataclasses.replace(robot.sim, touch_check=check))
+    detection = dataclasses.replace(robot.sim.detection, touch_check=check)
+    checked = dataclasses.replace(robot, sim=dataclasses.replace(robot.sim, detection=detection))
     r = run_perturbed(checked, Perturbation(f"timestep 1/{divisor}", timestep_divisor=divisor))
     return {
         "touch_check": check,

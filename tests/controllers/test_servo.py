@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
+from types import SimpleNamespace
+
 import numpy as np
 
 from bipedevo.config import OscillatorConfig
@@ -15,8 +18,17 @@ N_OBS = len(observation_names(Morphology("B", 0.13).actuated_joints))
 OBS_MIRROR = np.array([3, 2, 1, 0, 5, 4, 6, 7, 11, 10, 9, 8, 12, 14, 13])
 
 
+MECHANISMS = ("drive", "thigh_angle", "posture", "phase_reset", "placement", "phase_reset_swing")
+
+
 def _controller(**cfg: object) -> MatsuokaOscillator:
-    return MatsuokaOscillator(OscillatorConfig(**cfg), Morphology("B", 0.13, torque_limit=2.0))  # type: ignore[arg-type]
+    """The oscillator with these mechanisms (and settings): a config names only the paper's
+    set and servo-v1's, and each mechanism is tested here alone, as the controller composes them."""
+    base = OscillatorConfig()
+    fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)}
+    mechanisms = {name: getattr(base, name) for name in MECHANISMS}
+    config = SimpleNamespace(**{**fields, **mechanisms, **cfg})
+    return MatsuokaOscillator(config, Morphology("B", 0.13, torque_limit=2.0))  # type: ignore[arg-type]
 
 
 def _random_genes(osc: MatsuokaOscillator, n: int, rng: np.random.Generator) -> dict[str, np.ndarray]:

@@ -22,35 +22,17 @@ from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
 from bipedevo.simulation import objectives
 
-SERVO_ALL = {
-    "drive": "servo",
-    "thigh_angle": "absolute",
-    "posture": True,
-    "phase_reset": True,
-    "placement": True,
-}
 VARIANTS = {
     "network (model A)": ("quick", {}),
     "network (model B)": ("quick", {"body": {"model": "B", "torque_limit": 2.0}}),
-    "torque oscillator (model B)": ("quick-oscillator", {}),
-    "oscillator, absolute thighs": (
+    "the paper's torque oscillator (model B)": (
         "quick-oscillator",
-        {"controller": {"oscillator": {"thigh_angle": "absolute"}}},
+        {"controller": {"oscillator": {"variant": "paper"}}, "sim": {"planted_start": False}},
     ),
-    "oscillator, posture and reset": (
+    "the servo oscillator, every path": ("quick-oscillator", {}),
+    "the servo oscillator, a touch threshold": (
         "quick-oscillator",
-        {"controller": {"oscillator": {"posture": True, "phase_reset": True}}},
-    ),
-    "oscillator, every path": (
-        "quick-oscillator",
-        {"controller": {"oscillator": SERVO_ALL}, "sim": {"planted_start": True}},
-    ),
-    "oscillator, every path, a touch threshold": (
-        "quick-oscillator",
-        {
-            "controller": {"oscillator": {**SERVO_ALL, "touch_threshold": 0.05}},
-            "sim": {"planted_start": True},
-        },
+        {"controller": {"oscillator": {"touch_threshold": 0.05}}},
     ),
 }
 
@@ -115,7 +97,7 @@ def test_traces_agree():
 
 
 def test_bit_identical_at_any_thread_count_and_in_any_batch():
-    preset, overrides = VARIANTS["oscillator, every path"]
+    preset, overrides = VARIANTS["the servo oscillator, every path"]
     cfg = _config(preset, overrides, "compiled", seconds=0.5)
     bits = Blueprint(cfg).layout.random(40, np.random.default_rng(5))
     one, two = simulate(cfg, bits, 1), simulate(cfg, bits, 2)
@@ -125,9 +107,11 @@ def test_bit_identical_at_any_thread_count_and_in_any_batch():
     assert alone.com_end[0] == one.com_end[7] and alone.abs_work[0] == one.abs_work[7]
 
 
-def test_divergence_and_speed_rules_stop_robots_alike():
-    overrides = {"sim": {"max_speed": 3.0}}  # a rule that many random robots break at once
-    reference, compiled = _both("quick", overrides, n=60)
+def test_divergence_and_speed_rules_stop_robots_alike(monkeypatch: pytest.MonkeyPatch):
+    # a speed limit that many random robots break at once, in both loops
+    monkeypatch.setattr("bipedevo.simulation.readout.MAX_SPEED", 3.0)
+    monkeypatch.setattr("bipedevo.engine.loop.MAX_SPEED", 3.0)
+    reference, compiled = _both("quick", {}, n=60)
     assert any("sim.max_speed" in r for r in reference.reason)
     assert reference.reason == compiled.reason
     assert np.array_equal(reference.end_time, compiled.end_time)

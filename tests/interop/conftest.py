@@ -10,13 +10,7 @@ from bipedevo.interop.export import export
 from bipedevo.runner import run
 from tests.helpers import tiny
 
-SERVO = {
-    "drive": "servo",
-    "thigh_angle": "absolute",
-    "posture": True,
-    "phase_reset": True,
-    "placement": True,
-}
+SERVO = {"variant": "servo-v1"}
 
 
 def tiny_config(kind: str):

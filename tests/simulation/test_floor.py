@@ -1,4 +1,4 @@
-"""The hard floor and the geometric touch rule (sim.contact_timeconst, sim.touch_margin)."""
+"""The hard floor and the geometric touch rule (sim.physics.contact_timeconst, sim.detection.touch_margin)."""
 
 from __future__ import annotations
 
@@ -8,15 +8,20 @@ import mujoco
 import numpy as np
 import pytest
 
-from bipedevo.config import ConfigError, SimConfig
+from bipedevo.config import ConfigError, Detection, Physics, SimConfig
 from bipedevo.simulation.morphology import Morphology, compile_model, to_mjcf
 from bipedevo.simulation.numpy_loop import EpisodeStepper, rollout
 from bipedevo.simulation.results import InitialState
 from bipedevo.simulation.status import Status
 from tests.simulation.test_numpy_loop import constant
 
-HARD = SimConfig(episode_seconds=1.0, contact_timeconst=0.002, touch_margin=0.0005)
-SOFT = SimConfig(episode_seconds=1.0, contact_timeconst=0.02, touch_margin=0.0)  # MuJoCo's default
+HARD = SimConfig(
+    episode_seconds=1.0, physics=Physics(contact_timeconst=0.002), detection=Detection(touch_margin=0.0005)
+)
+# MuJoCo's default floor
+SOFT = SimConfig(
+    episode_seconds=1.0, physics=Physics(contact_timeconst=0.02), detection=Detection(touch_margin=0.0)
+)
 
 
 def test_every_geom_carries_the_floor_time_constant_and_the_soft_mjcf_is_unchanged() -> None:
@@ -29,10 +34,14 @@ def test_every_geom_carries_the_floor_time_constant_and_the_soft_mjcf_is_unchang
 def test_the_floor_and_the_margin_are_checked() -> None:
     with pytest.raises(ConfigError, match="contact_timeconst"):
         SimConfig(
-            timestep=0.002, control_dt=0.004, contact_timeconst=0.002, joint_limit_timeconst=0.004
+            timestep=0.002,
+            control_dt=0.004,
+            physics=Physics(contact_timeconst=0.002, joint_limit_timeconst=0.004),
         )._check()
     with pytest.raises(ConfigError, match="touch_margin"):
-        SimConfig(touch_margin=0.002)._check()  # the foot reaches 2 mm below its shank's end
+        SimConfig(
+            detection=Detection(touch_margin=0.002)
+        )._check()  # the foot reaches 2 mm below its shank's end
 
 
 def test_link_clearance_is_the_lowest_point_of_a_part_other_than_a_foot(rng: np.random.Generator) -> None:
@@ -55,7 +64,9 @@ def test_link_clearance_is_the_lowest_point_of_a_part_other_than_a_foot(rng: np.
         assert clearance[i] == pytest.approx(want, abs=1e-9)
     straight = EpisodeStepper(models[:1], InitialState.standing(1, 4), HARD, 1, False).out
     # straight legs on the floor: a shank's end sits foot radius - link radius above it
-    assert straight.link_clearance()[0] == pytest.approx(HARD.foot_radius - HARD.link_radius, abs=1e-6)
+    assert straight.link_clearance()[0] == pytest.approx(
+        HARD.physics.foot_radius - HARD.physics.link_radius, abs=1e-6
+    )
 
 
 def test_a_split_stance_stands_on_the_hard_floor_but_touches_the_soft_one_with_a_shank() -> None:
@@ -77,7 +88,13 @@ def test_without_the_margin_a_foot_resting_on_the_hard_floor_flickers_off_it() -
     morphs = [Morphology("A", 0.14)]
     init = replace(InitialState.standing(1, 3), joint_angles=np.array([[0.3, 0.0, 0.3]]))
     still = constant(np.zeros(3))
-    flicker = rollout(morphs, init, still, np.zeros((1, 0)), replace(HARD, touch_margin=0.0))
+    flicker = rollout(
+        morphs,
+        init,
+        still,
+        np.zeros((1, 0)),
+        replace(HARD, detection=replace(HARD.detection, touch_margin=0.0)),
+    )
     assert Status(int(flicker.status[0])) is Status.AIRBORNE
     fell = rollout(morphs, init, still, np.zeros((1, 0)), HARD)
     assert Status(int(fell.status[0])) is Status.FELL
@@ -138,7 +155,8 @@ def test_a_shank_that_skims_the_floor_between_two_control_steps_ends_the_episode
     bits = genome.from_hex(PAPER_OSCILLATOR_SEED2_PREFERRED, Blueprint(cfg).layout.total_bits)[None]
     control = simulate(cfg, bits, threads=1)
     assert len(control.step_lengths[0]) == 41 and control.end_time[0] == 5.0
-    every = simulate(replace(cfg, sim=replace(cfg.sim, touch_check="physics_step")), bits, threads=1)
+    physics_step = replace(cfg.sim.detection, touch_check="physics_step")
+    every = simulate(replace(cfg, sim=replace(cfg.sim, detection=physics_step)), bits, threads=1)
     assert Status(int(every.status[0])) is Status.FELL
     assert every.end_time[0] == pytest.approx(1.105)
     assert every.reason[0] == "a part other than a foot touched the floor"
@@ -154,7 +172,9 @@ def test_checking_every_physics_step_only_ends_episodes_sooner_and_both_loops_ag
         for check in ("control_step", "physics_step"):
             cfg = config.load(
                 preset="quick-oscillator",
-                overrides={"sim": {"loop": loop, "touch_check": check, "episode_seconds": 2.0}},
+                overrides={
+                    "sim": {"loop": loop, "detection": {"touch_check": check}, "episode_seconds": 2.0}
+                },
             )
             bits = Blueprint(cfg).layout.random(200, np.random.default_rng(3))
             r = simulate(cfg, bits, threads=2)

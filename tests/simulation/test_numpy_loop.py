@@ -7,7 +7,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from bipedevo.config import SimConfig
+from bipedevo.config import Physics, SimConfig
 from bipedevo.simulation.morphology import Morphology, add_link, compile_model
 from bipedevo.simulation.numpy_loop import rollout
 from bipedevo.simulation.results import InitialState
@@ -39,7 +39,7 @@ def test_free_fall_follows_z0_minus_half_g_t_squared() -> None:
     data = mujoco.MjData(model)
     data.qpos[1] = 1.0  # a metre above the floor: nothing touches for the first 0.3 s
     z0 = data.qpos[1]
-    g, dt = sim.gravity, sim.timestep
+    g, dt = sim.physics.gravity, sim.timestep
     for k in range(1, 301):
         mujoco.mj_step(model, data)
         t = k * dt
@@ -50,7 +50,7 @@ def test_free_fall_follows_z0_minus_half_g_t_squared() -> None:
 
 
 def test_pinned_link_swings_with_the_compound_pendulum_period() -> None:
-    sim = replace(SimConfig(), joint_damping=0.0, armature=0.0)
+    sim = replace(SimConfig(), physics=Physics(joint_damping=0.0, armature=0.0))
     length, mass = 0.14, 0.314 * 0.14
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
@@ -73,8 +73,8 @@ def test_pinned_link_swings_with_the_compound_pendulum_period() -> None:
     period = float(np.mean(np.diff(crossings)))
     d = length / 2
     pivot_inertia = model.body_inertia[1, 1] + mass * d * d
-    exact = 2 * math.pi * math.sqrt(pivot_inertia / (mass * sim.gravity * d))
-    thin_rod = 2 * math.pi * math.sqrt((length**2 / 3) / (sim.gravity * d))
+    exact = 2 * math.pi * math.sqrt(pivot_inertia / (mass * sim.physics.gravity * d))
+    thin_rod = 2 * math.pi * math.sqrt((length**2 / 3) / (sim.physics.gravity * d))
     assert period == pytest.approx(exact, rel=2e-3)
     # the capsule spreads the same mass over its rounded ends too: a little more inertia
     assert thin_rod < period < 1.05 * thin_rod
@@ -241,7 +241,7 @@ def test_standing_robot_starts_with_a_foot_on_the_floor(sim: SimConfig) -> None:
     for i in range(2):
         data.qpos[:] = result.trace.qpos[i, 0]
         mujoco.mj_kinematics(model, data)
-        feet = [data.geom(g).xpos[2] - sim.foot_radius for g in ("left_foot", "right_foot")]
+        feet = [data.geom(g).xpos[2] - sim.physics.foot_radius for g in ("left_foot", "right_foot")]
         assert min(feet) == pytest.approx(0.0, abs=1e-3)  # after one control step of settling
 
 

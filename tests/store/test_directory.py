@@ -188,13 +188,14 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     import json
 
     from bipedevo import config as config_mod
+    from bipedevo.config import versions
     from bipedevo.config.versions import V1_LATER_KEYS
     from bipedevo.store.directory import run_id
 
     neutral = {path[1]: value for path, value in V1_LATER_KEYS.items() if path[0] == "sim"}
     cfg = config_mod.load(preset="quick", overrides={"version": 1, "sim": neutral})
-    content = config_mod.to_dict(cfg)
-    for key in ("version", "evaluator", "robustness", "choice"):  # robustness: came later, off
+    content = versions.shaped_as(config_mod.to_dict(cfg), 1)  # as version 1 wrote it
+    for key in ("version", "evaluator", "robustness"):  # robustness: came later, off
         content.pop(key)
     for *tables, key in V1_LATER_KEYS:
         table = content
@@ -206,7 +207,7 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     assert run_id(cfg) == older
     moved = config_mod.load(preset="quick", overrides={"version": 1, "sim": {"planted_start": True}})
     assert run_id(moved) != older
-    assert run_id(config_mod.load(preset="quick", overrides={"sim": neutral})) != older  # version 2
+    assert run_id(config_mod.load(preset="quick", overrides={"version": 2, "sim": neutral})) != older
     touch = {"controller": {"oscillator": {"touch_threshold": 0.05}}}
     threshold = config_mod.load(preset="quick-oscillator", overrides=touch)
     assert run_id(threshold) != run_id(config_mod.load(preset="quick-oscillator"))

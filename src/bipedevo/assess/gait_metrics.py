@@ -65,7 +65,7 @@ def characterize(
         "double_support": float(both.mean()) if steps_run else math.nan,
         "joint_ranges": joints,
         "cost_of_transport": float(
-            cost_of_transport(result.abs_work, result.mass, result.distance, sim.gravity)[i]
+            cost_of_transport(result.abs_work, result.mass, result.distance, sim.physics.gravity)[i]
         ),
     }
 

@@ -20,19 +20,33 @@ PRESETS = ("paper-nn", "paper-oscillator", "quick", "quick-oscillator", "quick-o
 
 
 @dataclass(frozen=True)
-class BodyConfig:
-    """The robot's body (paper Sec. II-A for model A, Sec. IV for model B)."""
+class BodyDimensions:
+    """The paper's fixed dimensions and the shank's evolved range (Sec. II-A, IV)."""
 
-    model: Literal["A", "B"] = "A"
     leg_length: float = field(default=0.28, metadata=_range(0.0, 2.0, open_lo=True))
     link_density: float = field(default=0.314, metadata=_range(0.0, 100.0, open_lo=True))
     upper_body_length: float = field(default=0.3, metadata=_range(0.0, 2.0, open_lo=True))
     upper_body_mass: float = field(default=1.0, metadata=_range(0.0, 100.0, open_lo=True))
+    # the shank's share of the leg is evolved inside [low, high] (fractions of the leg)
+    shank: tuple[float, float] = (0.1, 0.9)
+
+    def _check(self) -> None:
+        low, high = self.shank
+        if not 0.0 < low < high <= 1.0:
+            raise ConfigError(
+                f"body.dimensions.shank = {list(self.shank)} must be fractions of the leg: "
+                "0 < low < high <= 1"
+            )
+
+
+@dataclass(frozen=True)
+class BodyConfig:
+    """The robot's body (paper Sec. II-A for model A, Sec. IV for model B)."""
+
+    model: Literal["A", "B"] = "A"
     # None: the paper's value for the model, 1.0 N·m (A) or 2.0 N·m (B)
     torque_limit: float | None = field(default=None, metadata=_range(0.0, 100.0, open_lo=True))
-    # the shank's share of the leg is evolved inside [shank_min, shank_max] (fractions of the leg)
-    shank_min: float = field(default=0.1, metadata=_range(0.0, 1.0, open_lo=True))
-    shank_max: float = field(default=0.9, metadata=_range(0.0, 1.0, open_lo=True))
+    dimensions: BodyDimensions = BodyDimensions()
 
     @property
     def max_torque(self) -> float:
@@ -40,21 +54,12 @@ class BodyConfig:
             return self.torque_limit
         return 1.0 if self.model == "A" else 2.0
 
-    def _check(self) -> None:
-        if self.shank_min >= self.shank_max:
-            raise ConfigError(
-                f"body.shank_min ({self.shank_min}) must be below body.shank_max ({self.shank_max})"
-            )
-
 
 @dataclass(frozen=True)
-class SimConfig:
-    """Physics and episode settings the paper does not state (see docs/paper.md)."""
+class Physics:
+    """The physical constants of the simulation the paper does not state (docs/paper.md)."""
 
-    timestep: float = field(default=0.001, metadata=_range(1e-5, 0.02))
-    control_dt: float = field(default=0.005, metadata=_range(1e-5, 0.1))
     integrator: Literal["implicitfast", "euler", "rk4", "implicit"] = "implicitfast"
-    episode_seconds: float = field(default=5.0, metadata=_range(0.0, 600.0, open_lo=True))
     gravity: float = field(default=9.81, metadata=_range(0.0, 100.0))
     friction: float = field(default=1.0, metadata=_range(0.0, 10.0))
     link_radius: float = field(default=0.01, metadata=_range(0.0, 0.1, open_lo=True))
@@ -66,21 +71,23 @@ class SimConfig:
     # time constant of the joint-limit constraint: MuJoCo's default (0.02 s) lets a 1 N·m
     # torque push a 40 g shank a whole radian past its stop; 2 ms (two steps) holds it
     joint_limit_timeconst: float = field(default=0.002, metadata=_range(0.0, 1.0, open_lo=True))
-    # both feet must stay off the ground this long before the robot counts as airborne:
-    # contacts chatter for a few milliseconds at every impact
-    flight_tolerance: float = field(default=0.01, metadata=_range(0.0, 1.0))
-    # a foot must have been off the floor this long for its landing to be a touchdown: a
-    # shorter lift is a bounce or a tap, not a swing (a 0.28 m leg swings in ~0.3-0.5 s)
-    min_swing_time: float = field(default=0.1, metadata=_range(0.0, 10.0))
-    # a step's length for eq. 6: "absolute", |x_landing - x_other| (the paper's reading), or
-    # "signed", the landing foot's lead over the other in the direction the robot went, negative
-    # when it lands behind: an absolute length lets a split stance that lifts each foot in turn
-    # score regular steps of its width without moving (docs/paper.md, "a step")
-    step_length: Literal["absolute", "signed"] = "signed"
     # time constant of every contact with the floor (MuJoCo's solref, damping ratio 1): 2 ms is
     # the stiffest MuJoCo resolves at the 1 ms step, and the same floor at any finer step, where
     # MuJoCo's 20 ms lets a landing foot sink ~2 mm (docs/paper.md, "The floor")
     contact_timeconst: float = field(default=0.002, metadata=_range(0.0, 1.0, open_lo=True))
+
+    def _check(self) -> None:
+        if self.foot_radius < self.link_radius:
+            raise ConfigError(
+                f"sim.physics.foot_radius ({self.foot_radius}) must be at least sim.physics.link_radius "
+                f"({self.link_radius}): the foot sphere must reach the floor before the shank"
+            )
+
+
+@dataclass(frozen=True)
+class Detection:
+    """What the episode's read-outs count as a touch, a flight and a step (docs/paper.md)."""
+
     # a part of the robot counts as touching the floor once its lowest point comes within this
     # distance of the floor plane, whatever the contact's depth (or when MuJoCo finds a contact):
     # a shank or a trunk ends the episode, a foot is on the floor. 0.5 mm is a quarter of the
@@ -92,6 +99,27 @@ class SimConfig:
     # step in between: a landing's deepest instant lasts about a millisecond, less than the 5 ms
     # control period. Foot contact and flight are still read at the control steps
     touch_check: Literal["control_step", "physics_step"] = "control_step"
+    # both feet must stay off the ground this long before the robot counts as airborne:
+    # contacts chatter for a few milliseconds at every impact
+    flight_tolerance: float = field(default=0.01, metadata=_range(0.0, 1.0))
+    # a foot must have been off the floor this long for its landing to be a touchdown: a
+    # shorter lift is a bounce or a tap, not a swing (a 0.28 m leg swings in ~0.3-0.5 s)
+    min_swing_time: float = field(default=0.1, metadata=_range(0.0, 10.0))
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """The episode and how it is simulated (docs/paper.md); its constants in `physics` and
+    `detection`."""
+
+    timestep: float = field(default=0.001, metadata=_range(1e-5, 0.02))
+    control_dt: float = field(default=0.005, metadata=_range(1e-5, 0.1))
+    episode_seconds: float = field(default=5.0, metadata=_range(0.0, 600.0, open_lo=True))
+    # a step's length for eq. 6: "absolute", |x_landing - x_other| (the paper's reading), or
+    # "signed", the landing foot's lead over the other in the direction the robot went, negative
+    # when it lands behind: an absolute length lets a split stance that lifts each foot in turn
+    # score regular steps of its width without moving (docs/paper.md, "a step")
+    step_length: Literal["absolute", "signed"] = "signed"
     # "compiled": the controller and the per-step read-outs run in compiled code beside
     # MuJoCo, a whole episode per call (bipedevo.engine, docs/engine.md); "python": the NumPy
     # loop, the reference, one Python step per control step
@@ -103,8 +131,8 @@ class SimConfig:
     # false runs every robot for the whole episode whatever it does (benchmarks, studies of
     # failures); the paper terminates on a fall or when both feet leave the floor
     terminate: bool = True
-    # a joint or base speed beyond this is a numerical divergence, not a gait
-    max_speed: float = field(default=1000.0, metadata=_range(0.0, 1e9, open_lo=True))
+    physics: Physics = Physics()
+    detection: Detection = Detection()
 
     @property
     def substeps(self) -> int:
@@ -123,27 +151,33 @@ class SimConfig:
                 f"sim.control_dt ({self.control_dt}) must be a whole multiple of "
                 f"sim.timestep ({self.timestep})"
             )
-        if self.joint_limit_timeconst < 2 * self.timestep - 1e-12:
+        ph, margin = self.physics, self.detection.touch_margin
+        if ph.joint_limit_timeconst < 2 * self.timestep - 1e-12:
             raise ConfigError(
-                f"sim.joint_limit_timeconst ({self.joint_limit_timeconst}) must be at least twice "
-                f"sim.timestep ({self.timestep}): MuJoCo cannot resolve a stiffer constraint"
+                f"sim.physics.joint_limit_timeconst ({ph.joint_limit_timeconst}) must be at least "
+                f"twice sim.timestep ({self.timestep}): MuJoCo cannot resolve a stiffer constraint"
             )
-        if self.contact_timeconst < 2 * self.timestep - 1e-12:
+        if ph.contact_timeconst < 2 * self.timestep - 1e-12:
             raise ConfigError(
-                f"sim.contact_timeconst ({self.contact_timeconst}) must be at least twice "
+                f"sim.physics.contact_timeconst ({ph.contact_timeconst}) must be at least twice "
                 f"sim.timestep ({self.timestep}): MuJoCo cannot resolve a stiffer contact"
             )
-        if self.touch_margin > 0 and self.touch_margin >= self.foot_radius - self.link_radius:
+        if margin > 0 and margin >= ph.foot_radius - ph.link_radius:
             raise ConfigError(
-                f"sim.touch_margin ({self.touch_margin}) must be less than sim.foot_radius - "
-                f"sim.link_radius ({self.foot_radius - self.link_radius:g}): a foot standing on the "
-                "floor would count as a shank touching it"
+                f"sim.detection.touch_margin ({margin}) must be less than sim.physics.foot_radius - "
+                f"sim.physics.link_radius ({ph.foot_radius - ph.link_radius:g}): a foot standing on "
+                "the floor would count as a shank touching it"
             )
-        if self.foot_radius < self.link_radius:
-            raise ConfigError(
-                f"sim.foot_radius ({self.foot_radius}) must be at least sim.link_radius "
-                f"({self.link_radius}): the foot sphere must reach the floor before the shank"
-            )
+
+
+@dataclass(frozen=True)
+class NetworkRanges:
+    """The spans of the network's evolved weights (docs/paper.md, "weight range")."""
+
+    weight: float = field(default=4.0, metadata=_range(0.0, 1000.0, open_lo=True))  # input -> hidden, +-
+    # hidden -> output weights span +-output: a smaller span makes gentle torques, which a
+    # robot of 0.18 kg with 1 N·m joints needs, as likely as saturated ones
+    output: float = field(default=1.0, metadata=_range(0.0, 1000.0, open_lo=True))
 
 
 @dataclass(frozen=True)
@@ -152,76 +186,101 @@ class NetworkConfig:
 
     hidden: int = field(default=10, metadata=_range(1, 256))
     weight_bits: int = field(default=10, metadata=_range(1, 32))
-    weight_range: float = field(default=4.0, metadata=_range(0.0, 1000.0, open_lo=True))
-    # hidden -> output weights span +-output_range: a smaller span makes gentle torques,
-    # which a robot of 0.18 kg with 1 N·m joints needs, as likely as saturated ones
-    output_range: float = field(default=1.0, metadata=_range(0.0, 1000.0, open_lo=True))
+    ranges: NetworkRanges = NetworkRanges()
+
+
+Pair = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class OscillatorRanges:
+    """The spans of the oscillator's evolved constants (docs/controllers.md)."""
+
+    tau: Pair = (0.02, 0.3)
+    tau_adapt: Pair = (0.1, 1.5)
+    beta: Pair = (0.5, 5.0)
+    tonic: Pair = (0.0, 5.0)
+    inhibition: Pair = (0.5, 4.0)
+    coupling: Pair = (-2.0, 2.0)
+    feedback: Pair = (-3.0, 3.0)
+    gain: Pair = (0.0, 2.0)  # torque drive: torque per unit of output
+    initial_u: Pair = (0.0, 1.0)
+    # servo drive: target = bias + amplitude * (y_flexor - y_extensor), per joint type
+    amplitude: Pair = (0.0, 1.5)
+    hip_bias: Pair = (-0.5, 0.5)
+    knee_bias: Pair = (0.0, 1.0)
+    servo_kp: Pair = (0.5, 8.0)
+    hip_kd: Pair = (0.0, 0.3)
+    # a knee servo damping above ~0.05 N·m·s/rad is unstable under the 5 ms hold on a 40 g shank
+    knee_kd: Pair = (0.0, 0.04)
+    posture_kp: Pair = (0.0, 20.0)
+    posture_kd: Pair = (0.0, 1.0)
+    posture_pitch: Pair = (-0.2, 0.3)
+    placement_d: Pair = (-3.0, 3.0)
+    placement_v: Pair = (-1.5, 1.5)
+
+
+# the oscillator's variants (docs/controllers.md): "paper", the paper's eq. 7-9 as torques;
+# "servo-v1", the five mechanisms with which model B walks (studies/LOG.md, "What made model B
+# walk"): servo drive, the thigh's absolute angle, the posture reflex, phase reset, placement
+OSCILLATOR_VARIANTS = ("paper", "servo-v1")
+PHASE_RESET_SWING = 0.1  # s in the air before a landing resets the phase (servo-v1)
 
 
 @dataclass(frozen=True)
 class OscillatorConfig:
-    """The Matsuoka–Taga oscillator (paper Sec. IV); ranges of the evolved constants."""
+    """The Matsuoka–Taga oscillator (paper Sec. IV): its variant, its gene sizes, its ranges."""
 
+    variant: Literal["paper", "servo-v1"] = "paper"
     param_bits: int = field(default=7, metadata=_range(1, 32))
     state_bits: int = field(default=5, metadata=_range(1, 32))
-    tau_range: tuple[float, float] = (0.02, 0.3)
-    tau_adapt_range: tuple[float, float] = (0.1, 1.5)
-    beta_range: tuple[float, float] = (0.5, 5.0)
-    tonic_range: tuple[float, float] = (0.0, 5.0)
-    inhibition_range: tuple[float, float] = (0.5, 4.0)
-    coupling_range: tuple[float, float] = (-2.0, 2.0)
-    feedback_range: tuple[float, float] = (-3.0, 3.0)
-    gain_range: tuple[float, float] = (0.0, 2.0)
-    initial_u_range: tuple[float, float] = (0.0, 1.0)
-    # what the oscillator's output y_flexor - y_extensor drives: "torque" (the paper's eq. 7-9
-    # read as torques; bipedevo's first version) or "servo" (a target angle for a PD servo per
-    # joint, as PINO's hobby servos take; docs/controllers.md)
-    drive: Literal["torque", "servo"] = "torque"
-    # the hip angle fed back (and servoed): "relative" to the trunk, or the thigh's "absolute"
-    # angle from the vertical (Taga, Yamaguchi & Shimizu 1991)
-    thigh_angle: Literal["relative", "absolute"] = "relative"
-    # the stance hip holds the trunk upright from its pitch and pitch rate (Taga 1995's
-    # posture controller); +3 genes
-    posture: bool = False
-    # at each touchdown (a foot landing after phase_reset_swing s in the air) the neurons are
-    # set back to their evolved initial state, mirrored when the right foot lands (Aoi &
-    # Tsuchiya's phase resetting): every step then starts from the same phase
-    phase_reset: bool = False
-    # servo drive: the hip targets move with the hip's distance d ahead of the stance foot and
-    # its forward speed v, target += c_d d + c_v v (SIMBICON's foot placement); +2 genes
-    placement: bool = False
-    placement_d_range: tuple[float, float] = (-3.0, 3.0)
-    placement_v_range: tuple[float, float] = (-1.5, 1.5)
+    # phase reset: a foot has landed when its force exceeds this many body weights. 0 reads
+    # any force as a touchdown, so sensor noise on an unloaded foot resets the neurons at
+    # random; a touch sensor's threshold above its noise does not (studies/LOG.md, "The
+    # oscillator under the same evaluation")
+    touch_threshold: float = field(default=0.0, metadata=_range(0.0, 1.0))
+    ranges: OscillatorRanges = OscillatorRanges()
+
+    # what the variant is, mechanism by mechanism (the controller reads these)
+    @property
+    def drive(self) -> Literal["torque", "servo"]:
+        """What the output y_flexor - y_extensor drives: torques (the paper's eq. 7-9) or a
+        PD servo's target angle per joint, as PINO's hobby servos take."""
+        return "servo" if self.variant == "servo-v1" else "torque"
+
+    @property
+    def thigh_angle(self) -> Literal["relative", "absolute"]:
+        """The hip angle fed back and servoed: relative to the trunk, or the thigh's absolute
+        angle from the vertical (Taga, Yamaguchi & Shimizu 1991)."""
+        return "absolute" if self.variant == "servo-v1" else "relative"
+
+    @property
+    def posture(self) -> bool:
+        """The stance hip holds the trunk upright from its pitch and pitch rate (Taga 1995)."""
+        return self.variant == "servo-v1"
+
+    @property
+    def phase_reset(self) -> bool:
+        """At each touchdown the neurons are set back to their evolved initial state, mirrored
+        when the right foot lands (Aoi & Tsuchiya's phase resetting)."""
+        return self.variant == "servo-v1"
+
+    @property
+    def placement(self) -> bool:
+        """The hip targets move with the hip's distance ahead of the stance foot and its
+        forward speed (SIMBICON's foot placement)."""
+        return self.variant == "servo-v1"
+
+    @property
+    def phase_reset_swing(self) -> float:
+        return PHASE_RESET_SWING
 
     def _check(self) -> None:
-        if self.placement and self.drive != "servo":
-            raise ConfigError(
-                "controller.oscillator.placement = true moves servo targets: it needs "
-                "controller.oscillator.drive = 'servo'"
-            )
         if self.touch_threshold > 0.0 and not self.phase_reset:
             raise ConfigError(
                 f"controller.oscillator.touch_threshold = {self.touch_threshold:g} is the phase reset's "
-                "touchdown test: it needs controller.oscillator.phase_reset = true"
+                'touchdown test: it needs controller.oscillator.variant = "servo-v1"'
             )
-
-    phase_reset_swing: float = field(default=0.1, metadata=_range(0.0, 10.0))
-    # phase reset: a foot has landed when its force exceeds this many body weights. 0 (every
-    # result so far) reads any force as a touchdown, so sensor noise on an unloaded foot resets
-    # the neurons at random; a touch sensor's threshold above its noise does not
-    # (studies/LOG.md, "The oscillator under the same evaluation")
-    touch_threshold: float = field(default=0.0, metadata=_range(0.0, 1.0))
-    # servo drive: target = bias + amplitude * (y_flexor - y_extensor), per joint type
-    amplitude_range: tuple[float, float] = (0.0, 1.5)
-    hip_bias_range: tuple[float, float] = (-0.5, 0.5)
-    knee_bias_range: tuple[float, float] = (0.0, 1.0)
-    servo_kp_range: tuple[float, float] = (0.5, 8.0)
-    hip_kd_range: tuple[float, float] = (0.0, 0.3)
-    # a knee servo damping above ~0.05 N·m·s/rad is unstable under the 5 ms hold on a 40 g shank
-    knee_kd_range: tuple[float, float] = (0.0, 0.04)
-    posture_kp_range: tuple[float, float] = (0.0, 20.0)
-    posture_kd_range: tuple[float, float] = (0.0, 1.0)
-    posture_pitch_range: tuple[float, float] = (-0.2, 0.3)
 
 
 @dataclass(frozen=True)
@@ -232,17 +291,24 @@ class ControllerConfig:
 
 
 @dataclass(frozen=True)
+class StateRanges:
+    """The spans of the evolved initial state: the root link's pitch (+-, rad), the joint and
+    pitch rates (+-, rad/s), the forward speed (m/s)."""
+
+    pitch: float = field(default=0.4, metadata=_range(0.0, math.pi))
+    joint_rate: float = field(default=2.0, metadata=_range(0.0, 100.0))
+    pitch_rate: float = field(default=2.0, metadata=_range(0.0, 100.0))
+    forward_speed: tuple[float, float] = (-0.5, 0.5)
+
+
+@dataclass(frozen=True)
 class GenomeConfig:
     """How the initial state and the body are encoded (paper Sec. II-C)."""
 
     encoding: Literal["gray", "binary"] = "gray"
     state_bits: int = field(default=6, metadata=_range(1, 32))
     shank_bits: int = field(default=8, metadata=_range(1, 32))
-    # ranges of the initial state: the root link's pitch, joint rates, forward speed
-    pitch_range: float = field(default=0.4, metadata=_range(0.0, math.pi))
-    joint_rate_range: float = field(default=2.0, metadata=_range(0.0, 100.0))
-    pitch_rate_range: float = field(default=2.0, metadata=_range(0.0, 100.0))
-    forward_speed_range: tuple[float, float] = (-0.5, 0.5)
+    ranges: StateRanges = StateRanges()
 
 
 @dataclass(frozen=True)

@@ -106,6 +106,15 @@ RETIRED: dict[tuple[str, ...], tuple[Any, str]] = {
     ("controller", "network", "inputs"): ("paper", "6fe0844"),
     ("controller", "network", "placement"): (False, "6fe0844"),
     ("controller", "network", "placement_range"): (0.5, "6fe0844"),
+    # constants of the code since version 4: a divergence guard, the phase reset's swing
+    ("sim", "max_speed"): (1000.0, "fa3410e"),
+    ("controller", "oscillator", "phase_reset_swing"): (0.1, "fa3410e"),
+}
+# the version from which a retired key is gone (before it, every config holds it): the older
+# versions' run ids hash it at its neutral value
+RETIRED_IN: dict[tuple[str, ...], int] = {
+    ("sim", "max_speed"): 4,
+    ("controller", "oscillator", "phase_reset_swing"): 4,
 }
 
 
@@ -121,6 +130,70 @@ MOVED: dict[tuple[str, ...], tuple[str, ...]] = {
     ("robustness", "validation_pushes"): ("choice", "pushes"),
     ("robustness", "validation_push"): ("choice", "push"),
     ("robustness", "validation_steps"): ("choice", "steps"),
+}
+
+
+def _nested(
+    section: tuple[str, ...], table: str, keys: Iterable[str], suffix: str = ""
+) -> dict[tuple[str, ...], tuple[str, ...]]:
+    """Each key of section moved into its sub-table `table`, less `suffix`."""
+    return {(*section, k): (*section, table, k.removesuffix(suffix)) for k in keys}
+
+
+_OSCILLATOR_RANGES = (
+    "tau", "tau_adapt", "beta", "tonic", "inhibition", "coupling", "feedback", "gain", "initial_u",
+    "amplitude", "hip_bias", "knee_bias", "servo_kp", "hip_kd", "knee_kd", "posture_kp",
+    "posture_kd", "posture_pitch", "placement_d", "placement_v",
+)  # fmt: skip
+# version 4: physical constants and decoding ranges in named sub-tables, so that the keys a
+# user meets are the experiment's (docs/config.md)
+MOVED_4: dict[tuple[str, ...], tuple[str, ...]] = {
+    **_nested(
+        ("sim",),
+        "physics",
+        (
+            "integrator",
+            "gravity",
+            "friction",
+            "link_radius",
+            "foot_radius",
+            "joint_damping",
+            "armature",
+            "joint_limit_timeconst",
+            "contact_timeconst",
+        ),
+    ),
+    **_nested(("sim",), "detection", ("touch_margin", "touch_check", "flight_tolerance", "min_swing_time")),
+    **_nested(
+        ("body",), "dimensions", ("leg_length", "link_density", "upper_body_length", "upper_body_mass")
+    ),
+    **_nested(("controller", "network"), "ranges", ("weight_range", "output_range"), "_range"),
+    **_nested(("controller", "oscillator"), "ranges", [f"{k}_range" for k in _OSCILLATOR_RANGES], "_range"),
+    **_nested(
+        ("genome",),
+        "ranges",
+        ("pitch_range", "joint_rate_range", "pitch_rate_range", "forward_speed_range"),
+        "_range",
+    ),
+}
+MOVES: dict[int, dict[tuple[str, ...], tuple[str, ...]]] = {MOVED_IN: MOVED, 4: MOVED_4}
+
+# version 4's variants of the oscillator: its five mechanisms' keys as version 3 had them
+MECHANISMS: dict[str, dict[str, Any]] = {
+    "paper": {
+        "drive": "torque",
+        "thigh_angle": "relative",
+        "posture": False,
+        "phase_reset": False,
+        "placement": False,
+    },
+    "servo-v1": {
+        "drive": "servo",
+        "thigh_angle": "absolute",
+        "posture": True,
+        "phase_reset": True,
+        "placement": True,
+    },
 }
 
 
@@ -224,6 +297,20 @@ def robustness_v3(new: Mapping[str, Any], phase1_generations: int) -> dict[str, 
     return {**rest.pop("ranges", {}), **rest, **_schedule(plan, episodes, phase1_generations)}
 
 
+def _shape_v3(table: dict[str, Any]) -> None:
+    """A version-4 table's robustness, shank range and oscillator variant as version 3 held
+    them, in place (robustness_v3, _shape_v4's inverse)."""
+    if "robustness" in table:
+        generations = table.get("phase1", {}).get("generations", 0)
+        table["robustness"] = robustness_v3(table["robustness"], generations)
+    dims = table.get("body", {}).get("dimensions", {})
+    if "shank" in dims:
+        table["body"]["shank_min"], table["body"]["shank_max"] = dims.pop("shank")
+    osc = table.get("controller", {}).get("oscillator", {})
+    if "variant" in osc:
+        osc.update(MECHANISMS[osc.pop("variant")])
+
+
 def _plain(value: Any) -> Any:
     return list(value) if isinstance(value, tuple) else value
 
@@ -285,10 +372,13 @@ def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
     [robustness] as its plan, `version` kept."""
     version = version_of(data, absent)
     table = json.loads(json.dumps(data))  # a deep copy of plain data: the caller's stays as it was
-    moved = _move(table, MOVED.items())
-    if moved and version >= MOVED_IN:
-        new = ".".join(MOVED[tuple(moved[0].split("."))])
-        raise ConfigError(f"{moved[0]} is {new} since config version {MOVED_IN}")
+    for since, moves in MOVES.items():
+        moved = _move(table, moves.items())
+        if moved and version >= since:
+            new = ".".join(moves[tuple(moved[0].split("."))])
+            raise ConfigError(f"{moved[0]} is {new} since config version {since}")
+    if version >= PLAN_IN:
+        _refuse_old_shape(table)
     rb = table.get("robustness")
     # a table in version 4's shape (a config of an older version written by this bipedevo)
     planned = not isinstance(rb, dict) or "plan" in rb or "ranges" in rb
@@ -296,17 +386,77 @@ def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
         _refuse_old_robustness(rb)
     if version < VERSION:
         older = defaults(version)
-        _move(older, MOVED.items())
+        for since, moves in MOVES.items():
+            if version < since:
+                _move(older, moves.items())
         _retire(older)
         if planned and version < PLAN_IN:
             older["robustness"] = robustness_v4(older["robustness"], 0, version)
+        if version < PLAN_IN:
+            _drop_replaced(older, table)
         table = merge(older, table)
+        if version < PLAN_IN:
+            _shape_v4(table, version)
     _retire(table)
     if version < PLAN_IN and not planned:
         generations = table.get("phase1", {}).get("generations", 0)
         table["robustness"] = robustness_v4(table["robustness"], generations, version)
     table["version"] = version
     return table
+
+
+def _drop_replaced(older: dict[str, Any], table: Mapping[str, Any]) -> None:
+    """An older version's defaults less the keys that table holds in version 4's shape already
+    (a config of that version written by this bipedevo): its shank pair, its variant."""
+    if "shank" in table.get("body", {}).get("dimensions", {}):
+        for key in ("shank_min", "shank_max"):
+            older["body"].pop(key, None)
+    if "variant" in table.get("controller", {}).get("oscillator", {}):
+        for key in MECHANISMS["paper"]:
+            older["controller"]["oscillator"].pop(key, None)
+
+
+def _shape_v4(table: dict[str, Any], version: int) -> None:
+    """An older table's shank range and oscillator mechanisms (its defaults beneath it) as
+    version 4's pair and variant, in place."""
+    body = table.setdefault("body", {})
+    if "shank_min" in body or "shank_max" in body:
+        body.setdefault("dimensions", {})["shank"] = [body.pop("shank_min"), body.pop("shank_max")]
+    osc = table.setdefault("controller", {}).setdefault("oscillator", {})
+    held = {k: osc.pop(k) for k in MECHANISMS["paper"] if k in osc}
+    if not held:
+        return
+    for variant, keys in MECHANISMS.items():
+        if held == keys:
+            osc["variant"] = variant
+            return
+    nearest = min(MECHANISMS, key=lambda v: sum(held[k] != MECHANISMS[v][k] for k in held))
+    key = next(k for k in held if held[k] != MECHANISMS[nearest][k])
+    raise ConfigError(
+        f"controller.oscillator.{key} = {held[key]!r} (config version {version}) with the other "
+        f"mechanisms is no variant of version {PLAN_IN} (the nearest, controller.oscillator.variant = "
+        f"{nearest!r}, has {MECHANISMS[nearest][key]!r}): it ran at fa3410e: `git checkout fa3410e "
+        "&& pip install -e .` reruns that config"
+    )
+
+
+def _refuse_old_shape(table: Mapping[str, Any]) -> None:
+    """A version-4 table holding version 3's shank keys or mechanisms: told what they became."""
+    body = table.get("body", {})
+    for key in ("shank_min", "shank_max"):
+        if isinstance(body, dict) and key in body:
+            raise ConfigError(
+                f"body.{key} is body.dimensions.shank = [low, high] since config version {PLAN_IN}"
+            )
+    osc = (
+        table.get("controller", {}).get("oscillator", {}) if isinstance(table.get("controller"), dict) else {}
+    )
+    for key in MECHANISMS["paper"]:
+        if isinstance(osc, dict) and key in osc:
+            raise ConfigError(
+                f"controller.oscillator.{key} is part of controller.oscillator.variant since config "
+                f'version {PLAN_IN}: "paper" or "servo-v1" (docs/controllers.md)'
+            )
 
 
 def _retire(table: dict[str, Any]) -> None:
@@ -332,25 +482,45 @@ def _refuse_old_robustness(rb: Mapping[str, Any]) -> None:
             )
 
 
-def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
-    """What a run's id hashes, from the config as a nested table (to_dict): the config less the
-    evaluator (where and on how many workers it runs changes nothing) and robust evaluation's
-    section when it is off; for an older version, the table its bipedevo hashed (version 1:
-    0.1.0's, no `version`, retired keys back at their neutral values, later keys at theirs left
-    out; before version 3 the choice's keys in [robustness]), so its runs keep their ids."""
+def shaped_as(content: Mapping[str, Any], version: int) -> dict[str, Any]:
+    """A current config table (to_dict) in the shape an older version wrote it: its keys back
+    where that version had them, its retired keys at their neutral values, [choice] inside
+    [robustness] before version 3 (the section itself gone)."""
     table = json.loads(json.dumps(content))  # a deep copy of plain data
-    table.pop("evaluator", None)
-    version = table.get("version", 1)
-    if version < PLAN_IN and "robustness" in table:
-        generations = table.get("phase1", {}).get("generations", 0)
-        table["robustness"] = robustness_v3(table["robustness"], generations)
+    if version < PLAN_IN:
+        _shape_v3(table)
+    for since, moves in sorted(MOVES.items(), reverse=True):
+        if version < since:
+            _move(table, ((new, old) for old, new in moves.items()))
+    for path, gone_in in RETIRED_IN.items():
+        if version < gone_in:
+            _put(table, path, RETIRED[path][0])
     if version == 1:
-        table.pop("version", None)
         for path, (neutral, _) in RETIRED.items():
             _put(table, path, neutral)
     if version < MOVED_IN:
-        _move(table, ((new, old) for old, new in MOVED.items()))  # back where the version had them
         table.pop("choice", None)
+    if version < PLAN_IN:  # the sub-tables version 4 made, empty now
+        for *parents, name in {new[:-1] for new in MOVED_4.values()}:
+            inner = table
+            for key in parents:
+                inner = inner.get(key, {})
+            if inner.get(name) == {}:
+                inner.pop(name)
+    return table
+
+
+def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
+    """What a run's id hashes, from the config as a nested table (to_dict): the config less the
+    evaluator (where and on how many workers it runs changes nothing) and robust evaluation's
+    section when it is off; for an older version, the table its bipedevo hashed (shaped_as;
+    version 1: 0.1.0's, no `version`, later keys at their neutral values left out), so its runs
+    keep their ids."""
+    version = content.get("version", 1)
+    table = shaped_as(content, version)
+    table.pop("evaluator", None)
+    if version == 1:
+        table.pop("version", None)
     rb = table.get("robustness", {})
     neutral_rule = V1_LATER_KEYS[("robustness", "preferred")]  # the one key that acts with K = 0
     if version >= PLAN_IN:

@@ -147,22 +147,22 @@ class MatsuokaOscillator:
             GenomeField(
                 "tau_u",
                 b,
-                *c.tau_range,
+                *c.ranges.tau,
                 t,
                 "time constant of the inner state, per type (hip, knee), s",
             ),
-            GenomeField("tau_v", b, *c.tau_adapt_range, t, "time constant of the adaptation, per type, s"),
-            GenomeField("beta", b, *c.beta_range, t, "adaptation gain, per type"),
-            GenomeField("tonic", b, *c.tonic_range, t, "constant external input u0, per type"),
-            GenomeField("w_pair", b, *c.inhibition_range, t, "flexor-extensor mutual inhibition, per type"),
-            GenomeField("c_hips", b, *c.coupling_range, (), "left-right hip coupling"),
-            GenomeField("c_knees", b, *c.coupling_range, (), "left-right knee coupling"),
-            GenomeField("c_hip_knee", b, *c.coupling_range, (), "hip -> knee coupling inside a leg"),
-            GenomeField("c_knee_hip", b, *c.coupling_range, (), "knee -> hip coupling inside a leg"),
+            GenomeField("tau_v", b, *c.ranges.tau_adapt, t, "time constant of the adaptation, per type, s"),
+            GenomeField("beta", b, *c.ranges.beta, t, "adaptation gain, per type"),
+            GenomeField("tonic", b, *c.ranges.tonic, t, "constant external input u0, per type"),
+            GenomeField("w_pair", b, *c.ranges.inhibition, t, "flexor-extensor mutual inhibition, per type"),
+            GenomeField("c_hips", b, *c.ranges.coupling, (), "left-right hip coupling"),
+            GenomeField("c_knees", b, *c.ranges.coupling, (), "left-right knee coupling"),
+            GenomeField("c_hip_knee", b, *c.ranges.coupling, (), "hip -> knee coupling inside a leg"),
+            GenomeField("c_knee_hip", b, *c.ranges.coupling, (), "knee -> hip coupling inside a leg"),
             GenomeField(
                 "feedback",
                 b,
-                *c.feedback_range,
+                *c.ranges.feedback,
                 (len(TYPES), len(SOURCES)),
                 "feedback gains per type from: own hip, own knee, other hip angle, own, other foot "
                 "force, trunk pitch",
@@ -173,7 +173,7 @@ class MatsuokaOscillator:
             GenomeField(
                 "initial_u",
                 c.state_bits,
-                *c.initial_u_range,
+                *c.ranges.initial_u,
                 (NEURONS,),
                 "inner state u of each neuron at t = 0 (v starts at 0)",
             ),
@@ -184,7 +184,7 @@ class MatsuokaOscillator:
         return GenomeField(
             "gain",
             c.param_bits,
-            *c.gain_range,
+            *c.ranges.gain,
             (len(TYPES),),
             "torque per unit of (y_flexor - y_extensor), per type, N·m",
         )
@@ -193,29 +193,29 @@ class MatsuokaOscillator:
         c, b, t = self.cfg, self.cfg.param_bits, (len(TYPES),)
         frame = "thigh from the vertical" if c.thigh_angle == "absolute" else "hip angle"
         return [
-            GenomeField("amplitude", b, *c.amplitude_range, t, "target rad per unit of y_flex - y_ext"),
-            GenomeField("hip_bias", b, *c.hip_bias_range, (), f"hip target at zero output ({frame}), rad"),
-            GenomeField("knee_bias", b, *c.knee_bias_range, (), "knee servo target at zero output, rad"),
-            GenomeField("servo_kp", b, *c.servo_kp_range, t, "servo stiffness per type, N·m/rad"),
-            GenomeField("hip_kd", b, *c.hip_kd_range, (), "hip servo damping, N·m·s/rad"),
-            GenomeField("knee_kd", b, *c.knee_kd_range, (), "knee servo damping, N·m·s/rad"),
+            GenomeField("amplitude", b, *c.ranges.amplitude, t, "target rad per unit of y_flex - y_ext"),
+            GenomeField("hip_bias", b, *c.ranges.hip_bias, (), f"hip target at zero output ({frame}), rad"),
+            GenomeField("knee_bias", b, *c.ranges.knee_bias, (), "knee servo target at zero output, rad"),
+            GenomeField("servo_kp", b, *c.ranges.servo_kp, t, "servo stiffness per type, N·m/rad"),
+            GenomeField("hip_kd", b, *c.ranges.hip_kd, (), "hip servo damping, N·m·s/rad"),
+            GenomeField("knee_kd", b, *c.ranges.knee_kd, (), "knee servo damping, N·m·s/rad"),
         ]
 
     def _placement_fields(self) -> list[GenomeField]:
         c, b = self.cfg, self.cfg.param_bits
         return [
             GenomeField(
-                "placement_d", b, *c.placement_d_range, (), "hip target per m of hip ahead of the feet"
+                "placement_d", b, *c.ranges.placement_d, (), "hip target per m of hip ahead of the feet"
             ),
-            GenomeField("placement_v", b, *c.placement_v_range, (), "hip target per m/s of forward speed"),
+            GenomeField("placement_v", b, *c.ranges.placement_v, (), "hip target per m/s of forward speed"),
         ]
 
     def _posture_fields(self) -> list[GenomeField]:
         c, b = self.cfg, self.cfg.param_bits
         return [
-            GenomeField("posture_kp", b, *c.posture_kp_range, (), "trunk posture stiffness, N·m/rad"),
-            GenomeField("posture_kd", b, *c.posture_kd_range, (), "trunk posture damping, N·m·s/rad"),
-            GenomeField("posture_pitch", b, *c.posture_pitch_range, (), "trunk pitch held, rad (forward +)"),
+            GenomeField("posture_kp", b, *c.ranges.posture_kp, (), "trunk posture stiffness, N·m/rad"),
+            GenomeField("posture_kd", b, *c.ranges.posture_kd, (), "trunk posture damping, N·m·s/rad"),
+            GenomeField("posture_pitch", b, *c.ranges.posture_pitch, (), "trunk pitch held, rad (forward +)"),
         ]
 
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> OscillatorParams:

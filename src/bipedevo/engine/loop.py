@@ -35,7 +35,7 @@ from bipedevo.engine import kernels, native
 from bipedevo.simulation.disturbance import NO_DISTURBANCE, Disturbance, gait_push_steps
 from bipedevo.simulation.morphology import SENSOR_LAYOUT
 from bipedevo.simulation.numpy_loop import EpisodeStepper
-from bipedevo.simulation.readout import _BAD_WARNINGS, observation_width
+from bipedevo.simulation.readout import _BAD_WARNINGS, MAX_SPEED, SPEED_REASON, observation_width
 from bipedevo.simulation.results import InitialState, RolloutResult
 from bipedevo.simulation.status import Status
 
@@ -214,7 +214,7 @@ def _episodes(
                     if due[p] == k:
                         pushed = True
                 xfrc_applied[root, 0] = push_force if pushed else 0.0
-            touched = False  # sim.touch_check = "physics_step": seen between two control steps
+            touched = False  # sim.detection.touch_check = "physics_step": seen between two control steps
             for sub in range(substeps):
                 native.mj_step(model, data)
                 if touch_every_step and sub < substeps - 1:  # the last is the control step's own
@@ -366,7 +366,15 @@ def rollout_models(
         out.link_ids,
         np.ascontiguousarray(out.link_reach, float),
         np.ascontiguousarray(out.foot_reach, float),
-        np.array([sim.control_dt, sim.flight_tolerance, sim.max_speed, sim.touch_margin, push_force]),
+        np.array(
+            [
+                sim.control_dt,
+                sim.detection.flight_tolerance,
+                MAX_SPEED,
+                sim.detection.touch_margin,
+                push_force,
+            ]
+        ),
         np.zeros((0, 0)) if disturbance.noise is None else np.ascontiguousarray(disturbance.noise, float),
         np.zeros((disturbance.delay, m0.nu)),
         np.zeros(0, np.int8) if gait_timed else disturbance.push_mask(sim.control_dt, sim.control_steps),
@@ -378,7 +386,7 @@ def rollout_models(
                 sim.control_steps,
                 int(terminate),
                 int(trace),
-                int(sim.touch_check == "physics_step"),
+                int(sim.detection.touch_check == "physics_step"),
                 *gait_push_steps(sim.control_dt),
             ],
             np.int64,
@@ -474,7 +482,7 @@ def _reason(code: int, sim: SimConfig) -> str:
         names = [mujoco.mjtWarning(int(w)).name for b, w in enumerate(_BAD_WARNINGS) if code >> b & 1]
         return f"MuJoCo instability warning ({', '.join(names)})"
     if code == SPEED:
-        return f"speed above sim.max_speed = {sim.max_speed}"
+        return SPEED_REASON
     if code == FELL:
         return "a part other than a foot touched the floor"
     if code == AIRBORNE:

@@ -46,7 +46,7 @@ class Blueprint:
     def __init__(self, config: Config):
         self.config = config
         body, g = config.body, config.genome
-        self.prototype = Morphology.from_config(body, body.leg_length * 0.5)
+        self.prototype = Morphology.from_config(body, body.dimensions.leg_length * 0.5)
         try:
             self.controller: Controller[Any] = make_controller(config.controller, self.prototype)
         except ValueError as exc:
@@ -54,21 +54,21 @@ class Blueprint:
                 f"controller.kind = {config.controller.kind!r} with body.model = {body.model!r}: {exc}"
             ) from exc
         joints = self.prototype.actuated_joints
-        leg = body.leg_length
+        leg = body.dimensions.leg_length
         fields = [
             GenomeField(
                 "shank_length",
                 g.shank_bits,
-                body.shank_min * leg,
-                body.shank_max * leg,
+                body.dimensions.shank[0] * leg,
+                body.dimensions.shank[1] * leg,
                 (),
                 "lower-limb length, m (thigh = leg - shank)",
             ),
             GenomeField(
                 "init_root_pitch",
                 g.state_bits,
-                -g.pitch_range,
-                g.pitch_range,
+                -g.ranges.pitch,
+                g.ranges.pitch,
                 (),
                 "pitch of the root link at t = 0, rad",
             ),
@@ -85,15 +85,15 @@ class Blueprint:
             GenomeField(
                 "init_forward_speed",
                 g.state_bits,
-                *g.forward_speed_range,
+                *g.ranges.forward_speed,
                 (),
                 "forward speed of the root at t = 0, m/s",
             ),
             GenomeField(
                 "init_pitch_rate",
                 g.state_bits,
-                -g.pitch_rate_range,
-                g.pitch_rate_range,
+                -g.ranges.pitch_rate,
+                g.ranges.pitch_rate,
                 (),
                 "pitch rate of the root at t = 0, rad/s",
             ),
@@ -101,8 +101,8 @@ class Blueprint:
                 GenomeField(
                     f"init_rate_{j}",
                     g.state_bits,
-                    -g.joint_rate_range,
-                    g.joint_rate_range,
+                    -g.ranges.joint_rate,
+                    g.ranges.joint_rate,
                     (),
                     f"{j} rate at t = 0, rad/s",
                 )

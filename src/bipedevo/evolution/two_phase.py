@@ -320,8 +320,8 @@ class Evolution:
         self, phase: int, generation: int, bits: np.ndarray, ev: Evaluation, offset: int
     ) -> list[dict[str, Any]]:
         r, o = ev.result, ev.objectives
-        leg = self.config.body.leg_length
-        cot = cost_of_transport(r.abs_work, r.mass, r.distance, self.config.sim.gravity)
+        leg = self.config.body.dimensions.leg_length
+        cot = cost_of_transport(r.abs_work, r.mass, r.distance, self.config.sim.physics.gravity)
         return [
             {
                 "run": self.run,

@@ -49,7 +49,7 @@ def export(run_dir: str | Path, out: str | Path, individual: str | None = None) 
 
 def _quantities(result: RolloutResult, sim: SimConfig) -> dict[str, Any]:
     values = objectives.evaluate(result)
-    cot = objectives.cost_of_transport(result.abs_work, result.mass, result.distance, sim.gravity)
+    cot = objectives.cost_of_transport(result.abs_work, result.mass, result.distance, sim.physics.gravity)
     return {
         "status": Status(int(result.status[0])).label,
         "reason": result.reason[0],

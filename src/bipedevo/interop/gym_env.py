@@ -34,6 +34,7 @@ from gymnasium import spaces
 
 from bipedevo.interop.robot import EvolvedRobot, load_robot
 from bipedevo.simulation.numpy_loop import EpisodeStepper
+from bipedevo.simulation.readout import MAX_SPEED
 from bipedevo.simulation.results import InitialState
 from bipedevo.simulation.status import Status
 
@@ -81,7 +82,7 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
             "trunk_pitch_rate",
             "com_forward_velocity",
         ]
-        speed = self.robot.sim.max_speed
+        speed = MAX_SPEED
         low = np.concatenate([np.full(nj, -np.pi), np.full(nj, -speed), [0.0, 0.0, -np.pi, -speed, -speed]])
         high = np.concatenate([np.full(nj, np.pi), np.full(nj, speed), [1e3, 1e3, np.pi, speed, speed]])
         self.box = spaces.Box(low, high, dtype=np.float64)

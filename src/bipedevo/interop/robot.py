@@ -22,7 +22,7 @@ from bipedevo import engine, genome
 from bipedevo.config import Config, SimConfig
 from bipedevo.controllers import Controller, make_controller
 from bipedevo.evaluation.phenotype import Blueprint
-from bipedevo.interop.schema import SCHEMA, ExportError, check_document
+from bipedevo.interop.schema import SCHEMA, ExportError, check_document, flat_simulation
 from bipedevo.simulation.morphology import Morphology, to_mjcf
 from bipedevo.simulation.numpy_loop import EpisodeStepper
 from bipedevo.simulation.readout import observation_names
@@ -169,7 +169,7 @@ def controller_document(
         "torque_limit": morph.torque_limit,
         "control_dt": config.sim.control_dt,
         "timestep": config.sim.timestep,
-        "simulation": dataclasses.asdict(config.sim),
+        "simulation": flat_simulation(config.sim),
         "observation": {
             "order": observation_names(morph.actuated_joints),
             "units": (

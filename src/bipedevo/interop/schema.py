@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo.config import Config, ConfigError, SimConfig
+from bipedevo.config import Config, ConfigError, Detection, Physics, SimConfig
+from bipedevo.simulation.readout import MAX_SPEED
 
 SCHEMA = "bipedevo.controller/1"
 REQUIRED = ("schema", "controller", "initial_state", "controller_state", "body", "simulation", "config")
@@ -52,6 +53,45 @@ def _compare(path: str, expected: Any, actual: Any) -> None:
         raise ExportError(f"{path} must be a string, got {actual!r}")
 
 
+def flat_simulation(sim: SimConfig) -> dict[str, Any]:
+    """The export's `simulation` table: every setting of the episode in one flat table, as a
+    re-implementation reads it (docs/export.md), its constants (`physics`, `detection`) and the
+    divergence guard among them."""
+    nested = ("physics", "detection")
+    table = {k: v for k, v in dataclasses.asdict(sim).items() if k not in nested}
+    return {
+        **table,
+        **dataclasses.asdict(sim.physics),
+        **dataclasses.asdict(sim.detection),
+        "max_speed": MAX_SPEED,
+    }
+
+
+def read_simulation(base: SimConfig, table: Any) -> SimConfig:
+    """A `simulation` table (flat_simulation's) over base: what an export says it ran."""
+    if not isinstance(table, dict):
+        raise ExportError("controller.json: simulation must be a table")
+    sections = {
+        name: {f.name for f in dataclasses.fields(kind)}
+        for name, kind in (("physics", Physics), ("detection", Detection))
+    }
+    nested: dict[str, Any] = {}
+    for key, value in table.items():
+        if key == "max_speed":
+            if value != MAX_SPEED:
+                raise ExportError(
+                    f"controller.json: simulation.max_speed = {value!r}: this bipedevo's is {MAX_SPEED:g}"
+                )
+            continue
+        section = next((name for name, keys in sections.items() if key in keys), None)
+        (nested.setdefault(section, {}) if section else nested)[key] = value
+    merged = config_mod.merge(config_mod.to_dict(base), nested)
+    try:
+        return config_mod.from_dict(SimConfig, merged, "simulation")
+    except ConfigError as exc:
+        raise ExportError(f"controller.json: {exc}") from exc
+
+
 def check_document(doc: Any) -> tuple[Config, SimConfig]:
     """The document's config and the simulation it states, once the whole document has been
     checked against the config. The simulation table lies over the config's sim section: a key
@@ -73,10 +113,9 @@ def check_document(doc: Any) -> tuple[Config, SimConfig]:
         )
     try:
         cfg = config_mod.from_dict(Config, doc["config"], "config")
-        table = config_mod.merge(config_mod.to_dict(cfg.sim), doc["simulation"])
-        sim = config_mod.from_dict(SimConfig, table, "simulation")
     except ConfigError as exc:
         raise ExportError(f"controller.json: {exc}") from exc
+    sim = read_simulation(cfg.sim, doc["simulation"])
     if cfg.controller.kind != kind:
         raise ExportError(f"controller.kind = {kind!r} but config.controller.kind = {cfg.controller.kind!r}")
     bp = Blueprint(cfg)

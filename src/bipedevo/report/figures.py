@@ -173,7 +173,7 @@ def morphology(run: RunData, path: Path) -> Path:
                 zorder=5,
                 label="preferred",
             )
-    leg = run.config.body.leg_length
+    leg = run.config.body.dimensions.leg_length
     for ax, ylabel in ((axes[0], "distance $l_g$ (m)"), (axes[1], "$f_{efficiency}$")):
         ax.set_xlabel(f"shank (lower limb) length (m); thigh = {leg} m − shank")
         ax.set_ylabel(ylabel)

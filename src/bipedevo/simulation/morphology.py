@@ -98,10 +98,10 @@ class Morphology:
         return cls(
             model=body.model,
             shank_length=float(shank_length),
-            leg_length=body.leg_length,
-            link_density=body.link_density,
-            upper_body_length=body.upper_body_length,
-            upper_body_mass=body.upper_body_mass,
+            leg_length=body.dimensions.leg_length,
+            link_density=body.dimensions.link_density,
+            upper_body_length=body.dimensions.upper_body_length,
+            upper_body_mass=body.dimensions.upper_body_mass,
             torque_limit=body.max_torque,
         )
 
@@ -114,11 +114,11 @@ def add_link(
         name=name,
         type=_G.mjGEOM_CAPSULE,
         fromto=[0, 0, 0, 0, 0, end],
-        size=[sim.link_radius, 0, 0],
+        size=[sim.physics.link_radius, 0, 0],
         mass=mass,
         contype=1,
         conaffinity=0,
-        friction=[sim.friction, 0.005, 0.0001],
+        friction=[sim.physics.friction, 0.005, 0.0001],
         rgba=[0.3, 0.5, 0.8, 1] if name.startswith("left") else [0.8, 0.45, 0.3, 1],
     )
 
@@ -130,9 +130,9 @@ def _hinge(body: mujoco.MjsBody, name: str, lo: float, hi: float, sim: SimConfig
         axis=[0.0, sign, 0.0],
         range=[lo, hi],
         limited=mujoco.mjtLimited.mjLIMITED_TRUE,
-        damping=sim.joint_damping,
-        armature=sim.armature,
-        solref_limit=[sim.joint_limit_timeconst, 1.0],
+        damping=sim.physics.joint_damping,
+        armature=sim.physics.armature,
+        solref_limit=[sim.physics.joint_limit_timeconst, 1.0],
         solimp_limit=[0.95, 0.99, 0.001, 0.5, 2.0],
     )
 
@@ -167,14 +167,14 @@ def _add_leg(
         name=f"{side}_foot",
         type=_G.mjGEOM_SPHERE,
         pos=[0, 0, -morph.shank_length],
-        size=[sim.foot_radius, 0, 0],
+        size=[sim.physics.foot_radius, 0, 0],
         mass=0.0,
         contype=1,
         conaffinity=0,
-        friction=[sim.friction, 0.005, 0.0001],
+        friction=[sim.physics.friction, 0.005, 0.0001],
         rgba=[0.2, 0.2, 0.2, 1],
     )
-    shank.add_site(name=f"{side}_foot", pos=[0, 0, -morph.shank_length], size=[sim.foot_radius, 0, 0])
+    shank.add_site(name=f"{side}_foot", pos=[0, 0, -morph.shank_length], size=[sim.physics.foot_radius, 0, 0])
 
 
 def build_spec(morph: Morphology, sim: SimConfig) -> mujoco.MjSpec:
@@ -184,14 +184,14 @@ def build_spec(morph: Morphology, sim: SimConfig) -> mujoco.MjSpec:
     spec.modelname = f"bipedevo_model_{morph.model}"
     spec.compiler.degree = False  # every angle here is in radians
     spec.option.timestep = sim.timestep
-    spec.option.integrator = _INTEGRATORS[sim.integrator]
-    spec.option.gravity = [0.0, 0.0, -sim.gravity]
+    spec.option.integrator = _INTEGRATORS[sim.physics.integrator]
+    spec.option.gravity = [0.0, 0.0, -sim.physics.gravity]
     # a diverging robot must be reported, never silently reset
     spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
-    if sim.contact_timeconst != mujoco.MjSpec().default.geom.solref[0]:
+    if sim.physics.contact_timeconst != mujoco.MjSpec().default.geom.solref[0]:
         # on every geom: MuJoCo mixes the solref of a contact's two geoms, so the floor's alone
         # would be averaged with the robot's; the first behaviour writes nothing (same MJCF)
-        spec.default.geom.solref = [sim.contact_timeconst, 1.0]
+        spec.default.geom.solref = [sim.physics.contact_timeconst, 1.0]
     spec.visual.global_.offwidth = 640
     spec.visual.global_.offheight = 480
     world = spec.worldbody
@@ -201,11 +201,11 @@ def build_spec(morph: Morphology, sim: SimConfig) -> mujoco.MjSpec:
         size=[0, 0, 0.05],
         contype=0,
         conaffinity=1,
-        friction=[sim.friction, 0.005, 0.0001],
+        friction=[sim.physics.friction, 0.005, 0.0001],
         rgba=[0.85, 0.85, 0.8, 1],
     )
     world.add_light(pos=[0, -1, 2], dir=[0, 1, -2])
-    stand_height = morph.leg_length + sim.foot_radius
+    stand_height = morph.leg_length + sim.physics.foot_radius
     root_name = "left_thigh" if morph.model == "A" else "upper_body"
     root = world.add_body(name=root_name, pos=[0, 0, stand_height])
     # the planar floating base: forward, up, pitch
@@ -217,7 +217,7 @@ def build_spec(morph: Morphology, sim: SimConfig) -> mujoco.MjSpec:
         _add_leg(root, "right", morph, sim, hip=True)
     else:
         add_link(root, "upper_body", morph.upper_body_length, morph.upper_body_mass, sim, up=True)
-        root.add_site(name="head", pos=[0, 0, morph.upper_body_length], size=[sim.link_radius, 0, 0])
+        root.add_site(name="head", pos=[0, 0, morph.upper_body_length], size=[sim.physics.link_radius, 0, 0])
         _add_leg(root, "left", morph, sim, hip=True)
         _add_leg(root, "right", morph, sim, hip=True)
     for joint in morph.actuated_joints:

@@ -187,7 +187,9 @@ class EpisodeStepper:
                 self.running = episode.active.astype(float)
                 if self.ids.size == 0:
                     return False
-            touched = self._physics(sim.substeps, self.terminate and sim.touch_check == "physics_step")
+            touched = self._physics(
+                sim.substeps, self.terminate and sim.detection.touch_check == "physics_step"
+            )
             running = self.running
             episode.steps += running.astype(np.int64)
             applied = np.abs(out.ctrl) * (dt * running[:, None])
@@ -212,7 +214,7 @@ class EpisodeStepper:
                 if fell.any():
                     episode.stop(fell, Status.FELL, "a part other than a foot touched the floor")
                 self.airborne = np.where(contact[:, 0] | contact[:, 1], 0.0, self.airborne + dt)
-                flying = episode.active & (self.airborne > sim.flight_tolerance + 1e-12)
+                flying = episode.active & (self.airborne > sim.detection.flight_tolerance + 1e-12)
                 if flying.any():
                     episode.stop(flying, Status.AIRBORNE, "both feet off the floor")
         self.k = k + 1
@@ -251,7 +253,9 @@ class EpisodeStepper:
         for i in range(n):
             m = int(episode.steps[i])
             support = int(self.support[i])
-            ev = steps.touchdowns(contacts[:m, i], foot_x[:m, i], times[:m], support, sim.min_swing_time)
+            ev = steps.touchdowns(
+                contacts[:m, i], foot_x[:m, i], times[:m], support, sim.detection.min_swing_time
+            )
             events.append(ev)
             direction = float(self.com_end[i] - self.com_start[i])  # a robot may walk either way
             step_lengths.append(steps.steps(ev, foot_x[:m, i], times[:m], support, signed, direction))
@@ -275,7 +279,7 @@ class EpisodeStepper:
             torque_integral=row_sum(self.joint_torque),
             joint_torque_integral=self.joint_torque,
             abs_work=self.abs_work,
-            mass=out.weight / sim.gravity if sim.gravity > 0 else out.weight,
+            mass=out.weight / sim.physics.gravity if sim.physics.gravity > 0 else out.weight,
             touchdowns=events,
             step_lengths=step_lengths,
             final_qpos=out.qpos.copy(),

@@ -16,6 +16,12 @@ from bipedevo.config import SimConfig
 from bipedevo.simulation.morphology import FOOT_GEOMS, SENSOR_LAYOUT
 from bipedevo.simulation.results import InitialState
 
+# a joint or base speed beyond this (rad/s, m/s) is a numerical divergence, not a gait
+MAX_SPEED = 1000.0
+# the reason a run's rows record for it, as they have since the guard was a config key (a
+# record of the same episode stays the same string)
+SPEED_REASON = f"speed above sim.max_speed = {MAX_SPEED}"
+
 _BAD_WARNINGS = np.array(
     [
         int(mujoco.mjtWarning.mjWARN_BADQPOS),
@@ -94,7 +100,7 @@ class Readout:
         self.foot_ids = [model.geom(g).id for g in FOOT_GEOMS]
         mass = np.array([float(m.body_mass.sum()) for m in models])
         # foot forces are observed in body weights, so that controllers see O(1) numbers
-        self.weight = mass * sim.gravity if sim.gravity > 0 else mass
+        self.weight = mass * sim.physics.gravity if sim.physics.gravity > 0 else mass
         self.qpos, self.qvel, self.ctrl = b.bind("qpos"), b.bind("qvel"), b.bind("ctrl")
         self.sensordata = b.bind("sensordata")
         self.subtree_com = b.bind("subtree_com")
@@ -120,7 +126,7 @@ class Readout:
         left_z = self.geom_xpos[:, feet[0], 2].copy()
         right_z = self.geom_xpos[:, feet[1], 2].copy()
         # the root frame starts at the standing height: shift it down to the floor
-        qpos[:, 1] = -(np.minimum(left_z, right_z) - self.sim.foot_radius)
+        qpos[:, 1] = -(np.minimum(left_z, right_z) - self.sim.physics.foot_radius)
         qvel[:, 0] = init.forward_speed
         qvel[:, 2] = init.pitch_rate
         qvel[:, self.vadr] = init.joint_rates
@@ -177,20 +183,22 @@ class Readout:
 
     def foot_contact(self) -> np.ndarray:
         """(n, 2) whether each foot touches the floor: a contact MuJoCo found, or, with
-        sim.touch_margin > 0, a foot whose lowest point is within that margin of the floor (a
+        sim.detection.touch_margin > 0, a foot whose lowest point is within that margin of the floor (a
         foot resting on a hard floor hovers microns above it as often as it sinks into it)."""
         touching = self.sensordata[:, _FOUND] > 0
-        if self.sim.touch_margin > 0:
-            touching |= self.geom_xpos[:, self.foot_ids, 2] - self.foot_reach < self.sim.touch_margin
+        if self.sim.detection.touch_margin > 0:
+            touching |= (
+                self.geom_xpos[:, self.foot_ids, 2] - self.foot_reach < self.sim.detection.touch_margin
+            )
         return touching
 
     def non_foot_contact(self) -> np.ndarray:
         """(n,) whether any part other than a foot touches the floor: a contact MuJoCo found, or,
-        with sim.touch_margin > 0, a link whose lowest point is within that margin of the floor."""
+        with sim.detection.touch_margin > 0, a link whose lowest point is within that margin of the floor."""
         sd = self.sensordata
         touching = sd[:, _ANY] > sd[:, _LEFT] + sd[:, _RIGHT] + 0.5
-        if self.sim.touch_margin > 0:
-            touching |= self.link_clearance() < self.sim.touch_margin
+        if self.sim.detection.touch_margin > 0:
+            touching |= self.link_clearance() < self.sim.detection.touch_margin
         return touching
 
     def link_clearance(self) -> np.ndarray:
@@ -212,7 +220,7 @@ class Readout:
     def diverged(self, rows: np.ndarray) -> np.ndarray:
         """Which of rows diverged numerically: a MuJoCo warning, a non-finite state, a runaway speed."""
         # NaN fails every comparison, so one test catches non-finite and runaway speeds
-        speed_ok = np.abs(self.qvel).max(axis=1) <= self.sim.max_speed
+        speed_ok = np.abs(self.qvel).max(axis=1) <= MAX_SPEED
         bad = ~speed_ok
         if not np.isfinite(self.qpos.sum()):
             bad |= ~np.isfinite(self.qpos).all(axis=1)
@@ -231,5 +239,5 @@ class Readout:
                 names = [mujoco.mjtWarning(int(w)).name for w in _BAD_WARNINGS if self._warning_counts[i, w]]
                 reasons.append(f"MuJoCo instability warning ({', '.join(names)})")
             else:
-                reasons.append(f"speed above sim.max_speed = {self.sim.max_speed}")
+                reasons.append(SPEED_REASON)
         return reasons

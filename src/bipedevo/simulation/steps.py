@@ -1,6 +1,6 @@
 """Foot touchdowns and steps, from a robot's per-control-step foot contacts (for eq. 6).
 
-A touchdown is a foot landing after at least sim.min_swing_time off the floor
+A touchdown is a foot landing after at least sim.detection.min_swing_time off the floor
 (a shorter gap is a bounce of the same contact). A step is a touchdown of the
 other foot than the last step's; its length is the forward distance between
 the two feet at that moment. The foot that bears the robot at t = 0 counts as
