@@ -23,8 +23,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
-from bipedevo.config import Config
+from bipedevo.config import Config, PerturbationRanges
 
+_RANGES = PerturbationRanges()
 PUSH_WINDOW = (0.5, 3.0)  # s: when a push comes (the robustness suite's pushes at 1 s and 2 s lie in it)
 
 
@@ -49,17 +50,17 @@ class Episodes:
     floor_rises: int = 1  # the floor step's rises: 1, one step up; n, a staircase
     draw: int = 0  # which draw of the scenario stream: 0 the run's own, others a generation's
     redrawn: bool = False  # each generation draws its own: carried members are evaluated again
-    # the ranges (config.robustness.ranges; 0 where the plan perturbs nothing of a quantity)
-    mass: float = 0.05
-    upper_body_mass: float = 0.10
-    friction: float = 0.3
-    torque_limit: float = 0.1
-    push: float = 0.05
+    # the ranges (config.robustness.ranges, its defaults; 0 where the plan perturbs nothing of it)
+    mass: float = _RANGES.mass
+    upper_body_mass: float = _RANGES.upper_body_mass
+    friction: float = _RANGES.friction
+    torque_limit: float = _RANGES.torque_limit
+    push: float = _RANGES.push
     push_window: tuple[float, float] = PUSH_WINDOW
-    noise: float = 0.01
-    delay: int = 1
-    finest_timestep_divisor: int = 4
-    floor_step: float = 0.0
+    noise: float = _RANGES.noise
+    delay: int = _RANGES.delay
+    finest_timestep_divisor: int = _RANGES.finest_timestep_divisor
+    floor_step: float = _RANGES.floor_step
 
     @property
     def perturbed_episodes(self) -> int:
