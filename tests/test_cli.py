@@ -175,3 +175,26 @@ def test_every_robot_command_takes_robot_and_an_unfinished_run_names_that_flag(
         assert "--robot PHASE:GENERATION:IDX" in capsys.readouterr().err
     assert main(["export", str(tmp_path / "r"), "--robot", "1:0:0", "--out", str(tmp_path / "e")]) == 0
     assert (tmp_path / "e" / "controller.json").exists()
+
+
+def test_json_output_is_valid_json_with_null_where_a_figure_is_undefined(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from bipedevo.runner import run
+    from bipedevo.store import RunStore
+    from tests.helpers import tiny
+
+    run(tiny(), tmp_path / "r")
+    rows = RunStore(tmp_path / "r", readonly=True).query(
+        "SELECT phase, generation, idx FROM individuals WHERE n_steps = 1 LIMIT 1"
+    )
+    assert rows, "the tiny run has a one-step robot"
+    robot = "{phase}:{generation}:{idx}".format(**rows[0])
+    capsys.readouterr()
+    assert main(["gait", str(tmp_path / "r"), "--robot", robot, "--json"]) == 0
+
+    def refuse(constant: str) -> None:
+        raise AssertionError(f"{constant} in JSON output")
+
+    gait = json.loads(capsys.readouterr().out, parse_constant=refuse)
+    assert gait["steps"] == 1 and gait["step_period_s"] is None

@@ -124,3 +124,83 @@ def test_a_robust_sweep_is_each_seeds_own_run_bit_for_bit_in_a_batch_a_seed(tmp_
     # each seed perturbs its episodes its own way: every generation one batch a seed
     generations = cfg.phase1.generations + cfg.phase2.generations
     assert result["lockstep"]["batches"] == 2 * generations
+
+
+def test_ctrl_c_ends_a_sweep_with_130_and_no_crash_and_it_resumes(tmp_path: Path) -> None:
+    # the NumPy loop: before, 16 of 16 such interruptions ended in a segfault after the message
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from tests.helpers import generations_written
+
+    sets = [
+        "phase1.population=16",
+        "phase1.generations=40",
+        "phase2.generations=0",
+        "sim.episode_seconds=1.0",
+    ]
+    args = ["--preset", "quick", *(a for s in sets for a in ("--set", s)), "--set", 'sim.loop="python"']
+    for trial in range(2):
+        out = tmp_path / f"s{trial}"
+        proc = subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "bipedevo",
+                "sweep",
+                *args,
+                "--seeds",
+                "1-3",
+                "--out",
+                str(out),
+                "--quiet",
+            ],
+            env={**os.environ, "PYTHONUNBUFFERED": "1"},
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        deadline = time.monotonic() + 120
+        while generations_written(seed_dir(out, 3) / "run.sqlite") < 2 + trial and proc.poll() is None:
+            assert time.monotonic() < deadline
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+        assert proc.returncode == 130, err
+        assert f"interrupted; `bipedevo resume {out}` continues" in err
+        assert main(["resume", str(out), "--quiet"]) == 0
+
+
+def test_a_second_sweep_is_refused_before_it_writes_and_a_run_inside_a_sweep_too(tmp_path: Path) -> None:
+    from bipedevo.store import RunLock, StoreError
+
+    out = tmp_path / "s"
+    sweep(tiny(), [1], out)
+    before = (out / "sweep.json").read_bytes()
+    with RunLock(out):  # a sweep running in it
+        for seeds in ([1], [5, 6]):
+            with pytest.raises(StoreError, match="in use by process"):
+                sweep(tiny(phase1={"mutation_rate": 0.5}), seeds, out, force=True)
+            with pytest.raises(StoreError, match="in use by process"):
+                resume_sweep(out)
+    assert (out / "sweep.json").read_bytes() == before
+    assert not seed_dir(out, 5).exists()
+    with pytest.raises(StoreError, match=r"holds a sweep \(sweep.json\): a run needs a directory of its own"):
+        run(tiny(), out, force=True)
+    assert (out / "sweep.json").read_bytes() == before
+
+
+def test_a_run_too_big_for_the_machine_is_refused_before_anything_is_written(tmp_path: Path) -> None:
+    from bipedevo.runner import check_size
+
+    big = tiny(phase1={"population": 100000}, controller={"network": {"hidden": 256, "weight_bits": 32}})
+    with pytest.raises(ConfigError, match=r"100000 robots x \d+ bits a chromosome need about .* GiB"):
+        check_size(big, total=24 * 2**30)
+    check_size(tiny(), total=24 * 2**30)  # the presets' sizes pass on a laptop
+    with pytest.raises(ConfigError, match=r"50 runs of 2000 robots .*lower phase1.population"):
+        check_size(tiny(phase1={"population": 2000}), runs=50, total=2**26)  # 50 seeds side by side
+    with pytest.raises(ConfigError, match="a sweep of 3001 seeds is more than 1024"):
+        sweep(tiny(), list(range(3001)), tmp_path / "s")
+    assert not (tmp_path / "s").exists()

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sqlite3
 import sys
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -215,7 +217,7 @@ def cmd_info(args: argparse.Namespace) -> int:
     cfg = _config(args, default_preset="paper-nn")
     layout = Blueprint(cfg).layout.describe()
     if args.json:
-        print(json.dumps(layout, indent=2))
+        print(_json(layout, indent=2))
         return 0
     print(f"body model {cfg.body.model}, controller {cfg.controller.kind}, {layout['encoding']} code")
     print(f"{'field':<22}{'count':>6}{'bits':>6}{'total':>7}  {'low':>9} {'high':>9}  meaning")
@@ -269,7 +271,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     else:
         result = bench(args.controller, args.nsim, args.seconds, args.threads, args.repeats)
     if args.json:
-        print(json.dumps(result))
+        print(_json(result))
     else:
         for k, v in result.items():
             print(f"{k:>24}: {v}")
@@ -310,7 +312,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
     result = replay(args.folder)
     if args.json:
-        print(json.dumps(result, indent=2, sort_keys=True))
+        print(_json(result, indent=2, sort_keys=True))
     else:
         for k in ("status", "distance", "efficiency", "movability", "n_steps", "sim_time"):
             print(f"{k:>12}: {result[k]}")
@@ -323,7 +325,7 @@ def cmd_gait(args: argparse.Namespace) -> int:
 
     gait = of_robot(load_robot(args.target, args.robot))
     if args.json:
-        print(json.dumps(gait, indent=2))
+        print(_json(gait, indent=2))
         return 0
     for key, value in gait.items():
         if key == "joint_ranges":
@@ -340,7 +342,7 @@ def cmd_robustness(args: argparse.Namespace) -> int:
 
     result = assess(load_robot(args.target, args.robot), seed=args.seed)
     if args.json:
-        print(json.dumps(result, indent=2))
+        print(_json(result, indent=2))
         return 0
     n = result["nominal"]
     print(
@@ -381,7 +383,7 @@ def cmd_summary(args: argparse.Namespace) -> int:
     sweep = is_sweep(args.dir)
     result = summarize_sweep(args.dir) if sweep else summarize_run(args.dir)
     if args.json:
-        print(json.dumps(result, indent=2))
+        print(_json(result, indent=2))
     elif sweep:
         _print_sweep(result)
     else:
@@ -562,6 +564,34 @@ def parser() -> argparse.ArgumentParser:
     return top
 
 
+SEED_THREAD = "seed-"  # the name of a sweep's seed threads begins so (bipedevo/sweep.py)
+
+
+def _finite(value: Any) -> Any:
+    """value with every non-finite float as None: a figure that is undefined (one step has no
+    period, a robot that did not move no speed) is null in JSON, never NaN, which JSON lacks."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    return value
+
+
+def _json(value: Any, **options: Any) -> str:
+    """A command's --json output: valid JSON always (_finite)."""
+    return json.dumps(_finite(value), allow_nan=False, **options)
+
+
+def _run_directory(args: argparse.Namespace) -> str | None:
+    """The run or sweep directory a run, sweep or resume command writes (None for the others)."""
+    if args.func not in (cmd_run, cmd_sweep, cmd_resume):
+        return None
+    where = getattr(args, "run_dir", None) or getattr(args, "out", None) or getattr(args, "dir", None)
+    return str(where) if where else None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
@@ -576,14 +606,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     except _known_errors() as exc:
         if args.debug:
             raise
-        print(f"bipedevo: error: {_one_line(exc)}", file=sys.stderr)
+        from bipedevo.evaluation.ray_evaluator import EvaluationError
+
+        where = _run_directory(args)
+        hint = (
+            f"; `bipedevo resume {where}` continues it" if isinstance(exc, EvaluationError) and where else ""
+        )
+        print(f"bipedevo: error: {_one_line(exc)}{hint}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        where = getattr(args, "run_dir", None) or getattr(args, "dir", None) or "DIR"
-        print(
-            f"bipedevo: interrupted; `bipedevo resume {where}` continues from the last complete generation",
-            file=sys.stderr,
-        )
+        where = _run_directory(args)  # None where nothing of a run's was being written
+        hint = f"; `bipedevo resume {where}` continues from the last complete generation" if where else ""
+        print(f"bipedevo: interrupted{hint}", file=sys.stderr)
+        if any(t.name.startswith(SEED_THREAD) and t.is_alive() for t in threading.enumerate()):
+            # a sweep's seeds run in threads, inside MuJoCo and compiled code: the interpreter's
+            # shutdown beneath them can crash. Every seed's store is whole at each generation
+            # (as after a kill), so the process ends here
+            sys.stderr.flush()
+            os._exit(130)
         return 130
 
 

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
-from bipedevo.config import Config
+from bipedevo.config import Config, ConfigError
 from bipedevo.evaluation.evaluators import Evaluator, LocalEvaluator
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution.two_phase import Evolution, EvolutionState, GenerationReport
 from bipedevo.progress import Progress
 from bipedevo.store import RunLock, RunStore, StoreError, engine_versions, individual_id
@@ -101,6 +103,40 @@ def _timing(store: RunStore, evaluations: int, resumed: bool) -> dict[str, Any]:
     }
 
 
+# bytes a run holds per robot and chromosome bit, at its largest: the population and its
+# children as bits, their packed rows and the decoded floats of a batch beside them
+BYTES_PER_BIT = 4
+MAX_SEEDS = 1024  # seeds in one sweep: a thread, a lock and a directory each
+
+
+def memory_total() -> int | None:
+    """This machine's physical memory in bytes (None where it cannot be read)."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def check_size(config: Config, runs: int = 1, total: int | None = None) -> None:
+    """Refuse, in one line and before anything is written, a run (or `runs` runs side by side)
+    whose populations of chromosomes would not fit this machine's memory."""
+    if runs > MAX_SEEDS:
+        raise ConfigError(
+            f"a sweep of {runs} seeds is more than {MAX_SEEDS}: run it in parts of at most {MAX_SEEDS}"
+        )
+    total = memory_total() if total is None else total
+    bits = Blueprint(config).layout.total_bits
+    population = max(config.phase1.population, config.phase2.population * 2)
+    need = runs * population * bits * BYTES_PER_BIT
+    if total is not None and need > 0.8 * total:
+        who = f"{runs} runs of " if runs > 1 else ""
+        raise ConfigError(
+            f"{who}{population} robots x {bits} bits a chromosome need about {need / 2**30:.1f} GiB of "
+            f"memory, more than this machine's {total / 2**30:.1f} GiB allows: lower phase1.population / "
+            "phase2.population or the chromosome (controller.network.hidden, weight_bits, param_bits)"
+        )
+
+
 def run(
     config: Config,
     out: str | Path,
@@ -109,6 +145,7 @@ def run(
     workers: int | None = None,
 ) -> dict[str, Any]:
     """A new run into out; returns summary.json's content. Holds out's lock throughout."""
+    check_size(config)
     with RunLock(out):
         store = RunStore(out)
         store.create(config, force=force)

@@ -24,10 +24,10 @@ from bipedevo.config import Config, ConfigError
 from bipedevo.evaluation.lockstep import Lockstep
 from bipedevo.evolution.two_phase import GenerationReport
 from bipedevo.progress import Progress
-from bipedevo.runner import drive, make_evaluator
-from bipedevo.store import RunLock, RunStore, StoreError, atomic_write
+from bipedevo.runner import check_size, drive, make_evaluator
+from bipedevo.store import SWEEP_FILE, RunLock, RunStore, StoreError, atomic_write
+from bipedevo.store.lock import LOCK_NAME
 
-SWEEP_FILE = "sweep.json"
 AGGREGATED = ("distance", "n_steps", "efficiency", "movability", "shank_length")
 
 
@@ -153,27 +153,31 @@ def sweep(
 ) -> dict[str, Any]:
     """One run per seed of base (its seed is replaced), in lockstep; returns the sweep's table."""
     directory = Path(out)
-    if is_sweep(directory) and not force:
-        raise StoreError(
-            f"{directory} already holds a sweep; `bipedevo resume {directory}` continues it, "
-            "--force starts over"
-        )
-    if directory.exists() and any(directory.iterdir()) and not is_sweep(directory) and not force:
-        raise StoreError(f"{directory} is not empty and holds no sweep; choose another --out or use --force")
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise StoreError(f"cannot create {directory}: {exc.strerror or exc}") from exc
-    _write(directory, base, seeds)
-    return _run_all(directory, base, seeds, False, force, workers, every, quiet)
+    check_size(base, runs=len(seeds))
+    # the sweep's own lock before anything is read or written: another sweep, a --force one
+    # included, is refused while this one runs, and its sweep.json stays this one's
+    with RunLock(directory):
+        if is_sweep(directory) and not force:
+            raise StoreError(
+                f"{directory} already holds a sweep; `bipedevo resume {directory}` continues it, "
+                "--force starts over"
+            )
+        held = [p for p in directory.iterdir() if p.name != LOCK_NAME]
+        if held and not is_sweep(directory) and not force:
+            raise StoreError(
+                f"{directory} is not empty and holds no sweep; choose another --out or use --force"
+            )
+        _write(directory, base, seeds)
+        return _run_all(directory, base, seeds, False, force, workers, every, quiet)
 
 
 def resume_sweep(
     out: str | Path, workers: int | None = None, every: int = 10, quiet: bool = True
 ) -> dict[str, Any]:
     directory = Path(out)
-    data = _read(directory)
-    return _run_all(directory, data["config"], data["seeds"], True, False, workers, every, quiet)
+    with RunLock(directory):
+        data = _read(directory)
+        return _run_all(directory, data["config"], data["seeds"], True, False, workers, every, quiet)
 
 
 def _median_range(values: list[float]) -> dict[str, float] | None:

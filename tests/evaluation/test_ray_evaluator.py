@@ -106,7 +106,7 @@ def test_a_chunk_that_keeps_failing_stops_the_run_resumably(ray_local, tmp_path:
     # a process title can lag behind a finished task: keep killing until a chunk in flight dies
     killer = _Killer(tmp_path / "ray" / "run.sqlite", repeat=True)
     killer.start()
-    with pytest.raises(EvaluationError, match="resume"):
+    with pytest.raises(EvaluationError, match="The run directory holds the last complete generation"):
         run(cfg, tmp_path / "ray")
     killer.stop = True
     killer.join()

@@ -119,3 +119,17 @@ def test_the_shipped_model_b_walker_replays_its_run_s_walk(capsys: pytest.Captur
     out = json.loads(capsys.readouterr().out)
     assert out["n_steps"] == 38 and out["status"] == "time_limit"
     assert out["distance"] == pytest.approx(5.3511260891, abs=1e-9)
+
+
+def test_an_absurd_but_finite_value_in_controller_json_is_a_one_line_refusal(
+    finished: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = export(finished, tmp_path / "x")
+    doc = json.loads((folder / "controller.json").read_text())
+    doc["initial_state"]["forward_speed"] = 1e300
+    (folder / "controller.json").write_text(json.dumps(doc))
+    for command in (["replay", str(folder)], ["gait", str(folder), "--json"], ["robustness", str(folder)]):
+        capsys.readouterr()
+        assert main(command) == 2
+        err = capsys.readouterr().err
+        assert "initial_state.forward_speed = 1e+300 is beyond any robot's" in err and "Traceback" not in err

@@ -8,7 +8,7 @@ the results are identical to a local run's (rows are independent, simulation/num
 A task whose worker process dies is retried by Ray (evaluator.max_retries); a
 chunk that still fails raises EvaluationError before the generation's rows or
 checkpoint are written, so the run directory holds the last complete
-generation and `bipedevo resume DIR` continues from it.
+generation and `bipedevo resume` on the run directory continues from it.
 """
 
 from __future__ import annotations
@@ -93,7 +93,7 @@ class RayEvaluator:
                 raise EvaluationError(
                     f"chunk {k + 1} of {len(refs)} ({size} robots) failed after "
                     f"{self.config.evaluator.max_retries} retries: {type(exc).__name__}: {exc}. The run "
-                    "directory holds the last complete generation; `bipedevo resume DIR` continues it"
+                    "directory holds the last complete generation"
                 ) from exc
         return assemble(config or self.config, bits, *join(parts))
 

@@ -28,20 +28,25 @@ class ExportError(ValueError):
     """An exported robot that cannot be replayed as it stands."""
 
 
-def _compare(path: str, expected: Any, actual: Any) -> None:
+# no setting, gene or state of a robot comes near this in magnitude: beyond it a number is
+# corrupt, and the episode would be no robot's (a 1e300 m/s start gives an empty trace)
+SANE = 1e6
+
+
+def _compare(path: str, expected: Any, actual: Any, bound: float = SANE) -> None:
     if isinstance(expected, dict):
         if not isinstance(actual, dict):
             raise ExportError(f"{path} must be an object")
         for key, value in expected.items():
             if key not in actual:
                 raise ExportError(f"{path}.{key} is missing")
-            _compare(f"{path}.{key}", value, actual[key])
+            _compare(f"{path}.{key}", value, actual[key], bound)
     elif isinstance(expected, list):
         if not isinstance(actual, list) or len(actual) != len(expected):
             shape = np.shape(expected) if expected and not isinstance(expected[0], str) else (len(expected),)
             raise ExportError(f"{path} must be a list of shape {list(shape)}")
         for i, (e, a) in enumerate(zip(expected, actual, strict=True)):
-            _compare(f"{path}[{i}]", e, a)
+            _compare(f"{path}[{i}]", e, a, bound)
     elif isinstance(expected, bool):
         if not isinstance(actual, bool):
             raise ExportError(f"{path} must be true or false, got {actual!r}")
@@ -49,6 +54,8 @@ def _compare(path: str, expected: Any, actual: Any) -> None:
         ok = isinstance(actual, int | float) and not isinstance(actual, bool) and math.isfinite(actual)
         if not ok:
             raise ExportError(f"{path} must be a finite number, got {actual!r}")
+        if abs(actual) > bound:
+            raise ExportError(f"{path} = {actual!r} is beyond any robot's: at most {bound:g} in magnitude")
     elif isinstance(expected, str) and not isinstance(actual, str):
         raise ExportError(f"{path} must be a string, got {actual!r}")
 
@@ -122,7 +129,8 @@ def check_document(doc: Any) -> tuple[Config, SimConfig]:
     ph = bp.decode(np.zeros((1, bp.layout.total_bits), np.uint8))
     reference = bp.controller.to_json(ph.params, 0)
     _compare("controller", reference, controller)
-    _compare("initial_state", ph.initial.to_dict(0), doc["initial_state"])
+    # a start above the divergence guard's speed is diverged before its first step
+    _compare("initial_state", ph.initial.to_dict(0), doc["initial_state"], MAX_SPEED)
     _compare("controller_state", ph.controller_state[0].tolist(), doc["controller_state"])
     _compare("body", dataclasses.asdict(ph.morphologies[0]), doc["body"])
     extra = sorted(set(doc["body"]) - {f.name for f in dataclasses.fields(ph.morphologies[0])})

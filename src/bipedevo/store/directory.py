@@ -30,6 +30,8 @@ from bipedevo import provenance
 from bipedevo.config import Config, versions
 from bipedevo.store.errors import StoreError
 
+# a sweep directory's own file (bipedevo/sweep.py): no run is made beside it
+SWEEP_FILE = "sweep.json"
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS individuals (
@@ -158,7 +160,12 @@ class RunStore:
         return any((self.dir / name).exists() for name in (self.CONFIG, self.DB, self.CHECKPOINT))
 
     def create(self, config: Config, force: bool = False, lineage: dict[str, Any] | None = None) -> None:
-        """Start a new run here; refuse a directory holding one unless force."""
+        """Start a new run here; refuse a directory holding one unless force, and a sweep's."""
+        if (self.dir / SWEEP_FILE).exists():
+            raise StoreError(
+                f"{self.dir} holds a sweep ({SWEEP_FILE}): a run needs a directory of its own; "
+                f"`bipedevo resume {self.dir}` continues the sweep"
+            )
         if self.exists():
             if not force:
                 raise StoreError(
