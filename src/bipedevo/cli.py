@@ -316,6 +316,14 @@ def cmd_replay(args: argparse.Namespace) -> int:
     else:
         for k in ("status", "distance", "efficiency", "movability", "n_steps", "sim_time"):
             print(f"{k:>12}: {result[k]}")
+    if result.get("differs_from_expected"):
+        print(
+            "bipedevo: warning: the replay is not the episode the export recorded ("
+            + "; ".join(result["differs_from_expected"])
+            + "): robot.xml or controller.json was changed, or another bipedevo or MuJoCo replays it",
+            file=sys.stderr,
+        )
+        return 1
     return 0
 
 

@@ -133,3 +133,32 @@ def test_an_absurd_but_finite_value_in_controller_json_is_a_one_line_refusal(
         assert main(command) == 2
         err = capsys.readouterr().err
         assert "initial_state.forward_speed = 1e+300 is beyond any robot's" in err and "Traceback" not in err
+
+
+def test_a_robot_xml_that_is_not_its_controller_json_s_is_refused_or_named(
+    finished: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = export(finished, tmp_path / "x")
+    xml = (folder / "robot.xml").read_text()
+    head, rest = xml.split("<actuator>", 1)
+    actuators, tail = rest.split("</actuator>", 1)
+    lines = [line for line in actuators.splitlines() if line.strip()]
+    swapped = head + "<actuator>\n" + "\n".join([lines[-1], *lines[1:-1], lines[0]]) + "\n</actuator>" + tail
+    removed = head + "<actuator>\n" + "\n".join(lines[1:]) + "\n</actuator>" + tail
+    for broken in (swapped, removed):
+        (folder / "robot.xml").write_text(broken)
+        for command in (["replay", str(folder)], ["gait", str(folder)], ["robustness", str(folder)]):
+            capsys.readouterr()
+            assert main(command) == 2
+            err = capsys.readouterr().err
+            assert (
+                "are not controller.json's joints" in err and "Traceback" not in err and err.count("\n") == 1
+            )
+    # the same robot.xml, another controller.json's figures: the replay says what differs
+    (folder / "robot.xml").write_text(xml)
+    doc = json.loads((folder / "controller.json").read_text())
+    doc["expected"]["distance"] += 0.03
+    (folder / "controller.json").write_text(json.dumps(doc))
+    capsys.readouterr()
+    assert main(["replay", str(folder)]) == 1
+    assert "the replay is not the episode the export recorded (distance:" in capsys.readouterr().err

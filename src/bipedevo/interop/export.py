@@ -71,6 +71,30 @@ def replay(folder: str | Path, trace: bool = False) -> dict[str, Any]:
     robot = from_export(folder)
     result = robot.rollout(trace=trace)
     out = _quantities(result, robot.sim)
+    # the run's rows hold the objectives combined over its perturbed episodes, where it had any
+    nominal = robot.config.robustness.plan == "nominal"
+    differ = differences(robot.doc.get("expected"), out, distance=nominal)
+    if differ:
+        out["differs_from_expected"] = differ
     if trace:
         out["trace"] = result.trace
+    return out
+
+
+def differences(expected: dict[str, Any] | None, got: dict[str, Any], distance: bool = True) -> list[str]:
+    """What a replay gives otherwise than the export's `expected` figures (the run's own episode),
+    as "name: expected -> got": empty where it is the same episode (distance: compared too)."""
+    if not expected:
+        return []
+    out = []
+    for name in ("status", "n_steps", "sim_time", *(("distance",) if distance else ())):
+        want, have = expected.get(name), got.get(name)
+        if want is None or have is None:
+            continue
+        if name in ("distance", "sim_time"):
+            same = abs(float(want) - float(have)) <= 1e-9 * max(1.0, abs(float(want)))
+        else:
+            same = want == have
+        if not same:
+            out.append(f"{name}: {want} -> {have}")
     return out

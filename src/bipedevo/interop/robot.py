@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -50,6 +51,40 @@ def resolve_target(target: str | Path) -> Path:
     return path
 
 
+def check_model(xml: str, morph: Morphology, sim: SimConfig, joints: Sequence[str]) -> None:
+    """robot.xml against controller.json: it compiles, its actuators are the document's joints in
+    their order, and its bodies, joints and geoms are those its body's MJCF has (a robot.xml
+    edited or taken from another export would simulate another robot silently)."""
+    try:
+        model = mujoco.MjModel.from_xml_string(xml)
+    except ValueError as exc:
+        raise ExportError(f"robot.xml does not compile: {str(exc).splitlines()[0]}") from exc
+    actuators = [model.actuator(i).name for i in range(model.nu)]
+    if actuators != list(joints):
+        raise ExportError(
+            f"robot.xml's actuators {actuators} are not controller.json's joints {list(joints)}, in order"
+        )
+    want = mujoco.MjModel.from_xml_string(to_mjcf(morph, sim))
+    for what, kind in (
+        ("bodies", mujoco.mjtObj.mjOBJ_BODY),
+        ("joints", mujoco.mjtObj.mjOBJ_JOINT),
+        ("geoms", mujoco.mjtObj.mjOBJ_GEOM),
+    ):
+        names = _names(model, kind)
+        expected = _names(want, kind)
+        if names != expected:
+            raise ExportError(
+                f"robot.xml's {what} {names} are not those of controller.json's body {expected}"
+            )
+
+
+def _names(model: mujoco.MjModel, kind: mujoco.mjtObj) -> list[str]:
+    count = {mujoco.mjtObj.mjOBJ_BODY: model.nbody, mujoco.mjtObj.mjOBJ_JOINT: model.njnt}.get(
+        kind, model.ngeom
+    )
+    return [mujoco.mj_id2name(model, kind, i) or f"#{i}" for i in range(count)]
+
+
 @dataclass
 class EvolvedRobot:
     xml: str  # robot.xml: the MJCF the run simulated
@@ -67,6 +102,7 @@ class EvolvedRobot:
     def from_document(cls, doc: dict[str, Any], xml: str, name: str) -> EvolvedRobot:
         cfg, sim = check_document(doc)
         morph = Morphology(**doc["body"])
+        check_model(xml, morph, sim, doc.get("joints", list(morph.actuated_joints)))
         controller = make_controller(cfg.controller, morph)
         return cls(
             xml=xml,
