@@ -383,6 +383,23 @@ def cmd_view(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_verify(args: argparse.Namespace) -> int:
+    from bipedevo.store import RunStore
+    from bipedevo.store.integrity import verify
+    from bipedevo.sweep import is_sweep, seed_dir, sweep_seeds
+
+    dirs = [seed_dir(args.dir, s) for s in sweep_seeds(args.dir)] if is_sweep(args.dir) else [args.dir]
+    for d in dirs:
+        store = RunStore(d, readonly=True)
+        try:
+            found = verify(store)
+        finally:
+            store.close()
+        chain = "every row matches the digest chain" if found["chain"] else "no digest chain (an older run)"
+        print(f"{d}: {found['generations']} generations, {chain}; database and checkpoint whole")
+    return 0
+
+
 def cmd_summary(args: argparse.Namespace) -> int:
     from bipedevo.assess.run_summary import summarize_run
     from bipedevo.assess.summary_table import print_summary
@@ -524,6 +541,10 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--robot", metavar="PHASE:GENERATION:IDX", help=robot_help)
     p.add_argument("--speed", type=float, default=1.0, help="1.0 is real time")
     p.set_defaults(func=cmd_view)
+
+    p = sub.add_parser("verify", help="check every row of a run (or a sweep's runs) against its digest chain")
+    p.add_argument("dir")
+    p.set_defaults(func=cmd_verify)
 
     p = sub.add_parser("summary", help="a finished run's figures, set against the paper's claims")
     p.add_argument("dir")

@@ -52,6 +52,12 @@ def is_sweep(directory: str | Path) -> bool:
     return (Path(directory) / SWEEP_FILE).exists()
 
 
+def sweep_seeds(directory: str | Path) -> list[int]:
+    """The seeds a sweep directory's sweep.json names."""
+    seeds: list[int] = _read(Path(directory))["seeds"]
+    return seeds
+
+
 def seed_dir(directory: str | Path, seed: int) -> Path:
     return Path(directory) / f"seed-{seed}"
 

@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from bipedevo import config
@@ -211,3 +212,38 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     touch = {"controller": {"oscillator": {"touch_threshold": 0.05}}}
     threshold = config_mod.load(preset="quick-oscillator", overrides=touch)
     assert run_id(threshold) != run_id(config_mod.load(preset="quick-oscillator"))
+
+
+def test_a_flipped_value_is_found_by_verify_and_by_every_reader_of_the_robots_it_shows(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import sqlite3
+
+    from bipedevo.cli import main
+
+    out = tmp_path / "r"
+    summary = run(tiny(), out)
+    assert main(["verify", str(out)]) == 0
+    assert "every row matches the digest chain" in capsys.readouterr().out
+    p = summary["preferred"]
+    con = sqlite3.connect(out / "run.sqlite")
+    with con:  # one bit of the preferred robot's distance, as a disk or an editor might flip it
+        row = con.execute(
+            "SELECT distance FROM individuals WHERE phase = ? AND generation = ? AND idx = ?",
+            (p["phase"], p["generation"], p["idx"]),
+        ).fetchone()
+        con.execute(
+            "UPDATE individuals SET distance = ? WHERE phase = ? AND generation = ? AND idx = ?",
+            (float(np.nextafter(row[0], np.inf)), p["phase"], p["generation"], p["idx"]),
+        )
+    con.close()
+    for command in (
+        ["verify", str(out)],
+        ["summary", str(out)],
+        ["export", str(out), "--out", str(tmp_path / "e")],
+    ):
+        capsys.readouterr()
+        assert main(command) == 2, command
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and ("was changed after" in err), err
+    assert not (tmp_path / "e").exists()

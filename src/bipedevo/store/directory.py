@@ -384,7 +384,31 @@ class RunStore:
             ) from exc
         if not isinstance(summary, dict):
             raise StoreError(f"{path} is damaged: it does not hold a JSON object")
+        self._check_recorded(summary)
         return summary
+
+    # the columns a reader checks summary.json's robots by: their genes and what they scored
+    RECORDED = ("genome", "distance", "efficiency", "movability", "n_steps", "sim_time", "status")
+
+    def _check_recorded(self, summary: dict[str, Any]) -> None:
+        """The rows summary.json records (the preferred robot, phase 1's best) against the
+        database's: every reader checks the robots it shows are the run's, cheaply (one row
+        each); `bipedevo verify DIR` checks every row."""
+        for name in ("preferred", "phase1_best"):
+            record = summary.get(name)
+            if not isinstance(record, dict) or not {"phase", "generation", "idx"} <= set(record):
+                continue
+            key = (record["phase"], record["generation"], record["idx"])
+            rows = self.query("SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?", key)
+            row = dict(rows[0]) if rows else {}
+            differ = [k for k in self.RECORDED if k in record and k in row and row[k] != record[k]]
+            if not rows or differ:
+                what = f"its {differ[0]}" if differ else "its row is missing"
+                raise StoreError(
+                    f"{self.dir}: summary.json's {name} robot {key[0]}:{key[1]}:{key[2]} is not the "
+                    f"database's ({what}): the run was changed after it finished; `bipedevo verify "
+                    f"{self.dir}` checks every row"
+                )
 
     def read_timing(self) -> dict[str, Any]:
         """timing.json's figures, or none when it is missing or unreadable (it holds no result)."""

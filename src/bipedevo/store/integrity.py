@@ -135,6 +135,24 @@ def check_history(store: RunStore, config: Config, phase: int, generation: int, 
     return chain
 
 
+def verify(store: RunStore) -> dict[str, Any]:
+    """The whole run checked, reading only: the database, the checkpoint against the config and
+    the engine's versions, and every generation's rows against the checkpoint's digest chain
+    (`bipedevo verify DIR`). Returns what was checked; a StoreError names the first fault."""
+    config = store.load_config()
+    _, meta = store.load_checkpoint()
+    check_database(store)
+    check_identity(store, config, meta)
+    phase, generation = int(meta["phase"]), int(meta["generation"])
+    chain = check_history(store, config, phase, generation, meta)
+    return {
+        "run": meta.get("run"),
+        "generations": len(expected_generations(config, phase, generation)),
+        "chain": chain or None,  # None: a checkpoint of a bipedevo before the chain
+        "finished": bool(meta.get("done")),
+    }
+
+
 def verify_resumable(
     store: RunStore, config: Config, phase: int, generation: int, meta: dict[str, Any]
 ) -> None:
