@@ -82,3 +82,30 @@ def test_robot_xml_carries_the_evolved_initial_state_as_a_keyframe(exported: Pat
     assert min(data.geom_xpos[feet, 2]) == pytest.approx(
         model.geom_size[feet[0], 0], abs=1e-5
     )  # on the floor
+
+
+def test_a_video_that_ffmpeg_could_not_finish_is_an_error_and_no_file(
+    exported: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # a full disk: ffmpeg's trailer fails, and imageio-ffmpeg's close() says nothing of it
+    import imageio_ffmpeg
+
+    real = imageio_ffmpeg.write_frames
+
+    def truncating(path: str, *args: object, **kwargs: object):  # type: ignore[no-untyped-def]
+        writer = real(path, *args, **kwargs)
+        writer.send(None)
+        yield
+        while True:
+            frame = yield
+            if frame is None:
+                break
+        writer.close()  # no frame at all reached the file, as when the disk filled at once
+        os.truncate(path, 100)
+
+    robot = load_robot(exported)
+    _render_or_skip(robot, tmp_path / "ok.mp4", fps=20, width=320, height=240)  # GL here, or skip
+    monkeypatch.setattr(imageio_ffmpeg, "write_frames", truncating)
+    with pytest.raises(RenderError, match=r"cannot write .*gait.mp4: the video holds 0 of its \d+ frames"):
+        render_video(robot, tmp_path / "gait.mp4", fps=20, width=320, height=240)
+    assert not (tmp_path / "gait.mp4").exists() and not list(tmp_path.glob(".gait*"))

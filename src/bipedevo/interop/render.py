@@ -118,13 +118,24 @@ def render_video(
         first = next(video)  # fails here, before any file is made, where there is no GL
         path.parent.mkdir(parents=True, exist_ok=True)
         writer = imageio_ffmpeg.write_frames(
-            str(partial), (width, height), fps=fps, codec="libx264", macro_block_size=2
+            str(partial), (width, height), fps=fps, codec="libx264", macro_block_size=2, ffmpeg_log_level="quiet"
         )
         writer.send(None)
         writer.send(np.ascontiguousarray(first))
+        sent = 1
         for frame in video:
             writer.send(np.ascontiguousarray(frame))
+            sent += 1
         writer.close()
+        # ffmpeg's failures (a full disk) do not reach close(): the video is read back instead
+        try:
+            found = imageio_ffmpeg.count_frames_and_secs(str(partial))[0]
+        except (OSError, RuntimeError):
+            found = 0
+        if found != sent:
+            raise RenderError(
+                f"cannot write {path}: the video holds {found} of its {sent} frames (is the disk full?)"
+            )
         partial.replace(path)
     except (OSError, RuntimeError) as exc:
         partial.unlink(missing_ok=True)
