@@ -184,6 +184,12 @@ def test_sqlite_write_failures_say_what_the_user_can_do(tmp_path: Path) -> None:
     assert "read-only" in str(readonly)
     assert "disk is full" in str(full)
     assert isinstance(readonly, StoreError)
+    # before the first checkpoint there is nothing to resume: the hint says to start again
+    assert "run it again with --force" in str(full) and "resume" not in str(full)
+    (tmp_path / RunStore.CHECKPOINT).write_bytes(b"")
+    assert f"`bipedevo resume {tmp_path}`" in str(
+        store.database_error(sqlite3.OperationalError("disk is full"))
+    )
 
 
 def test_a_closed_pipe_is_one_line(finished: Path) -> None:

@@ -244,7 +244,11 @@ class RunStore:
         if isinstance(exc, sqlite3.OperationalError) and ("readonly" in text or "read-only" in text):
             return StoreError(f"cannot write {path}: the run directory is read-only ({text})")
         if isinstance(exc, sqlite3.OperationalError) and "full" in text:
-            return StoreError(f"cannot write {path}: the disk is full ({text}); free space, then resume")
+            if (self.dir / self.CHECKPOINT).exists():
+                then = f"`bipedevo resume {self.dir}`"
+            else:  # nothing to resume from yet
+                then = "run it again with --force (it had not finished its first generation)"
+            return StoreError(f"cannot write {path}: the disk is full ({text}); free space, then {then}")
         if isinstance(exc, sqlite3.OperationalError) and "locked" in text:
             return StoreError(f"{path} is locked by another process ({text})")
         return StoreError(f"{path} is damaged or not a run database ({text})")
