@@ -118,7 +118,12 @@ def render_video(
         first = next(video)  # fails here, before any file is made, where there is no GL
         path.parent.mkdir(parents=True, exist_ok=True)
         writer = imageio_ffmpeg.write_frames(
-            str(partial), (width, height), fps=fps, codec="libx264", macro_block_size=2, ffmpeg_log_level="quiet"
+            str(partial),
+            (width, height),
+            fps=fps,
+            codec="libx264",
+            macro_block_size=2,
+            ffmpeg_log_level="quiet",  # its failures are read from the video below
         )
         writer.send(None)
         writer.send(np.ascontiguousarray(first))
