@@ -130,3 +130,21 @@ def test_report_video_adds_an_mp4_beside_the_page(finished: Path, tmp_path: Path
         pytest.skip(f"no offscreen GL here: {exc}")
     assert (tmp_path / "rep" / "gait.mp4").stat().st_size > 1000
     assert '<video src="gait.mp4"' in page.read_text()
+
+
+def test_the_page_opens_on_the_result_and_the_paper_s_claims(finished: Path) -> None:
+    import json
+
+    page = (finished / "report" / "report.html").read_text()
+    summary = json.loads((finished / "summary.json").read_text())
+    pref = summary["preferred"]
+    walks = pref["status"] == "time_limit" and pref["n_steps"] >= 8 and pref["distance"] >= 1.0
+    card = page.index('<div class="card')
+    assert card < page.index("Pareto front")  # before any figure
+    verdict = "The preferred robot walks" if walks else "The preferred robot does not walk"
+    assert verdict in page
+    text = re.sub(r"<[^>]+>", " ", page[card : page.index("Pareto front")])
+    assert f"{pref['distance']:.2f} m in {pref['sim_time']:.2f} s" in text
+    assert re.search(r"direction\s+(forward|backwards)", text)
+    assert "The paper's claims" in text and "5. link length and performance" in text
+    assert f"Evaluations: {summary['evaluations']}." in page and "so far" not in page

@@ -18,37 +18,53 @@ def _f(value: Any, digits: int = 3, unit: str = "") -> str:
 
 def claims_table(s: dict[str, Any]) -> Table:
     """The paper's claims (studies/LOG.md's table) against this run."""
-    network = s.get("controller") == "network"
-    best, pref, front = s.get("phase1_best") or {}, s.get("preferred") or {}, s.get("front") or {}
     table = Table(title=f"run {s.get('run')}: the paper's claims", show_lines=False)
     for column in ("claim", "the paper", "this run"):
         table.add_column(column)
-    table.add_row(
-        "1. phase 1 walks",
-        "alternating steps (lifts a leg, brings it forward, ...)",
-        f"best: {_f(best.get('n_steps'))} steps, {_f(best.get('distance'), unit=' m')}, "
-        f"{best.get('status', '–')}; {_f(s.get('phase1_walkers'))} of {_f(s.get('phase1_evaluated'))} "
-        "phase-1 robots walk",
+    for row in claims(s):
+        table.add_row(*row)
+    return table
+
+
+def claims(s: dict[str, Any]) -> list[tuple[str, str, str]]:
+    """The paper's claims against a run's summary (summarize_run): (claim, the paper, this run)."""
+    network = s.get("controller") == "network"
+    best, pref, front = s.get("phase1_best") or {}, s.get("preferred") or {}, s.get("front") or {}
+    rows: list[tuple[str, str, str]] = []
+    rows.append(
+        (
+            "1. phase 1 walks",
+            "alternating steps (lifts a leg, brings it forward, ...)",
+            f"best: {_f(best.get('n_steps'))} steps, {_f(best.get('distance'), unit=' m')}, "
+            f"{best.get('status', '–')}; {_f(s.get('phase1_walkers'))} of {_f(s.get('phase1_evaluated'))} "
+            "phase-1 robots walk",
+        )
     )
-    table.add_row(
-        "2. walkers' f_efficiency",
-        "below about 5.0",
-        f"preferred {_f(pref.get('efficiency'))}; walkers on the front up to "
-        f"{_f(front.get('max_efficiency_of_walkers'))}",
+    rows.append(
+        (
+            "2. walkers' f_efficiency",
+            "below about 5.0",
+            f"preferred {_f(pref.get('efficiency'))}; walkers on the front up to "
+            f"{_f(front.get('max_efficiency_of_walkers'))}",
+        )
     )
-    table.add_row(
-        "3. preferred lower limb",
-        "0.15 m (network)" if network else "0.13 m (oscillator)",
-        _f(pref.get("shank_length"), unit=" m"),
+    rows.append(
+        (
+            "3. preferred lower limb",
+            "0.15 m (network)" if network else "0.13 m (oscillator)",
+            _f(pref.get("shank_length"), unit=" m"),
+        )
     )
-    table.add_row(
-        "4. chromosome",
-        "almost 1000 bits" if network else "about 300 bits",
-        f"{s.get('chromosome_bits')} bits",
+    rows.append(
+        (
+            "4. chromosome",
+            "almost 1000 bits" if network else "about 300 bits",
+            f"{s.get('chromosome_bits')} bits",
+        )
     )
     rho = (s.get("phase2_stepping") or {}).get("spearman_shank_distance")
-    table.add_row("5. link length and performance", "related", f"Spearman ρ(shank, distance) {_f(rho, 2)}")
-    return table
+    rows.append(("5. link length and performance", "related", f"Spearman ρ(shank, distance) {_f(rho, 2)}"))
+    return rows
 
 
 def run_table(s: dict[str, Any]) -> Table:

@@ -55,7 +55,11 @@ def write_report(
     images["morphology"] = figures.morphology(run, out / "morphology.png")
     images["progress"] = figures.progress(run, out / "progress.png")
     path = out / "report.html"
-    path.write_text(page(run, images, notes), encoding="utf-8")
+    from bipedevo.assess.run_summary import summarize_run
+    from bipedevo.assess.summary_table import claims
+
+    table = claims(summarize_run(directory)) if run.summary else []
+    path.write_text(page(run, images, notes, table), encoding="utf-8")
     return path
 
 

@@ -22,7 +22,66 @@ td, th { padding: 2px 8px; border-bottom: 1px solid #eee; }
 th { text-align: left; background: #f4f4f0; } td.n { text-align: right; font-variant-numeric: tabular-nums; }
 img { max-width: 100%; border: 1px solid #ddd; } pre { background: #f7f7f3; padding: 1em; font-size: 0.8em; }
 .note { color: #855; font-style: italic; }
+.card { border: 2px solid #486; border-radius: 6px; padding: 0.6em 1em; margin: 1em 0; }
+.card.no { border-color: #a55; } .card h2 { margin-top: 0.2em; border: none; }
 """
+# a robot walks here as docs/results.md says: the whole episode, >= 8 alternating steps, >= 1 m
+WALKS_STEPS, WALKS_DISTANCE = 8, 1.0
+
+
+def walks(record: dict[str, Any]) -> bool:
+    return (
+        record.get("status") == "time_limit"
+        and (record.get("n_steps") or 0) >= WALKS_STEPS
+        and (record.get("distance") or 0.0) >= WALKS_DISTANCE
+    )
+
+
+def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
+    """The card the page opens with: does the preferred robot walk, how far, how fast, which way;
+    its objectives, shank and robustness score; phase 1's best beside it; the paper's claims."""
+    s = run.summary or {}
+    pref, best = s.get("preferred"), s.get("phase1_best")
+    if not pref:
+        return '<div class="card no"><h2>No preferred robot yet</h2><p>Phase 2 has not finished.</p></div>'
+    ok = walks(pref)
+    direction = "–"
+    if run.robot is not None and run.robot.label.startswith("preferred"):
+        moved = float(run.robot.result.com_end[0] - run.robot.result.com_start[0])
+        direction = "forward" if moved >= 0 else "backwards"
+    seconds = pref.get("sim_time") or 0.0
+    speed = pref["distance"] / seconds if seconds else None
+    rob = (s.get("robustness") or {}).get("score")
+    verdict = "walks" if ok else "does not walk"
+    figures = [
+        ("steps", _num(pref.get("n_steps"))),
+        ("distance", f"{pref['distance']:.2f} m in {seconds:.2f} s ({html.escape(str(pref.get('status')))})"),
+        ("speed", "–" if speed is None else f"{speed:.2f} m/s"),
+        ("direction", direction),
+        ("f_efficiency", _num(pref.get("efficiency"), 2)),
+        ("f_movability", _num(pref.get("movability"), 2)),
+        ("shank", f"{pref['shank_length']:.3f} m"),
+        ("robustness score", _num(rob, 2)),
+    ]
+    if best:
+        figures.append(
+            (
+                "phase 1's best",
+                f"{best['n_steps']} steps, {best['distance']:.2f} m ({html.escape(str(best['status']))})",
+            )
+        )
+    rows = "".join(f"<tr><th>{k}</th><td>{v}</td></tr>" for k, v in figures)
+    table = "".join(
+        f"<tr><td>{html.escape(a)}</td><td>{html.escape(b)}</td><td>{html.escape(c)}</td></tr>"
+        for a, b, c in claims
+    )
+    rule = f"≥ {WALKS_STEPS} alternating steps, the whole episode, ≥ {WALKS_DISTANCE:g} m"
+    return (
+        f'<div class="card{"" if ok else " no"}"><h2>The preferred robot {verdict}</h2>'
+        f"<p>({rule})</p><table>{rows}</table></div>"
+        "<h2>The paper's claims</h2><table><tr><th>claim</th><th>the paper</th><th>this run</th></tr>"
+        f"{table}</table>"
+    )
 
 
 def _embed(path: Path) -> str:
@@ -151,7 +210,12 @@ def _layout_table(run: RunData) -> str:
     )
 
 
-def page(run: RunData, images: dict[str, Path | None], notes: list[str]) -> str:
+def page(
+    run: RunData,
+    images: dict[str, Path | None],
+    notes: list[str],
+    claims: list[tuple[str, str, str]] | None = None,
+) -> str:
     cfg = run.config
     s = run.summary or {}
     title = f"bipedevo run {html.escape(run.directory.name)}"
@@ -162,11 +226,17 @@ def page(run: RunData, images: dict[str, Path | None], notes: list[str]) -> str:
     parts.append(
         f"<p>Body model {cfg.body.model}, {cfg.controller.kind} controller, seed {cfg.seed}; "
         f"phase 1: {cfg.phase1.population} × {cfg.phase1.generations} generations, phase 2: "
-        f"{cfg.phase2.population} × {cfg.phase2.generations}. Evaluations so far: "
-        f"{s.get('evaluations', sum(1 for _ in ()) or _evaluations(run))}.</p>"
+        f"{cfg.phase2.population} × {cfg.phase2.generations}. "
+        + (
+            f"Evaluations: {s['evaluations']}."
+            if s.get("evaluations")
+            else f"Evaluations so far: {_evaluations(run)}."
+        )
+        + "</p>"
     )
     for note in notes:
         parts.append(f'<p class="note">{html.escape(note)}</p>')
+    parts.append(_headline(run, claims or []))
     if run.robot is not None:
         r = run.robot.row
         parts.append(
