@@ -87,7 +87,8 @@ def test_report_html_embeds_everything(finished: Path) -> None:
         base64.b64decode(src.split(",", 1)[1], validate=True)
     assert not re.search(r'(href|src)="(https?:|//|file:)', html)
     assert "<script" not in html
-    assert "Final front" in html and "Chromosome layout" in html and "[phase1]" in html
+    assert "Final front" in html and "Chromosome layout" in html and "phase1.population" in html
+    assert "summary.json" not in html  # the raw dump left the page; the card and tables say it
 
 
 def test_a_run_still_in_phase1_gets_a_report_without_the_phase2_figures(tmp_path: Path) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from bipedevo.report import animation, figures
@@ -59,7 +60,9 @@ def write_report(
     from bipedevo.assess.summary_table import claims
 
     table = claims(summarize_run(directory)) if run.summary else []
-    path.write_text(page(run, images, notes, table), encoding="utf-8")
+    # relative, as every link of the page: it moves with the run directory
+    href = os.path.relpath(Path(directory) / "config.toml", out)
+    path.write_text(page(run, images, notes, table, href), encoding="utf-8")
     return path
 
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import base64
 import html
-import json
 from pathlib import Path
 from typing import Any
 
@@ -215,6 +214,7 @@ def page(
     images: dict[str, Path | None],
     notes: list[str],
     claims: list[tuple[str, str, str]] | None = None,
+    config_href: str = "../config.toml",
 ) -> str:
     cfg = run.config
     s = run.summary or {}
@@ -265,25 +265,35 @@ def page(
             f"{b['shank_length']:.4f} m, status {html.escape(b['status'])}.</p>"
         )
     parts.append(f"<h2>Chromosome layout</h2>{_layout_table(run)}")
-    parts.append(f"<h2>Configuration</h2><pre>{html.escape(config_mod.dumps(cfg))}</pre>")
-    parts.append(f"<h2>summary.json</h2><pre>{html.escape(json.dumps(_short(s), indent=1))}</pre>")
+    parts.append(f"<h2>Configuration</h2>{_config_table(run, config_href)}")
     parts.append("</body></html>")
     return "\n".join(parts)
 
 
+def _flat(table: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        out |= _flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value}
+    return out
+
+
+def _config_table(run: RunData, config_href: str) -> str:
+    """The keys in which the run's config differs from its version's defaults (a preset's budget,
+    body and mechanisms), the whole of it being config.toml in the run directory."""
+    cfg = run.config
+    defaults = _flat(config_mod.to_dict(config_mod.from_dict(config_mod.Config, {"version": cfg.version})))
+    own = _flat(config_mod.to_dict(cfg))
+    rows = "".join(
+        f"<tr><td>{html.escape(k)}</td><td>{_num(v)}</td><td>{_num(defaults.get(k))}</td></tr>"
+        for k, v in own.items()
+        if k != "evaluator.workers" and defaults.get(k) != v
+    )
+    return (
+        f"<p>The keys that differ from config version {cfg.version}'s defaults; every key is in "
+        f'<a href="{html.escape(config_href)}">config.toml</a> in the run directory.</p>'
+        f"<table><tr><th>key</th><th>this run</th><th>default</th></tr>{rows}</table>"
+    )
+
+
 def _evaluations(run: RunData) -> int:
     return int(max((g["evaluations"] for g in run.generations), default=0))
-
-
-def _short(summary: dict[str, Any]) -> dict[str, Any]:
-    """summary.json without the long genomes, for reading."""
-
-    def strip(m: dict[str, Any] | None) -> dict[str, Any] | None:
-        return None if m is None else {k: v for k, v in m.items() if k not in ("genome", "step_lengths")}
-
-    return {
-        "preferred": strip(summary.get("preferred")),
-        "phase1_best": strip(summary.get("phase1_best")),
-        "front_size": len(summary.get("front") or []),
-        "evaluations": summary.get("evaluations"),
-    }
