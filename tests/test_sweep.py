@@ -204,3 +204,34 @@ def test_a_run_too_big_for_the_machine_is_refused_before_anything_is_written(tmp
     with pytest.raises(ConfigError, match="a sweep of 3001 seeds is more than 1024"):
         sweep(tiny(), list(range(3001)), tmp_path / "s")
     assert not (tmp_path / "s").exists()
+
+
+def test_a_sweep_shows_each_seed_s_generation_best_and_eta_and_the_sweep_s() -> None:
+    import io
+
+    from rich.console import Console
+
+    from bipedevo.evolution.two_phase import GenerationReport
+    from bipedevo.progress import SweepBoard
+
+    def report(phase: int, generation: int, remaining: int, best: float) -> GenerationReport:
+        stats = {"best_distance": best, "best_movability": best}
+        return GenerationReport(phase, generation, 10, stats, 100, 2.0, 10.0, remaining, {"new": 50})
+
+    plain = io.StringIO()
+    board = SweepBoard([3, 4], "plain", every=5, stream=plain)
+    with board:
+        board.update(3, report(1, 0, 9, 0.5))
+        board.update(4, report(1, 0, 9, 0.25))
+        board.update(3, report(1, 1, 8, 0.6))  # not a line: every 5
+        board.update(3, report(2, 9, 0, 1.5))
+    lines = plain.getvalue().splitlines()
+    assert lines[0] == "seed 3: phase 1 generation 1/10, best distance 0.500, 25 eval/s, eta 0:00:18"
+    assert (
+        lines[-1].startswith("seed 3: phase 2 generation 10/10, best f_movability 1.500") and len(lines) == 3
+    )
+    text = io.StringIO()
+    Console(file=text, width=120).print(board.table())
+    shown = text.getvalue()
+    assert "done" in shown and "1 of 2 seeds finished; the sweep's eta 0:00:18" in shown
+    assert "distance 0.250" in shown

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+import threading
 from typing import Any, TextIO
 
 from rich.console import Console
@@ -100,3 +101,93 @@ class Progress:
             table.add_row(k, v)
         assert self.live is not None
         self.live.update(table)
+
+
+class SweepBoard:
+    """A sweep's progress: one row per seed (phase, generation, best, rate, eta) and the sweep's
+    own, as a live table on a terminal or a plain line per seed every `every` generations."""
+
+    def __init__(self, seeds: list[int], mode: str = "auto", every: int = 10, stream: TextIO | None = None):
+        self.stream = stream or sys.stderr
+        if mode == "auto":
+            mode = "live" if self.stream.isatty() else "plain"
+        self.mode, self.every, self.seeds = mode, max(1, every), seeds
+        self.rows: dict[int, dict[str, Any]] = {}
+        self.recent: dict[int, list[float]] = {s: [] for s in seeds}
+        self.lock = threading.Lock()
+        self.live: Live | None = None
+
+    def __enter__(self) -> SweepBoard:
+        if self.mode == "live":
+            self.live = Live(self.table(), console=Console(file=self.stream), refresh_per_second=4)
+            self.live.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.live is not None:
+            self.live.__exit__(None, None, None)
+            self.live = None
+
+    def seat(self, seed: int) -> Progress:
+        return _SeedProgress(self, seed)
+
+    def update(self, seed: int, r: GenerationReport) -> None:
+        if self.mode == "quiet":
+            return
+        with self.lock:
+            recent = self.recent[seed] = [*self.recent[seed], r.wall_seconds][-20:]
+            eta = r.remaining_generations * sum(recent) / len(recent)
+            best = r.stats.get("best_distance") if r.phase == 1 else r.stats.get("best_movability")
+            rate = r.extra.get("new", 0) / r.wall_seconds if r.wall_seconds > 0 else 0.0
+            self.rows[seed] = {
+                "phase": r.phase, "generation": r.generation + 1, "generations": r.generations,
+                "best": best, "what": "distance" if r.phase == 1 else "f_movability",
+                "rate": rate, "eta": eta, "done": r.phase == 2 and r.remaining_generations == 0,
+            }  # fmt: skip
+            if self.live is not None:
+                self.live.update(self.table())
+            elif r.generation % self.every == 0 or r.generation + 1 == r.generations:
+                print(
+                    f"seed {seed}: phase {r.phase} generation {r.generation + 1}/{r.generations}, "
+                    f"best {self.rows[seed]['what']} {_fmt(best)}, {rate:.0f} eval/s, eta {_clock(eta)}",
+                    file=self.stream,
+                    flush=True,
+                )
+
+    def table(self) -> Table:
+        table = Table(title=f"bipedevo sweep: {len(self.seeds)} seeds")
+        for column in ("seed", "phase", "generation", "best", "eval/s", "eta"):
+            table.add_column(column)
+        for seed in self.seeds:
+            row = self.rows.get(seed)
+            if row is None:
+                table.add_row(str(seed), "-", "-", "-", "-", "-")
+                continue
+            table.add_row(
+                str(seed),
+                str(row["phase"]),
+                f"{row['generation']} / {row['generations']}",
+                f"{row['what']} {_fmt(row['best'])}",
+                f"{row['rate']:.0f}",
+                "done" if row["done"] else _clock(row["eta"]),
+            )
+        done = sum(1 for r in self.rows.values() if r["done"])
+        eta = max((r["eta"] for r in self.rows.values()), default=0.0)
+        table.caption = f"{done} of {len(self.seeds)} seeds finished; the sweep's eta {_clock(eta)}"
+        return table
+
+
+class _SeedProgress(Progress):
+    """One seed's progress, reported to its sweep's board."""
+
+    def __init__(self, board: SweepBoard, seed: int):
+        super().__init__("quiet")
+        self.board, self.seed = board, seed
+
+    def __call__(self, r: GenerationReport) -> None:
+        self.board.update(self.seed, r)
+
+
+def _clock(seconds: float) -> str:
+    s = int(seconds)
+    return f"{s // 3600:d}:{s // 60 % 60:02d}:{s % 60:02d}"

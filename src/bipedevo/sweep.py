@@ -13,7 +13,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import statistics
-import sys
 import threading
 from pathlib import Path
 from typing import Any
@@ -22,8 +21,7 @@ from bipedevo import config as config_mod
 from bipedevo.assess.run_summary import walks_whole
 from bipedevo.config import Config, ConfigError
 from bipedevo.evaluation.lockstep import Lockstep
-from bipedevo.evolution.two_phase import GenerationReport
-from bipedevo.progress import Progress
+from bipedevo.progress import SweepBoard
 from bipedevo.runner import check_size, drive, make_evaluator
 from bipedevo.store import SWEEP_FILE, RunLock, RunStore, StoreError, atomic_write
 from bipedevo.store.lock import LOCK_NAME
@@ -75,26 +73,6 @@ def _write(directory: Path, base: Config, seeds: list[int], extra: dict[str, Any
     atomic_write(directory / SWEEP_FILE, (json.dumps(doc, indent=2) + "\n").encode())
 
 
-class _Lines(Progress):
-    """A plain progress line per seed and generation (every `every` generations)."""
-
-    def __init__(self, seed: int, every: int, quiet: bool):
-        super().__init__("quiet")
-        self.seed, self.every, self.quiet = seed, max(1, every), quiet
-
-    def __call__(self, r: GenerationReport) -> None:
-        if self.quiet or (r.generation % self.every and r.generation + 1 != r.generations):
-            return
-        best = r.stats.get("best_distance") if r.phase == 1 else r.stats.get("best_movability")
-        what = "best distance" if r.phase == 1 else "best f_movability"
-        where = f"seed {self.seed}: phase {r.phase} generation {r.generation + 1}/{r.generations}"
-        print(
-            f"{where}, {what} {best:.3f}",
-            file=sys.stderr,
-            flush=True,
-        )
-
-
 def _run_all(
     directory: Path,
     base: Config,
@@ -111,6 +89,7 @@ def _run_all(
     locks = [RunLock(seed_dir(directory, s)) for s in seeds]
     for lock in locks:  # every seed's lock before any work: a sweep is one writer
         lock.acquire()
+    board = SweepBoard(seeds, "quiet" if quiet else "auto", every)
     try:
 
         def one(i: int) -> None:
@@ -121,13 +100,13 @@ def _run_all(
                 again = resume and (store.dir / RunStore.CHECKPOINT).exists()
                 if not again:
                     store.create(configs[i], force=force or resume)
-                progress = _Lines(seeds[i], every, quiet)
-                drive(configs[i], store, progress, again, workers, evaluator=seat)
+                drive(configs[i], store, board.seat(seeds[i]), again, workers, evaluator=seat)
             except BaseException as exc:
                 failures[seeds[i]] = exc
                 seat.close()
 
         threads = []
+        board.__enter__()
         for i in range(len(seeds)):
             # daemon: Ctrl-C ends the sweep at once; every seed resumes from its last checkpoint
             t = threading.Thread(target=one, args=(i,), name=f"seed-{seeds[i]}", daemon=True)
@@ -136,6 +115,7 @@ def _run_all(
         for t in threads:
             t.join()
     finally:
+        board.__exit__()
         for lock in locks:
             lock.release()
         table.shared.close()
