@@ -81,3 +81,31 @@ def test_the_residual_policy_example_improves_on_or_keeps_the_evolved_return(
     assert results["residual"]["return"] >= results["evolved"]["return"]
     assert results["evolved"]["distance"] == pytest.approx(replay(exported)["distance"], rel=1e-9, abs=1e-12)
     assert capsys.readouterr().out.count("return") == 2
+
+
+def test_termination_options_let_a_random_policy_run_on_for_learning(exported: Path) -> None:
+    import gymnasium
+
+    from bipedevo.interop.gym_env import BipedEnv, register_envs
+    from bipedevo.interop.robot import load_robot
+
+    def episode(env: BipedEnv, seed: int) -> tuple[int, bool, bool]:
+        env.reset(seed=seed)
+        env.action_space.seed(seed)
+        steps, terminated, truncated = 0, False, False
+        while not (terminated or truncated):
+            _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+            steps += 1
+        return steps, terminated, truncated
+
+    length = load_robot(exported).sim.control_steps
+    paper = [episode(BipedEnv(exported), s) for s in range(3)]
+    assert all(t and n < length for n, t, _ in paper)  # a random policy falls within the episode
+    assert episode(BipedEnv(exported, termination="none"), 0) == (length, False, True)
+    falls = episode(BipedEnv(exported, termination="falls"), 0)
+    assert falls[0] >= paper[0][0] and (falls[1] or falls[0] == length)
+    with pytest.raises(ValueError, match="termination 'sometimes' is not one of"):
+        BipedEnv(exported, termination="sometimes")
+    register_envs()
+    assert gymnasium.spec("bipedevo/Biped-v0").max_episode_steps == 1000
+    assert "termination" in (BipedEnv.__doc__ or "")

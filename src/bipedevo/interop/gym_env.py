@@ -20,7 +20,10 @@ EvolvedRobot. Gymnasium is the optional extra `bipedevo[gym]`.
   `forward` = forward_weight * (centre-of-mass velocity), `torque` =
   -torque_weight * sum |tau| (eq. 5's integrand), `alive` = alive_bonus.
 - Terminated by the paper's rules (a part other than a foot touches the
-  floor, both feet in the air); truncated at the episode length of the run.
+  floor, both feet in the air: `termination="paper"`), by falls alone
+  (`"falls"`: a robot may hop), or never (`"none"`, for learning from scratch);
+  truncated at the episode length of the run (`max_episode_steps` 1000, the
+  presets' 5 s of 5 ms periods).
 """
 
 from __future__ import annotations
@@ -44,10 +47,19 @@ ENV_ID = "bipedevo/Biped-v0"
 def register_envs() -> None:
     """Make ENV_ID known to gymnasium.make (bipedevo.gym calls it on import)."""
     if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point="bipedevo.interop.gym_env:BipedEnv")
+        gym.register(id=ENV_ID, entry_point="bipedevo.interop.gym_env:BipedEnv", max_episode_steps=1000)
+
+
+TERMINATIONS = ("paper", "falls", "none")
 
 
 class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
+    """An evolved robot (a run directory, an export folder or an EvolvedRobot) as a Gymnasium
+    environment: observation a bounded float64 Box of `observation_names` (joint angles and
+    rates, foot forces in body weights, trunk pitch and pitch rate, forward velocity), action one
+    value per joint in [-1, 1] times the torque limit, one step one control period of the run,
+    reward `forward` + `torque` + `alive` (each in `info`), termination as `termination` says."""
+
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50}  # noqa: RUF012 (Gymnasium's convention)
 
     def __init__(
@@ -61,7 +73,13 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
         reset_noise_scale: float = 0.0,
         width: int = 480,
         height: int = 360,
+        termination: str = "paper",
     ):
+        if termination not in TERMINATIONS:
+            raise ValueError(
+                f"termination {termination!r} is not one of {', '.join(map(repr, TERMINATIONS))}"
+            )
+        self.termination = termination
         self.robot = robot if isinstance(robot, EvolvedRobot) else load_robot(robot, individual)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r} is not one of {self.metadata['render_modes']}")
@@ -107,7 +125,8 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
                 initial.pitch_rate,
                 initial.joint_rates,
             )
-        self._stepper = EpisodeStepper([self.robot.model()], initial, self.robot.sim, 1, False, True)
+        paper = self.termination == "paper"
+        self._stepper = EpisodeStepper([self.robot.model()], initial, self.robot.sim, 1, False, paper)
         self._com = float(self._stepper.out.com_x()[0])
         self._velocity = 0.0
         return self._observation(), self._info()
@@ -132,6 +151,8 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
         }
         status = Status(int(stepper.episode.status[0]))
         terminated = not bool(stepper.active[0]) and status != Status.TIME_LIMIT
+        if self.termination == "falls" and stepped and bool(stepper.out.non_foot_contact()[0]):
+            terminated = True  # a part other than a foot on the floor; both feet in the air is no end
         truncated = not terminated and stepper.k >= self.robot.sim.control_steps
         info = self._info()
         info.update({f"reward_{k}": v for k, v in terms.items()})
