@@ -13,7 +13,7 @@ import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -261,13 +261,35 @@ class Evaluation:
     status: list[str]
     shank_length: np.ndarray
 
+    # the objectives' names and senses, in the columns of `objectives`: all three are maximised
+    NAMES: ClassVar[tuple[str, str, str]] = ("distance", "efficiency", "movability")
+    SENSES: ClassVar[tuple[str, str, str]] = ("max", "max", "max")
 
-def evaluate(config: Config, bits: np.ndarray, workers: int | None = None) -> Evaluation:
-    """Simulate chromosomes (an (n, bits) 0/1 array; `bipedevo info` gives the layout) exactly as a
-    run would, for an optimiser of your own (ask: make bits; tell: these scores)."""
+    @property
+    def objectives(self) -> np.ndarray:
+        """(n, 3): f_distance, f_efficiency, f_movability (NAMES), each to be maximised (SENSES);
+        a minimiser (pymoo) takes -objectives."""
+        return np.stack([self.distance, self.efficiency, self.movability], axis=1)
+
+
+def evaluate(
+    config: Config,
+    bits: np.ndarray | None = None,
+    workers: int | None = None,
+    *,
+    genes: np.ndarray | None = None,
+) -> Evaluation:
+    """Simulate chromosomes exactly as a run would, for an optimiser of your own (ask, then tell
+    these scores): `bits`, an (n, bits) 0/1 array, or `genes`, an (n, gene_count) array of reals
+    in [0, 1] (each gene's place in its range; `bipedevo info` gives the layout)."""
     from bipedevo.evaluation.evaluators import LocalEvaluator
+    from bipedevo.evaluation.phenotype import Blueprint
     from bipedevo.simulation.status import Status
 
+    if (bits is None) == (genes is None):
+        raise ValueError("evaluate takes bits or genes, one of the two")
+    if genes is not None:
+        bits = Blueprint(config).layout.from_unit(genes)
     ev = LocalEvaluator(config, workers).evaluate(np.atleast_2d(np.asarray(bits)))
     result = ev.result
     return Evaluation(
@@ -279,6 +301,13 @@ def evaluate(config: Config, bits: np.ndarray, workers: int | None = None) -> Ev
         status=[Status(int(s)).label for s in result.status],
         shank_length=ev.shank_length,
     )
+
+
+def gene_count(config: Config) -> int:
+    """Genes in one chromosome of this config: the columns `evaluate(genes=...)` takes."""
+    from bipedevo.evaluation.phenotype import Blueprint
+
+    return int(Blueprint(config).layout.genes)
 
 
 def genome_length(config: Config) -> int:
@@ -294,6 +323,7 @@ __all__ = [
     "Robot",
     "Run",
     "evaluate",
+    "gene_count",
     "genome_length",
     "load_config",
     "open_run",

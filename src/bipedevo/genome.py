@@ -115,6 +115,27 @@ class GenomeLayout:
             parts.append(((integer[..., None] >> shifts) & 1).reshape(v.shape[0], -1))
         return np.concatenate(parts, axis=1).astype(np.uint8)
 
+    @property
+    def genes(self) -> int:
+        """How many genes (a field's every element) a chromosome has."""
+        return sum(f.size for f in self.fields)
+
+    def from_unit(self, unit: np.ndarray) -> np.ndarray:
+        """The chromosomes of genes given as real numbers in [0, 1], (n, genes) in the fields'
+        order (0 a field's low end, 1 its high end), each at its nearest code: what an optimiser
+        of real vectors (CMA-ES, an evolution strategy) asks with."""
+        unit = np.atleast_2d(np.asarray(unit, float))
+        if unit.ndim != 2 or unit.shape[1] != self.genes:
+            raise GenomeError(f"genes must be an (n, {self.genes}) array in [0, 1], got shape {unit.shape}")
+        if not np.isfinite(unit).all() or (unit < 0).any() or (unit > 1).any():
+            raise GenomeError("genes must be finite and in [0, 1]")
+        values, start = {}, 0
+        for f in self.fields:
+            u = unit[:, start : start + f.size]
+            values[f.name] = f.low + (f.high - f.low) * u
+            start += f.size
+        return self.encode(values)
+
     def random(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """n chromosomes of fair coin flips."""
         return rng.integers(0, 2, size=(n, self.total_bits), dtype=np.uint8)
