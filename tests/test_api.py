@@ -26,3 +26,22 @@ def test_evaluate_takes_real_genes_and_returns_the_objectives_as_an_array_with_s
         bipedevo.evaluate(cfg)
     with pytest.raises(ValueError, match=r"in \[0, 1\]"):
         bipedevo.evaluate(cfg, genes=genes * 2.0)
+
+
+def test_the_paper_s_searches_run_as_pymoo_problems() -> None:
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.algorithms.soo.nonconvex.ga import GA
+    from pymoo.optimize import minimize
+
+    import bipedevo
+    from bipedevo.problems import BipedProblem
+
+    cfg = bipedevo.load_config(preset="quick", overrides={"sim": {"episode_seconds": 1.0}})
+    two = minimize(BipedProblem(cfg, phase=2), NSGA2(pop_size=12), ("n_gen", 2), seed=1)
+    assert two.F.shape[1] == 2 and (two.F <= 0).all()
+    again = bipedevo.evaluate(cfg, genes=np.atleast_2d(two.X)[:1])
+    assert np.allclose(-np.atleast_2d(two.F)[0], again.objectives[0, 1:])
+    one = minimize(BipedProblem(cfg, phase=1), GA(pop_size=12), ("n_gen", 2), seed=1)
+    assert float(one.F[0]) == -bipedevo.evaluate(cfg, genes=np.atleast_2d(one.X)).distance[0]
+    with pytest.raises(ValueError, match="phase 3"):
+        BipedProblem(cfg, phase=3)
