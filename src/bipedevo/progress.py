@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 import threading
-from typing import Any, TextIO
+from typing import Any, Self, TextIO
 
 from rich.console import Console
 from rich.live import Live
@@ -22,21 +22,24 @@ def _eta(report: GenerationReport, seconds_per_generation: float) -> str:
     return f"{seconds // 3600:d}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
 
 
-class Progress:
-    """Callable per generation. mode: 'auto' (live on a terminal), 'live', 'plain' or 'quiet'."""
+class _Display:
+    """A live rich table on a terminal, plain lines elsewhere. mode: 'auto' (live on a terminal),
+    'live', 'plain' or 'quiet'."""
 
-    def __init__(self, mode: str = "auto", stream: TextIO | None = None, every: int = 1):
+    def __init__(self, mode: str, stream: TextIO | None, every: int):
         self.stream = stream or sys.stderr
         if mode == "auto":
             mode = "live" if self.stream.isatty() else "plain"
-        self.mode = mode
-        self.every = max(1, every)
+        self.mode, self.every = mode, max(1, every)
         self.live: Live | None = None
-        self.recent: list[float] = []
 
-    def __enter__(self) -> Progress:
+    def first(self) -> Table:
+        """What the live display shows before the first generation."""
+        return Table()
+
+    def __enter__(self) -> Self:
         if self.mode == "live":
-            self.live = Live(Table(), console=Console(file=self.stream), refresh_per_second=4)
+            self.live = Live(self.first(), console=Console(file=self.stream), refresh_per_second=4)
             self.live.__enter__()
         return self
 
@@ -44,6 +47,14 @@ class Progress:
         if self.live is not None:
             self.live.__exit__(None, None, None)
             self.live = None
+
+
+class Progress(_Display):
+    """A run's progress, called once per generation."""
+
+    def __init__(self, mode: str = "auto", stream: TextIO | None = None, every: int = 1):
+        super().__init__(mode, stream, every)
+        self.recent: list[float] = []
 
     def line(self, r: GenerationReport, per_gen: float) -> str:
         s = r.stats
@@ -103,30 +114,19 @@ class Progress:
         self.live.update(table)
 
 
-class SweepBoard:
+class SweepBoard(_Display):
     """A sweep's progress: one row per seed (phase, generation, best, rate, eta) and the sweep's
     own, as a live table on a terminal or a plain line per seed every `every` generations."""
 
     def __init__(self, seeds: list[int], mode: str = "auto", every: int = 10, stream: TextIO | None = None):
-        self.stream = stream or sys.stderr
-        if mode == "auto":
-            mode = "live" if self.stream.isatty() else "plain"
-        self.mode, self.every, self.seeds = mode, max(1, every), seeds
+        self.seeds = seeds
         self.rows: dict[int, dict[str, Any]] = {}
         self.recent: dict[int, list[float]] = {s: [] for s in seeds}
         self.lock = threading.Lock()
-        self.live: Live | None = None
+        super().__init__(mode, stream, every)
 
-    def __enter__(self) -> SweepBoard:
-        if self.mode == "live":
-            self.live = Live(self.table(), console=Console(file=self.stream), refresh_per_second=4)
-            self.live.__enter__()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self.live is not None:
-            self.live.__exit__(None, None, None)
-            self.live = None
+    def first(self) -> Table:
+        return self.table()
 
     def seat(self, seed: int) -> Progress:
         return _SeedProgress(self, seed)
