@@ -198,3 +198,28 @@ def test_json_output_is_valid_json_with_null_where_a_figure_is_undefined(
 
     gait = json.loads(capsys.readouterr().out, parse_constant=refuse)
     assert gait["steps"] == 1 and gait["step_period_s"] is None
+
+
+def test_hints_name_the_real_directory_and_only_where_a_run_was_written(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    import bipedevo.cli as cli
+    import bipedevo.runner as runner
+
+    def interrupted(*args: object, **kwargs: object) -> int:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "cmd_report", interrupted)
+    assert main(["report", str(tmp_path / "r")]) == 130
+    assert capsys.readouterr().err == "bipedevo: interrupted\n"  # a report writes no run: no resume
+
+    def lost(*args: object, **kwargs: object) -> dict[str, object]:
+        raise EvaluationError(
+            "chunk 1 of 2 (50 robots) failed after 3 retries: lost. The run directory holds it"
+        )
+
+    monkeypatch.setattr(runner, "run", lost)
+    out = tmp_path / "ray-run"
+    assert main(["run", "--preset", "quick", "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert f"`bipedevo resume {out}` continues it" in err and "DIR" not in err

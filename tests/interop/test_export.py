@@ -133,6 +133,12 @@ def test_an_absurd_but_finite_value_in_controller_json_is_a_one_line_refusal(
         assert main(command) == 2
         err = capsys.readouterr().err
         assert "initial_state.forward_speed = 1e+300 is beyond any robot's" in err and "Traceback" not in err
+    gym = pytest.importorskip("gymnasium")
+    import bipedevo.gym  # noqa: F401  (registers bipedevo/Biped-v0)
+    from bipedevo.interop.schema import ExportError
+
+    with pytest.raises(ExportError, match="beyond any robot's"):  # no NaN observation to come
+        gym.make("bipedevo/Biped-v0", robot=str(folder))
 
 
 def test_a_robot_xml_that_is_not_its_controller_json_s_is_refused_or_named(
