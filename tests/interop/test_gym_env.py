@@ -109,3 +109,14 @@ def test_termination_options_let_a_random_policy_run_on_for_learning(exported: P
     register_envs()
     assert gymnasium.spec("bipedevo/Biped-v0").max_episode_steps == 1000
     assert "termination" in (BipedEnv.__doc__ or "")
+
+
+def test_the_evolved_policy_carries_its_own_state_and_is_the_controller(exported: Path) -> None:
+    env = gymnasium.make("bipedevo/Biped-v0", robot=exported).unwrapped
+    policy = env.evolved_policy()
+    first = _episode(env, policy)
+    again = _episode(env, policy)  # the reset set the policy's state back
+    expected = replay(exported)
+    assert first == again
+    assert first["n_steps"] == expected["n_steps"] and first["status"] == expected["status"]
+    assert first["distance"] == pytest.approx(expected["distance"], rel=1e-9, abs=1e-12)

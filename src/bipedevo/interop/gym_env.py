@@ -53,6 +53,26 @@ def register_envs() -> None:
 TERMINATIONS = ("paper", "falls", "none")
 
 
+class EvolvedPolicy:
+    """The evolved controller as a policy that carries its own state: `policy(observation,
+    info)` gives the action the controller takes on `info["controller_observation"]` (what it
+    reads), in the action space's units; `reset()` at every episode's start (the environment's
+    reset does it for the policy it made)."""
+
+    def __init__(self, robot: EvolvedRobot):
+        self.robot = robot
+        self.torque_limit = float(robot.morph.torque_limit)
+        self.reset()
+
+    def reset(self) -> None:
+        self.state = self.robot.controller_state.copy()
+
+    def __call__(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        torque, self.state = self.robot.act(np.asarray(info["controller_observation"])[None, :], self.state)
+        # exact: the torque limits (1, 2 N·m) are powers of two, so the env's scaling undoes it
+        return np.asarray(torque[0] / self.torque_limit)
+
+
 class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
     """An evolved robot (a run directory, an export folder or an EvolvedRobot) as a Gymnasium
     environment: observation a bounded float64 Box of `observation_names` (joint angles and
@@ -109,12 +129,22 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
         self.torque_limit = float(self.robot.morph.torque_limit)
         self._stepper: EpisodeStepper | None = None
         self._renderer: Any = None
+        self._policies: list[EvolvedPolicy] = []
+
+    def evolved_policy(self) -> EvolvedPolicy:
+        """The robot's evolved controller as a policy for this environment: stepped with it from
+        a reset, the episode is the robot's own."""
+        policy = EvolvedPolicy(self.robot)
+        self._policies.append(policy)
+        return policy
 
     # -- the Gymnasium API --------------------------------------------------------------------
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
+        for policy in self._policies:
+            policy.reset()
         initial = self.robot.initial
         if self.reset_noise_scale > 0:
             noise = self.np_random.uniform(-1, 1, initial.joint_angles.shape) * self.reset_noise_scale
