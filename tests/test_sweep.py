@@ -235,3 +235,18 @@ def test_a_sweep_shows_each_seed_s_generation_best_and_eta_and_the_sweep_s() -> 
     shown = text.getvalue()
     assert "done" in shown and "1 of 2 seeds finished; the sweep's eta 0:00:18" in shown
     assert "distance 0.250" in shown
+
+
+def test_a_sweep_s_summary_sets_the_seeds_against_the_paper_s_claims(swept, capsys) -> None:  # type: ignore[no-untyped-def]
+    from bipedevo.assess.summary_table import sweep_claims
+    from bipedevo.sweep import summarize_sweep
+
+    out, _ = swept
+    result = summarize_sweep(out)
+    rows = {claim: seeds for claim, _, seeds in sweep_claims(result)}
+    n = len(result["seeds"])
+    assert rows["phase 2's preferred robot walks"] == f"{result['aggregate']['seeds_walking']} of {n} seeds"
+    assert rows["4. chromosome"] == f"{result['chromosome_bits']} bits"
+    capsys.readouterr()
+    assert main(["summary", str(out)]) == 0
+    assert "the paper's claims over the seeds" in capsys.readouterr().out

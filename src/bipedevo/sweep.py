@@ -206,4 +206,13 @@ def summarize_sweep(
     aggregate["seeds_phase1_best_walking"] = sum(
         walks_whole(r["phase1_best_steps"], r["phase1_best_status"]) for r in rows
     )
-    return {"sweep": str(directory), "seeds": seeds, "table": rows, "aggregate": aggregate}
+    from bipedevo.evaluation.phenotype import Blueprint
+
+    return {
+        "sweep": str(directory),
+        "seeds": seeds,
+        "controller": base.controller.kind,
+        "chromosome_bits": Blueprint(base).layout.total_bits,
+        "table": rows,
+        "aggregate": aggregate,
+    }

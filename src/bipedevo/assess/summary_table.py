@@ -26,6 +26,35 @@ def claims_table(s: dict[str, Any]) -> Table:
     return table
 
 
+def sweep_claims(result: dict[str, Any]) -> list[tuple[str, str, str]]:
+    """The paper's claims against a sweep's seeds (summarize_sweep): (claim, the paper, the seeds)."""
+    from bipedevo.assess.run_summary import walks_whole
+
+    network = result.get("controller") == "network"
+    rows, agg, n = result["table"], result["aggregate"], len(result["seeds"])
+    walking = [r for r in rows if walks_whole(r["n_steps"], r["status"])]
+
+    def span(key: str, unit: str = "") -> str:
+        values = [r[key] for r in walking if r[key] is not None]
+        return f"{min(values):.3f}–{max(values):.3f}{unit}" if values else "–"
+
+    return [
+        ("1. phase 1 walks", "alternating steps", f"{agg['seeds_phase1_best_walking']} of {n} seeds' best"),
+        ("phase 2's preferred robot walks", "yes", f"{agg['seeds_walking']} of {n} seeds"),
+        ("2. walkers' f_efficiency", "below about 5.0", f"preferred walkers {span('efficiency')}"),
+        (
+            "3. preferred lower limb",
+            "0.15 m" if network else "0.13 m",
+            f"walkers {span('shank_length', ' m')}",
+        ),
+        (
+            "4. chromosome",
+            "almost 1000 bits" if network else "about 300 bits",
+            f"{result.get('chromosome_bits')} bits",
+        ),
+    ]
+
+
 def claims(s: dict[str, Any]) -> list[tuple[str, str, str]]:
     """The paper's claims against a run's summary (summarize_run): (claim, the paper, this run)."""
     network = s.get("controller") == "network"
