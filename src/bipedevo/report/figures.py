@@ -22,14 +22,14 @@ DPI = 110
 
 def _save(fig: Figure, path: Path) -> Path:
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")  # a legend beside the axes kept in
     plt.close(fig)
     return path
 
 
 def pareto(run: RunData, path: Path) -> Path:
     """f_efficiency against f_movability at the last generation; front and preferred marked."""
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
     for i, (g, objs) in enumerate(sorted(run.phase2_history.items())):
         ax.scatter(objs[:, 0], objs[:, 1], s=8, color="0.6", alpha=0.15 + 0.15 * i, label=f"generation {g}")
     rows = run.final_phase2
@@ -53,11 +53,12 @@ def pareto(run: RunData, path: Path) -> Path:
             if (run.summary or {}).get("validation")
             else "preferred (best $f_{movability}$)",
         )
-    ax.set_xlabel("$f_{efficiency}$ (eq. 5)")
-    ax.set_ylabel("$f_{movability}$ (eq. 6)")
+    ax.set_xlabel("$f_{efficiency}$ (eq. 5), better →")
+    ax.set_ylabel("$f_{movability}$ (eq. 6), better →")
     last = max(r["generation"] for r in run.generations if r["phase"] == 2)
     ax.set_title(f"Phase 2, generation {last}: Pareto optimal solutions")
-    ax.legend(fontsize=7, loc="upper right")
+    # beside the axes: inside them the legend sits on the front and on the preferred star
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     ax.grid(alpha=0.3)
     return _save(fig, path)
 
@@ -174,7 +175,7 @@ def morphology(run: RunData, path: Path) -> Path:
                 label="preferred",
             )
     leg = run.config.body.dimensions.leg_length
-    for ax, ylabel in ((axes[0], "distance $l_g$ (m)"), (axes[1], "$f_{efficiency}$")):
+    for ax, ylabel in ((axes[0], "distance $l_g$ (m), better →"), (axes[1], "$f_{efficiency}$, better →")):
         ax.set_xlabel(f"shank (lower limb) length (m); thigh = {leg} m − shank")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
