@@ -216,3 +216,15 @@ def test_the_config_stays_lean() -> None:
     met = [k for k in every if not expert & set(k[:-1])]
     assert len(every) <= 100 and len(met) <= 50
     assert len([k for k in every if k[0] == "robustness"]) <= 12
+
+
+def test_every_plan_and_variant_a_config_can_name_has_its_code() -> None:
+    from typing import get_args, get_type_hints
+
+    from bipedevo.config import versions
+    from bipedevo.evaluation import plan
+
+    plans = get_args(get_type_hints(config.RobustnessConfig)["plan"])
+    assert set(plans) == set(plan.PLANS) == set(versions.PLAN_NAMES)
+    variants = get_args(get_type_hints(config.OscillatorConfig)["variant"])
+    assert set(variants) == set(versions.MECHANISMS)

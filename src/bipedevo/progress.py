@@ -18,8 +18,7 @@ def _fmt(value: Any, digits: int = 3) -> str:
 
 
 def _eta(report: GenerationReport, seconds_per_generation: float) -> str:
-    seconds = int(report.remaining_generations * seconds_per_generation)
-    return f"{seconds // 3600:d}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+    return _clock(report.remaining_generations * seconds_per_generation)
 
 
 class _Display:

@@ -21,6 +21,7 @@ from bipedevo import config as config_mod
 from bipedevo.assess.run_summary import walks_whole
 from bipedevo.config import Config, ConfigError
 from bipedevo.evaluation.lockstep import Lockstep
+from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.progress import SweepBoard
 from bipedevo.runner import check_size, drive, make_evaluator
 from bipedevo.store import SWEEP_FILE, RunLock, RunStore, StoreError, atomic_write
@@ -206,8 +207,6 @@ def summarize_sweep(
     aggregate["seeds_phase1_best_walking"] = sum(
         walks_whole(r["phase1_best_steps"], r["phase1_best_status"]) for r in rows
     )
-    from bipedevo.evaluation.phenotype import Blueprint
-
     return {
         "sweep": str(directory),
         "seeds": seeds,

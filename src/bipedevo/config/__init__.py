@@ -9,7 +9,6 @@
 from bipedevo.config.fields import ConfigError, merge
 from bipedevo.config.io import dumps, from_dict, load, loads, parse_override, preset_dict, to_dict
 from bipedevo.config.sections import (
-    PLANS,
     PRESETS,
     BodyConfig,
     BodyDimensions,
@@ -34,7 +33,6 @@ from bipedevo.config.sections import (
 from bipedevo.config.versions import VERSION
 
 __all__ = [
-    "PLANS",
     "PRESETS",
     "VERSION",
     "BodyConfig",

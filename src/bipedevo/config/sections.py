@@ -14,7 +14,7 @@ from typing import Literal
 
 from bipedevo.config.fields import ConfigError
 from bipedevo.config.fields import bounds as _range
-from bipedevo.config.versions import VERSION
+from bipedevo.config.versions import MECHANISMS, VERSION
 
 PRESETS = ("paper-nn", "paper-oscillator", "quick", "quick-oscillator", "quick-oscillator-robust")
 
@@ -220,10 +220,6 @@ class OscillatorRanges:
     placement_v: Pair = (-1.5, 1.5)
 
 
-# the oscillator's variants (docs/controllers.md): "paper", the paper's eq. 7-9 as torques;
-# "servo-v1", the five mechanisms with which model B walks (studies/LOG.md, "What made model B
-# walk"): servo drive, the thigh's absolute angle, the posture reflex, phase reset, placement
-OSCILLATOR_VARIANTS = ("paper", "servo-v1")
 PHASE_RESET_SWING = 0.1  # s in the air before a landing resets the phase (servo-v1)
 
 
@@ -231,6 +227,9 @@ PHASE_RESET_SWING = 0.1  # s in the air before a landing resets the phase (servo
 class OscillatorConfig:
     """The Matsuoka–Taga oscillator (paper Sec. IV): its variant, its gene sizes, its ranges."""
 
+    # the oscillator's variant (docs/controllers.md; its mechanisms: versions.MECHANISMS):
+    # "paper", the paper's eq. 7-9 as torques; "servo-v1", the five mechanisms with which model B
+    # walks (studies/LOG.md, "What made model B walk")
     variant: Literal["paper", "servo-v1"] = "paper"
     param_bits: int = field(default=7, metadata=_range(1, 32))
     state_bits: int = field(default=5, metadata=_range(1, 32))
@@ -241,35 +240,38 @@ class OscillatorConfig:
     touch_threshold: float = field(default=0.0, metadata=_range(0.0, 1.0))
     ranges: OscillatorRanges = OscillatorRanges()
 
-    # what the variant is, mechanism by mechanism (the controller reads these)
+    # what the variant is, mechanism by mechanism (the controller reads these), from the one
+    # table that also maps a version-3 config's five keys onto a variant
     @property
     def drive(self) -> Literal["torque", "servo"]:
         """What the output y_flexor - y_extensor drives: torques (the paper's eq. 7-9) or a
         PD servo's target angle per joint, as PINO's hobby servos take."""
-        return "servo" if self.variant == "servo-v1" else "torque"
+        drive: Literal["torque", "servo"] = MECHANISMS[self.variant]["drive"]
+        return drive
 
     @property
     def thigh_angle(self) -> Literal["relative", "absolute"]:
         """The hip angle fed back and servoed: relative to the trunk, or the thigh's absolute
         angle from the vertical (Taga, Yamaguchi & Shimizu 1991)."""
-        return "absolute" if self.variant == "servo-v1" else "relative"
+        angle: Literal["relative", "absolute"] = MECHANISMS[self.variant]["thigh_angle"]
+        return angle
 
     @property
     def posture(self) -> bool:
         """The stance hip holds the trunk upright from its pitch and pitch rate (Taga 1995)."""
-        return self.variant == "servo-v1"
+        return bool(MECHANISMS[self.variant]["posture"])
 
     @property
     def phase_reset(self) -> bool:
         """At each touchdown the neurons are set back to their evolved initial state, mirrored
         when the right foot lands (Aoi & Tsuchiya's phase resetting)."""
-        return self.variant == "servo-v1"
+        return bool(MECHANISMS[self.variant]["phase_reset"])
 
     @property
     def placement(self) -> bool:
         """The hip targets move with the hip's distance ahead of the stance foot and its
         forward speed (SIMBICON's foot placement)."""
-        return self.variant == "servo-v1"
+        return bool(MECHANISMS[self.variant]["placement"])
 
     @property
     def phase_reset_swing(self) -> float:
@@ -367,12 +369,6 @@ class EvaluatorConfig:
     max_retries: int = field(default=3, metadata=_range(0, 100))
 
 
-# robust evaluation's plans (evaluation/plan.py's registry): "nominal", the paper's one episode;
-# "drawn-v1", `episodes` drawn episodes of every quantity at once in both phases; "curriculum-v1",
-# the schedule that met the robustness target (docs/robustness.md)
-PLANS = ("nominal", "drawn-v1", "curriculum-v1")
-
-
 @dataclass(frozen=True)
 class PerturbationRanges:
     """How far a perturbed episode moves each quantity (the robustness suite's ranges by default,
@@ -404,6 +400,9 @@ class RobustnessConfig:
     episode. Which episodes each phase and generation sees is the plan's, a named schedule in
     code: a config picks one by name and sets its size and ranges."""
 
+    # evaluation/plan.py's registry: "nominal", the paper's one episode; "drawn-v1", `episodes`
+    # drawn episodes of every quantity at once in both phases; "curriculum-v1", the schedule
+    # that met the robustness target (docs/robustness.md)
     plan: Literal["nominal", "drawn-v1", "curriculum-v1"] = "nominal"
     # perturbed episodes per chromosome beside its nominal one: "drawn-v1"'s drawn episodes,
     # "curriculum-v1"'s one-factor episodes of phase 2. A generation costs (episodes + 1) times

@@ -36,7 +36,7 @@ CHANGED_IN: dict[int, dict[str, tuple[Any, Any]]] = {
         "sim.step_length": ("absolute", "signed"),
     },
     3: {},  # no default changed: the choice's keys moved to [choice] (MOVED)
-    4: {},  # no default changed: robust evaluation's schedule became a named plan (PLAN_KEYS)
+    4: {},  # no default changed: keys moved (MOVED_4), the schedule a plan (_schedule)
 }
 
 # version 1's keys that came after runs existed, with the value that reproduces those runs: a v1
