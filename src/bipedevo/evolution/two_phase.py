@@ -401,11 +401,9 @@ class Evolution:
 
 
 def _member(store: RunStore, phase: int, src: np.ndarray) -> dict[str, Any]:
-    row = store.query(
-        "SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?",
-        (phase, int(src[0]), int(src[1])),
-    )[0]
-    out = {k: row[k] for k in row.keys() if k != "run"}  # noqa: SIM118 (a Row iterates values)
+    row = store.individual(phase, int(src[0]), int(src[1]))
+    assert row is not None  # a population's member is a row of its generation
+    out = {k: v for k, v in row.items() if k != "run"}
     out["step_lengths"] = json.loads(out["step_lengths"])
     return out
 

@@ -182,10 +182,10 @@ def find_individual(store: RunStore, individual: str | None) -> dict[str, Any]:
         except ValueError as exc:
             raise StoreError(f"robot id {individual!r} must be PHASE:GENERATION:IDX, e.g. 2:299:17") from exc
         key = (phase, gen, idx)
-    rows = store.query("SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?", key)
-    if not rows:
+    row = store.individual(*key)
+    if row is None:
         raise StoreError(f"no individual {key[0]}:{key[1]}:{key[2]} in {store.dir}/run.sqlite")
-    return {k: rows[0][k] for k in rows[0].keys()}  # noqa: SIM118 (a Row iterates values)
+    return row
 
 
 def controller_document(

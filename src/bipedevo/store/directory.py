@@ -403,10 +403,9 @@ class RunStore:
             if not isinstance(record, dict) or not {"phase", "generation", "idx"} <= set(record):
                 continue
             key = (record["phase"], record["generation"], record["idx"])
-            rows = self.query("SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?", key)
-            row = dict(rows[0]) if rows else {}
-            differ = [k for k in self.RECORDED if k in record and k in row and row[k] != record[k]]
-            if not rows or differ:
+            row = self.individual(*key)
+            differ = [k for k in self.RECORDED if row and k in record and k in row and row[k] != record[k]]
+            if row is None or differ:
                 what = f"its {differ[0]}" if differ else "its row is missing"
                 raise StoreError(
                     f"{self.dir}: summary.json's {name} robot {key[0]}:{key[1]}:{key[2]} is not the "
@@ -452,6 +451,14 @@ class RunStore:
         """The engine versions the run started on; None for a run made before they were recorded."""
         versions = self._stored_record("engine")
         return None if versions is None else {str(k): str(v) for k, v in versions.items()}
+
+    def individual(self, phase: int, generation: int, idx: int) -> dict[str, Any] | None:
+        """One row of the individuals table as a dict (None where there is none)."""
+        rows = self.query(
+            "SELECT * FROM individuals WHERE phase = ? AND generation = ? AND idx = ?",
+            (phase, generation, idx),
+        )
+        return {k: rows[0][k] for k in rows[0].keys()} if rows else None  # noqa: SIM118 (a Row iterates values)
 
     def query(self, sql: str, params: Iterable[Any] = ()) -> list[sqlite3.Row]:
         db = self.db()
