@@ -146,16 +146,10 @@ def _print_sweep(result: dict[str, Any]) -> None:
     print(f"  seeds whose phase-1 best walks the whole episode: {agg['seeds_phase1_best_walking']} of {n}")
     print(f"  seeds whose preferred robot walks the whole episode: {agg['seeds_walking']} of {n}")
     from rich.console import Console
-    from rich.table import Table
 
-    from bipedevo.assess.summary_table import sweep_claims
+    from bipedevo.assess.summary_table import sweep_claims_table
 
-    table = Table(title="the paper's claims over the seeds")
-    for column in ("claim", "the paper", "the seeds"):
-        table.add_column(column)
-    for row in sweep_claims(result):
-        table.add_row(*row)
-    Console().print(table)
+    Console().print(sweep_claims_table(result))
 
 
 def cmd_resume(args: argparse.Namespace) -> int:

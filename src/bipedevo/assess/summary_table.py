@@ -18,10 +18,19 @@ def _f(value: Any, digits: int = 3, unit: str = "") -> str:
 
 def claims_table(s: dict[str, Any]) -> Table:
     """The paper's claims (studies/LOG.md's table) against this run."""
-    table = Table(title=f"run {s.get('run')}: the paper's claims", show_lines=False)
-    for column in ("claim", "the paper", "this run"):
+    return _claims_table(f"run {s.get('run')}: the paper's claims", "this run", claims(s))
+
+
+def sweep_claims_table(result: dict[str, Any]) -> Table:
+    """The paper's claims against a sweep's seeds."""
+    return _claims_table("the paper's claims over the seeds", "the seeds", sweep_claims(result))
+
+
+def _claims_table(title: str, ours: str, rows: list[tuple[str, str, str]]) -> Table:
+    table = Table(title=title, show_lines=False)
+    for column in ("claim", "the paper", ours):
         table.add_column(column)
-    for row in claims(s):
+    for row in rows:
         table.add_row(*row)
     return table
 
