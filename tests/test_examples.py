@@ -5,6 +5,7 @@ from __future__ import annotations
 import runpy
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -34,6 +35,23 @@ def test_reference_feedback_walker_walks_the_default_model_b() -> None:
     pitch = result.trace.qpos[0][:, 2]
     assert abs(pitch).max() < 0.2  # the trunk stays upright (measured: within 0.08 rad)
     assert abs(result.trace.torque[0]).max() <= 2.0  # within model B's torque limit
+
+
+def test_reference_walker_walks_the_default_model_c() -> None:
+    """Model C as built is walkable, at its timestep and at half of it: a change that makes the 3-D
+    body unwalkable fails here. The walker is examples/feedback_walker_c.py (the phase pattern
+    generator with constants found once by CMA-ES, fixed)."""
+    namespace = runpy.run_path(str(EXAMPLES / "feedback_walker_c.py"))
+    for divisor in (1, 2):
+        result = namespace["walk"](divisor, trace=True)
+        steps = result.step_lengths[0]
+        assert result.reason[0] == "episode time limit"  # on its feet for the whole 10 s
+        assert len(steps) >= 10  # alternating steps (measured: 35 at both steps)
+        assert result.com_end[0] - result.com_start[0] > 0.5  # m forward (measured: 1.83, 1.82)
+        assert abs(result.lateral[0]) < 0.2  # m sideways (measured: 0.03, 0.14)
+        assert result.distance[0] > 0.5
+        torque = np.abs(result.trace.torque[0])
+        assert torque.max() <= 2.0  # within the servos' stall torque (measured: 1.21 N·m at most)
 
 
 def test_the_api_tour_runs_and_its_figures_agree_with_the_run(tmp_path: Path) -> None:

@@ -3,7 +3,8 @@
 Tolerances (docs/engine.md): the kernels round differently from NumPy's vectorised
 tanh and BLAS products by an ulp, so trajectories agree to ~1e-12 over 1 s; over a
 whole 5 s episode a chaotic gait can amplify that (the shipped network walker's
-final pose moves by up to 4 cm), while its step count stays the same.
+final pose moves by up to 4 cm), while its step count stays the same. A robot stepped in
+Python with a compiled run's arithmetic (engine.python_act) lives its episode bit for bit.
 """
 
 from __future__ import annotations
@@ -34,6 +35,12 @@ VARIANTS = {
         "quick-oscillator",
         {"controller": {"oscillator": {"touch_threshold": 0.05}}},
     ),
+    "network (model C, servo joints)": ("quick", {"body": {"model": "C", "actuator": "servo"}}),
+    "network (model C, torque joints)": ("quick", {"body": {"model": "C"}}),
+    "network (model C, servos with backlash)": (
+        "quick",
+        {"body": {"model": "C", "actuator": "servo", "servo": {"backlash": 0.03}}},
+    ),
 }
 
 
@@ -58,7 +65,10 @@ def test_the_self_check_passes_here():
 SECONDS: dict[str, float] = {}
 
 
-@pytest.mark.parametrize("name", list(VARIANTS))
+PLANAR = [name for name in VARIANTS if "model C" not in name]
+
+
+@pytest.mark.parametrize("name", PLANAR)
 def test_random_robots_end_alike_and_objectives_agree(name):
     preset, overrides = VARIANTS[name]
     reference, compiled = _both(preset, overrides, seconds=SECONDS.get(name, 1.0))
@@ -70,6 +80,28 @@ def test_random_robots_end_alike_and_objectives_agree(name):
     for key in ("distance", "efficiency", "movability"):
         np.testing.assert_allclose(got[key], want[key], rtol=1e-6, atol=1e-12, err_msg=key)
     np.testing.assert_allclose(compiled.final_qpos, reference.final_qpos, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", list(VARIANTS))
+def test_a_robot_stepped_in_python_lives_its_compiled_episode(name):
+    """engine.python_act: the NumPy loop with a compiled run's arithmetic (what the Gymnasium
+    environment and the viewer step) gives every robot its compiled episode, bit for bit."""
+    preset, overrides = VARIANTS[name]
+    cfg = _config(preset, overrides, "compiled")
+    bp = Blueprint(cfg)
+    ph = bp.decode(bp.layout.random(60, np.random.default_rng(3)))
+    models = [engine.dispatch.numpy_loop.compile_model(m, cfg.sim) for m in ph.morphologies]
+    act = engine.python_act(bp.controller, ph.params, cfg.sim)
+    python = engine.dispatch.numpy_loop.rollout_models(
+        models, ph.initial, act, ph.controller_state, cfg.sim, 2
+    )
+    compiled = engine.rollout_models(
+        models, ph.initial, bp.controller, ph.params, ph.controller_state, cfg.sim, 2
+    )
+    assert python.reason == compiled.reason
+    for field in ("status", "end_time", "com_end", "torque_integral", "abs_work", "final_qpos"):
+        np.testing.assert_array_equal(getattr(python, field), getattr(compiled, field), err_msg=field)
+    assert [s.tolist() for s in python.step_lengths] == [s.tolist() for s in compiled.step_lengths]
 
 
 def test_the_shipped_walker_walks_alike():
@@ -171,3 +203,27 @@ def test_the_cache_folder_is_named_by_the_engine_sources(tmp_path, monkeypatch):
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
     here = native._cache_dir()
     assert here.startswith(str(tmp_path)) and "engine-" in here
+
+
+@pytest.mark.parametrize("name", list(VARIANTS))
+def test_the_numpy_controllers_compute_what_the_kernels_compute(name):
+    """The NumPy controllers (controllers/) are the readable reference the kernels are held to:
+    on a random robot's observations, the same torques and states to the ulps of NumPy's
+    vectorised tanh and products."""
+    preset, overrides = VARIANTS[name]
+    cfg = _config(preset, overrides, "python")
+    bp = Blueprint(cfg)
+    ph = bp.decode(bp.layout.random(40, np.random.default_rng(5)))
+    rng = np.random.default_rng(6)
+    spatial = bp.prototype.spatial
+    width = len(bp.joints) * 2 + 7 + (7 if spatial else 0)
+    obs = rng.normal(0.0, 0.5, (40, width))
+    obs[:, len(bp.joints) : len(bp.joints) + 2] = rng.uniform(0.0, 1.5, (40, 2))  # foot forces
+    compiled = engine.python_act(bp.controller, ph.params, dataclasses.replace(cfg.sim, loop="compiled"))
+    state_n, state_k = ph.controller_state, ph.controller_state
+    for _ in range(20):
+        torque_n, state_n = bp.controller.act(ph.params, obs, state_n, cfg.sim.control_dt)
+        torque_k, state_k = compiled(obs, state_k)
+        np.testing.assert_allclose(torque_k, torque_n, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(state_k, state_n, rtol=1e-12, atol=1e-12)
+        obs = obs + rng.normal(0.0, 0.05, obs.shape)

@@ -27,6 +27,7 @@ from bipedevo.config.sections import (
     Phase2Config,
     Physics,
     RobustnessConfig,
+    ServoConfig,
     SimConfig,
     StateRanges,
 )
@@ -53,6 +54,7 @@ __all__ = [
     "Phase2Config",
     "Physics",
     "RobustnessConfig",
+    "ServoConfig",
     "SimConfig",
     "StateRanges",
     "dumps",

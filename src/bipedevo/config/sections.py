@@ -29,6 +29,13 @@ class BodyDimensions:
     upper_body_mass: float = field(default=1.0, metadata=_range(0.0, 100.0, open_lo=True))
     # the shank's share of the leg is evolved inside [low, high] (fractions of the leg)
     shank: tuple[float, float] = (0.1, 0.9)
+    # model C's lateral genes, evolved inside [low, high] m: the distance between the hip joints
+    # (ROBOTIS OP3: 0.07 m at a 0.22 m leg) and the foot plate's length (OP3's sole 0.127 m)
+    hip_width: tuple[float, float] = (0.06, 0.12)
+    foot_length: tuple[float, float] = (0.08, 0.16)
+    # model C's mass at each joint, kg: the servo that is the joint (hobby servos weigh 40-60 g;
+    # the paper's 0.314 kg/m alone gives a leg lighter than its six servos)
+    servo_mass: float = field(default=0.045, metadata=_range(0.0, 10.0, open_lo=True))
 
     def _check(self) -> None:
         low, high = self.shank
@@ -37,16 +44,48 @@ class BodyDimensions:
                 f"body.dimensions.shank = {list(self.shank)} must be fractions of the leg: "
                 "0 < low < high <= 1"
             )
+        for name in ("hip_width", "foot_length"):
+            low, high = getattr(self, name)
+            if not 0.0 < low <= high <= 1.0:
+                raise ConfigError(
+                    f"body.dimensions.{name} = {list(getattr(self, name))} must be lengths in m: "
+                    "0 < low <= high <= 1"
+                )
+
+
+@dataclass(frozen=True)
+class ServoConfig:
+    """The servo joint of `body.actuator = "servo"` (docs/bodies.md): a position servo whose
+    stall torque is body.torque_limit, with a torque-speed line, a rotor and a gear train's play.
+    The defaults are a hobby servo of PINO's class (docs/paper.md, "Servo joints")."""
+
+    # where the torque-speed line reaches zero: the speed of the unloaded servo, rad/s
+    # (0.17 s per 60 degrees)
+    no_load_speed: float = field(default=6.0, metadata=_range(0.0, 1000.0, open_lo=True))
+    # the position loop's gain, N·m/rad: the error at which the servo gives its stall torque is
+    # torque_limit / kp (0.2 rad at the defaults)
+    kp: float = field(default=10.0, metadata=_range(0.0, 10000.0, open_lo=True))
+    # the rotor's inertia seen at the joint through the gears, kg·m²
+    armature: float = field(default=0.005, metadata=_range(0.0, 10.0))
+    # the gear train's dead band, rad (0: none); hobby servos have about a degree
+    backlash: float = field(default=0.0, metadata=_range(0.0, 0.5))
 
 
 @dataclass(frozen=True)
 class BodyConfig:
-    """The robot's body (paper Sec. II-A for model A, Sec. IV for model B)."""
+    """The robot's body (paper Sec. II-A for model A, Sec. IV for model B; model C, the 3-D
+    biped of docs/bodies.md)."""
 
-    model: Literal["A", "B"] = "A"
-    # None: the paper's value for the model, 1.0 N·m (A) or 2.0 N·m (B)
+    model: Literal["A", "B", "C"] = "A"
+    # None: the paper's value for the model, 1.0 N·m (A) or 2.0 N·m (B and C); a servo's stall torque
     torque_limit: float | None = field(default=None, metadata=_range(0.0, 100.0, open_lo=True))
+    # "torque": each joint a torque source (the paper's); "servo": a position servo
+    # (body.servo), whose target the controller sets
+    actuator: Literal["torque", "servo"] = "torque"
+    # model C: no hip yaw joints (straight walking does not need them; 10 joints instead of 12)
+    lock_hip_yaw: bool = False
     dimensions: BodyDimensions = BodyDimensions()
+    servo: ServoConfig = ServoConfig()
 
     @property
     def max_torque(self) -> float:
@@ -287,7 +326,8 @@ class OscillatorConfig:
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    kind: Literal["network", "oscillator"] = "network"
+    # "pattern": model C's phase pattern generator (controllers/pattern.py; servo joints)
+    kind: Literal["network", "oscillator", "pattern"] = "network"
     network: NetworkConfig = NetworkConfig()
     oscillator: OscillatorConfig = OscillatorConfig()
 

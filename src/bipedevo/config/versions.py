@@ -482,12 +482,36 @@ def _refuse_old_robustness(rb: Mapping[str, Any]) -> None:
             )
 
 
+# keys version 4 gained after its first runs (model C and servo joints, issue 63), at the values
+# that leave a body as it was: older versions never had them, and a version-4 run that leaves
+# them there keeps the id it was made with
+LATER_4: dict[tuple[str, ...], Any] = {
+    ("body", "actuator"): "torque",
+    ("body", "lock_hip_yaw"): False,
+    ("body", "servo"): {"no_load_speed": 6.0, "kp": 10.0, "armature": 0.005, "backlash": 0.0},
+    ("body", "dimensions", "hip_width"): [0.06, 0.12],
+    ("body", "dimensions", "foot_length"): [0.08, 0.16],
+    ("body", "dimensions", "servo_mass"): 0.045,
+}
+
+
+def _drop_later_4(table: dict[str, Any], only_neutral: bool) -> None:
+    for path, neutral in LATER_4.items():
+        inner: Any = table
+        for name in path[:-1]:
+            inner = inner.get(name, {}) if isinstance(inner, dict) else {}
+        found = isinstance(inner, dict) and path[-1] in inner
+        if found and (not only_neutral or inner[path[-1]] == neutral):
+            inner.pop(path[-1])
+
+
 def shaped_as(content: Mapping[str, Any], version: int) -> dict[str, Any]:
     """A current config table (to_dict) in the shape an older version wrote it: its keys back
     where that version had them, its retired keys at their neutral values, [choice] inside
     [robustness] before version 3 (the section itself gone)."""
     table = json.loads(json.dumps(content))  # a deep copy of plain data
     if version < PLAN_IN:
+        _drop_later_4(table, only_neutral=False)
         _shape_v3(table)
     for since, moves in sorted(MOVES.items(), reverse=True):
         if version < since:
@@ -518,6 +542,7 @@ def run_content(content: Mapping[str, Any]) -> dict[str, Any]:
     keep their ids."""
     version = content.get("version", 1)
     table = shaped_as(content, version)
+    _drop_later_4(table, only_neutral=True)
     table.pop("evaluator", None)
     if version == 1:
         table.pop("version", None)

@@ -1,4 +1,4 @@
-"""The paper's two controllers behind one small interface."""
+"""The paper's two controllers, and model C's pattern generator, behind one small interface."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from bipedevo.config import ControllerConfig
 from bipedevo.controllers.base import Controller, mirror_maps
 from bipedevo.controllers.network import MirroredNetwork, NetworkParams
 from bipedevo.controllers.oscillator import MatsuokaOscillator, OscillatorParams
+from bipedevo.controllers.pattern import PatternParams, PhasePattern
 from bipedevo.simulation.morphology import Morphology
 
 __all__ = [
@@ -16,6 +17,8 @@ __all__ = [
     "MirroredNetwork",
     "NetworkParams",
     "OscillatorParams",
+    "PatternParams",
+    "PhasePattern",
     "make_controller",
     "mirror_maps",
 ]
@@ -24,4 +27,6 @@ __all__ = [
 def make_controller(cfg: ControllerConfig, morph: Morphology) -> Controller[Any]:
     if cfg.kind == "network":
         return MirroredNetwork(cfg.network, morph)
+    if cfg.kind == "pattern":
+        return PhasePattern(morph)
     return MatsuokaOscillator(cfg.oscillator, morph)

@@ -55,7 +55,8 @@ def mirror_maps(morph: Morphology) -> tuple[np.ndarray, np.ndarray, np.ndarray, 
     mirrored[:, c] = obs[:, perm[c]] * sign[c]. Joints are in chain order (left foot
     to right foot), so exchanging the legs reverses them, their angles and their
     rates alike; the feet's forces swap, and so do the feet's distances from the
-    hip; the root's pitch, pitch rate and forward speed stay. Model A's hip is the
+    hip; the root's pitch, pitch rate and forward speed stay (and model C's roll and every
+    sideways quantity change sign). Model A's hip is the
     right thigh relative to the left one, so its angle, rate and torque change sign.
     (Model A's root is the left thigh, whose mirror image, the right thigh's pitch, is
     no column: the map keeps the root's pitch, and no model-A controller reads it.)
@@ -69,7 +70,14 @@ def mirror_maps(morph: Morphology) -> tuple[np.ndarray, np.ndarray, np.ndarray, 
         [joint_perm, [feet + 1, feet], [pitch, pitch_rate], rates + joint_perm, [speed], [foot_x + 1, foot_x]]
     )
     obs_sign = np.concatenate([joint_sign, np.ones(4), joint_sign, np.ones(3)])
-    assert obs_perm.size == observation_width(nj)
+    if morph.spatial:
+        # a 3-D body's columns after those (readout.SPATIAL_COLUMNS): the roll, its rate, the
+        # sideways speed and every sideways distance change sign, the feet's distances swap
+        extra = 2 * nj + 7
+        roll, roll_rate, lateral, foot_y, cop_x, cop_y = (extra + k for k in (0, 1, 2, 3, 5, 6))
+        obs_perm = np.concatenate([obs_perm, [roll, roll_rate, lateral, foot_y + 1, foot_y, cop_x, cop_y]])
+        obs_sign = np.concatenate([obs_sign, [-1.0, -1.0, -1.0, -1.0, -1.0, 1.0, -1.0]])
+    assert obs_perm.size == observation_width(nj, morph.spatial)
     return obs_perm, obs_sign, joint_perm.copy(), joint_sign.copy()
 
 

@@ -137,6 +137,7 @@ class MatsuokaOscillator:
                 "(paper Sec. IV); use controller.kind = 'network' for model A"
             )
         self.cfg = cfg
+        self.joints = morph.actuated_joints
         self.leg_length = morph.leg_length
         self._cached: tuple[OscillatorParams, np.ndarray] | None = None
 

@@ -6,6 +6,6 @@ a kernel and the loop verified itself, and the NumPy loop (simulation/numpy_loop
 otherwise.
 """
 
-from bipedevo.engine.dispatch import compiled_loop_problem, rollout, rollout_models
+from bipedevo.engine.dispatch import compiled_loop_problem, python_act, rollout, rollout_models
 
-__all__ = ["compiled_loop_problem", "rollout", "rollout_models"]
+__all__ = ["compiled_loop_problem", "python_act", "rollout", "rollout_models"]

@@ -79,11 +79,30 @@ def rollout_models(
         if problem not in _warned:
             _warned.add(problem)
             warnings.warn(f"sim.loop = 'compiled': {problem}; the NumPy loop runs instead", stacklevel=2)
+    return numpy_loop.rollout_models(
+        models, initial, python_act(controller, params, sim), controller_state, sim, threads, trace,
+        terminate, disturbance,
+    )  # fmt: skip
+
+
+def python_act(controller: Any, params: Any, sim: SimConfig) -> numpy_loop.Act:
+    """The controller as a step of the NumPy loop, with the arithmetic of the loop sim names:
+    for `sim.loop = "compiled"` its kernel's (kernels.batch_act), so that a robot stepped in
+    Python (the Gymnasium environment, the viewer, a compiled run's robot on a machine without
+    the compiled loop) lives the episode its run gave it, bit for bit; for "python" (the loop
+    of the runs made before the compiled one) NumPy's, as those runs computed it."""
+    kernels: Any = None
+    if sim.loop == "compiled":
+        try:
+            from bipedevo.engine import kernels
+        except Exception:  # numba missing or broken: the NumPy controller still works
+            kernels = None
+    if kernels is not None and kernels.unsupported_reason(controller) is None:
+        act: numpy_loop.Act = kernels.batch_act(controller, params, sim.control_dt)
+        return act
     dt = sim.control_dt
 
-    def act(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def numpy_act(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return controller.act(params, obs, state, dt)
 
-    return numpy_loop.rollout_models(
-        models, initial, act, controller_state, sim, threads, trace, terminate, disturbance
-    )
+    return numpy_act

@@ -402,3 +402,39 @@ def act(
             slots[14], slots[15], slots[16], slots[17], slots[18], slots[19], slots[20], slots[21],
             slots[22], slots[23], slots[24], work,
         )  # fmt: skip
+
+
+@numba.njit(cache=True, nogil=True)
+def act_rows(
+    kind: int,
+    obs: np.ndarray,
+    state: np.ndarray,
+    torque: np.ndarray,
+    dt: float,
+    flags: np.ndarray,
+    slots: Any,
+    width: int,
+) -> None:
+    """act() for every row of a batch: obs (n, columns), state (n, k) updated in place, torque
+    (n, joints) written."""
+    work = np.zeros((WORK_ROWS, width))
+    for i in range(obs.shape[0]):
+        act(kind, i, obs[i], state[i], torque[i], dt, flags, slots, work)
+
+
+def batch_act(controller: Any, params: Any, dt: float) -> Any:
+    """A controller as the NumPy loop calls it, act(obs, state) -> (torque, state), computed by
+    its kernel: the very arithmetic of the compiled loop, so that every consumer that steps a
+    robot in Python (the NumPy loop, the Gymnasium environment, the viewer) gives the episode the
+    run gave it, bit for bit (docs/engine.md)."""
+    kernel = pack(controller, params)
+    joints = len(controller.joints)
+
+    def step(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        observed = np.ascontiguousarray(obs, float)
+        new = np.array(state, float, order="C", copy=True).reshape(observed.shape[0], -1)
+        torque = np.zeros((observed.shape[0], joints))
+        act_rows(kernel.kind, observed, new, torque, dt, kernel.flags, kernel.arrays, kernel.width)
+        return torque, new
+
+    return step

@@ -32,20 +32,29 @@ import numpy as np
 
 from bipedevo.config import SimConfig
 from bipedevo.engine import kernels, native
+from bipedevo.simulation import frames
 from bipedevo.simulation.disturbance import NO_DISTURBANCE, Disturbance, gait_push_steps
 from bipedevo.simulation.morphology import SENSOR_LAYOUT
 from bipedevo.simulation.numpy_loop import EpisodeStepper
-from bipedevo.simulation.readout import _BAD_WARNINGS, MAX_SPEED, SPEED_REASON, observation_width
+from bipedevo.simulation.readout import (
+    _BAD_WARNINGS,
+    COS_TILT,
+    MAX_SPEED,
+    SPATIAL_COLUMNS,
+    SPEED_REASON,
+    observation_width,
+)
 from bipedevo.simulation.results import InitialState, RolloutResult
-from bipedevo.simulation.status import Status
+from bipedevo.simulation.status import FELL_REASON, TILT_REASON, Status
 
 # why a robot stopped, as the loop reports it (Python turns codes into sentences)
-RUNNING, NOT_FINITE_TORQUE, NON_FINITE_STATE, SPEED, FELL, AIRBORNE = range(6)
+RUNNING, NOT_FINITE_TORQUE, NON_FINITE_STATE, SPEED, FELL, AIRBORNE, TILTED = range(7)
 CHUNKS_PER_THREAD = 25
 WARNING_BASE = 64  # + one bit per MuJoCo instability warning raised (readout._BAD_WARNINGS)
 
 _AIRBORNE, _FELL, _UNSTABLE = int(Status.AIRBORNE), int(Status.FELL), int(Status.UNSTABLE)
 _LEFT, _RIGHT, _ANY = (SENSOR_LAYOUT[k].start for k in ("left_foot", "right_foot", "any_contact"))
+N_SPATIAL = len(SPATIAL_COLUMNS)
 _SENSORS = np.array([_LEFT, _RIGHT, _LEFT + 3, _RIGHT + 3, _ANY], np.int64)  # found L/R, force z L/R, any
 
 
@@ -74,6 +83,14 @@ def _touches(
     return touching
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _pressure_centre(force_left: float, force_right: float, left: float, right: float) -> float:
+    """readout.centre_of_pressure() for one robot and one axis."""
+    total = force_left + force_right
+    weighted = force_left * left + force_right * right
+    return weighted / total if total > 0 else 0.0
+
+
 @numba.njit(cache=True, nogil=True)
 def _episodes(
     lo: int,
@@ -82,16 +99,21 @@ def _episodes(
     pointers: np.ndarray,  # int64 addresses in one MjData: itself, then the fields of _pointers()
     initial_state: int,  # address of the (n, nstate) placed integration states
     nstate: int,
-    layout: np.ndarray,  # int64: nq, nv, nu, root body, left foot geom, right foot geom, nwarning, ngeom
+    # int64: nq, nv, nu, root body, left foot geom, right foot geom, nwarning, ngeom, and whether
+    # the base is free (model C), the actuators servos, the feet box plates
+    layout: np.ndarray,
     qadr: np.ndarray,
     vadr: np.ndarray,
     sensors: np.ndarray,
     bad_warnings: np.ndarray,
     weight: np.ndarray,
-    limit: np.ndarray,
+    ctrl_lo: np.ndarray,  # (n, nu): each actuator's command range
+    ctrl_hi: np.ndarray,
+    emf: np.ndarray,  # (n, nu): each servo's back-EMF (readout.back_emf)
     link_ids: np.ndarray,  # the geoms other than the feet (readout.link_geometry)
     link_reach: np.ndarray,  # (n, links, 2): each one's half length and radius
     foot_reach: np.ndarray,  # (n, 2): each foot's radius
+    foot_half: np.ndarray,  # (n, 2, 3): each box plate's half sizes
     timing: np.ndarray,  # float64: control dt, flight tolerance, max speed, touch margin, push force
     noise: np.ndarray,  # (control steps, observation columns) added to the observations, or (0, 0)
     held: np.ndarray,  # (delay, nu): the torques on their way to the motors
@@ -114,6 +136,7 @@ def _episodes(
     joint_torque: np.ndarray,
     abs_work: np.ndarray,
     com_end: np.ndarray,
+    com_y_end: np.ndarray,
     final_qpos: np.ndarray,
     final_qvel: np.ndarray,
     qpos_trace: np.ndarray,
@@ -131,6 +154,7 @@ def _episodes(
         layout[6],
         layout[7],
     )
+    free, servo, box_feet = layout[8] != 0, layout[9] != 0, layout[10] != 0
     dt, flight_tolerance, max_speed, touch_margin, push_force = (
         timing[0],
         timing[1],
@@ -145,8 +169,10 @@ def _episodes(
     swing, longest = options[5], options[6]
     gait = push_arm.shape[0] > 0
     due = np.full(push_arm.shape[0], -1, np.int64)
-    obs = np.zeros(2 * nu + 7)  # readout.observation_names(): the columns Readout.observation() has
+    # readout.observation_names(): the columns Readout.observation() has
+    obs = np.zeros(2 * nu + 7 + (N_SPATIAL if free else 0))
     torque = np.zeros(nu)
+    given = np.zeros(nu)  # the torque each actuator gives (Readout.applied_torque())
     work = np.zeros((kernels.WORK_ROWS, width))  # the kernels' scratch: no allocation per step
     data = pointers[0]
     qpos = numba.carray(native.float_pointer(pointers[1]), (nq,))
@@ -158,6 +184,7 @@ def _episodes(
     subtree_com = numba.carray(native.float_pointer(pointers[6]), (root + 1, 3))
     warnings = numba.carray(native.int_pointer(pointers[7]), (2 * nwarn,))  # (lastinfo, number) pairs
     xfrc_applied = numba.carray(native.float_pointer(pointers[9]), (root + 1, 6))
+    actuator_force = numba.carray(native.float_pointer(pointers[10]), (nu,))
     in_transit = held.copy()  # this call's own: one robot's torques at a time
     for i in range(lo, hi):
         # a fresh MjData in robot i's placed state, as a batch row is loaded for a call
@@ -178,13 +205,28 @@ def _episodes(
                 obs[j] = qpos[qadr[j]]
             obs[nu] = force_left
             obs[nu + 1] = force_right
-            obs[nu + 2] = qpos[2]
-            obs[nu + 3] = qvel[2]
+            roll = 0.0
+            if free:  # Readout.observation() of a free base
+                roll, pitch, _ = frames.attitude(qpos[3], qpos[4], qpos[5], qpos[6])
+                obs[nu + 2] = pitch
+                obs[nu + 3] = qvel[4]
+            else:
+                obs[nu + 2] = qpos[2]
+                obs[nu + 3] = qvel[2]
             for j in range(nu):
                 obs[nu + 4 + j] = qvel[vadr[j]]
             obs[2 * nu + 4] = qvel[0]
             obs[2 * nu + 5] = geom_xpos[left_foot, 0] - qpos[0]
             obs[2 * nu + 6] = geom_xpos[right_foot, 0] - qpos[0]
+            if free:
+                base = 2 * nu + 7
+                obs[base] = roll
+                obs[base + 1] = qvel[3]
+                obs[base + 2] = qvel[1]
+                obs[base + 3] = geom_xpos[left_foot, 1] - qpos[1]
+                obs[base + 4] = geom_xpos[right_foot, 1] - qpos[1]
+                obs[base + 5] = _pressure_centre(force_left, force_right, obs[2 * nu + 5], obs[2 * nu + 6])
+                obs[base + 6] = _pressure_centre(force_left, force_right, obs[base + 3], obs[base + 4])
             if noisy:
                 for j in range(obs.shape[0]):
                     obs[j] = obs[j] + noise[k, j]
@@ -205,7 +247,7 @@ def _episodes(
                 code[i] = NOT_FINITE_TORQUE
                 break
             for j in range(nu):
-                ctrl[j] = min(max(torque[j], -limit[i]), limit[i])
+                ctrl[j] = min(max(torque[j], ctrl_lo[i, j]), ctrl_hi[i, j])
             if push_on.shape[0] > 0:
                 xfrc_applied[root, 0] = push_force if push_on[k] != 0 else 0.0
             if gait:
@@ -224,7 +266,9 @@ def _episodes(
             steps[i] += 1
             step_work = 0.0
             for j in range(nu):
-                applied = abs(ctrl[j]) * (dt * 1.0)
+                given[j] = actuator_force[j] - emf[i, j] * qvel[vadr[j]] if servo else ctrl[j]
+            for j in range(nu):
+                applied = abs(given[j]) * (dt * 1.0)
                 joint_torque[i, j] += applied
                 if j == 0:  # summed in row_sum's order
                     step_work = applied * abs(qvel[vadr[j]])
@@ -253,13 +297,21 @@ def _episodes(
                         why = SPEED
             if why == RUNNING:
                 com_end[i] = subtree_com[root, 0]
+                if free:
+                    com_y_end[i] = subtree_com[root, 1]
             force_left = abs(sensordata[sensors[2]]) / weight[i]
             force_right = abs(sensordata[sensors[3]]) / weight[i]
             left_contact = sensordata[sensors[0]] > 0
             right_contact = sensordata[sensors[1]] > 0
             if touch_margin > 0:  # readout.Readout.foot_contact()
-                left_contact |= geom_xpos[left_foot, 2] - foot_reach[i, 0] < touch_margin
-                right_contact |= geom_xpos[right_foot, 2] - foot_reach[i, 1] < touch_margin
+                left_low = geom_xpos[left_foot, 2] - foot_reach[i, 0]
+                right_low = geom_xpos[right_foot, 2] - foot_reach[i, 1]
+                if box_feet:  # Readout.foot_lowest()
+                    for a in range(3):
+                        left_low = left_low - abs(geom_xmat[left_foot, 6 + a]) * foot_half[i, 0, a]
+                        right_low = right_low - abs(geom_xmat[right_foot, 6 + a]) * foot_half[i, 1, a]
+                left_contact |= left_low < touch_margin
+                right_contact |= right_low < touch_margin
             contacts[k, i, 0] = left_contact
             contacts[k, i, 1] = right_contact
             if gait:  # GaitPushes.update(), for robot i
@@ -281,7 +333,7 @@ def _episodes(
                 for j in range(nq):
                     qpos_trace[k, i, j] = qpos[j]
                 for j in range(nu):
-                    torque_trace[k, i, j] = ctrl[j]
+                    torque_trace[k, i, j] = given[j]
                 force_trace[k, i, 0] = force_left
                 force_trace[k, i, 1] = force_right
                 com_trace[k, i] = subtree_com[root, 0]
@@ -297,6 +349,12 @@ def _episodes(
                     status[i] = _FELL
                     code[i] = FELL
                     break
+                if free:
+                    _, _, upright = frames.attitude(qpos[3], qpos[4], qpos[5], qpos[6])
+                    if upright < COS_TILT:
+                        status[i] = _FELL
+                        code[i] = TILTED
+                        break
                 airborne = 0.0 if (left_contact or right_contact) else airborne + dt
                 if airborne > flight_tolerance + 1e-12:
                     status[i] = _AIRBORNE
@@ -326,7 +384,7 @@ def rollout_models(
 ) -> RolloutResult:
     """sim.rollout_models() with the controller compiled: the same result, to the kernels' ulps."""
     stepper = EpisodeStepper(models, initial, sim, 1, trace, terminate)
-    disturbance.check(sim.control_steps, observation_width(models[0].nu))
+    disturbance.check(sim.control_steps, observation_width(models[0].nu, stepper.out.free))
     push_force = disturbance.push_impulse / sim.control_dt
     gait_timed = disturbance.gait_timed
     n, out = stepper.n, stepper.out
@@ -342,6 +400,9 @@ def rollout_models(
             out.foot_ids[1],
             stepper.b.warning.shape[1],
             m0.ngeom,
+            int(out.free),
+            int(out.servo),
+            int(out.box_feet),
         ],
         np.int64,
     )
@@ -362,10 +423,13 @@ def rollout_models(
         _SENSORS,
         _BAD_WARNINGS.astype(np.int64),
         np.ascontiguousarray(out.weight, float),
-        np.ascontiguousarray(stepper.limit[:, 0], float),
+        np.ascontiguousarray(stepper.ctrl_lo, float),
+        np.ascontiguousarray(stepper.ctrl_hi, float),
+        np.ascontiguousarray(out.back_emf, float),
         out.link_ids,
         np.ascontiguousarray(out.link_reach, float),
         np.ascontiguousarray(out.foot_reach, float),
+        np.ascontiguousarray(out.foot_half, float),
         np.array(
             [
                 sim.control_dt,
@@ -404,6 +468,7 @@ def rollout_models(
         stepper.joint_torque,
         stepper.abs_work,
         stepper.com_end,
+        stepper.com_y_end,
         final_qpos,
         final_qvel,
         *traces,
@@ -449,6 +514,7 @@ def _pointers(data: mujoco.MjData) -> np.ndarray:
             native.address(native.warning_counts(data)) - 4,  # the struct array: lastinfo first
             native.address(data.geom_xmat),
             native.address(data.xfrc_applied),
+            native.address(data.actuator_force),
         ],
         np.int64,
     )
@@ -484,7 +550,9 @@ def _reason(code: int, sim: SimConfig) -> str:
     if code == SPEED:
         return SPEED_REASON
     if code == FELL:
-        return "a part other than a foot touched the floor"
+        return FELL_REASON
+    if code == TILTED:
+        return TILT_REASON
     if code == AIRBORNE:
         return "both feet off the floor"
     raise AssertionError(f"unknown stop code {code}")

@@ -3,7 +3,9 @@
 The chromosome holds, in order (paper Sec. II-C): the body (the shank's length;
 the thigh is the rest of the fixed leg), the initial state (root pitch, joint
 angles, forward speed, pitch rate, joint rates), then the controller's
-parameters (and, for the oscillator, its neurons' initial states).
+parameters (and, for the oscillator, its neurons' initial states). Model C's
+body adds the hip width and the foot's length, and it has no initial-state
+genes: it starts standing still on both plates (docs/bodies.md).
 """
 
 from __future__ import annotations
@@ -55,15 +57,28 @@ class Blueprint:
             ) from exc
         joints = self.prototype.actuated_joints
         leg = body.dimensions.leg_length
-        fields = [
+        d = body.dimensions
+        self.spatial = self.prototype.spatial
+        body_fields = [
             GenomeField(
                 "shank_length",
                 g.shank_bits,
-                body.dimensions.shank[0] * leg,
-                body.dimensions.shank[1] * leg,
+                d.shank[0] * leg,
+                d.shank[1] * leg,
                 (),
                 "lower-limb length, m (thigh = leg - shank)",
             ),
+        ]
+        if self.spatial:  # model C's lateral genes; it starts standing still on both plates
+            body_fields += [
+                GenomeField("hip_width", g.shank_bits, *d.hip_width, (), "distance between the hips, m"),
+                GenomeField("foot_length", g.shank_bits, *d.foot_length, (), "foot plate's length, m"),
+            ]
+            self.layout = GenomeLayout([*body_fields, *self.controller.genome_fields()], g.encoding)
+            self.joints = joints
+            return
+        fields = [
+            *body_fields,
             GenomeField(
                 "init_root_pitch",
                 g.state_bits,
@@ -121,6 +136,17 @@ class Blueprint:
     def decode(self, bits: np.ndarray) -> Phenotypes:
         genes = self.layout.decode(bits)
         body = self.config.body
+        if self.spatial:
+            morphs = [
+                Morphology.from_config(body, s, w, f)
+                for s, w, f in zip(
+                    genes["shank_length"], genes["hip_width"], genes["foot_length"], strict=True
+                )
+            ]
+            initial = InitialState.standing(len(morphs), len(self.joints))
+            limits = np.array([m.torque_limit for m in morphs])
+            params = self.controller.params(genes, limits)
+            return Phenotypes(morphs, initial, params, self.controller.init_state(params, genes), genes)
         morphs = [Morphology.from_config(body, s) for s in genes["shank_length"]]
         initial = InitialState(
             root_pitch=genes["init_root_pitch"],

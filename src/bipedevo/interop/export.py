@@ -20,8 +20,8 @@ from bipedevo import genome
 from bipedevo.config import SimConfig
 from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.interop.robot import EvolvedRobot, controller_document, find_individual, from_export, robot_xml
-from bipedevo.simulation import objectives
-from bipedevo.simulation.morphology import Morphology, to_mjcf
+from bipedevo.simulation import body, objectives
+from bipedevo.simulation.morphology import to_mjcf
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
 from bipedevo.store import RunStore, StoreError
@@ -34,7 +34,7 @@ def export(run_dir: str | Path, out: str | Path, individual: str | None = None) 
     bits = genome.from_hex(row["genome"], Blueprint(config).layout.total_bits)
     doc = controller_document(config, bits, row)
     store.close()
-    morph = Morphology(**doc["body"])
+    morph = body.from_table(doc["body"])
     robot = EvolvedRobot.from_document(doc, to_mjcf(morph, config.sim), "export")
     qpos, qvel = robot.initial_pose()
     folder = Path(out)

@@ -8,10 +8,9 @@ controller.json's content, the initial state and the episode rules.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +23,7 @@ from bipedevo.config import Config, SimConfig
 from bipedevo.controllers import Controller, make_controller
 from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.interop.schema import SCHEMA, ExportError, check_document, flat_simulation
+from bipedevo.simulation import body
 from bipedevo.simulation.morphology import Morphology, to_mjcf
 from bipedevo.simulation.numpy_loop import EpisodeStepper
 from bipedevo.simulation.readout import observation_names
@@ -97,11 +97,12 @@ class EvolvedRobot:
     controller_state: np.ndarray  # (1, k) at t = 0
     initial: InitialState
     name: str  # where it came from, for titles
+    _act: Any = field(default=None, repr=False, compare=False)  # the controller's step, made once
 
     @classmethod
     def from_document(cls, doc: dict[str, Any], xml: str, name: str) -> EvolvedRobot:
         cfg, sim = check_document(doc)
-        morph = Morphology(**doc["body"])
+        morph = body.from_table(doc["body"])
         check_model(xml, morph, sim, doc.get("joints", list(morph.actuated_joints)))
         controller = make_controller(cfg.controller, morph)
         return cls(
@@ -121,7 +122,10 @@ class EvolvedRobot:
         return mujoco.MjModel.from_xml_string(self.xml)
 
     def act(self, obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return self.controller.act(self.params, obs, state, self.sim.control_dt)
+        """One control step of the evolved controller, with the run's arithmetic (engine.python_act)."""
+        if self._act is None:
+            self._act = engine.python_act(self.controller, self.params, self.sim)
+        return self._act(obs, state)
 
     def rollout(self, trace: bool = False, sim: SimConfig | None = None) -> RolloutResult:
         """The whole episode, as the run simulated it (sim: other episode rules, e.g. longer)."""
@@ -200,7 +204,7 @@ def controller_document(
         "controller": bp.controller.to_json(ph.params, 0),
         "initial_state": ph.initial.to_dict(0),
         "controller_state": ph.controller_state[0].tolist(),
-        "body": dataclasses.asdict(morph),
+        "body": body.body_table(morph),
         "joints": list(morph.actuated_joints),
         "torque_limit": morph.torque_limit,
         "control_dt": config.sim.control_dt,
@@ -246,7 +250,7 @@ def from_run(run_dir: str | Path, individual: str | None = None) -> EvolvedRobot
         store.close()
     bits = genome.from_hex(row["genome"], Blueprint(config).layout.total_bits)
     doc = controller_document(config, bits, row)
-    xml = to_mjcf(Morphology(**doc["body"]), config.sim)
+    xml = to_mjcf(body.from_table(doc["body"]), config.sim)
     name = f"{Path(run_dir).name} {individual_id(row)}"
     return EvolvedRobot.from_document(doc, xml, name)
 

@@ -17,6 +17,7 @@ import numpy as np
 
 from bipedevo import config as config_mod
 from bipedevo.config import Config, ConfigError, Detection, Physics, SimConfig
+from bipedevo.simulation import body
 from bipedevo.simulation.readout import MAX_SPEED
 
 SCHEMA = "bipedevo.controller/1"
@@ -132,8 +133,9 @@ def check_document(doc: Any) -> tuple[Config, SimConfig]:
     # a start above the divergence guard's speed is diverged before its first step
     _compare("initial_state", ph.initial.to_dict(0), doc["initial_state"], MAX_SPEED)
     _compare("controller_state", ph.controller_state[0].tolist(), doc["controller_state"])
-    _compare("body", dataclasses.asdict(ph.morphologies[0]), doc["body"])
-    extra = sorted(set(doc["body"]) - {f.name for f in dataclasses.fields(ph.morphologies[0])})
+    expected = body.body_table(ph.morphologies[0])
+    _compare("body", expected, doc["body"])
+    extra = sorted(set(doc["body"]) - set(expected))
     if extra:
         raise ExportError(f"body.{extra[0]} is not a body setting")
     return cfg, sim

@@ -134,11 +134,12 @@ class GaitPushes:
         self.due = np.where(overdue, k + 1, self.due)
 
 
-def noise_table(seed: int, sd: float, control_steps: int, actuated: int) -> np.ndarray:
+def noise_table(seed: int, sd: float, control_steps: int, actuated: int, spatial: bool = False) -> np.ndarray:
     """An episode's sensor noise: Gaussian, standard deviation sd, a row per control step and a
     column per observation of a body with that many actuated joints, from a generator seeded by
     seed (the same table for the same seed, whatever runs it)."""
-    return np.random.default_rng(seed).normal(0.0, sd, (control_steps, observation_width(actuated)))
+    width = observation_width(actuated, spatial)
+    return np.random.default_rng(seed).normal(0.0, sd, (control_steps, width))
 
 
 def perturbed_model(

@@ -22,7 +22,7 @@ from bipedevo.simulation.disturbance import NO_DISTURBANCE, Disturbance, GaitPus
 from bipedevo.simulation.morphology import Morphology, compile_model
 from bipedevo.simulation.readout import ROOT_BODY_ID, Readout, actuated_joint_ids, observation_width
 from bipedevo.simulation.results import InitialState, RolloutResult, Trace, row_sum
-from bipedevo.simulation.status import Status
+from bipedevo.simulation.status import FELL_REASON, TILT_REASON, Status
 
 # act(observation, controller state) -> (torque, controller state), all batch-first
 Act = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -72,7 +72,7 @@ def compile_batch(morphologies: Sequence[Morphology], sim: SimConfig) -> list[mu
     if len(morphologies) == 0:
         raise ValueError("rollout needs at least one robot")
     if len({m.model for m in morphologies}) != 1:
-        raise ValueError("one rollout runs one body model (A or B), not a mix")
+        raise ValueError("one rollout runs one body model (A, B or C), not a mix")
     return [compile_model(m, sim) for m in morphologies]
 
 
@@ -92,7 +92,7 @@ def rollout_models(
     episode = EpisodeStepper(models, initial, sim, threads, trace, terminate)
     state = controller_state
     noise, delay = disturbance.noise, disturbance.delay
-    disturbance.check(sim.control_steps, observation_width(len(episode.out.qadr)))
+    disturbance.check(sim.control_steps, observation_width(len(episode.out.qadr), episode.out.free))
     gait = GaitPushes(disturbance, sim.control_dt, episode.n) if disturbance.gait_timed else None
     push_steps = set() if gait else {int(k) for k in disturbance.push_steps(sim.control_dt)}
     # the steps at which the force changes: each push's, and the one after it (off again)
@@ -143,7 +143,10 @@ class EpisodeStepper:
         self.out = out = Readout(b, models, sim)
         self.support = out.place(initial)
         self.episode = _Episode(n)
-        self.limit = np.array([m.actuator_ctrlrange[:, 1].min() for m in models])[:, None]
+        # each actuator's command range: +-torque_limit for a torque source, the joint's range
+        # for a servo's target
+        ranges = np.stack([m.actuator_ctrlrange for m in models])  # (n, nu, 2)
+        self.ctrl_lo, self.ctrl_hi = ranges[:, :, 0].copy(), ranges[:, :, 1].copy()
         nsteps = sim.control_steps
         self.k = 0  # control steps taken
         self.times = sim.control_dt * np.arange(1, nsteps + 1)
@@ -158,6 +161,8 @@ class EpisodeStepper:
         self.airborne = np.zeros(n)
         self.com_start = out.com_x().copy()
         self.com_end = self.com_start.copy()
+        self.com_y_start = out.com_y().copy()
+        self.com_y_end = self.com_y_start.copy()
         self.running = np.ones(n)  # 1.0 for the robots stepped this step: masks the integrals exactly
         self.ids: np.ndarray | None = None
         self.force = out.foot_force()
@@ -181,7 +186,7 @@ class EpisodeStepper:
                 bad = episode.active & ~np.isfinite(torque).all(axis=1)
                 episode.stop(bad, Status.UNSTABLE, "controller output is not finite")
                 torque = np.where(np.isfinite(torque), torque, 0.0)
-            np.clip(torque, -self.limit, self.limit, out=out.ctrl)
+            np.clip(torque, self.ctrl_lo, self.ctrl_hi, out=out.ctrl)
             if self.ids is not None or not episode.active.all():
                 self.ids = np.flatnonzero(episode.active).astype(np.int32)
                 self.running = episode.active.astype(float)
@@ -192,7 +197,8 @@ class EpisodeStepper:
             )
             running = self.running
             episode.steps += running.astype(np.int64)
-            applied = np.abs(out.ctrl) * (dt * running[:, None])
+            given = out.applied_torque()
+            applied = np.abs(given) * (dt * running[:, None])
             self.joint_torque += applied
             self.abs_work += row_sum(applied * np.abs(out.joint_rates()))
 
@@ -201,18 +207,24 @@ class EpisodeStepper:
             if diverged.any():
                 episode.stop(diverged, Status.UNSTABLE, out.divergence_reasons(diverged))
             np.copyto(self.com_end, out.com_x(), where=episode.active)
+            if out.free:
+                np.copyto(self.com_y_end, out.com_y(), where=episode.active)
             contact = out.foot_contact()
             self.force = out.foot_force()
             self.contacts[k] = contact
             self.foot_x[k] = out.foot_x()
             if self.trace:
-                self.qpos_trace[k], self.torque_trace[k] = out.qpos, out.ctrl  # type: ignore[index]
+                self.qpos_trace[k], self.torque_trace[k] = out.qpos, given  # type: ignore[index]
                 self.force_trace[k] = self.force  # type: ignore[index]
                 self.com_trace[k] = out.com_x()  # type: ignore[index]
             if self.terminate:
                 fell = episode.active & (out.non_foot_contact() | touched)
                 if fell.any():
-                    episode.stop(fell, Status.FELL, "a part other than a foot touched the floor")
+                    episode.stop(fell, Status.FELL, FELL_REASON)
+                if out.free:
+                    tilted = episode.active & out.tilted()
+                    if tilted.any():
+                        episode.stop(tilted, Status.FELL, TILT_REASON)
                 self.airborne = np.where(contact[:, 0] | contact[:, 1], 0.0, self.airborne + dt)
                 flying = episode.active & (self.airborne > sim.detection.flight_tolerance + 1e-12)
                 if flying.any():
@@ -283,6 +295,7 @@ class EpisodeStepper:
             touchdowns=events,
             step_lengths=step_lengths,
             final_qpos=out.qpos.copy(),
+            lateral=self.com_y_end - self.com_y_start if out.free else None,
             trace=result_trace,
             joints=tuple(self.models[0].joint(j).name for j in actuated_joint_ids(self.models[0])),
         )

@@ -6,6 +6,7 @@ Physics/Task split): this module only says what the simulation shows.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import mujoco
@@ -13,6 +14,8 @@ import numpy as np
 from mujoco import batch as mjbatch
 
 from bipedevo.config import SimConfig
+from bipedevo.simulation import frames
+from bipedevo.simulation.body import TILT_LIMIT
 from bipedevo.simulation.morphology import FOOT_GEOMS, SENSOR_LAYOUT
 from bipedevo.simulation.results import InitialState
 
@@ -33,8 +36,24 @@ _BAD_WARNINGS = np.array(
 ROOT_BODY_ID = 1  # the robot's root body is the world's only child
 
 
-def observation_names(joints: Sequence[str]) -> list[str]:
-    """The observation's columns, in order, for a body whose actuated joints are joints."""
+# the columns a 3-D body (model C) observes after the planar ones: the upper body's roll and its
+# rate, the sideways speed, the feet's sideways distances from the hip, and the centre of
+# pressure of the two plates' floor forces (each at its plate's centre) from the hip
+SPATIAL_COLUMNS = (
+    "root_roll",
+    "root_roll_rate",
+    "root_lateral_speed",
+    "left_foot_y_from_hip",
+    "right_foot_y_from_hip",
+    "cop_x_from_hip",
+    "cop_y_from_hip",
+)
+COS_TILT = math.cos(TILT_LIMIT)
+
+
+def observation_names(joints: Sequence[str], spatial: bool = False) -> list[str]:
+    """The observation's columns, in order, for a body whose actuated joints are joints (and,
+    spatial, a 3-D body's columns after them)."""
     return [
         *(f"theta_{j}" for j in joints),
         "ext1_left_foot",
@@ -45,6 +64,7 @@ def observation_names(joints: Sequence[str]) -> list[str]:
         "root_forward_speed",
         "left_foot_x_from_hip",
         "right_foot_x_from_hip",
+        *(SPATIAL_COLUMNS if spatial else ()),
     ]
 
 
@@ -52,7 +72,14 @@ def link_geometry(models: Sequence[mujoco.MjModel], foot_ids: Sequence[int]) -> 
     """The robot's geoms other than its feet, and per robot and geom (half length, radius): what
     reaches below a capsule's centre along its axis and across it (a sphere has no length)."""
     model = models[0]
-    ids = [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0 and g not in foot_ids]
+    # a geom that collides with nothing (a servo's mass) cannot touch the floor
+    ids = [
+        g
+        for g in range(model.ngeom)
+        if model.geom_bodyid[g] != 0
+        and g not in foot_ids
+        and (model.geom_contype[g] != 0 or model.geom_conaffinity[g] != 0)
+    ]
     for g in ids:
         if int(model.geom_type[g]) not in (
             int(mujoco.mjtGeom.mjGEOM_CAPSULE),
@@ -67,9 +94,27 @@ def link_geometry(models: Sequence[mujoco.MjModel], foot_ids: Sequence[int]) -> 
     return np.array(ids, np.int64), reach
 
 
-def observation_width(actuated: int) -> int:
+def observation_width(actuated: int, spatial: bool = False) -> int:
     """How many columns observation_names() has for a body of that many actuated joints."""
-    return 2 * actuated + 7
+    return 2 * actuated + 7 + (len(SPATIAL_COLUMNS) if spatial else 0)
+
+
+def free_base(model: mujoco.MjModel) -> bool:
+    """Whether the robot's root is a free joint (a 3-D body) rather than the planar base."""
+    return bool(model.njnt > 0 and int(model.jnt_type[0]) == int(mujoco.mjtJoint.mjJNT_FREE))
+
+
+def is_servo(model: mujoco.MjModel) -> bool:
+    """Whether the actuators are position servos (body.actuator = "servo"): their command is a
+    target angle, and the torque they give is their force less the back-EMF (actuator_user)."""
+    return bool(model.nu > 0 and int(model.actuator_biastype[0]) == int(mujoco.mjtBias.mjBIAS_AFFINE))
+
+
+def back_emf(model: mujoco.MjModel) -> np.ndarray:
+    """(nu,) each servo's back-EMF damping, N·m·s/rad (0 for torque sources)."""
+    if not is_servo(model) or model.nuser_actuator < 1:
+        return np.zeros(model.nu)
+    return np.array(model.actuator_user[:, 0], float)
 
 
 def actuated_joint_ids(model: mujoco.MjModel) -> list[int]:
@@ -93,6 +138,8 @@ class Readout:
         model = b.model
         self.b, self.sim = b, sim
         # everything is read off the models, so that a robot loaded from MJCF runs as it did
+        self.free = free_base(model)
+        self.servo = is_servo(model)
         joint_ids = actuated_joint_ids(model)
         self.qadr = np.array([model.jnt_qposadr[j] for j in joint_ids])
         self.vadr = np.array([model.jnt_dofadr[j] for j in joint_ids])
@@ -102,12 +149,19 @@ class Readout:
         # foot forces are observed in body weights, so that controllers see O(1) numbers
         self.weight = mass * sim.physics.gravity if sim.physics.gravity > 0 else mass
         self.qpos, self.qvel, self.ctrl = b.bind("qpos"), b.bind("qvel"), b.bind("ctrl")
+        self.actuator_force = b.bind("actuator_force")
+        self.back_emf = np.stack([back_emf(m) for m in models])  # (n, nu)
         self.sensordata = b.bind("sensordata")
         self.subtree_com = b.bind("subtree_com")
         self.geom_xpos = b.bind("geom_xpos")
         self.geom_xmat = b.bind("geom_xmat")
         self.link_ids, self.link_reach = link_geometry(models, self.foot_ids)
-        self.foot_reach = np.array([m.geom_size[self.foot_ids, 0] for m in models])  # (n, 2) radii
+        # each foot's radius (a sphere) or half sizes (a box plate): what reaches below its centre
+        box = int(mujoco.mjtGeom.mjGEOM_BOX)
+        self.box_feet = bool(int(model.geom_type[self.foot_ids[0]]) == box)
+        sizes = np.array([m.geom_size[self.foot_ids] for m in models])  # (n, 2, 3)
+        self.foot_reach = np.zeros((len(models), 2)) if self.box_feet else sizes[:, :, 0].copy()
+        self.foot_half = sizes if self.box_feet else np.zeros_like(sizes)
         self._warning_counts = b.warning[:, :, 1]  # (n, warnings): how often each was raised
         self._warnings_seen = int(self._warning_counts.sum())
 
@@ -117,6 +171,8 @@ class Readout:
         Returns the supporting foot of each robot: 0 left, 1 right, -1 both (level
         within a millimetre).
         """
+        if self.free:
+            return self._place_free(init)
         qpos, qvel, feet = self.qpos, self.qvel, self.foot_ids
         qpos[:] = 0.0
         qvel[:] = 0.0
@@ -133,6 +189,27 @@ class Readout:
         support = np.where(left_z + 1e-3 < right_z, 0, np.where(right_z + 1e-3 < left_z, 1, -1))
         if self.sim.planted_start:
             self._plant(support)
+        self.b.forward()
+        return support
+
+    def _place_free(self, init: InitialState) -> np.ndarray:
+        """place() for a free base: the upper body pitched by root_pitch above the origin, the
+        lowest point of the lower foot plate on the floor."""
+        qpos, qvel = self.qpos, self.qvel
+        qpos[:] = 0.0
+        qvel[:] = 0.0
+        qpos[:, 2] = self.b.model.body_pos[self.root_id, 2]
+        qpos[:, 3] = np.cos(0.5 * init.root_pitch)
+        qpos[:, 5] = np.sin(0.5 * init.root_pitch)  # a turn about y
+        qpos[:, self.qadr] = init.joint_angles
+        self.b.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
+        lowest = self.foot_lowest()
+        qpos[:, 2] -= lowest.min(axis=1)
+        qvel[:, 0] = init.forward_speed
+        qvel[:, 4] = init.pitch_rate  # the free joint's angular velocity is in the body's frame
+        qvel[:, self.vadr] = init.joint_rates
+        left, right = lowest[:, 0], lowest[:, 1]
+        support = np.where(left + 1e-3 < right, 0, np.where(right + 1e-3 < left, 1, -1))
         self.b.forward()
         return support
 
@@ -157,22 +234,63 @@ class Readout:
         The paper's inputs come first (joint angles, ext1, ext2), then the root
         link's pitch (the trunk angle of model B); the rates and positions after
         them are read only by the servo and posture paths of the oscillator
-        (docs/controllers.md) and by the reference feedback walker: a servo
-        senses its own joint's speed, a gyro the trunk's pitch rate.
+        (docs/controllers.md) and by the reference feedback walkers: a servo
+        senses its own joint's speed, a gyro the trunk's pitch rate. A 3-D body's
+        pitch, roll and their rates are its upper body's, in its own frame.
         """
         hip_x = self.qpos[:, 0:1]
+        if not self.free:
+            return np.concatenate(
+                [
+                    self.qpos[:, self.qadr],
+                    foot_force,
+                    self.qpos[:, 2:3],
+                    self.qvel[:, 2:3],
+                    self.qvel[:, self.vadr],
+                    self.qvel[:, 0:1],
+                    self.geom_xpos[:, self.foot_ids, 0] - hip_x,
+                ],
+                axis=1,
+            )
+        hip_y = self.qpos[:, 1:2]
+        att = self.attitude()
+        feet_x = self.geom_xpos[:, self.foot_ids, 0] - hip_x
+        feet_y = self.geom_xpos[:, self.foot_ids, 1] - hip_y
         return np.concatenate(
             [
                 self.qpos[:, self.qadr],
                 foot_force,
-                self.qpos[:, 2:3],
-                self.qvel[:, 2:3],
+                att[:, 1:2],
+                self.qvel[:, 4:5],
                 self.qvel[:, self.vadr],
                 self.qvel[:, 0:1],
-                self.geom_xpos[:, self.foot_ids, 0] - hip_x,
+                feet_x,
+                att[:, 0:1],
+                self.qvel[:, 3:4],
+                self.qvel[:, 1:2],
+                feet_y,
+                centre_of_pressure(foot_force, feet_x)[:, None],
+                centre_of_pressure(foot_force, feet_y)[:, None],
             ],
             axis=1,
         )
+
+    def attitude(self) -> np.ndarray:
+        """(n, 3) a free base's roll, pitch and uprightness (frames.attitude)."""
+        return frames.attitudes(np.ascontiguousarray(self.qpos[:, 3:7]))
+
+    def tilted(self) -> np.ndarray:
+        """(n,) whether a free base's upper body leans more than TILT_LIMIT from upright."""
+        if not self.free:
+            return np.zeros(self.qpos.shape[0], bool)
+        return self.attitude()[:, 2] < COS_TILT
+
+    def applied_torque(self) -> np.ndarray:
+        """(n, nu) the torque each joint's actuator gives: its command for a torque source, a
+        servo's force less its back-EMF at the joint's speed."""
+        if not self.servo:
+            return self.ctrl
+        return self.actuator_force - self.back_emf * self.qvel[:, self.vadr]
 
     def joint_rates(self) -> np.ndarray:
         return self.qvel[:, self.vadr]
@@ -187,10 +305,20 @@ class Readout:
         foot resting on a hard floor hovers microns above it as often as it sinks into it)."""
         touching = self.sensordata[:, _FOUND] > 0
         if self.sim.detection.touch_margin > 0:
-            touching |= (
-                self.geom_xpos[:, self.foot_ids, 2] - self.foot_reach < self.sim.detection.touch_margin
-            )
+            touching |= self.foot_lowest() < self.sim.detection.touch_margin
         return touching
+
+    def foot_lowest(self) -> np.ndarray:
+        """(n, 2) height of each foot's lowest point: a sphere's centre less its radius, a box
+        plate's centre less its half sizes along each of its axes' vertical components."""
+        low = self.geom_xpos[:, self.foot_ids, 2] - self.foot_reach
+        if self.box_feet:
+            xmat = self.geom_xmat[:, self.foot_ids]
+            half = self.foot_half
+            low = low - np.abs(xmat[:, :, 6]) * half[:, :, 0]
+            low = low - np.abs(xmat[:, :, 7]) * half[:, :, 1]
+            low = low - np.abs(xmat[:, :, 8]) * half[:, :, 2]
+        return low
 
     def non_foot_contact(self) -> np.ndarray:
         """(n,) whether any part other than a foot touches the floor: a contact MuJoCo found, or,
@@ -217,6 +345,10 @@ class Readout:
         """(n,) forward position of the whole robot's centre of mass."""
         return self.subtree_com[:, self.root_id, 0]
 
+    def com_y(self) -> np.ndarray:
+        """(n,) sideways position of the whole robot's centre of mass."""
+        return self.subtree_com[:, self.root_id, 1]
+
     def diverged(self, rows: np.ndarray) -> np.ndarray:
         """Which of rows diverged numerically: a MuJoCo warning, a non-finite state, a runaway speed."""
         # NaN fails every comparison, so one test catches non-finite and runaway speeds
@@ -241,3 +373,11 @@ class Readout:
             else:
                 reasons.append(SPEED_REASON)
         return reasons
+
+
+def centre_of_pressure(force: np.ndarray, position: np.ndarray) -> np.ndarray:
+    """(n,) the two feet's positions weighted by their floor forces (n, 2); 0 with no force."""
+    total = force[:, 0] + force[:, 1]
+    weighted = force[:, 0] * position[:, 0] + force[:, 1] * position[:, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(total > 0, weighted / total, 0.0)

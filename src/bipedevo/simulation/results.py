@@ -106,11 +106,17 @@ class RolloutResult:
     final_qpos: np.ndarray | None = None  # (n, nq) state at the end, for checks and replay
     trace: Trace | None = None
     joints: tuple[str, ...] = field(default=())
+    # (n,) a 3-D body's sideways drift of the centre of mass, m; None for the planar bodies
+    lateral: np.ndarray | None = None
 
     @property
     def distance(self) -> np.ndarray:
-        """l_g of eq. 4: how far the centre of mass moved along the floor, m."""
-        return np.abs(self.com_end - self.com_start)
+        """l_g of eq. 4: how far the centre of mass moved along the floor, m. A 3-D body's is its
+        forward displacement less its sideways drift, and never below 0 (docs/paper.md)."""
+        forward = np.abs(self.com_end - self.com_start)
+        if self.lateral is None:
+            return forward
+        return np.maximum(forward - np.abs(self.lateral), 0.0)
 
     def row(self, i: int) -> dict[str, Any]:
         """Robot i's quantities as plain values (JSON-ready)."""
@@ -127,6 +133,7 @@ class RolloutResult:
             "mass": float(self.mass[i]),
             "touchdowns": self.touchdowns[i].tolist(),
             "step_lengths": self.step_lengths[i].tolist(),
+            **({} if self.lateral is None else {"lateral": float(self.lateral[i])}),
         }
 
     def take(self, start: int, stop: int) -> RolloutResult:
@@ -147,6 +154,7 @@ class RolloutResult:
             final_qpos=None if self.final_qpos is None else self.final_qpos[cut],
             trace=None,
             joints=self.joints,
+            lateral=None if self.lateral is None else self.lateral[cut],
         )
 
     @staticmethod
@@ -169,4 +177,7 @@ class RolloutResult:
             else np.concatenate([p.final_qpos for p in parts if p.final_qpos is not None]),
             trace=None,
             joints=parts[0].joints,
+            lateral=None
+            if any(p.lateral is None for p in parts)
+            else np.concatenate([p.lateral for p in parts if p.lateral is not None]),
         )

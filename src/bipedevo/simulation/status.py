@@ -27,4 +27,8 @@ class Status(IntEnum):
         return self is Status.UNSTABLE
 
 
+FELL_REASON = "a part other than a foot touched the floor"
+# model C's fall before it reaches the floor (docs/bodies.md)
+TILT_REASON = "the upper body leaned more than 45 degrees from upright"
+
 _ENDINGS = {Status.TIME_LIMIT: "ran the whole", Status.FELL: "fell at", Status.AIRBORNE: "left the floor at"}

@@ -1,0 +1,152 @@
+"""Model C, the 3-D biped, and the servo joint: structure, physics and the two episode loops."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from bipedevo.config import SimConfig
+from bipedevo.simulation import body, numpy_loop
+from bipedevo.simulation.morphology import Morphology, MorphologyError, Servo, compile_model
+from bipedevo.simulation.results import InitialState
+from bipedevo.simulation.status import TILT_REASON, Status
+
+SERVO = Servo(stall_torque=2.0, no_load_speed=6.0, kp=10.0, armature=0.005)
+
+
+def _c(shank: float = 0.14, **kw: object) -> Morphology:
+    return Morphology("C", shank, torque_limit=2.0, **kw)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("shank", "hip", "foot"), [(0.05, 0.06, 0.08), (0.14, 0.09, 0.12), (0.23, 0.12, 0.16)]
+)
+def test_model_c_keeps_the_papers_leg_and_its_genes_dimensions(shank: float, hip: float, foot: float) -> None:
+    morph = _c(shank, hip_width=hip, foot_length=foot, servo=SERVO)
+    model = compile_model(morph, SimConfig())
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    anchor = {model.joint(j).name: data.xanchor[j] for j in range(model.njnt)}
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        hip_point, ankle = anchor[f"{side}_hip_pitch"], anchor[f"{side}_ankle_pitch"]
+        # hip pitch to ankle pitch is the paper's 0.28 m leg, split as the gene says
+        assert np.linalg.norm(hip_point - ankle) == pytest.approx(0.28, abs=1e-6)
+        assert np.linalg.norm(hip_point - anchor[f"{side}_knee"]) == pytest.approx(0.28 - shank, abs=1e-6)
+        assert hip_point[1] == pytest.approx(sign * hip / 2, abs=1e-6)
+        plate = model.geom(f"{side}_foot")
+        assert 2 * plate.size[0] == pytest.approx(foot, abs=1e-6)
+        assert 2 * plate.size[1] == pytest.approx(body.FOOT_WIDTH, abs=1e-6)
+    # both plates flat on the floor at the start
+    for side in ("left", "right"):
+        g = model.geom(f"{side}_foot").id
+        assert data.geom_xpos[g, 2] - body.SOLE_THICKNESS / 2 == pytest.approx(0.0, abs=1e-9)
+    assert morph.total_mass == pytest.approx(float(model.body_mass.sum()), rel=1e-6)
+    # twelve servos of 45 g beside the upper body's 1 kg and the legs' 0.314 kg/m
+    assert morph.total_mass == pytest.approx(1.0 + 12 * 0.045 + 0.314 * (0.56 + hip + 2 * foot), rel=1e-9)
+
+
+def test_model_c_joints_mirror_across_the_legs() -> None:
+    morph = _c(servo=SERVO)
+    joints = morph.actuated_joints
+    assert len(joints) == 12 and joints[:6] == tuple(f"left_{j}" for j in body._C_LEG)
+    assert [j.replace("left_", "right_") for j in joints[:6]] == list(reversed(joints[6:]))
+    assert len(_c(lock_hip_yaw=True).actuated_joints) == 10
+    model = compile_model(morph, SimConfig())
+    # the same angle on each leg (mirror sign +1) is the mirror image of the other leg's pose
+    rng = np.random.default_rng(0)
+    data = mujoco.MjData(model)
+    data.qpos[3] = 1.0
+    angles = rng.uniform(-0.3, 0.3, 6)
+    for k, j in enumerate(body._C_LEG):
+        lo, hi = model.joint(f"left_{j}").range
+        value = float(np.clip(angles[k], lo, hi))
+        data.qpos[model.joint(f"left_{j}").qposadr[0]] = value
+        data.qpos[model.joint(f"right_{j}").qposadr[0]] = value
+    mujoco.mj_forward(model, data)
+    left, right = data.geom_xpos[model.geom("left_foot").id], data.geom_xpos[model.geom("right_foot").id]
+    np.testing.assert_allclose(left * [1, -1, 1], right, atol=1e-12)
+
+
+def test_a_servo_follows_its_torque_speed_line() -> None:
+    sim = SimConfig()
+    morph = _c(servo=SERVO)
+    model = compile_model(
+        morph, dataclasses.replace(sim, physics=dataclasses.replace(sim.physics, gravity=0.0))
+    )
+    knee = model.joint("left_knee")
+    emf = SERVO.stall_torque / SERVO.no_load_speed
+    assert model.dof_damping[knee.dofadr[0]] == pytest.approx(sim.physics.joint_damping + emf, rel=1e-6)
+    assert model.dof_armature[knee.dofadr[0]] == pytest.approx(SERVO.armature)
+    actuator = model.actuator("left_knee")
+    np.testing.assert_allclose(actuator.forcerange, [-2.0, 2.0])
+    np.testing.assert_allclose(actuator.ctrlrange, knee.range)
+    assert actuator.user[0] == pytest.approx(emf, rel=1e-6)
+    # a full command: the torque saturates at the stall torque, and the speed runs up the line to
+    # where the torque left equals the joint's damping, stall / (back-EMF + friction)
+    data = mujoco.MjData(model)
+    data.qpos[3] = 1.0
+    data.ctrl[model.actuator("left_knee").id] = math.pi / 2
+    speeds = []
+    for _ in range(250):  # 0.25 s: the knee reaches its top speed before its stop
+        mujoco.mj_step(model, data)
+        speeds.append(data.qvel[knee.dofadr[0]])
+    assert data.actuator_force[actuator.id] == pytest.approx(2.0)
+    terminal = 2.0 / (emf + sim.physics.joint_damping)
+    assert max(speeds) == pytest.approx(terminal, rel=0.01)
+    assert speeds[20] < 0.6 * terminal  # it runs up there through the rotor's inertia
+
+
+def test_model_c_stands_on_servos_and_falls_without_them() -> None:
+    sim = SimConfig()
+    standing = InitialState.standing(2, 12)
+    models = [compile_model(_c(servo=SERVO), sim), compile_model(_c(), sim)]
+
+    def hold(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return np.zeros((obs.shape[0], 12)), state  # the servos' target 0; the torque sources' 0 N·m
+
+    r = numpy_loop.rollout_models(models[:1], standing.take([0]), hold, np.zeros((1, 0)), sim, threads=1)
+    assert r.status[0] == Status.TIME_LIMIT and abs(r.com_end[0] - r.com_start[0]) < 1e-3
+    r = numpy_loop.rollout_models(models[1:], standing.take([1]), hold, np.zeros((1, 0)), sim, threads=1)
+    assert r.status[0] == Status.FELL and r.end_time[0] < 3.0
+
+
+def test_a_tilting_upper_body_ends_the_episode_before_it_lands() -> None:
+    sim = SimConfig()
+    model = compile_model(_c(servo=SERVO), sim)
+    # leaning 40 degrees forward on servos that hold the legs straight: it tips over past 45
+    pitched = dataclasses.replace(InitialState.standing(1, 12), root_pitch=np.array([0.7]))
+
+    def hold(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return np.zeros((1, 12)), state
+
+    r = numpy_loop.rollout_models([model], pitched, hold, np.zeros((1, 0)), sim, threads=1, trace=True)
+    assert r.reason[0] == TILT_REASON and r.status[0] == Status.FELL
+
+
+def test_model_c_distance_pays_for_drift() -> None:
+    r = numpy_loop.RolloutResult(
+        status=np.array([1, 1, 1]),
+        reason=["", "", ""],
+        end_time=np.ones(3),
+        com_start=np.zeros(3),
+        com_end=np.array([1.0, -1.0, 0.1]),
+        torque_integral=np.zeros(3),
+        joint_torque_integral=np.zeros((3, 1)),
+        abs_work=np.zeros(3),
+        mass=np.ones(3),
+        touchdowns=[np.zeros((0, 3))] * 3,
+        step_lengths=[np.zeros(0)] * 3,
+        lateral=np.array([0.25, -0.25, 0.3]),
+    )
+    np.testing.assert_allclose(r.distance, [0.75, 0.75, 0.0])
+
+
+def test_bad_model_c_bodies_are_clear_errors() -> None:
+    with pytest.raises(MorphologyError, match="hip_width"):
+        compile_model(_c(hip_width=0.0), SimConfig())
+    with pytest.raises(MorphologyError, match="servo"):
+        compile_model(_c(servo=dataclasses.replace(SERVO, no_load_speed=0.0)), SimConfig())
