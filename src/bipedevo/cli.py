@@ -274,7 +274,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
             args.ray_address or "",
         )
     else:
-        result = bench(args.controller, args.nsim, args.seconds, args.threads, args.repeats)
+        if args.body != "A" and args.controller != "sinusoid":
+            raise UsageError("bench --body applies to --controller sinusoid (the others run their own body)")
+        result = bench(args.controller, args.nsim, args.seconds, args.threads, args.repeats, body=args.body)
     if args.json:
         print(_json(result))
     else:
@@ -486,6 +488,9 @@ def parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("bench", help="rollout throughput against the engine alone, measured together")
     p.add_argument("--controller", choices=("sinusoid", "network", "oscillator"), default="network")
+    p.add_argument(
+        "--body", choices=("A", "B", "C"), default="A", help="the sinusoid's body: the cost of a step of each"
+    )
     p.add_argument("--nsim", type=int, default=200)
     p.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per measurement")
     p.add_argument("--threads", type=int, default=0)

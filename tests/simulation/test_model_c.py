@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -150,3 +151,64 @@ def test_bad_model_c_bodies_are_clear_errors() -> None:
         compile_model(_c(hip_width=0.0), SimConfig())
     with pytest.raises(MorphologyError, match="servo"):
         compile_model(_c(servo=dataclasses.replace(SERVO, no_load_speed=0.0)), SimConfig())
+
+
+def test_a_sideways_push_moves_model_c_sideways() -> None:
+    from bipedevo.simulation.disturbance import Disturbance
+
+    sim = SimConfig()
+    model = compile_model(_c(servo=SERVO), sim)
+
+    def hold(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return np.zeros((1, 12)), state
+
+    def pushed(axis: int, impulse: float) -> numpy_loop.RolloutResult:
+        push = Disturbance(push_times=(0.5,), push_impulse=impulse, push_axis=axis)
+        standing = InitialState.standing(1, 12)
+        return numpy_loop.rollout_models([model], standing, hold, np.zeros((1, 0)), sim, 1, disturbance=push)
+
+    left, right, ahead = pushed(1, 0.5), pushed(1, -0.5), pushed(0, 0.5)
+    assert left.lateral is not None and right.lateral is not None and ahead.lateral is not None
+    assert left.lateral[0] > 1e-3 and right.lateral[0] < -1e-3  # a push to the left moves it left
+    assert abs(ahead.lateral[0]) < 1e-6 < abs(ahead.com_end[0] - ahead.com_start[0])
+
+
+def test_model_c_runs_end_to_end_and_its_gym_episode_is_its_replay(tmp_path: Path) -> None:
+    """A cut-short model-C run with the pattern generator: export, replay, gait (Froude number,
+    sideways sway) and the Gymnasium environment driven by the evolved policy agree."""
+    from bipedevo import runner
+    from bipedevo.assess import gait_metrics
+    from bipedevo.config import io
+    from bipedevo.interop.export import export, replay
+    from bipedevo.interop.gym_env import BipedEnv
+    from bipedevo.interop.robot import load_robot
+
+    overrides = {
+        "body": {"model": "C", "actuator": "servo"},
+        "controller": {"kind": "pattern"},
+        "phase1": {"population": 8, "generations": 2, "elites": 1},
+        "phase2": {"population": 8, "generations": 1, "seeds_from_phase1": 4},
+        "sim": {"episode_seconds": 1.0},
+    }
+    cfg = io.load(preset="quick", overrides=overrides)
+    with pytest.warns(UserWarning, match="no compiled kernel"):
+        runner.run(cfg, tmp_path / "run", workers=1)
+    folder = export(tmp_path / "run", tmp_path / "robot")
+    replayed = replay(folder)
+    env = BipedEnv(robot=folder)
+    policy = env.evolved_policy()
+    obs, info = env.reset(seed=0)
+    assert env.observation_space.shape == (2 * 12 + 5 + 3,)
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs, info))
+        if terminated or truncated:
+            break
+    end = info["episode_result"]
+    assert (end["distance"], end["n_steps"], end["sim_time"]) == (
+        replayed["distance"],
+        replayed["n_steps"],
+        replayed["sim_time"],
+    )
+    gait = gait_metrics.of_robot(load_robot(folder))
+    assert gait["froude_number"] == pytest.approx(gait["speed_m_s"] ** 2 / (9.81 * 0.28))
+    assert gait["lateral_sway_m"] >= 0.0 and "lateral_drift_m" in gait

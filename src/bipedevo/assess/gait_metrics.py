@@ -1,9 +1,10 @@
 """What a gait looks like, in the numbers a comparison of gaits uses (the paper's Fig. 7-8, 11-12).
 
 From one traced rollout of one robot: its alternating steps, their length and
-period, the speed, each foot's duty factor (the share of the episode it bears
-weight), the share of double support, each actuated joint's range, the cost of
-transport, and how much of its way a foot drags along the floor. `bipedevo gait
+period, the speed and its Froude number, each foot's duty factor (the share of
+the episode it bears weight), the share of double support, each actuated
+joint's range, its peak torque and speed, the cost of transport, how much of
+its way a foot drags along the floor, and a 3-D body's sideways drift and sway. `bipedevo gait
 TARGET` prints them for a run's preferred robot or an export; studies/LOG.md
 sets the network's walker on model A beside the oscillator's on model B with
 them (claim 4), and finds with the last why walkers fail a floor step.
@@ -27,9 +28,17 @@ from bipedevo.simulation.status import Status
 
 
 def characterize(
-    result: RolloutResult, sim: SimConfig, qpos_columns: list[int], i: int = 0
+    result: RolloutResult,
+    sim: SimConfig,
+    qpos_columns: list[int],
+    i: int = 0,
+    leg_length: float = 0.28,
+    spatial: bool = False,
 ) -> dict[str, Any]:
-    """Robot i's gait; result must carry a trace; qpos_columns are the actuated joints' qpos."""
+    """Robot i's gait; result must carry a trace; qpos_columns are the actuated joints' qpos. The
+    Froude number v^2 / (g l) is the speed's over the leg of length leg_length (so that legs of
+    other lengths compare); a 3-D body (spatial) adds its sideways drift and the sway of its
+    hips about it."""
     if result.trace is None:
         raise ValueError("characterize() needs a traced rollout (rollout(..., trace=True))")
     trace = result.trace
@@ -52,11 +61,25 @@ def characterize(
         }
         for name, col in zip(result.joints, qpos_columns, strict=True)
     }
+    speed = distance / duration if duration > 0 else math.nan
+    g = sim.physics.gravity
+    rates = np.diff(qpos[:, qpos_columns], axis=0) / sim.control_dt if steps_run > 1 else np.zeros((0, 1))
+    torque = np.abs(trace.torque[i, :steps_run])
+    extra: dict[str, Any] = {}
+    if spatial and steps_run:
+        hip_y = qpos[:, 1]  # the free base's sideways position
+        drift = np.linspace(hip_y[0], hip_y[-1], len(hip_y))
+        extra = {
+            "lateral_drift_m": float(result.lateral[i]) if result.lateral is not None else math.nan,
+            "lateral_sway_m": float(np.ptp(hip_y - drift)),
+        }
     return {
         "status": Status(int(result.status[i])).label,
         "duration_s": duration,
         "distance_m": distance,
-        "speed_m_s": distance / duration if duration > 0 else math.nan,
+        "speed_m_s": speed,
+        "froude_number": speed**2 / (g * leg_length) if g > 0 else math.nan,
+        **extra,
         "steps": len(lengths),
         "step_length_m": float(lengths.mean()) if len(lengths) else math.nan,
         "step_period_s": period,
@@ -64,6 +87,8 @@ def characterize(
         "duty_factor_right": float(contact[:, 1].mean()) if steps_run else math.nan,
         "double_support": float(both.mean()) if steps_run else math.nan,
         "joint_ranges": joints,
+        "peak_torque_n_m": float(torque.max()) if torque.size else math.nan,
+        "peak_joint_speed_rad_s": float(np.abs(rates).max()) if rates.size else math.nan,
         "cost_of_transport": float(
             cost_of_transport(result.abs_work, result.mass, result.distance, sim.physics.gravity)[i]
         ),
@@ -84,14 +109,19 @@ def foot_paths(
         raise ValueError("foot_paths() (and foot_drag()) need a traced rollout (rollout(..., trace=True))")
     steps_run = round(float(result.end_time[i]) / sim.control_dt)
     feet = [model.geom(name).id for name in FOOT_GEOMS]
-    reach = model.geom_size[feet, 0]  # a foot sphere's radius: its lowest point below its centre
+    box = int(model.geom_type[feet[0]]) == int(mujoco.mjtGeom.mjGEOM_BOX)
+    size = model.geom_size[feet]
     data = mujoco.MjData(model)
     x, lowest = np.zeros((steps_run, 2)), np.zeros((steps_run, 2))
     for k in range(steps_run):
         data.qpos[:] = result.trace.qpos[i, k]
         mujoco.mj_kinematics(model, data)
         x[k] = data.geom_xpos[feet, 0]
-        lowest[k] = data.geom_xpos[feet, 2] - reach
+        if box:  # a plate's lowest corner: its half sizes along its axes' vertical components
+            vertical = np.abs(data.geom_xmat[feet].reshape(2, 3, 3)[:, 2, :])
+            lowest[k] = data.geom_xpos[feet, 2] - (vertical * size).sum(axis=1)
+        else:  # a foot sphere's radius: its lowest point below its centre
+            lowest[k] = data.geom_xpos[feet, 2] - size[:, 0]
     return x, lowest
 
 
@@ -118,4 +148,5 @@ def of_robot(robot: EvolvedRobot) -> dict[str, Any]:
     model = robot.model()
     columns = [int(model.jnt_qposadr[j]) for j in actuated_joint_ids(model)]
     result = robot.rollout(trace=True)
-    return {**characterize(result, robot.sim, columns), "foot_drag": foot_drag(model, result, robot.sim)}
+    gait = characterize(result, robot.sim, columns, 0, robot.morph.leg_length, robot.morph.spatial)
+    return {**gait, "foot_drag": foot_drag(model, result, robot.sim)}

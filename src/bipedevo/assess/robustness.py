@@ -33,6 +33,7 @@ from bipedevo.simulation.disturbance import (
     stepped_model,
 )
 from bipedevo.simulation.kept import KEPT_LINE, fraction_kept
+from bipedevo.simulation.readout import free_base
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.simulation.status import Status
 
@@ -52,6 +53,7 @@ class Perturbation:
     friction: float = 1.0  # factor on every sliding friction coefficient
     torque_limit: float = 1.0  # factor on the motors' torque limit
     push: tuple[float, float] | None = None  # (time s, forward impulse N·s) on the root body
+    sideways: bool = False  # the push to the left (positive) or right instead (a 3-D body's)
     # the push by the robot's step (Disturbance.push_phases): at its first touchdown after the
     # push's time, this fraction of its last step later; None: at the time (the suite's)
     push_phase: float | None = None
@@ -61,7 +63,7 @@ class Perturbation:
 
 
 def suite(model: str) -> list[Perturbation]:
-    """The documented suite; the upper body's mass only for model B."""
+    """The documented suite; the upper body's mass only for model B; model C's sideways pushes."""
     out = [
         Perturbation("timestep 1/2", timestep_divisor=2),
         Perturbation("timestep 1/4", timestep_divisor=4),
@@ -81,6 +83,12 @@ def suite(model: str) -> list[Perturbation]:
         for at in PUSH_TIMES:
             direction = "forward" if impulse > 0 else "backward"
             out.append(Perturbation(f"push {direction} {abs(impulse)} N·s at {at:g} s", push=(at, impulse)))
+    if model == "C":  # a 3-D body falls sideways too
+        for impulse in (0.02, -0.02):
+            for at in PUSH_TIMES:
+                side = "left" if impulse > 0 else "right"
+                label = f"push to the {side} {abs(impulse)} N·s at {at:g} s"
+                out.append(Perturbation(label, push=(at, impulse), sideways=True))
     out += [
         Perturbation(f"sensor noise {NOISE}", noise=True),
         Perturbation("torque limit -10 %", torque_limit=0.9),
@@ -97,12 +105,16 @@ def _model(
     return perturbed_model(model, p.mass, p.upper_body_mass, p.friction, p.torque_limit, timestep)
 
 
-def disturbance(p: Perturbation, sim: SimConfig, actuated: int, seed: int) -> Disturbance:
-    """What the loop adds for p: its push, its delay, and noise drawn from a generator seeded by seed."""
-    noise = noise_table(seed, NOISE, sim.control_steps, actuated) if p.noise else None
+def disturbance(p: Perturbation, sim: SimConfig, model: mujoco.MjModel, seed: int) -> Disturbance:
+    """What the loop adds for p: its push, its delay, and noise drawn from a generator seeded by
+    seed, a column for each observation of model's robot."""
+    noise = noise_table(seed, NOISE, sim.control_steps, model.nu, free_base(model)) if p.noise else None
     times, impulse = ((p.push[0],), p.push[1]) if p.push is not None else ((), 0.0)
     phases = (p.push_phase,) if p.push is not None and p.push_phase is not None else ()
-    return Disturbance(noise=noise, delay=p.delay, push_times=times, push_impulse=impulse, push_phases=phases)
+    return Disturbance(
+        noise=noise, delay=p.delay, push_times=times, push_impulse=impulse, push_phases=phases,
+        push_axis=1 if p.sideways else 0,
+    )  # fmt: skip
 
 
 def run_perturbed(
@@ -129,7 +141,7 @@ def run_perturbed(
         1,
         trace,
         sim.terminate,
-        disturbance(p, sim, model.nu, seed),
+        disturbance(p, sim, model, seed),
     )
 
 

@@ -32,13 +32,17 @@ BenchController = Literal["sinusoid", "network", "oscillator"]
 
 
 def _workload(
-    controller: BenchController, nsim: int, seed: int, sim: SimConfig
+    controller: BenchController, nsim: int, seed: int, sim: SimConfig, body: str = "A"
 ) -> tuple[list[Morphology], InitialState, Callable[[], tuple[Act, np.ndarray]]]:
-    """nsim robots of varied morphology and a fresh-controller factory for each run."""
+    """nsim robots of varied morphology and a fresh-controller factory for each run (the
+    sinusoid drives any body's torque joints, the others their own body)."""
     rng = np.random.default_rng(seed)
     if controller == "sinusoid":
-        morphs = [Morphology("A", float(s)) for s in np.linspace(0.05, 0.23, nsim)]
-        phase = rng.uniform(0, 2 * np.pi, (nsim, 3))
+        torque = 1.0 if body == "A" else 2.0
+        shanks = np.linspace(0.05, 0.23, nsim)
+        morphs = [Morphology(body, float(s), torque_limit=torque) for s in shanks]  # type: ignore[arg-type]
+        joints = len(morphs[0].actuated_joints)
+        phase = rng.uniform(0, 2 * np.pi, (nsim, joints))
         omega = 2 * np.pi * rng.uniform(0.5, 2.0, (nsim, 1))
         dt = sim.control_dt
 
@@ -48,9 +52,9 @@ def _workload(
 
             return act, np.zeros((nsim, 1))
 
-        return morphs, InitialState.standing(nsim, 3), sinusoid
-    body = BodyConfig(model="A" if controller == "network" else "B")
-    cfg = Config(body=body, controller=ControllerConfig(kind=controller), sim=sim)
+        return morphs, InitialState.standing(nsim, joints), sinusoid
+    own = BodyConfig(model="A" if controller == "network" else "B")
+    cfg = Config(body=own, controller=ControllerConfig(kind=controller), sim=sim)
     bp = Blueprint(cfg)
     ph = bp.decode(bp.layout.random(nsim, rng))
 
@@ -89,10 +93,12 @@ def bench(
     repeats: int = 3,
     seed: int = 0,
     sim: SimConfig | None = None,
+    body: str = "A",
 ) -> dict[str, Any]:
-    """robot-steps per second with Python in the loop, without, and their ratio."""
+    """robot-steps per second with Python in the loop, without, and their ratio (body: the
+    sinusoid's model, A, B or C)."""
     sim = replace(sim or SimConfig(), episode_seconds=sim_seconds)
-    morphs, initial, make = _workload(controller, nsim, seed, sim)
+    morphs, initial, make = _workload(controller, nsim, seed, sim, body)
     models = [compile_model(m, sim) for m in morphs]  # compiling is set-up, not stepping
     physics_steps = nsim * sim.control_steps * sim.substeps
     limit = np.array([m.torque_limit for m in morphs])[:, None]
@@ -122,6 +128,7 @@ def bench(
     py, raw = statistics.median(py_times), statistics.median(raw_times)
     return {
         "controller": controller,
+        "body": morphs[0].model,
         "nsim": nsim,
         "threads": threads or os.cpu_count(),
         "sim_seconds": sim_seconds,

@@ -121,7 +121,8 @@ def _episodes(
     push_arm: np.ndarray,  # int64 (pushes,): gait-timed pushes' arming steps; (0,) for clock-timed
     push_phase: np.ndarray,  # float64 (pushes,): where in the step each gait-timed push falls
     # int64: substeps, control steps, terminate, trace, touch at every physics step, and for
-    # gait-timed pushes (disturbance.GaitPushes) the touchdown's swing and the longest step, in steps
+    # gait-timed pushes (disturbance.GaitPushes) the touchdown's swing and the longest step, in steps,
+    # and the pushes' axis
     options: np.ndarray,
     kind: int,
     flags: np.ndarray,
@@ -166,7 +167,7 @@ def _episodes(
     noisy = noise.shape[0] > 0
     substeps, nsteps, terminate, trace = options[0], options[1], options[2] != 0, options[3] != 0
     touch_every_step = terminate and options[4] != 0
-    swing, longest = options[5], options[6]
+    swing, longest, push_axis = options[5], options[6], options[7]
     gait = push_arm.shape[0] > 0
     due = np.full(push_arm.shape[0], -1, np.int64)
     # readout.observation_names(): the columns Readout.observation() has
@@ -249,13 +250,13 @@ def _episodes(
             for j in range(nu):
                 ctrl[j] = min(max(torque[j], ctrl_lo[i, j]), ctrl_hi[i, j])
             if push_on.shape[0] > 0:
-                xfrc_applied[root, 0] = push_force if push_on[k] != 0 else 0.0
+                xfrc_applied[root, push_axis] = push_force if push_on[k] != 0 else 0.0
             if gait:
                 pushed = False
                 for p in range(due.shape[0]):
                     if due[p] == k:
                         pushed = True
-                xfrc_applied[root, 0] = push_force if pushed else 0.0
+                xfrc_applied[root, push_axis] = push_force if pushed else 0.0
             touched = False  # sim.detection.touch_check = "physics_step": seen between two control steps
             for sub in range(substeps):
                 native.mj_step(model, data)
@@ -360,7 +361,7 @@ def _episodes(
                     status[i] = _AIRBORNE
                     code[i] = AIRBORNE
                     break
-        xfrc_applied[root, 0] = 0.0  # the MjData goes on to the next robot
+        xfrc_applied[root, push_axis] = 0.0  # the MjData goes on to the next robot
         for j in range(nq):
             final_qpos[i, j] = qpos[j]
         for j in range(nv):
@@ -452,6 +453,7 @@ def rollout_models(
                 int(trace),
                 int(sim.detection.touch_check == "physics_step"),
                 *gait_push_steps(sim.control_dt),
+                disturbance.push_axis,
             ],
             np.int64,
         ),

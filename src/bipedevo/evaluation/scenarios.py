@@ -39,6 +39,7 @@ from bipedevo.simulation.disturbance import (
 )
 from bipedevo.simulation.morphology import to_mjcf
 from bipedevo.simulation.numpy_loop import compile_batch
+from bipedevo.simulation.readout import free_base
 from bipedevo.simulation.results import RolloutResult
 
 # the scenarios' own stream of the run's seed: drawing them takes nothing from the GA's generator
@@ -277,7 +278,7 @@ def _episode(
             perturbed_model(m, s.mass, s.upper_body_mass, s.friction, s.torque_limit, sim.timestep)
             for m in models
         ]
-        noise = noise_table(s.noise_seed, s.noise, sim.control_steps, models[0].nu)
+        noise = noise_table(s.noise_seed, s.noise, sim.control_steps, models[0].nu, free_base(models[0]))
         disturbance = Disturbance(noise, s.delay, (s.push_time,), s.push_impulse)
     return engine.rollout_models(
         models,

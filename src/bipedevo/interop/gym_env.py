@@ -9,8 +9,11 @@ EvolvedRobot. Gymnasium is the optional extra `bipedevo[gym]`.
 - Observation (float64, bounded Box; `observation_names`): the joint angles,
   the joint rates, each foot's floor force in body weights, the trunk's pitch
   and pitch rate, the centre of mass's forward velocity (its change over the
-  last control period / the period; 0 at reset).
-- Action: one value per joint in [-1, 1], times the robot's torque limit.
+  last control period / the period; 0 at reset); model C adds the trunk's roll,
+  its rate and the centre of mass's sideways velocity.
+- Action: one value per joint in [-1, 1], times the robot's torque limit; for
+  servo joints (body.actuator = "servo") each joint's target angle, rad, within
+  its range.
 - One step is one control period of the run (5 ms by default), simulated
   exactly as the run simulated it (sim.EpisodeStepper): stepping this
   environment with the evolved controller as the policy (`info["controller_observation"]`
@@ -36,8 +39,9 @@ import numpy as np
 from gymnasium import spaces
 
 from bipedevo.interop.robot import EvolvedRobot, load_robot
+from bipedevo.simulation.morphology import joint_ranges
 from bipedevo.simulation.numpy_loop import EpisodeStepper
-from bipedevo.simulation.readout import MAX_SPEED
+from bipedevo.simulation.readout import MAX_SPEED, observation_names
 from bipedevo.simulation.results import InitialState
 from bipedevo.simulation.status import Status
 
@@ -62,6 +66,7 @@ class EvolvedPolicy:
     def __init__(self, robot: EvolvedRobot):
         self.robot = robot
         self.torque_limit = float(robot.morph.torque_limit)
+        self.servo = robot.morph.servo is not None
         self.reset()
 
     def reset(self) -> None:
@@ -69,6 +74,8 @@ class EvolvedPolicy:
 
     def __call__(self, observation: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         torque, self.state = self.robot.act(np.asarray(info["controller_observation"])[None, :], self.state)
+        if self.servo:  # a servo's command is its target angle, the action itself
+            return np.asarray(torque[0])
         # exact: the torque limits (1, 2 N·m) are powers of two, so the env's scaling undoes it
         return np.asarray(torque[0] / self.torque_limit)
 
@@ -111,6 +118,7 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.dt)}
         joints = self.robot.morph.actuated_joints
         nj = len(joints)
+        self.spatial = self.robot.morph.spatial
         self.observation_names = [
             *(f"theta_{j}" for j in joints),
             *(f"rate_{j}" for j in joints),
@@ -119,13 +127,34 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
             "trunk_pitch",
             "trunk_pitch_rate",
             "com_forward_velocity",
+            *(("trunk_roll", "trunk_roll_rate", "com_lateral_velocity") if self.spatial else ()),
         ]
+        # where each column comes from in the controller's observation (readout.observation_names)
+        names = observation_names(joints, self.spatial)
+        sources = [*(f"theta_{j}" for j in joints), *(f"rate_{j}" for j in joints)]
+        sources += ["ext1_left_foot", "ext2_right_foot", "root_pitch", "root_pitch_rate"]
+        self._columns = np.array([names.index(c) for c in sources], np.int64)
+        self._spatial_columns = np.array(
+            [names.index(c) for c in ("root_roll", "root_roll_rate")] if self.spatial else [], np.int64
+        )
         speed = MAX_SPEED
         low = np.concatenate([np.full(nj, -np.pi), np.full(nj, -speed), [0.0, 0.0, -np.pi, -speed, -speed]])
         high = np.concatenate([np.full(nj, np.pi), np.full(nj, speed), [1e3, 1e3, np.pi, speed, speed]])
+        if self.spatial:
+            low = np.concatenate([low, [-np.pi, -speed, -speed]])
+            high = np.concatenate([high, [np.pi, speed, speed]])
         self.box = spaces.Box(low, high, dtype=np.float64)
         self.observation_space = self.box
-        self.action_space = spaces.Box(-1.0, 1.0, (nj,), dtype=np.float64)
+        self.servo = self.robot.morph.servo is not None
+        if self.servo:
+            ranges = joint_ranges(self.robot.morph)
+            self.action_space = spaces.Box(
+                np.array([ranges[j][0] for j in joints]),
+                np.array([ranges[j][1] for j in joints]),
+                dtype=np.float64,
+            )
+        else:
+            self.action_space = spaces.Box(-1.0, 1.0, (nj,), dtype=np.float64)
         self.torque_limit = float(self.robot.morph.torque_limit)
         self._stepper: EpisodeStepper | None = None
         self._renderer: Any = None
@@ -158,7 +187,8 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
         paper = self.termination == "paper"
         self._stepper = EpisodeStepper([self.robot.model()], initial, self.robot.sim, 1, False, paper)
         self._com = float(self._stepper.out.com_x()[0])
-        self._velocity = 0.0
+        self._com_y = float(self._stepper.out.com_y()[0])
+        self._velocity = self._lateral_velocity = 0.0
         return self._observation(), self._info()
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]:
@@ -166,13 +196,17 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
         if stepper is None:
             raise RuntimeError("call reset() before step()")
         action = np.asarray(action, float).reshape(1, -1)
-        torque = np.clip(action, -1.0, 1.0) * self.torque_limit
+        # a servo's target angles are clipped to each joint's range by the episode's step
+        command = action if self.servo else np.clip(action, -1.0, 1.0) * self.torque_limit
         with np.errstate(all="ignore"):
-            stepped = stepper.step(torque)
-        applied = np.abs(stepper.out.ctrl[0]).sum() if stepped else 0.0
+            stepped = stepper.step(command)
+        applied = np.abs(stepper.out.applied_torque()[0]).sum() if stepped else 0.0
         com = float(stepper.out.com_x()[0])
         self._velocity = (com - self._com) / self.dt if stepped else 0.0
         self._com = com
+        com_y = float(stepper.out.com_y()[0])
+        self._lateral_velocity = (com_y - self._com_y) / self.dt if stepped else 0.0
+        self._com_y = com_y
         forward_weight, torque_weight, alive_bonus = self.weights
         terms = {
             "forward": forward_weight * self._velocity,
@@ -207,10 +241,10 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
             self._scene = scene_model(self.robot, -5.0, 5.0)
             self._data = mujoco.MjData(self._scene)
             self._renderer = mujoco.Renderer(self._scene, height=self.size[1], width=self.size[0])
-            self._camera = side_camera()
+            self._camera = side_camera(self.spatial)
         self._data.qpos[:] = self._stepper.out.qpos[0]
         mujoco.mj_forward(self._scene, self._data)
-        self._camera.lookat[:] = [self._com, 0.0, 0.25]
+        self._camera.lookat[:] = [self._com, self._com_y if self.spatial else 0.0, 0.25]
         self._renderer.update_scene(self._data, self._camera)
         return np.asarray(self._renderer.render())
 
@@ -222,15 +256,10 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
     # -- helpers ------------------------------------------------------------------------------
     def _observation(self) -> np.ndarray:
         assert self._stepper is not None
-        out = self._stepper.out
-        obs = np.concatenate(
-            [
-                out.qpos[0, out.qadr],
-                out.qvel[0, out.vadr],
-                self._stepper.force[0],
-                [out.qpos[0, 2], out.qvel[0, 2], self._velocity],
-            ]
-        )
+        full = self._stepper.observation()[0]
+        obs = np.concatenate([full[self._columns], [self._velocity]])
+        if self.spatial:
+            obs = np.concatenate([obs, full[self._spatial_columns], [self._lateral_velocity]])
         return np.clip(obs, self.box.low, self.box.high)
 
     def _info(self) -> dict[str, Any]:

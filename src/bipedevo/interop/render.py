@@ -45,11 +45,14 @@ def scene_model(robot: EvolvedRobot, lo: float, hi: float) -> mujoco.MjModel:
     return spec.compile()
 
 
-def side_camera() -> mujoco.MjvCamera:
-    """A camera beside the walking plane, a little above it; set its lookat to follow the robot."""
+def side_camera(spatial: bool = False) -> mujoco.MjvCamera:
+    """A camera beside the walking plane, a little above it; set its lookat to follow the robot.
+    A 3-D body's is ahead and to the left of it, so that its sway and its steps both show."""
     camera = mujoco.MjvCamera()
     camera.type = mujoco.mjtCamera.mjCAMERA_FREE
     camera.distance, camera.azimuth, camera.elevation = 1.4, 90.0, -18.0
+    if spatial:
+        camera.distance, camera.azimuth, camera.elevation = 1.5, 135.0, -15.0
     return camera
 
 
@@ -82,12 +85,13 @@ def frames(
             f"cannot render here ({type(exc).__name__}: {' '.join(str(exc).split())}); "
             "on a machine without a display set MUJOCO_GL=egl"
         ) from exc
-    camera = side_camera()
+    spatial = robot.morph.spatial
+    camera = side_camera(spatial)
     try:
         for k in range(0, n, every):
             data.qpos[:] = qpos[k]
             mujoco.mj_forward(model, data)
-            camera.lookat[:] = [com[k], 0.0, 0.25]
+            camera.lookat[:] = [com[k], qpos[k, 1] if spatial else 0.0, 0.25]
             renderer.update_scene(data, camera)
             text = f"t = {trace.time[k]:.2f} s   distance = {com[k] - com_start:+.3f} m   {robot.name}"
             yield _annotate(renderer.render(), text)

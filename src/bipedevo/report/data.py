@@ -49,15 +49,18 @@ class RunData:
 
 
 def stick_points(morph: Morphology, config: Config, qpos: np.ndarray) -> tuple[np.ndarray, list[str]]:
-    """(steps, k, 2) x-z positions of feet, knees, hip (and head) for each qpos row."""
+    """(steps, k, 2) x-z positions of feet, knees, hip (and head) for each qpos row: model C's
+    seen from the side, as the planar models are."""
     model = compile_model(morph, config.sim)
     data = mujoco.MjData(model)
     names = ["left_foot", "left_knee", "hip", "right_knee", "right_foot"]
-    if morph.model == "B":
+    if morph.model != "A":
         names.append("head")
     out = np.zeros((len(qpos), len(names), 2))
     left_foot, right_foot = (model.geom(g).id for g in FOOT_GEOMS)
-    left_knee, right_knee = model.body("left_shank").id, model.body("right_shank").id
+    # the knee is where the shank's body begins (model C names its bodies by their joints)
+    shank = "knee" if morph.spatial else "shank"
+    left_knee, right_knee = model.body(f"left_{shank}").id, model.body(f"right_{shank}").id
     for k, q in enumerate(qpos):
         data.qpos[:] = q
         mujoco.mj_kinematics(model, data)
@@ -68,7 +71,7 @@ def stick_points(morph: Morphology, config: Config, qpos: np.ndarray) -> tuple[n
             data.xpos[right_knee],
             data.geom_xpos[right_foot],
         ]
-        if morph.model == "B":
+        if morph.model != "A":
             pts.append(data.site("head").xpos)
         out[k] = np.array(pts)[:, [0, 2]]
     return out, names

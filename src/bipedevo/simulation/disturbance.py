@@ -25,14 +25,16 @@ class Disturbance:
 
     noise: np.ndarray | None = None  # (control steps, observation columns), added to each observation
     delay: int = 0  # control periods between the sensors and the motors (the motors idle meanwhile)
-    # s: when each push starts (none: no push); every one is push_impulse N·s forward on the root
-    # body, spread over one control period
+    # s: when each push starts (none: no push); every one is push_impulse N·s along push_axis on
+    # the root body, spread over one control period
     push_times: tuple[float, ...] = ()
     push_impulse: float = 0.0
     # where each push falls in the robot's step, in [0, 1) (none: each push at its time, by the
     # clock). Given, a push's time only arms it: it comes at the robot's first touchdown at or
     # after that time, this fraction of its last step later (GaitPushes, below)
     push_phases: tuple[float, ...] = ()
+    # the world axis the pushes act along: 0 forward (x), 1 sideways (y, a 3-D body's)
+    push_axis: int = 0
 
     @property
     def gait_timed(self) -> bool:
@@ -60,6 +62,8 @@ class Disturbance:
         return mask
 
     def check(self, control_steps: int, observation_columns: int) -> None:
+        if self.push_axis not in (0, 1):
+            raise ValueError(f"push axis {self.push_axis}: 0 (forward) or 1 (sideways)")
         if self.delay < 0:
             raise ValueError(f"a delay of {self.delay} control periods: it must be 0 or more")
         if any(t < 0 for t in self.push_times):

@@ -107,10 +107,11 @@ def rollout_models(
                 obs = obs + noise[k]
             torque, state = act(obs, state)
             torque = delayed(torque, held, delay)
+            axis = disturbance.push_axis
             if push is not None and k in push_edges:  # each push on for one control period
-                push[:, ROOT_BODY_ID, 0] = push_force if k in push_steps else 0.0
+                push[:, ROOT_BODY_ID, axis] = push_force if k in push_steps else 0.0
             if push is not None and gait is not None:  # each robot's own step, each push on for one
-                push[:, ROOT_BODY_ID, 0] = np.where(gait.pushed(k), push_force, 0.0)
+                push[:, ROOT_BODY_ID, axis] = np.where(gait.pushed(k), push_force, 0.0)
             if not episode.step(torque):
                 break
             if gait is not None:
