@@ -21,22 +21,23 @@ def _random_params(net: MirroredNetwork, n: int, rng: np.random.Generator, limit
     return net.params(genes, np.full(n, limit))
 
 
-def _random_obs(n: int, joints: int, rng: np.random.Generator) -> np.ndarray:
-    """Every observation column: angles, feet's forces, then the pitch, rates, speed, feet's distances."""
+def _random_obs(n: int, joints: int, rng: np.random.Generator, spatial: bool = False) -> np.ndarray:
+    """Every observation column: angles, feet's forces, then the pitch, rates, speed, feet's distances
+    (and a 3-D body's columns)."""
     angles, feet, rest = (
         rng.uniform(-1.5, 1.5, (n, joints)),
         rng.uniform(0, 2, (n, 2)),
-        rng.uniform(-1, 1, (n, observation_width(joints) - joints - 2)),
+        rng.uniform(-1, 1, (n, observation_width(joints, spatial) - joints - 2)),
     )
     return np.concatenate([angles, feet, rest], axis=1)
 
 
-@pytest.mark.parametrize("model", ["A", "B"])
+@pytest.mark.parametrize("model", ["A", "B", "C"])
 def test_mirroring_the_state_mirrors_the_torques_exactly(model: str, rng) -> None:
     net, morph = _network(model)
     n, nj = 64, len(morph.actuated_joints)
     params = _random_params(net, n, rng, morph.torque_limit)
-    obs = _random_obs(n, nj, rng)
+    obs = _random_obs(n, nj, rng, morph.spatial)
     obs_perm, obs_sign, tau_perm, tau_sign = mirror_maps(morph)
     torque, _ = net.act(params, obs, net.init_state(params), 0.005)
     mirrored, _ = net.act(params, obs[:, obs_perm] * obs_sign, net.init_state(params), 0.005)

@@ -212,3 +212,27 @@ def test_model_c_runs_end_to_end_and_its_gym_episode_is_its_replay(tmp_path: Pat
     gait = gait_metrics.of_robot(load_robot(folder))
     assert gait["froude_number"] == pytest.approx(gait["speed_m_s"] ** 2 / (9.81 * 0.28))
     assert gait["lateral_sway_m"] >= 0.0 and "lateral_drift_m" in gait
+
+
+def test_the_pattern_generator_is_mirror_symmetric() -> None:
+    """The same state with the legs exchanged (and the roll, sideways quantities negated) gives
+    the same targets on the other leg, once the phase is shifted by half a period."""
+    from bipedevo.controllers import mirror_maps
+    from bipedevo.controllers.pattern import CONSTANTS, NAMES, PatternParams, PhasePattern
+
+    morph = _c(servo=SERVO)
+    controller = PhasePattern(morph)
+    rng = np.random.default_rng(1)
+    lo, hi = np.array([CONSTANTS[n][0] for n in NAMES]), np.array([CONSTANTS[n][1] for n in NAMES])
+    params = PatternParams(rng.uniform(lo, hi, (16, len(NAMES))))
+    obs = rng.normal(0.0, 0.3, (16, 2 * 12 + 14))
+    obs[:, 12:14] = 0.0  # no foot loaded: no reset
+    perm, sign, tau_perm, tau_sign = mirror_maps(morph)
+    state = np.zeros((16, 3))
+    state[:, 0] = rng.uniform(0.0, 2 * math.pi, 16)
+    mirrored_state = state.copy()
+    mirrored_state[:, 0] = np.mod(state[:, 0] + math.pi, 2 * math.pi)
+    targets, _ = controller.act(params, obs, state, 0.005)
+    mirrored, _ = controller.act(params, obs[:, perm] * sign, mirrored_state, 0.005)
+    np.testing.assert_allclose(mirrored, targets[:, tau_perm] * tau_sign, atol=1e-12)
+    assert not np.allclose(mirrored, targets)
