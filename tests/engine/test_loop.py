@@ -41,6 +41,7 @@ VARIANTS = {
         "quick",
         {"body": {"model": "C", "actuator": "servo", "servo": {"backlash": 0.03}}},
     ),
+    "the pattern generator (model C)": ("quick-3d", {}),
 }
 
 

@@ -191,8 +191,7 @@ def test_model_c_runs_end_to_end_and_its_gym_episode_is_its_replay(tmp_path: Pat
         "sim": {"episode_seconds": 1.0},
     }
     cfg = io.load(preset="quick", overrides=overrides)
-    with pytest.warns(UserWarning, match="no compiled kernel"):
-        runner.run(cfg, tmp_path / "run", workers=1)
+    runner.run(cfg, tmp_path / "run", workers=1)
     folder = export(tmp_path / "run", tmp_path / "robot")
     replayed = replay(folder)
     env = BipedEnv(robot=folder)

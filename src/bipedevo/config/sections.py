@@ -16,7 +16,14 @@ from bipedevo.config.fields import ConfigError
 from bipedevo.config.fields import bounds as _range
 from bipedevo.config.versions import MECHANISMS, VERSION
 
-PRESETS = ("paper-nn", "paper-oscillator", "quick", "quick-oscillator", "quick-oscillator-robust")
+PRESETS = (
+    "paper-nn",
+    "paper-oscillator",
+    "quick",
+    "quick-oscillator",
+    "quick-oscillator-robust",
+    "quick-3d",
+)
 
 
 @dataclass(frozen=True)

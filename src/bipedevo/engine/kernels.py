@@ -31,9 +31,10 @@ from bipedevo.controllers.oscillator import (
     MatsuokaOscillator,
     OscillatorParams,
 )
+from bipedevo.controllers.pattern import MIN_SWING, NAMES, PhasePattern
 from bipedevo.engine import native  # noqa: F401  (names the cache folder before the decorators below)
 
-NETWORK, OSCILLATOR = 1, 2
+NETWORK, OSCILLATOR, PATTERN = 1, 2, 3
 WORK_ROWS = 9  # scratch rows the kernels use (network 6, oscillator 9)
 
 
@@ -54,7 +55,7 @@ def _empty(ndim: int) -> np.ndarray:
 
 def unsupported_reason(controller: Any) -> str | None:
     """Why a controller has no compiled kernel, or None when it has one."""
-    if isinstance(controller, (MirroredNetwork, MatsuokaOscillator)):
+    if isinstance(controller, (MirroredNetwork, MatsuokaOscillator, PhasePattern)):
         return None
     return f"the {getattr(controller, 'kind', type(controller).__name__)} controller has no compiled kernel"
 
@@ -62,8 +63,8 @@ def unsupported_reason(controller: Any) -> str | None:
 def pack(controller: Any, params: Any) -> Kernel:
     """The kernel of a supported controller (unsupported_reason() is None) with its parameters.
 
-    Slots 0-8 are the network's, 9-24 the oscillator's; the other kind's slots hold empty
-    arrays of the right types, so that one compiled loop serves both."""
+    Slots 0-8 are the network's, 9-24 the oscillator's, 25-27 the pattern generator's; the other
+    kinds' slots hold empty arrays of the right types, so that one compiled loop serves all."""
     if isinstance(controller, MirroredNetwork):
         p: NetworkParams = params
         network: tuple[np.ndarray, ...] = (
@@ -78,7 +79,25 @@ def pack(controller: Any, params: Any) -> Kernel:
             np.ascontiguousarray(controller.obs_columns, np.int64),
         )
         width = max(p.w_hidden.shape[1], p.w_hidden.shape[2], p.w_out.shape[2])
-        return Kernel(NETWORK, network + _NO_OSCILLATOR, width, np.zeros(5, np.int64))
+        return Kernel(NETWORK, network + _NO_OSCILLATOR + _NO_PATTERN, width, np.zeros(5, np.int64))
+    if isinstance(controller, PhasePattern):
+        pattern = (
+            np.ascontiguousarray(params.values, float),
+            np.array([_ROLES[j.split("_", 1)[1]] for j in controller.joints], np.int64),
+            np.array(
+                [
+                    controller.roll,
+                    controller.roll_rate,
+                    controller.pitch,
+                    controller.pitch_rate,
+                    controller.feet[0],
+                    controller.feet[1],
+                ],
+                np.int64,
+            ),
+        )
+        slots = _NO_NETWORK + _NO_OSCILLATOR + pattern
+        return Kernel(PATTERN, slots, 1, np.zeros(5, np.int64))
     q: OscillatorParams = params
     c, n = controller.cfg, q.tau_u.shape[0]
 
@@ -105,7 +124,7 @@ def pack(controller: Any, params: Any) -> Kernel:
     )
     switches = (c.thigh_angle == "absolute", c.drive == "servo", c.posture, c.phase_reset, c.placement)
     # the neurons' state (16) and the observation (15) are the widest rows
-    slots = _NO_NETWORK + oscillator
+    slots = _NO_NETWORK + oscillator + _NO_PATTERN
     return Kernel(OSCILLATOR, slots, 2 * NEURONS + 16, np.array(switches, np.int64))
 
 
@@ -367,6 +386,77 @@ def oscillator_act(
         torque[j] = t if t != t else min(max(t, -limit[i]), limit[i])
 
 
+# the pattern generator's joints by what they do (controllers/pattern.py), and its constants' columns
+_ROLES = {"hip_roll": 0, "hip_pitch": 1, "knee": 2, "ankle_pitch": 3, "ankle_roll": 4, "hip_yaw": 5}
+_NO_PATTERN = (_empty(2), _INDEX, _INDEX)
+(
+    _FREQUENCY,
+    _ROLL_AMPLITUDE,
+    _HIP_OFFSET,
+    _HIP_AMPLITUDE,
+    _HIP_PHASE,
+    _KNEE_OFFSET,
+    _KNEE_AMPLITUDE,
+    _KNEE_PHASE,
+    _ANKLE_OFFSET,
+    _ROLL_GAIN,
+    _ROLL_RATE_GAIN,
+    _PITCH_GAIN,
+    _PITCH_RATE_GAIN,
+    _ANKLE_ROLL_GAIN,
+    _RESET_PHASE,
+) = range(len(NAMES))
+_TWO_PI = 2 * math.pi
+
+
+@numba.njit(cache=True, nogil=True)
+def pattern_act(
+    i: int,
+    obs: np.ndarray,
+    state: np.ndarray,
+    torque: np.ndarray,
+    dt: float,
+    values: np.ndarray,
+    roles: np.ndarray,
+    columns: np.ndarray,
+) -> None:
+    """PhasePattern.act for robot i, in its order: the phase reset, the phase's advance, then each
+    joint's target (columns: roll, roll rate, pitch, pitch rate, left and right foot force)."""
+    p = values[i]
+    phase = state[0]
+    loaded_left = obs[columns[4]] > 0.0
+    loaded_right = obs[columns[5]] > 0.0
+    left = p[_RESET_PHASE] + math.pi if (loaded_left and state[1] >= MIN_SWING) else phase
+    reset = p[_RESET_PHASE] if (loaded_right and state[2] >= MIN_SWING) else left
+    state[1] = 0.0 if loaded_left else state[1] + dt
+    state[2] = 0.0 if loaded_right else state[2] + dt
+    phase = (reset + _TWO_PI * p[_FREQUENCY] * dt) % _TWO_PI
+    state[0] = phase
+    roll = obs[columns[0]] + p[_ROLL_RATE_GAIN] * obs[columns[1]]
+    pitch = obs[columns[2]] + p[_PITCH_RATE_GAIN] * obs[columns[3]]
+    half = torque.shape[0] // 2
+    for j in range(torque.shape[0]):
+        left_leg = j < half
+        s = 1.0 if left_leg else -1.0
+        leg = phase + (math.pi if left_leg else 0.0)
+        hip_roll = p[_ROLL_AMPLITUDE] * math.sin(leg) + p[_ROLL_GAIN] * s * roll
+        hip = p[_HIP_OFFSET] + p[_HIP_AMPLITUDE] * math.sin(leg + p[_HIP_PHASE]) - p[_PITCH_GAIN] * pitch
+        knee = p[_KNEE_OFFSET] + p[_KNEE_AMPLITUDE] * max(0.0, math.sin(leg + p[_KNEE_PHASE]))
+        role = roles[j]
+        if role == 0:
+            torque[j] = hip_roll
+        elif role == 1:
+            torque[j] = hip
+        elif role == 2:
+            torque[j] = knee
+        elif role == 3:
+            torque[j] = knee - hip + p[_ANKLE_OFFSET]
+        elif role == 4:
+            torque[j] = -hip_roll + p[_ANKLE_ROLL_GAIN] * s * obs[columns[0]]
+        else:
+            torque[j] = 0.0
+
+
 @numba.njit(cache=True, nogil=True)
 def act(
     kind: int,
@@ -380,7 +470,9 @@ def act(
     work: np.ndarray,
 ) -> None:
     """Dispatch to robot i's controller kernel (work: a (WORK_ROWS, width) scratch array)."""
-    if kind == NETWORK:
+    if kind == PATTERN:
+        pattern_act(i, obs, state, torque, dt, slots[25], slots[26], slots[27])
+    elif kind == NETWORK:
         network_act(
             i,
             obs,
