@@ -42,6 +42,7 @@ VARIANTS = {
         {"body": {"model": "C", "actuator": "servo", "servo": {"backlash": 0.03}}},
     ),
     "the pattern generator (model C)": ("quick-3d", {}),
+    "the 3-D oscillator (model C)": ("quick-3d", {"controller": {"kind": "oscillator-3d"}}),
 }
 
 

@@ -235,3 +235,27 @@ def test_the_pattern_generator_is_mirror_symmetric() -> None:
     mirrored, _ = controller.act(params, obs[:, perm] * sign, mirrored_state, 0.005)
     np.testing.assert_allclose(mirrored, targets[:, tau_perm] * tau_sign, atol=1e-12)
     assert not np.allclose(mirrored, targets)
+
+
+def test_the_3d_oscillator_is_mirror_symmetric() -> None:
+    """The legs exchanged in the observation and in the neurons (the left leg's pairs for the
+    right's, the lateral pair's two neurons swapped) give the same targets on the other leg."""
+    from bipedevo.controllers import mirror_maps
+    from bipedevo.controllers.oscillator3d import CONSTANTS, NAMES, NEURONS, Oscillator3d, Oscillator3dParams
+
+    morph = _c(servo=SERVO)
+    controller = Oscillator3d(morph)
+    rng = np.random.default_rng(2)
+    lo, hi = np.array([CONSTANTS[n][0] for n in NAMES]), np.array([CONSTANTS[n][1] for n in NAMES])
+    params = Oscillator3dParams(rng.uniform(lo, hi, (16, len(NAMES))))
+    obs = rng.normal(0.0, 0.3, (16, 2 * 12 + 14))
+    obs[:, 12:14] = rng.uniform(0.0, 1.0, (16, 2))
+    state = rng.normal(0.0, 0.5, (16, 2 * NEURONS))
+    neuron = np.r_[np.arange(6, 12), np.arange(0, 6), 13, 12]
+    swap = np.r_[neuron, NEURONS + neuron]
+    perm, sign, tau_perm, tau_sign = mirror_maps(morph)
+    targets, after = controller.act(params, obs, state, 0.005)
+    mirrored, mirrored_after = controller.act(params, obs[:, perm] * sign, state[:, swap], 0.005)
+    np.testing.assert_allclose(mirrored, targets[:, tau_perm] * tau_sign, atol=1e-12)
+    np.testing.assert_allclose(mirrored_after, after[:, swap], atol=1e-12)
+    assert not np.allclose(mirrored, targets)

@@ -333,8 +333,9 @@ class OscillatorConfig:
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    # "pattern": model C's phase pattern generator (controllers/pattern.py; servo joints)
-    kind: Literal["network", "oscillator", "pattern"] = "network"
+    # model C's (servo joints): "pattern", the phase pattern generator (controllers/pattern.py);
+    # "oscillator-3d", the Matsuoka-Taga oscillator extended to 3-D (controllers/oscillator3d.py)
+    kind: Literal["network", "oscillator", "pattern", "oscillator-3d"] = "network"
     network: NetworkConfig = NetworkConfig()
     oscillator: OscillatorConfig = OscillatorConfig()
 

@@ -8,6 +8,7 @@ from bipedevo.config import ControllerConfig
 from bipedevo.controllers.base import Controller, mirror_maps
 from bipedevo.controllers.network import MirroredNetwork, NetworkParams
 from bipedevo.controllers.oscillator import MatsuokaOscillator, OscillatorParams
+from bipedevo.controllers.oscillator3d import Oscillator3d, Oscillator3dParams
 from bipedevo.controllers.pattern import PatternParams, PhasePattern
 from bipedevo.simulation.morphology import Morphology
 
@@ -16,6 +17,8 @@ __all__ = [
     "MatsuokaOscillator",
     "MirroredNetwork",
     "NetworkParams",
+    "Oscillator3d",
+    "Oscillator3dParams",
     "OscillatorParams",
     "PatternParams",
     "PhasePattern",
@@ -29,4 +32,6 @@ def make_controller(cfg: ControllerConfig, morph: Morphology) -> Controller[Any]
         return MirroredNetwork(cfg.network, morph)
     if cfg.kind == "pattern":
         return PhasePattern(morph)
+    if cfg.kind == "oscillator-3d":
+        return Oscillator3d(morph)
     return MatsuokaOscillator(cfg.oscillator, morph)

@@ -19,6 +19,7 @@ from typing import Any
 import numba
 import numpy as np
 
+from bipedevo.controllers import oscillator3d
 from bipedevo.controllers.network import MirroredNetwork, NetworkParams
 from bipedevo.controllers.oscillator import (
     _MIRROR,
@@ -31,10 +32,11 @@ from bipedevo.controllers.oscillator import (
     MatsuokaOscillator,
     OscillatorParams,
 )
+from bipedevo.controllers.oscillator3d import Oscillator3d
 from bipedevo.controllers.pattern import MIN_SWING, NAMES, PhasePattern
 from bipedevo.engine import native  # noqa: F401  (names the cache folder before the decorators below)
 
-NETWORK, OSCILLATOR, PATTERN = 1, 2, 3
+NETWORK, OSCILLATOR, PATTERN, OSCILLATOR_3D = 1, 2, 3, 4
 WORK_ROWS = 9  # scratch rows the kernels use (network 6, oscillator 9)
 
 
@@ -55,7 +57,7 @@ def _empty(ndim: int) -> np.ndarray:
 
 def unsupported_reason(controller: Any) -> str | None:
     """Why a controller has no compiled kernel, or None when it has one."""
-    if isinstance(controller, (MirroredNetwork, MatsuokaOscillator, PhasePattern)):
+    if isinstance(controller, (MirroredNetwork, MatsuokaOscillator, PhasePattern, Oscillator3d)):
         return None
     return f"the {getattr(controller, 'kind', type(controller).__name__)} controller has no compiled kernel"
 
@@ -63,8 +65,9 @@ def unsupported_reason(controller: Any) -> str | None:
 def pack(controller: Any, params: Any) -> Kernel:
     """The kernel of a supported controller (unsupported_reason() is None) with its parameters.
 
-    Slots 0-8 are the network's, 9-24 the oscillator's, 25-27 the pattern generator's; the other
-    kinds' slots hold empty arrays of the right types, so that one compiled loop serves all."""
+    Slots 0-8 are the network's, 9-24 the oscillator's, 25-27 the pattern generator's, 28-30 the
+    3-D oscillator's; the other kinds' slots hold empty arrays of the right types, so that one
+    compiled loop serves all."""
     if isinstance(controller, MirroredNetwork):
         p: NetworkParams = params
         network: tuple[np.ndarray, ...] = (
@@ -79,7 +82,16 @@ def pack(controller: Any, params: Any) -> Kernel:
             np.ascontiguousarray(controller.obs_columns, np.int64),
         )
         width = max(p.w_hidden.shape[1], p.w_hidden.shape[2], p.w_out.shape[2])
-        return Kernel(NETWORK, network + _NO_OSCILLATOR + _NO_PATTERN, width, np.zeros(5, np.int64))
+        slots = network + _NO_OSCILLATOR + _NO_PATTERN + _NO_OSCILLATOR_3D
+        return Kernel(NETWORK, slots, width, np.zeros(5, np.int64))
+    if isinstance(controller, Oscillator3d):
+        three_d = (
+            np.ascontiguousarray(params.values, float),
+            np.ascontiguousarray(controller.roles, np.int64),
+            np.ascontiguousarray(controller.columns, np.int64),
+        )
+        slots = _NO_NETWORK + _NO_OSCILLATOR + _NO_PATTERN + three_d
+        return Kernel(OSCILLATOR_3D, slots, 2 * oscillator3d.NEURONS, np.zeros(5, np.int64))
     if isinstance(controller, PhasePattern):
         pattern = (
             np.ascontiguousarray(params.values, float),
@@ -96,7 +108,7 @@ def pack(controller: Any, params: Any) -> Kernel:
                 np.int64,
             ),
         )
-        slots = _NO_NETWORK + _NO_OSCILLATOR + pattern
+        slots = _NO_NETWORK + _NO_OSCILLATOR + pattern + _NO_OSCILLATOR_3D
         return Kernel(PATTERN, slots, 1, np.zeros(5, np.int64))
     q: OscillatorParams = params
     c, n = controller.cfg, q.tau_u.shape[0]
@@ -124,7 +136,7 @@ def pack(controller: Any, params: Any) -> Kernel:
     )
     switches = (c.thigh_angle == "absolute", c.drive == "servo", c.posture, c.phase_reset, c.placement)
     # the neurons' state (16) and the observation (15) are the widest rows
-    slots = _NO_NETWORK + oscillator + _NO_PATTERN
+    slots = _NO_NETWORK + oscillator + _NO_PATTERN + _NO_OSCILLATOR_3D
     return Kernel(OSCILLATOR, slots, 2 * NEURONS + 16, np.array(switches, np.int64))
 
 
@@ -389,6 +401,7 @@ def oscillator_act(
 # the pattern generator's joints by what they do (controllers/pattern.py), and its constants' columns
 _ROLES = {"hip_roll": 0, "hip_pitch": 1, "knee": 2, "ankle_pitch": 3, "ankle_roll": 4, "hip_yaw": 5}
 _NO_PATTERN = (_empty(2), _INDEX, _INDEX)
+_NO_OSCILLATOR_3D = (_empty(2), _INDEX, _INDEX)
 (
     _FREQUENCY,
     _ROLL_AMPLITUDE,
@@ -472,6 +485,8 @@ def act(
     """Dispatch to robot i's controller kernel (work: a (WORK_ROWS, width) scratch array)."""
     if kind == PATTERN:
         pattern_act(i, obs, state, torque, dt, slots[25], slots[26], slots[27])
+    elif kind == OSCILLATOR_3D:
+        oscillator3d.step(slots[28][i], obs, state, torque, dt, slots[29], slots[30], work)
     elif kind == NETWORK:
         network_act(
             i,

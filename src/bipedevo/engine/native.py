@@ -36,9 +36,13 @@ def _cache_dir() -> str:
     changes, not when a function it calls does (the loop inlines the kernels); a folder per
     digest makes any change to the engine, or a new Numba or MuJoCo, compile afresh."""
     digest = hashlib.sha256(f"{numba.__version__} {mujoco.__version__}".encode())
-    # the loop inlines the free base's attitude (simulation/frames.py) as well
-    frames = Path(__file__).parent.parent / "simulation" / "frames.py"
-    for source in [*sorted(Path(__file__).parent.glob("*.py")), frames]:
+    # the loop inlines the free base's attitude and model C's controllers' routines and constants
+    package = Path(__file__).parent.parent
+    outside = [
+        package / "simulation" / "frames.py",
+        *(package / "controllers" / f for f in ("pattern.py", "oscillator3d.py")),
+    ]
+    for source in [*sorted(Path(__file__).parent.glob("*.py")), *outside]:
         digest.update(source.read_bytes())
     base = os.environ.get("NUMBA_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "bipedevo"

@@ -22,7 +22,7 @@ from bipedevo.simulation.readout import MAX_SPEED
 
 SCHEMA = "bipedevo.controller/1"
 REQUIRED = ("schema", "controller", "initial_state", "controller_state", "body", "simulation", "config")
-KINDS = ("network", "oscillator", "pattern")
+KINDS = ("network", "oscillator", "pattern", "oscillator-3d")
 
 
 class ExportError(ValueError):
