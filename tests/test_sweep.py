@@ -110,7 +110,12 @@ def test_the_report_of_a_sweep_shows_the_seeds_side_by_side(swept, tmp_path: Pat
     for seed in result["seeds"]:
         assert (tmp_path / "rep" / f"seed-{seed}" / "report.html").exists()
         assert f"seed {seed}" in page
-    assert page.count("<img") >= 2 * len(result["seeds"])  # gait and joints of every seed at least
+    assert page.count("<img") >= 2 * len(result["seeds"]) + 2  # gait and joints of every seed at least
+    # the seeds across: their fronts on one plot, their distance and efficiency side by side
+    assert "The seeds' fronts" in page and "Distance and efficiency per seed" in page
+    assert (tmp_path / "rep" / "fronts.png").stat().st_size > 5_000
+    for seed in result["seeds"]:
+        assert f'href="seed-{seed}/report.html"' in page  # each seed linked to its own report
 
 
 def test_a_robust_sweep_is_each_seeds_own_run_bit_for_bit_in_a_batch_a_seed(tmp_path: Path) -> None:

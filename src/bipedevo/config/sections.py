@@ -23,6 +23,7 @@ PRESETS = (
     "quick-oscillator",
     "quick-oscillator-robust",
     "quick-3d",
+    "paper-3d",
 )
 
 

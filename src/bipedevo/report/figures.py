@@ -233,3 +233,54 @@ def robustness(result: dict[str, Any], path: Path) -> Path:
     ax.legend(fontsize=7, loc="lower right")
     ax.grid(alpha=0.3, axis="x")
     return _save(fig, path)
+
+
+def sweep_fronts(runs: dict[int, RunData], path: Path) -> Path:
+    """Every seed's final Pareto front on one plot, each seed's preferred robot a star in its
+    colour: how far the seeds' answers lie apart."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    colours = plt.get_cmap("tab10")
+    for k, (seed, run) in enumerate(sorted(runs.items())):
+        front = [r for r in run.final_phase2 if r["rank"] == 0]
+        if not front:
+            continue
+        eff = np.array([r["efficiency"] for r in front])
+        mov = np.array([r["movability"] for r in front])
+        order = np.argsort(eff)
+        colour = colours(k % 10)
+        ax.plot(eff[order], mov[order], "o-", color=colour, ms=4, alpha=0.8, label=f"seed {seed}")
+        pref = (run.summary or {}).get("preferred")
+        if pref:
+            ax.scatter(
+                [pref["efficiency"]],
+                [pref["movability"]],
+                marker="*",
+                s=220,
+                color=colour,
+                edgecolor="k",
+                zorder=5,
+            )
+    ax.set_xlabel("$f_{efficiency}$ (eq. 5), better →")
+    ax.set_ylabel("$f_{movability}$ (eq. 6), better →")
+    ax.set_title("Each seed's final Pareto front; its preferred robot a star")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def sweep_bars(table: list[dict[str, Any]], path: Path) -> Path:
+    """Each seed's preferred robot: its distance and its f_efficiency, side by side."""
+    fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.2))
+    seeds = [str(r["seed"]) for r in table]
+    for ax, key, label in (
+        (axes[0], "distance", "distance $l_g$ (m), better ↑"),
+        (axes[1], "efficiency", "$f_{efficiency}$, better ↑"),
+    ):
+        values = [float(r[key]) if r.get(key) is not None else 0.0 for r in table]
+        walks = [r.get("status") == "time_limit" for r in table]
+        ax.bar(seeds, values, color=["tab:green" if w else "tab:gray" for w in walks])
+        ax.set_xlabel("seed")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3, axis="y")
+    axes[0].set_title("preferred robot (green: ran the whole episode)", fontsize=9)
+    return _save(fig, path)

@@ -16,7 +16,9 @@ def _link(folder: Path, out: Path) -> str:
 
 
 def sweep_page(result: dict[str, Any], folders: dict[int, Path], out: Path) -> str:
-    """The sweep's table, its aggregate, and each seed's figures in one row per figure."""
+    """The sweep's table (each seed linked to its own report), its aggregate, the seeds' fronts
+    on one plot and their distance and efficiency side by side, then each seed's figures in one
+    row per figure."""
     seeds = result["seeds"]
     head = ("seed", "steps", "distance (m)", "f_eff", "f_mov", "shank (m)", "status", "phase-1 walkers")
     rows = "".join(
@@ -57,6 +59,10 @@ def sweep_page(result: dict[str, Any], folders: dict[int, Path], out: Path) -> s
         f"<p>Seeds whose preferred robot walks (≥ 4 steps, the whole episode): {agg['seeds_walking']} of "
         f"{len(seeds)}.</p><ul>" + "".join(f"<li>{html.escape(line)}</li>" for line in lines) + "</ul>",
     ]
+    for name, title in (("fronts", "The seeds' fronts"), ("per_seed", "Distance and efficiency per seed")):
+        path = out / f"{name}.png"
+        if path.exists():
+            parts.append(f"<h2>{title}</h2>{_embed(path)}")
     for key in SHOWN:
         cells = []
         for s in seeds:
@@ -70,7 +76,7 @@ def sweep_page(result: dict[str, Any], folders: dict[int, Path], out: Path) -> s
 
 
 def write_sweep_report(directory: str | Path, out: str | Path | None = None, video: bool = False) -> Path:
-    from bipedevo.report import write_report
+    from bipedevo.report import data, figures, write_report
     from bipedevo.sweep import seed_dir, summarize_sweep
 
     result = summarize_sweep(directory)
@@ -78,6 +84,9 @@ def write_sweep_report(directory: str | Path, out: str | Path | None = None, vid
     folders = {s: out / f"seed-{s}" for s in result["seeds"]}
     for s, folder in folders.items():
         write_report(seed_dir(directory, s), gif=False, out=folder, video=video)
+    runs = {s: data.load(seed_dir(directory, s)) for s in result["seeds"]}
+    figures.sweep_fronts(runs, out / "fronts.png")
+    figures.sweep_bars(result["table"], out / "per_seed.png")
     path = out / "index.html"
     path.write_text(sweep_page(result, folders, out), encoding="utf-8")
     return path
