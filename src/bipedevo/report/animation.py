@@ -14,6 +14,9 @@ WIDTH, HEIGHT, SCALE = 480, 300, 700.0  # pixels, pixels per metre
 
 def gif(robot: Robot, path: Path, fps: int = 25) -> Path:
     pts = robot.points
+    # the whole robot in the frame: a tall one (model B's upper body) drawn smaller
+    tallest = float(np.nanmax(pts[:, :, 1])) if pts.size else 0.3
+    scale = min(SCALE, (HEIGHT - 40 - 30) / max(tallest, 1e-6))
     dt = robot.result_dt
     every = max(1, round(1.0 / (fps * dt)))
     com = robot.result.trace.com_x[0, : len(pts)] if robot.result.trace is not None else pts[:, 2, 0]
@@ -25,12 +28,14 @@ def gif(robot: Robot, path: Path, fps: int = 25) -> Path:
         cx = float(com[k])
 
         def px(p: np.ndarray, cx: float = cx) -> tuple[float, float]:
-            return (WIDTH / 2 + (p[0] - cx) * SCALE, ground_y - p[1] * SCALE)
+            return (WIDTH / 2 + (p[0] - cx) * scale, ground_y - p[1] * scale)
 
         draw.rectangle([0, ground_y, WIDTH, HEIGHT], fill=(205, 200, 185))
         for m in np.arange(np.floor(cx - 0.5), cx + 0.5, 0.1):  # ticks every 10 cm move with the floor
-            x = WIDTH / 2 + (m - cx) * SCALE
+            x = WIDTH / 2 + (m - cx) * scale
             draw.line([x, ground_y, x, ground_y + 6], fill=(120, 120, 110))
+            if abs(m * 2 - round(m * 2)) < 1e-6:  # each half metre written under its tick
+                draw.text((x - 10, ground_y + 10), f"{m:g} m", fill=(80, 80, 70))
         p = pts[k]
         draw.line([px(p[0]), px(p[1]), px(p[2])], fill=(50, 90, 200), width=5)
         draw.line([px(p[2]), px(p[3]), px(p[4])], fill=(210, 100, 60), width=5)
