@@ -412,6 +412,14 @@ class MatsuokaOscillator:
             "integration": "RK4 over each control step, feedback held for the step",
             "drive": self.cfg.drive,
             "thigh_angle": self.cfg.thigh_angle,
+            # which of the servo paths run, and the phase reset's touchdown rule (docs/export.md)
+            "mechanisms": {
+                "posture": bool(self.cfg.posture),
+                "phase_reset": bool(self.cfg.phase_reset),
+                "placement": bool(self.cfg.placement),
+            },
+            "phase_reset_swing": float(self.cfg.phase_reset_swing),
+            "touch_threshold": float(self.cfg.touch_threshold),
             **{
                 k: getattr(params, k)[i].tolist()
                 for k in ("amplitude", "bias", "kp", "kd", "posture", "placement")

@@ -23,6 +23,8 @@ from bipedevo.simulation.readout import MAX_SPEED
 SCHEMA = "bipedevo.controller/1"
 REQUIRED = ("schema", "controller", "initial_state", "controller_state", "body", "simulation", "config")
 KINDS = ("network", "oscillator", "pattern", "oscillator-3d")
+# the oscillator's mechanism switches and touchdown constants, recorded since issue 60
+LATER_CONTROLLER_KEYS = ("mechanisms", "phase_reset_swing", "touch_threshold")
 
 
 class ExportError(ValueError):
@@ -129,6 +131,9 @@ def check_document(doc: Any) -> tuple[Config, SimConfig]:
     bp = Blueprint(cfg)
     ph = bp.decode(np.zeros((1, bp.layout.total_bits), np.uint8))
     reference = bp.controller.to_json(ph.params, 0)
+    for key in LATER_CONTROLLER_KEYS:  # an export written before they were recorded lacks them
+        if key not in controller:
+            reference.pop(key, None)
     _compare("controller", reference, controller)
     # a start above the divergence guard's speed is diverged before its first step
     _compare("initial_state", ph.initial.to_dict(0), doc["initial_state"], MAX_SPEED)
