@@ -143,7 +143,7 @@ def test_model_c_distance_pays_for_drift() -> None:
         step_lengths=[np.zeros(0)] * 3,
         lateral=np.array([0.25, -0.25, 0.3]),
     )
-    np.testing.assert_allclose(r.distance, [0.75, 0.75, 0.0])
+    np.testing.assert_allclose(r.distance, [0.75, 0.0, 0.0])  # forward only: backward earns nothing
 
 
 def test_bad_model_c_bodies_are_clear_errors() -> None:

@@ -112,11 +112,10 @@ class RolloutResult:
     @property
     def distance(self) -> np.ndarray:
         """l_g of eq. 4: how far the centre of mass moved along the floor, m. A 3-D body's is its
-        forward displacement less its sideways drift, and never below 0 (docs/paper.md)."""
-        forward = np.abs(self.com_end - self.com_start)
+        forward displacement (+x) less its sideways drift, and never below 0 (docs/paper.md)."""
         if self.lateral is None:
-            return forward
-        return np.maximum(forward - np.abs(self.lateral), 0.0)
+            return np.abs(self.com_end - self.com_start)
+        return np.maximum((self.com_end - self.com_start) - np.abs(self.lateral), 0.0)
 
     def row(self, i: int) -> dict[str, Any]:
         """Robot i's quantities as plain values (JSON-ready)."""
