@@ -18,7 +18,7 @@ from bipedevo.interop.robot import from_export
 BAD_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL")
 
 
-def _network(c: dict, order: list[str]):
+def _network(c: dict, order: list[str], scalar: bool = False):
     w_hidden, w_out = np.array(c["w_hidden"]), np.array(c["w_out"])
     scale = np.array(c["input_scale"][:-1])
     columns = [order.index(name) for name in c["inputs"][:-1]]  # the observation column of each input
@@ -38,7 +38,26 @@ def _network(c: dict, order: list[str]):
         a = u[0] + u[1][out_perm] * out_sign
         return limit * np.tanh(0.5 * a), state
 
-    return act
+    def layer(inputs, weights):
+        # the compiled loop's arithmetic (docs/export.md): each sum from 0.0, term by term
+        out = []
+        for column in range(weights.shape[1]):
+            total = 0.0
+            for value, weight in zip(inputs, weights[:, column], strict=True):
+                total += float(value) * float(weight)
+            out.append(total)
+        return out
+
+    def scalar_act(obs, state):
+        x = [float(obs[c]) * float(k) for c, k in zip(columns, scale, strict=True)]
+        mirrored = [x[int(p)] * float(q) for p, q in zip(perm, sign, strict=True)]
+        h1 = [0.5 + 0.5 * math.tanh(0.5 * a) for a in layer([*x, 1.0], w_hidden)]
+        h2 = [0.5 + 0.5 * math.tanh(0.5 * a) for a in layer([*mirrored, 1.0], w_hidden)]
+        u1, u2 = layer(h1, w_out), layer(h2, w_out)
+        a = [u1[o] + u2[int(out_perm[o])] * float(out_sign[o]) for o in range(len(u1))]
+        return np.array([limit * math.tanh(0.5 * v) for v in a]), state
+
+    return scalar_act if scalar else act
 
 
 def _oscillator(c: dict):
@@ -71,12 +90,13 @@ def _oscillator(c: dict):
     return act
 
 
-def replay_from_the_docs(folder: Path) -> dict:
+def replay_from_the_docs(folder: Path, scalar: bool = False) -> dict:
+    """The docs' episode; scalar: the network with the compiled loop's scalar arithmetic."""
     doc = json.loads((folder / "controller.json").read_text())
     model = mujoco.MjModel.from_xml_path(str(folder / "robot.xml"))
     data = mujoco.MjData(model)
     sim, init, c = doc["simulation"], doc["initial_state"], doc["controller"]
-    act = _network(c, doc["observation"]["order"]) if c["kind"] == "network" else _oscillator(c)
+    act = _network(c, doc["observation"]["order"], scalar) if c["kind"] == "network" else _oscillator(c)
     joints = doc["joints"]
     qadr = [model.jnt_qposadr[model.joint(j).id] for j in joints]
     vadr = [model.jnt_dofadr[model.joint(j).id] for j in joints]
@@ -204,6 +224,12 @@ def test_a_replay_written_from_the_docs_matches_bipedevo_replay(exported: Path) 
     assert compiled["status"] == ours["status"] and compiled["sim_time"] == ours["sim_time"]
     assert compiled["distance"] == pytest.approx(ours["distance"], rel=1e-9, abs=1e-12)
     assert compiled["step_lengths"] == pytest.approx(ours["step_lengths"], rel=1e-9, abs=1e-12)
+    if doc["controller"]["kind"] == "network":
+        # with the compiled loop's scalar arithmetic, the docs replay the run's episode bit for bit
+        scalar = replay_from_the_docs(exported, scalar=True)
+        assert (scalar["status"], scalar["sim_time"]) == (compiled["status"], compiled["sim_time"])
+        assert scalar["distance"] == compiled["distance"]
+        assert scalar["step_lengths"] == compiled["step_lengths"]
 
 
 def numpy_loop_replay(folder: Path) -> dict:
