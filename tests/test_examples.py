@@ -76,3 +76,16 @@ def test_the_api_tour_runs_and_its_figures_agree_with_the_run(tmp_path: Path) ->
     assert run.preferred.export(tmp_path / "robot").joinpath("robot.xml").exists()
     again = bipedevo.evaluate(run.config, out["bits"][None, :])
     assert again.distance[0] == out["search_best"]  # the simulator is deterministic
+
+
+def test_the_own_optimiser_examples_search_the_simulator() -> None:
+    """examples/own_optimiser.py: an ask/tell loop, CMA-ES and pymoo's NSGA-II on bipedevo.evaluate."""
+    namespace = runpy.run_path(str(EXAMPLES / "own_optimiser.py"))
+    for search in ("ask_tell", "cma_es"):
+        best = namespace[search](generations=3)
+        assert len(best) == 3 and all(0.0 < d < 2.0 for d in best)  # a second's walk: under 2 m
+    result = namespace["nsga2"](generations=2, population=12)
+    front = -np.atleast_2d(result.F)
+    assert front.shape[1] == 2 and ((0 < front[:, 0]) & (front[:, 0] <= 10.0)).all()  # eq. 5's range
+    assert (front[:, 1] >= 0).all()
+
