@@ -86,6 +86,5 @@ def test_the_own_optimiser_examples_search_the_simulator() -> None:
         assert len(best) == 3 and all(0.0 < d < 2.0 for d in best)  # a second's walk: under 2 m
     result = namespace["nsga2"](generations=2, population=12)
     front = -np.atleast_2d(result.F)
-    assert front.shape[1] == 2 and ((0 < front[:, 0]) & (front[:, 0] <= 10.0)).all()  # eq. 5's range
+    assert front.shape[1] == 2 and ((front[:, 0] > 0) & (front[:, 0] <= 10.0)).all()  # eq. 5's range
     assert (front[:, 1] >= 0).all()
-

@@ -120,3 +120,25 @@ def test_the_evolved_policy_carries_its_own_state_and_is_the_controller(exported
     assert first == again
     assert first["n_steps"] == expected["n_steps"] and first["status"] == expected["status"]
     assert first["distance"] == pytest.approx(expected["distance"], rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("model", ["A", "B", "C"])
+def test_a_body_no_run_evolved_is_an_environment_for_learning_from_scratch(model: str) -> None:
+    import bipedevo
+    from bipedevo.interop.gym_env import BipedEnv
+
+    body: dict = {"model": model}
+    controller = {"A": "network", "B": "oscillator", "C": "pattern"}[model]
+    if model == "C":
+        body["actuator"] = "servo"
+    cfg = bipedevo.load_config(preset="quick", overrides={"body": body, "controller": {"kind": controller}})
+    env = BipedEnv.from_body(cfg, termination="none")
+    check_env(env, skip_render_check=True)
+    assert env.robot.morph.shank_length == pytest.approx(0.14, abs=0.002)  # the middle of its range
+    obs, _ = env.reset(seed=0)
+    steps, truncated = 0, False
+    while not truncated:
+        obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        assert not terminated  # "none": a random policy's episode runs on to the time limit
+        steps += 1
+    assert steps == cfg.sim.control_steps and env.observation_space.contains(obs)

@@ -38,7 +38,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from bipedevo.interop.robot import EvolvedRobot, load_robot
+from bipedevo.config import Config
+from bipedevo.interop.robot import EvolvedRobot, body_robot, load_robot
 from bipedevo.simulation.morphology import joint_ranges
 from bipedevo.simulation.numpy_loop import EpisodeStepper
 from bipedevo.simulation.readout import MAX_SPEED, observation_names
@@ -166,6 +167,13 @@ class BipedEnv(gym.Env[np.ndarray, np.ndarray]):
         policy = EvolvedPolicy(self.robot)
         self._policies.append(policy)
         return policy
+
+    @classmethod
+    def from_body(cls, config: Config, **kwargs: Any) -> BipedEnv:
+        """An environment of config's body with no evolved robot (interop.robot.body_robot: every
+        gene at the middle of its range), for learning a controller from scratch; pass
+        `termination="none"` or `"falls"` so that early episodes last."""
+        return cls(robot=body_robot(config), **kwargs)
 
     # -- the Gymnasium API --------------------------------------------------------------------
     def reset(

@@ -211,7 +211,7 @@ def controller_document(
         "timestep": config.sim.timestep,
         "simulation": flat_simulation(config.sim),
         "observation": {
-            "order": observation_names(morph.actuated_joints),
+            "order": observation_names(morph.actuated_joints, morph.spatial),
             "units": (
                 "angles in rad, rates in rad/s, speed in m/s, foot positions in m (forward of the hip); "
                 "foot forces: the floor's normal force on each foot / (total mass x g)"
@@ -255,6 +255,20 @@ def from_run(run_dir: str | Path, individual: str | None = None) -> EvolvedRobot
     return EvolvedRobot.from_document(doc, xml, name)
 
 
+def body_robot(config: Config) -> EvolvedRobot:
+    """A robot of config's body that no run evolved, for learning from scratch (the Gymnasium
+    environment): every gene at the middle of its range, so the body's shank (and model C's hip
+    width and foot) are their ranges' middles, and the start is the middle of the initial state's
+    ranges (model C: standing still). Its controller is the config's at those middle genes: a
+    placeholder, not a walker."""
+    layout = Blueprint(config).layout
+    bits = layout.from_unit(np.full((1, layout.genes), 0.5))[0]
+    doc = controller_document(config, bits)
+    return EvolvedRobot.from_document(
+        doc, to_mjcf(body.from_table(doc["body"]), config.sim), f"model {config.body.model}"
+    )
+
+
 def load_robot(target: str | Path, individual: str | None = None) -> EvolvedRobot:
     """A robot from a run directory (its preferred robot, or `individual`), an export folder, or
     `example` (the shipped walker)."""
@@ -270,4 +284,4 @@ def load_robot(target: str | Path, individual: str | None = None) -> EvolvedRobo
     )
 
 
-__all__ = ["EvolvedRobot", "from_export", "from_run", "load_robot", "robot_xml"]
+__all__ = ["EvolvedRobot", "body_robot", "from_export", "from_run", "load_robot", "robot_xml"]
