@@ -24,14 +24,25 @@ def main() -> None:
     data = mujoco.MjData(model)
     data.qpos[3] = 1.0
     # a step in the middle of a swing: the right leg forward, its knee folded, the body swayed left
-    pose = {"left_hip_roll": -0.06, "right_hip_roll": 0.06, "right_hip_pitch": 0.35, "right_knee": 0.5,
-            "right_ankle_pitch": 0.15, "left_ankle_roll": 0.06, "right_ankle_roll": -0.06}
+    pose = {
+        "left_hip_roll": -0.06,
+        "right_hip_roll": 0.06,
+        "right_hip_pitch": 0.35,
+        "right_knee": 0.5,
+        "right_ankle_pitch": 0.15,
+        "left_ankle_roll": 0.06,
+        "right_ankle_roll": -0.06,
+    }
     for name, value in pose.items():
         data.qpos[model.joint(name).qposadr[0]] = value
     mujoco.mj_forward(model, data)
     renderer = mujoco.Renderer(model, height=420, width=360)
     panels = []
-    for title, azimuth, elevation in (("front", 180.0, -5.0), ("side", 90.0, -5.0), ("above left", 135.0, -25.0)):
+    for title, azimuth, elevation in (
+        ("front", 180.0, -5.0),
+        ("side", 90.0, -5.0),
+        ("above left", 135.0, -25.0),
+    ):
         camera = mujoco.MjvCamera()
         camera.distance, camera.azimuth, camera.elevation = 0.95, azimuth, elevation
         camera.lookat[:] = [0.0, 0.0, 0.3]

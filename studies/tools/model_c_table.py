@@ -20,7 +20,9 @@ OP3 = {"thigh_shank": 0.11015 / 0.110, "hip_width_leg": 0.07 / 0.22, "foot_lengt
 
 
 def walks(g: dict, forward: float) -> bool:
-    return g["steps"] >= 8 and g["status"] == "time_limit" and forward >= 0.5 and abs(g["lateral_drift_m"]) < 0.2
+    return (
+        g["steps"] >= 8 and g["status"] == "time_limit" and forward >= 0.5 and abs(g["lateral_drift_m"]) < 0.2
+    )
 
 
 def row_of(run: Path, individual: str | None) -> tuple[dict, dict, object]:
@@ -39,7 +41,8 @@ def main() -> None:
         run = sweep / f"seed-{s}"
         store = RunStore(run, readonly=True)
         best = store.query(
-            "SELECT phase, generation, idx FROM individuals WHERE phase = 1 ORDER BY distance DESC, generation, idx LIMIT 1"
+            "SELECT phase, generation, idx FROM individuals WHERE phase = 1 "
+            "ORDER BY distance DESC, generation, idx LIMIT 1"
         )[0]
         timing = json.loads((run / "timing.json").read_text())
         store.close()
@@ -56,17 +59,26 @@ def main() -> None:
             f"| {s} | {p['speed_m_s']:.3f} | {p['froude_number']:.4f} | {p['step_length_m']:.3f} | "
             f"{p['step_period_s']:.3f} | {p['lateral_sway_m']:.3f} | {p['cost_of_transport']:.2f} | "
             f"{p['peak_torque_n_m']:.2f} / {m.torque_limit:g} | {p['peak_joint_speed_rad_s']:.1f} / "
-            f"{m.servo.no_load_speed if m.servo else float('nan'):g} | {m.thigh_length / m.shank_length:.2f} | "
+            f"{m.servo.no_load_speed if m.servo else float('nan'):g} | "
+            f"{m.thigh_length / m.shank_length:.2f} | "
             f"{m.hip_width / m.leg_length:.2f} | {m.foot_length / m.leg_length:.2f} |"
         )
-    print("| seed | phase-1 best: steps, forward, sideways, ending | walks | preferred: steps, forward, sideways, ending | walks | wall time |")
+    print(
+        "| seed | phase-1 best: steps, forward, sideways, ending | walks "
+        "| preferred: steps, forward, sideways, ending | walks | wall time |"
+    )
     print("| --- | --- | --- | --- | --- | --- |")
     print("\n".join(walk_rows))
     print()
-    print("| seed | speed (m/s) | Froude | step (m) | period (s) | sway (m) | CoT | peak torque / stall (N·m) | peak speed / no-load (rad/s) | thigh : shank | hip width / leg | foot / leg |")
+    print(
+        "| seed | speed (m/s) | Froude | step (m) | period (s) | sway (m) | CoT "
+        "| peak torque / stall (N·m) | peak speed / no-load (rad/s) | thigh : shank "
+        "| hip width / leg | foot / leg |"
+    )
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     print("\n".join(gait_rows))
-    print(f"| ROBOTIS OP3 | | | | | | | 5 (forcerange) | | {OP3['thigh_shank']:.2f} | {OP3['hip_width_leg']:.2f} | {OP3['foot_length_leg']:.2f} |")
+    op3 = f"{OP3['thigh_shank']:.2f} | {OP3['hip_width_leg']:.2f} | {OP3['foot_length_leg']:.2f}"
+    print(f"| ROBOTIS OP3 | | | | | | | 5 (forcerange) | | {op3} |")
 
 
 if __name__ == "__main__":

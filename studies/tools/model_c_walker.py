@@ -33,8 +33,12 @@ def episodes(values: np.ndarray, timestep_divisor: int = 1):
     params = PatternParams(values)
     init = InitialState.standing(n, len(morph.actuated_joints))
     result = rollout_models(
-        models, init, lambda o, s: controller.act(params, o, s, sim.control_dt),
-        controller.init_state(params), sim, threads=2,
+        models,
+        init,
+        lambda o, s: controller.act(params, o, s, sim.control_dt),
+        controller.init_state(params),
+        sim,
+        threads=2,
     )
     return result
 
@@ -55,13 +59,28 @@ def main() -> None:
     walk = float(sys.argv[3]) if len(sys.argv) > 3 else 0.0  # 0: step in place first
     # rocking in place: at 1.75 Hz a 0.05 rad sway alone lifts each foot in turn; the reset at
     # landing, no feedback yet
-    start = {"frequency": 1.75, "roll_amplitude": 0.05, "hip_amplitude": 0.0, "hip_offset": 0.0,
-             "knee_offset": 0.0, "knee_amplitude": 0.0, "ankle_offset": 0.0, "roll_gain": 0.0,
-             "roll_rate_gain": 0.0, "pitch_gain": 0.0, "pitch_rate_gain": 0.0, "ankle_roll_gain": 0.0,
-             "reset_phase": np.pi, "hip_phase": 0.0, "knee_phase": 0.0}
+    start = {
+        "frequency": 1.75,
+        "roll_amplitude": 0.05,
+        "hip_amplitude": 0.0,
+        "hip_offset": 0.0,
+        "knee_offset": 0.0,
+        "knee_amplitude": 0.0,
+        "ankle_offset": 0.0,
+        "roll_gain": 0.0,
+        "roll_rate_gain": 0.0,
+        "pitch_gain": 0.0,
+        "pitch_rate_gain": 0.0,
+        "ankle_roll_gain": 0.0,
+        "reset_phase": np.pi,
+        "hip_phase": 0.0,
+        "knee_phase": 0.0,
+    }
     x0 = np.array([(start[n] - LOW[k]) / (HIGH[k] - LOW[k]) for k, n in enumerate(NAMES)])
     x0 = np.clip(x0, 0.02, 0.98)
-    es = cma.CMAEvolutionStrategy(x0, 0.08, {"bounds": [0, 1], "popsize": 32, "seed": seed + 1, "verbose": -9})
+    es = cma.CMAEvolutionStrategy(
+        x0, 0.08, {"bounds": [0, 1], "popsize": 32, "seed": seed + 1, "verbose": -9}
+    )
     best = (-np.inf, None)
     for g in range(generations):
         xs = np.array(es.ask())
@@ -79,7 +98,7 @@ def main() -> None:
             flush=True,
         )
     print("best", best[0])
-    print({n: round(float(v), 4) for n, v in zip(NAMES, best[1])})
+    print({n: round(float(v), 4) for n, v in zip(NAMES, best[1], strict=True)})
 
 
 if __name__ == "__main__":

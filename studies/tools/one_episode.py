@@ -49,9 +49,8 @@ def main() -> None:
         ]
         return sum(a != b for a, b in zip(stored, got, strict=True))
 
-    print(
-        f"compiled loop (replay, robustness): {differ(simulate(config, bits, threads=2))} of {len(chosen)} differ"
-    )
+    replayed = simulate(config, bits, threads=2)
+    print(f"compiled loop (replay, robustness): {differ(replayed)} of {len(chosen)} differ")
     bp = Blueprint(config)
     ph = bp.decode(bits)
     models = [compile_model(m, config.sim) for m in ph.morphologies]
