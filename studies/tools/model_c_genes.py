@@ -21,9 +21,8 @@ GENES = ("shank_length", "hip_width", "foot_length")
 
 def main() -> None:
     sweep = Path(sys.argv[1])
-    print(
-        "| seed | individuals | ρ(shank, distance) | ρ(hip width, distance) | ρ(foot, distance) | whole-episode robots: shank, hip, foot (median) |"
-    )
+    head = "| seed | individuals | ρ(shank, distance) | ρ(hip width, distance) | ρ(foot, distance) "
+    print(head + "| whole-episode robots: shank, hip, foot (median) |")
     print("| --- | --- | --- | --- | --- | --- |")
     for run in sorted(sweep.glob("seed-*")):
         store = RunStore(run, readonly=True)
@@ -35,9 +34,8 @@ def main() -> None:
         whole = np.array([r["status"] == "time_limit" for r in rows])
         rho = [float(spearmanr(genes[g], distance).statistic) for g in GENES]
         med = ", ".join(f"{np.median(genes[g][whole]):.3f}" for g in GENES) if whole.any() else "–"
-        print(
-            f"| {run.name[5:]} | {len(rows)} | {rho[0]:+.2f} | {rho[1]:+.2f} | {rho[2]:+.2f} | {med} ({int(whole.sum())}) |"
-        )
+        cells = f"{rho[0]:+.2f} | {rho[1]:+.2f} | {rho[2]:+.2f}"
+        print(f"| {run.name[5:]} | {len(rows)} | {cells} | {med} ({int(whole.sum())}) |")
 
 
 if __name__ == "__main__":
