@@ -30,6 +30,7 @@ from bipedevo.bench.rollout import engine_floor
 from bipedevo.config import Config
 from bipedevo.evaluation.phenotype import Blueprint, Phenotypes
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
+from bipedevo.simulation import numpy_loop
 from bipedevo.simulation.morphology import compile_model
 from bipedevo.simulation.results import InitialState
 
@@ -118,10 +119,21 @@ def bench_loop(
         )
 
     run(compiled, True)  # the first call loads (or compiles) the loop: set-up, not stepping
-    # the engine floor steps the NumPy loop's own controls (recorded by a traced run)
-    traced = run(python, False, trace=True)
-    assert traced.trace is not None
-    controls = np.ascontiguousarray(traced.trace.torque)
+    # the engine floor steps the NumPy loop's own commands (a servo's targets, a torque source's
+    # torques), recorded as the loop clips them into ctrl
+    ranges = np.stack([m.actuator_ctrlrange for m in models])
+    commands: list[np.ndarray] = []
+    step = engine.python_act(bp.controller, gen.params, python)
+
+    def recorded(obs: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        command, state = step(obs, state)
+        commands.append(np.clip(command, ranges[:, :, 0], ranges[:, :, 1]))
+        return command, state
+
+    numpy_loop.rollout_models(
+        models, gen.initial, recorded, gen.controller_state, python, threads, False, False
+    )
+    controls = np.ascontiguousarray(np.stack(commands, axis=1))
     gen_python, gen_compiled, whole_python, whole_compiled, floor = [], [], [], [], []
     same_endings = True
     for _ in range(repeats):  # interleaved, so that all see the same machine load
