@@ -122,6 +122,9 @@ def test_the_evolved_policy_carries_its_own_state_and_is_the_controller(exported
     assert first["distance"] == pytest.approx(expected["distance"], rel=1e-9, abs=1e-12)
 
 
+# a servo body acts in its joints' ranges (radians, not [-1, 1]): its targets reach the servos
+# exactly, so the evolved policy's episode is the replay's; Gymnasium recommends [-1, 1]
+@pytest.mark.filterwarnings("ignore:.*symmetric and normalized space")
 @pytest.mark.parametrize("model", ["A", "B", "C"])
 def test_a_body_no_run_evolved_is_an_environment_for_learning_from_scratch(model: str) -> None:
     import bipedevo
