@@ -259,3 +259,16 @@ def test_the_3d_oscillator_is_mirror_symmetric() -> None:
     np.testing.assert_allclose(mirrored, targets[:, tau_perm] * tau_sign, atol=1e-12)
     np.testing.assert_allclose(mirrored_after, after[:, swap], atol=1e-12)
     assert not np.allclose(mirrored, targets)
+
+
+def test_a_weaker_servo_is_a_lower_stall_torque_not_a_narrower_range() -> None:
+    from bipedevo.simulation.disturbance import perturbed_model
+
+    model = compile_model(_c(servo=SERVO), SimConfig())
+    weaker = perturbed_model(model, torque_limit=0.9)
+    np.testing.assert_allclose(weaker.actuator_forcerange, 0.9 * model.actuator_forcerange)
+    np.testing.assert_array_equal(weaker.actuator_ctrlrange, model.actuator_ctrlrange)
+    torque = compile_model(_c(), SimConfig())
+    np.testing.assert_allclose(
+        perturbed_model(torque, torque_limit=0.9).actuator_ctrlrange, 0.9 * torque.actuator_ctrlrange
+    )

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from bipedevo.simulation.readout import observation_width
+from bipedevo.simulation.readout import is_servo, observation_width
 
 
 @dataclass(frozen=True)
@@ -156,7 +156,8 @@ def perturbed_model(
 ) -> mujoco.MjModel:
     """A copy of model with every link's mass and inertia scaled by mass (the upper body's by
     upper_body_mass on top), every sliding friction by friction, the motors' limit by
-    torque_limit, and the given timestep; model itself is left alone (it may be cached)."""
+    torque_limit (a servo's stall torque), and the given timestep; model itself is left alone
+    (it may be cached)."""
     out = copy.copy(model)
     if timestep is not None:
         out.opt.timestep = timestep
@@ -167,7 +168,10 @@ def perturbed_model(
         out.body_mass[body] *= upper_body_mass
         out.body_inertia[body] *= upper_body_mass
     out.geom_friction[:, 0] *= friction
-    out.actuator_ctrlrange *= torque_limit
+    if is_servo(out):  # a servo's limit is its force range; its command range is the joints'
+        out.actuator_forcerange *= torque_limit
+    else:
+        out.actuator_ctrlrange *= torque_limit
     return out
 
 
