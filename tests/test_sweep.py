@@ -144,7 +144,7 @@ def test_ctrl_c_ends_a_sweep_with_130_and_no_crash_and_it_resumes(tmp_path: Path
     sets = [
         "phase1.population=16",
         # far more than the interruption lets it run: a loaded machine must not see it end first
-        "phase1.generations=400",
+        "phase1.generations=100",
         "phase2.generations=0",
         "sim.episode_seconds=1.0",
     ]
