@@ -202,9 +202,10 @@ def progress(run: RunData, path: Path) -> Path:
         x2 = [r["generation"] for r in g2]
         ax = axes[0, 1]
         for key, label in (("efficiency", "$f_{efficiency}$"), ("movability", "$f_{movability}$")):
-            (line,) = ax.plot(x2, [r[f"best_{key}"] for r in g2], label=f"best {label}")
+            # the best of each objective alone: a robot that stands still has the best f_efficiency
+            (line,) = ax.plot(x2, [r[f"best_{key}"] for r in g2], label=f"best {label}, any robot")
             ax.plot(x2, [r[f"mean_{key}"] for r in g2], "--", color=line.get_color(), label=f"mean {label}")
-        ax.set_title("phase 2: objectives")
+        ax.set_title("phase 2: each objective's best and mean")
         ax.set_xlabel("generation")
         ax.legend(fontsize=7)
         ax = axes[0, 2]
