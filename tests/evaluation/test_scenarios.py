@@ -377,6 +377,26 @@ def test_the_nominal_and_drawn_plans_are_the_same_episodes_in_every_generation()
     assert plan.simulated_under(drawn) == (_ep(episodes=3),) * 3
 
 
+def test_the_timestep_plan_is_the_nominal_episode_and_half_the_step_in_both_phases() -> None:
+    # whatever the ranges say (the defaults perturb masses, friction, pushes...), only the step
+    cfg = _config(plan="timestep-v1", episodes=9)
+    for phase, g in ((1, 0), (1, 99), (2, 0), (2, 39)):
+        ep = plan.episodes(cfg, phase, g)
+        assert (ep.episodes, ep.combine, ep.falls, ep.factors, ep.magnitudes) == (
+            1,
+            "worst",
+            "scaled",
+            "one",
+            "bounds",
+        )
+        assert ep.perturbed_kinds("B") == ["timestep"] and ep.finest_timestep_divisor == 2
+    # issue 59's A/B ran this schedule at 6ca9f8b in version 3's keys; HEAD's plan gives the same
+    # rows (checked on a cut-short quick-oscillator run, 96 rows): its scenario is half the step
+    (only,) = scenarios.scenarios(cfg, plan.final(cfg))
+    assert only.timestep_divisor == 2
+    assert (only.mass, only.friction, only.torque_limit, only.push_impulse) == (1.0, 1.0, 1.0, 0.0)
+
+
 def test_the_curriculum_plan_is_staircases_then_pushes_in_phase_1_and_one_factor_bounds_in_phase_2() -> None:
     cfg = _config(preset="quick-oscillator", **CURRICULUM)
     half = cfg.phase1.generations // 2

@@ -451,8 +451,10 @@ class RobustnessConfig:
 
     # evaluation/plan.py's registry: "nominal", the paper's one episode; "drawn-v1", `episodes`
     # drawn episodes of every quantity at once in both phases; "curriculum-v1", the schedule
-    # that met the robustness target (docs/robustness.md)
-    plan: Literal["nominal", "drawn-v1", "curriculum-v1"] = "nominal"
+    # that met the robustness target (docs/robustness.md); "timestep-v1", the nominal episode
+    # and one at half the timestep, the worst of the two (walkers that do not depend on the
+    # integrator: studies/LOG.md, "Selecting on two timesteps")
+    plan: Literal["nominal", "drawn-v1", "curriculum-v1", "timestep-v1"] = "nominal"
     # perturbed episodes per chromosome beside its nominal one: "drawn-v1"'s drawn episodes,
     # "curriculum-v1"'s one-factor episodes of phase 2. A generation costs (episodes + 1) times
     # as much

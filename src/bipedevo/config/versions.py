@@ -255,7 +255,10 @@ def _schedule(plan: str, episodes: int, phase1_generations: int) -> dict[str, An
     return out
 
 
-PLAN_NAMES = ("nominal", "drawn-v1", "curriculum-v1")
+PLAN_NAMES = ("nominal", "drawn-v1", "curriculum-v1", "timestep-v1")
+# the plans a version-3 schedule is matched against (timestep-v1 came after version 3: a version-3
+# file states its schedule key by key, and 6ca9f8b runs it)
+V3_PLANS = ("nominal", "drawn-v1", "curriculum-v1")
 
 
 def robustness_v4(old: Mapping[str, Any], phase1_generations: int, version: int) -> dict[str, Any]:
@@ -265,7 +268,7 @@ def robustness_v4(old: Mapping[str, Any], phase1_generations: int, version: int)
     ranges = {k: rest.pop(k) for k in RANGE_KEYS if k in rest}
     episodes = rest.get("episodes", 0)
     best: tuple[int, str, list[tuple[str, Any, Any]]] | None = None
-    for plan in PLAN_NAMES:
+    for plan in V3_PLANS:
         if (plan == "nominal") != (episodes == 0):
             continue
         wanted = _schedule(plan, episodes, phase1_generations)

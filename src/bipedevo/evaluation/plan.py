@@ -9,6 +9,8 @@ ids do: a plan that changed would be another name, so a run that names one stays
 - "nominal": the paper's one episode, in both phases.
 - "drawn-v1": `episodes` episodes beside the nominal one in both phases, each drawing every
   quantity of the ranges at once, drawn once for the run; objectives the mean over them.
+- "timestep-v1": the nominal episode and one at half the timestep in both phases, the worst of
+  the two: walkers whose gait a finer integrator step does not undo (issue 59).
 - "curriculum-v1": the schedule that met the robustness target (docs/robustness.md). Phase 2:
   `episodes` one-factor episodes at the ends of the ranges and six full pushes, forward and
   backward; the mean distance and the worst efficiency and movability; a fall costs the time
@@ -153,8 +155,36 @@ def _curriculum(config: Config, phase: int, generation: int) -> Episodes:
     )
 
 
+def _timestep(config: Config, phase: int, generation: int) -> Episodes:
+    """The nominal episode and one at half the timestep, in both phases; the worst of the two
+    (phase 1's distance, phase 2's efficiency and movability), a fall costing its time. Nothing
+    else is perturbed, whatever the ranges say."""
+    return dataclasses.replace(
+        ranged(config),
+        mass=0.0,
+        upper_body_mass=0.0,
+        friction=0.0,
+        torque_limit=0.0,
+        push=0.0,
+        noise=0.0,
+        delay=0,
+        floor_step=0.0,
+        finest_timestep_divisor=2,
+        episodes=1,
+        combine="worst",
+        falls="scaled",
+        factors="one",
+        magnitudes="bounds",
+    )
+
+
 Plan = Callable[[Config, int, int], Episodes]
-PLANS: dict[str, Plan] = {"nominal": _nominal, "drawn-v1": _drawn, "curriculum-v1": _curriculum}
+PLANS: dict[str, Plan] = {
+    "nominal": _nominal,
+    "drawn-v1": _drawn,
+    "curriculum-v1": _curriculum,
+    "timestep-v1": _timestep,
+}
 
 
 def episodes(config: Config, phase: int, generation: int | None = None) -> Episodes:
