@@ -119,6 +119,14 @@ CURRICULUM_STAIRCASES = (1, 3)  # phase 1's staircases before and after its push
 CURRICULUM_PHASE1_PUSHES = 2  # phase 1's full pushes from the middle of phase 1 on
 
 
+def _unperturbed(ep: Episodes) -> Episodes:
+    """ep with no mass, friction, torque, push, noise or delay perturbed (its floor step and
+    timestep left as they are): what a plan that perturbs one thing starts from."""
+    return dataclasses.replace(
+        ep, mass=0.0, upper_body_mass=0.0, friction=0.0, torque_limit=0.0, push=0.0, noise=0.0, delay=0
+    )
+
+
 def _curriculum(config: Config, phase: int, generation: int) -> Episodes:
     base = dataclasses.replace(
         ranged(config),
@@ -135,15 +143,8 @@ def _curriculum(config: Config, phase: int, generation: int) -> Episodes:
     # phase 1 finds walkers on its staircases first; the pushes then select among them
     pushed = generation >= config.phase1.generations // 2
     floor_only = dataclasses.replace(
-        base,
+        _unperturbed(base),
         episodes=CURRICULUM_STAIRCASES[pushed],
-        mass=0.0,
-        upper_body_mass=0.0,
-        friction=0.0,
-        torque_limit=0.0,
-        push=0.0,
-        noise=0.0,
-        delay=0,
         finest_timestep_divisor=1,
         redrawn=True,  # a fixed staircase's places can be fitted; drawn anew they cannot
         draw=generation_draw(phase, generation),
@@ -160,14 +161,7 @@ def _timestep(config: Config, phase: int, generation: int) -> Episodes:
     (phase 1's distance, phase 2's efficiency and movability), a fall costing its time. Nothing
     else is perturbed, whatever the ranges say."""
     return dataclasses.replace(
-        ranged(config),
-        mass=0.0,
-        upper_body_mass=0.0,
-        friction=0.0,
-        torque_limit=0.0,
-        push=0.0,
-        noise=0.0,
-        delay=0,
+        _unperturbed(ranged(config)),
         floor_step=0.0,
         finest_timestep_divisor=2,
         episodes=1,
