@@ -91,3 +91,36 @@ def matvec(weights: np.ndarray, x: np.ndarray) -> np.ndarray:
     if x.ndim == 2:
         return np.matmul(x[:, None, :], weights)[:, 0, :]
     return np.matmul(x, weights)
+
+
+# a controller of named scalar constants, each a gene (low, high, what it is): model C's two
+CONSTANT_BITS = 8
+Constants = dict[str, tuple[float, float, str]]
+
+
+def constant_fields(constants: Constants) -> list[GenomeField]:
+    """One gene of CONSTANT_BITS per constant, in the table's order."""
+    return [GenomeField(name, CONSTANT_BITS, lo, hi, (), what) for name, (lo, hi, what) in constants.items()]
+
+
+def constant_values(constants: Constants, genes: dict[str, np.ndarray]) -> np.ndarray:
+    """(n, constants) the decoded constants, a column each in the table's order."""
+    return np.stack([np.asarray(genes[name], float) for name in constants], axis=1)
+
+
+def constants_to_json(constants: Constants, row: np.ndarray) -> dict[str, float]:
+    """One robot's constants by name (controller.json)."""
+    return {name: float(row[k]) for k, name in enumerate(constants)}
+
+
+def constants_from_json(constants: Constants, data: dict[str, Any]) -> np.ndarray:
+    """(1, constants) from constants_to_json's table."""
+    return np.array([[float(data[name]) for name in constants]])
+
+
+def require_servo_model_c(morph: Morphology, what: str) -> None:
+    """The ValueError a model-C controller raises for another body or for torque joints."""
+    if not morph.spatial:
+        raise ValueError(f"{what} drives model C's joints (body.model = 'C')")
+    if morph.servo is None:
+        raise ValueError(f"{what} sets servo targets (body.actuator = 'servo')")

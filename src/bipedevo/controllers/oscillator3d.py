@@ -40,6 +40,13 @@ from typing import Any
 import numba
 import numpy as np
 
+from bipedevo.controllers.base import (
+    constant_fields,
+    constant_values,
+    constants_from_json,
+    constants_to_json,
+    require_servo_model_c,
+)
 from bipedevo.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
 from bipedevo.simulation.readout import observation_names
@@ -219,10 +226,7 @@ class Oscillator3d:
     kind = "oscillator-3d"
 
     def __init__(self, morph: Morphology):
-        if not morph.spatial:
-            raise ValueError("the 3-D oscillator drives model C's joints (body.model = 'C')")
-        if morph.servo is None:
-            raise ValueError("the 3-D oscillator sets servo targets (body.actuator = 'servo')")
+        require_servo_model_c(morph, "the 3-D oscillator")
         self.joints = morph.actuated_joints
         names = observation_names(self.joints, spatial=True)
         self.roles = np.array([ROLES[j.split("_", 1)[1]] for j in self.joints], np.int64)
@@ -232,10 +236,10 @@ class Oscillator3d:
         )
 
     def genome_fields(self) -> list[GenomeField]:
-        return [GenomeField(name, 8, lo, hi, (), what) for name, (lo, hi, what) in CONSTANTS.items()]
+        return constant_fields(CONSTANTS)
 
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> Oscillator3dParams:
-        return Oscillator3dParams(np.stack([np.asarray(genes[name], float) for name in NAMES], axis=1))
+        return Oscillator3dParams(constant_values(CONSTANTS, genes))
 
     def init_state(
         self, params: Oscillator3dParams, genes: dict[str, np.ndarray] | None = None
@@ -258,11 +262,14 @@ class Oscillator3d:
         return targets, new
 
     def to_json(self, params: Oscillator3dParams, i: int) -> dict[str, Any]:
-        values = {name: float(params.values[i, k]) for k, name in enumerate(NAMES)}
-        return {"kind": self.kind, "outputs": list(self.joints), **values}
+        return {
+            "kind": self.kind,
+            "outputs": list(self.joints),
+            **constants_to_json(CONSTANTS, params.values[i]),
+        }
 
     def from_json(self, data: dict[str, Any]) -> Oscillator3dParams:
-        return Oscillator3dParams(np.array([[float(data[name]) for name in NAMES]]))
+        return Oscillator3dParams(constants_from_json(CONSTANTS, data))
 
 
 __all__ = ["CONSTANTS", "NAMES", "Oscillator3d", "Oscillator3dParams"]

@@ -28,6 +28,13 @@ from typing import Any
 
 import numpy as np
 
+from bipedevo.controllers.base import (
+    constant_fields,
+    constant_values,
+    constants_from_json,
+    constants_to_json,
+    require_servo_model_c,
+)
 from bipedevo.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
 from bipedevo.simulation.readout import observation_names
@@ -72,10 +79,7 @@ class PhasePattern:
     kind = "pattern"
 
     def __init__(self, morph: Morphology):
-        if not morph.spatial:
-            raise ValueError("the pattern generator drives model C's joints (body.model = 'C')")
-        if morph.servo is None:
-            raise ValueError("the pattern generator sets servo targets (body.actuator = 'servo')")
+        require_servo_model_c(morph, "the pattern generator")
         self.joints = morph.actuated_joints
         names = observation_names(self.joints, spatial=True)
         self.roll, self.roll_rate = names.index("root_roll"), names.index("root_roll_rate")
@@ -84,10 +88,10 @@ class PhasePattern:
         self.column = {j: k for k, j in enumerate(self.joints)}
 
     def genome_fields(self) -> list[GenomeField]:
-        return [GenomeField(name, 8, lo, hi, (), what) for name, (lo, hi, what) in CONSTANTS.items()]
+        return constant_fields(CONSTANTS)
 
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> PatternParams:
-        return PatternParams(np.stack([np.asarray(genes[name], float) for name in NAMES], axis=1))
+        return PatternParams(constant_values(CONSTANTS, genes))
 
     def init_state(self, params: PatternParams, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
         """(n, 3): the phase (0: the sway begins toward the left leg), each foot's time in the air."""
@@ -135,8 +139,8 @@ class PhasePattern:
         return {
             "kind": self.kind,
             "outputs": list(self.joints),
-            **{name: float(params[name][i]) for name in NAMES},
+            **constants_to_json(CONSTANTS, params.values[i]),
         }
 
     def from_json(self, data: dict[str, Any]) -> PatternParams:
-        return PatternParams(np.array([[float(data[name]) for name in NAMES]]))
+        return PatternParams(constants_from_json(CONSTANTS, data))
