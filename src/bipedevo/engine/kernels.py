@@ -448,26 +448,26 @@ def pattern_act(
     roll = obs[columns[0]] + p[_ROLL_RATE_GAIN] * obs[columns[1]]
     pitch = obs[columns[2]] + p[_PITCH_RATE_GAIN] * obs[columns[3]]
     half = torque.shape[0] // 2
-    for j in range(torque.shape[0]):
-        left_leg = j < half
-        s = 1.0 if left_leg else -1.0
-        leg = phase + (math.pi if left_leg else 0.0)
+    for side in range(2):  # each leg's targets once, then its joints (the left leg's come first)
+        s = 1.0 if side == 0 else -1.0
+        leg = phase + (math.pi if side == 0 else 0.0)
         hip_roll = p[_ROLL_AMPLITUDE] * math.sin(leg) + p[_ROLL_GAIN] * s * roll
         hip = p[_HIP_OFFSET] + p[_HIP_AMPLITUDE] * math.sin(leg + p[_HIP_PHASE]) - p[_PITCH_GAIN] * pitch
         knee = p[_KNEE_OFFSET] + p[_KNEE_AMPLITUDE] * max(0.0, math.sin(leg + p[_KNEE_PHASE]))
-        role = roles[j]
-        if role == 0:
-            torque[j] = hip_roll
-        elif role == 1:
-            torque[j] = hip
-        elif role == 2:
-            torque[j] = knee
-        elif role == 3:
-            torque[j] = knee - hip + p[_ANKLE_OFFSET]
-        elif role == 4:
-            torque[j] = -hip_roll + p[_ANKLE_ROLL_GAIN] * s * obs[columns[0]]
-        else:
-            torque[j] = 0.0
+        for j in range(side * half, (side + 1) * half):
+            role = roles[j]
+            if role == 0:
+                torque[j] = hip_roll
+            elif role == 1:
+                torque[j] = hip
+            elif role == 2:
+                torque[j] = knee
+            elif role == 3:
+                torque[j] = knee - hip + p[_ANKLE_OFFSET]
+            elif role == 4:
+                torque[j] = -hip_roll + p[_ANKLE_ROLL_GAIN] * s * obs[columns[0]]
+            else:
+                torque[j] = 0.0
 
 
 @numba.njit(cache=True, nogil=True)
