@@ -233,3 +233,16 @@ def test_every_plan_and_variant_a_config_can_name_has_its_code() -> None:
     assert set(plans) == set(plan.PLANS) == set(versions.PLAN_NAMES)
     variants = get_args(get_type_hints(config.OscillatorConfig)["variant"])
     assert set(variants) == set(versions.MECHANISMS)
+
+
+def test_the_keys_version_4_gained_are_left_out_of_run_ids_at_todays_defaults() -> None:
+    # versions.LATER_4 writes their neutral values out (versions.py is below the sections): a
+    # default that moved without it would change every version-4 run id
+    from bipedevo.config import versions
+
+    table = config.to_dict(config.Config())
+    for path, neutral in versions.LATER_4.items():
+        value: Any = table
+        for name in path:
+            value = value[name]
+        assert value == neutral, path

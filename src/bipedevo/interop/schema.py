@@ -11,18 +11,18 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any
+from typing import Any, get_args, get_type_hints
 
 import numpy as np
 
 from bipedevo import config as config_mod
-from bipedevo.config import Config, ConfigError, Detection, Physics, SimConfig
+from bipedevo.config import Config, ConfigError, ControllerConfig, Detection, Physics, SimConfig
 from bipedevo.simulation import body
 from bipedevo.simulation.readout import MAX_SPEED
 
 SCHEMA = "bipedevo.controller/1"
 REQUIRED = ("schema", "controller", "initial_state", "controller_state", "body", "simulation", "config")
-KINDS = ("network", "oscillator", "pattern", "oscillator-3d")
+KINDS: tuple[str, ...] = get_args(get_type_hints(ControllerConfig)["kind"])  # the config's own list
 # the oscillator's mechanism switches and touchdown constants, recorded since issue 60
 LATER_CONTROLLER_KEYS = ("mechanisms", "phase_reset_swing", "touch_threshold")
 
