@@ -201,14 +201,17 @@ def _episodes(
         force_right = abs(sensordata[sensors[3]]) / weight[i]
         air_left, air_right, last_touchdown = 0, 0, -1  # disturbance.GaitPushes, for this robot
         due[:] = -1
+        # a free base's attitude: of the placement now, then after each control step's physics,
+        # read by the tilt rule and by the next step's observation
+        roll, pitch, upright = 0.0, 0.0, 1.0
+        if free:
+            roll, pitch, upright = frames.attitude(qpos[3], qpos[4], qpos[5], qpos[6])
         for k in range(nsteps):
             for j in range(nu):
                 obs[j] = qpos[qadr[j]]
             obs[nu] = force_left
             obs[nu + 1] = force_right
-            roll = 0.0
             if free:  # Readout.observation() of a free base
-                roll, pitch, _ = frames.attitude(qpos[3], qpos[4], qpos[5], qpos[6])
                 obs[nu + 2] = pitch
                 obs[nu + 3] = qvel[4]
             else:
@@ -265,6 +268,8 @@ def _episodes(
                         sensordata, sensors, geom_xpos, geom_xmat, link_ids, link_reach, i, touch_margin
                     )
             steps[i] += 1
+            if free:
+                roll, pitch, upright = frames.attitude(qpos[3], qpos[4], qpos[5], qpos[6])
             step_work = 0.0
             for j in range(nu):
                 given[j] = actuator_force[j] - emf[i, j] * qvel[vadr[j]] if servo else ctrl[j]
@@ -350,12 +355,10 @@ def _episodes(
                     status[i] = _FELL
                     code[i] = FELL
                     break
-                if free:
-                    _, _, upright = frames.attitude(qpos[3], qpos[4], qpos[5], qpos[6])
-                    if upright < COS_TILT:
-                        status[i] = _FELL
-                        code[i] = TILTED
-                        break
+                if free and upright < COS_TILT:
+                    status[i] = _FELL
+                    code[i] = TILTED
+                    break
                 airborne = 0.0 if (left_contact or right_contact) else airborne + dt
                 if airborne > flight_tolerance + 1e-12:
                     status[i] = _AIRBORNE
