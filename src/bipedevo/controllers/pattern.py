@@ -9,11 +9,14 @@ that one rule serves both legs and the controller is mirror-symmetric:
     hip roll   = A_roll sin(phi_leg) + g_roll (s roll + c roll_rate)       weight shift
     hip pitch  = h0 + A_hip sin(phi_leg + psi_hip) - g_pitch (pitch + c pitch_rate)
     knee       = k0 + A_knee max(0, sin(phi_leg + psi_knee))               the swing leg folds
-    ankle pitch= knee - hip pitch + a0                                     the plate stays level
+    ankle pitch= b_knee knee - b_hip hip pitch + a0                        the body over the plate
     ankle roll = -hip roll + g_ankle (s roll)                              ...and flat sideways
     hip yaw    = 0
 
-where s = +1 for the left leg and -1 for the right (a roll to the right is one away from the
+where b_knee and b_hip make the ankle the one that holds the body's centre of mass over the
+ankle when both legs take that hip pitch and knee (stance_balance: the standing robot's statics,
+linearised, from its own link lengths and masses), so that every posture the genes can name
+stands, and a0 leans the body from there. s = +1 for the left leg and -1 for the right (a roll to the right is one away from the
 left leg), roll, pitch and their rates are the upper body's. A leg swings while sin(phi_leg) > 0:
 the sway has by then carried the weight onto the other leg. At a touchdown of a foot after a
 swing, the phase is reset to that foot's landing phase (phase resetting, Aoi & Tsuchiya), so that
@@ -22,6 +25,7 @@ the rhythm follows the body rather than the clock.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -49,7 +53,7 @@ CONSTANTS: dict[str, tuple[float, float, str]] = {
     "knee_offset": (0.0, 0.8, "the knees' bend, rad"),
     "knee_amplitude": (0.0, 1.0, "the swing knee's fold, rad"),
     "knee_phase": (-math.pi, math.pi, "the fold's phase after the sway, rad"),
-    "ankle_offset": (-0.3, 0.3, "ankle pitch beyond level, rad (toes up positive)"),
+    "ankle_offset": (-0.1, 0.1, "ankle pitch beyond the balanced stance, rad (toes up positive)"),
     "roll_gain": (-2.0, 2.0, "hip roll per rad of the upper body's roll"),
     "roll_rate_gain": (0.0, 0.5, "s of roll rate per rad of roll feedback"),
     "pitch_gain": (-2.0, 2.0, "hip pitch per rad of the upper body's pitch"),
@@ -58,13 +62,37 @@ CONSTANTS: dict[str, tuple[float, float, str]] = {
     "reset_phase": (0.0, 2 * math.pi, "a landing foot's phase after a reset, rad"),
 }
 NAMES = tuple(CONSTANTS)
-_COLUMN = {name: k for k, name in enumerate(NAMES)}
+# after the constants, each robot's stance balance (stance_balance): b_knee, b_hip
+COLUMNS = (*NAMES, "balance_knee", "balance_hip")
+_COLUMN = {name: k for k, name in enumerate(COLUMNS)}
 MIN_SWING = 0.1  # s: a foot must be off this long for its landing to reset the phase
+
+
+def stance_balance(morph: Morphology) -> tuple[float, float]:
+    """(b_knee, b_hip): the ankle pitch b_knee q_knee - b_hip q_hip that puts the robot's centre
+    of mass over its ankles when both legs stand with hip pitch q_hip and knee q_knee on flat
+    plates, to first order in the angles. An ankle pitch a leans the shank forward by a, the thigh
+    by a - q_knee, the upper body by a - q_knee + q_hip; the masses are the body's own (links,
+    servos at their joints, the pelvis at the hips, the upper body's centre half its length above
+    them; the plates sit under the ankles and add nothing)."""
+    shank, thigh = morph.shank_length, morph.thigh_length
+    m_shank, m_thigh = morph.link_density * shank, morph.link_density * thigh
+    servo = morph.servo_mass
+    top = morph.upper_body_mass + morph.link_density * morph.hip_width  # at the hips
+    arm = morph.upper_body_mass * morph.upper_body_length / 2  # the upper body's moment per rad
+    # the centre of mass's x, times the mass: lean * a + knee * q_knee + hip * q_hip
+    lean = (
+        2 * (m_shank * shank / 2 + servo * shank + m_thigh * (shank + thigh / 2) + 3 * servo * morph.leg_length)
+        + top * morph.leg_length
+        + arm
+    )
+    knee = -(2 * (m_thigh * thigh / 2 + 3 * servo * thigh) + top * thigh + arm)
+    return -knee / lean, arm / lean
 
 
 @dataclass(frozen=True)
 class PatternParams:
-    values: np.ndarray  # (n, constants) in NAMES order
+    values: np.ndarray  # (n, COLUMNS): the constants in NAMES order, then the stance balance
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.values[:, _COLUMN[name]]
@@ -80,6 +108,7 @@ class PhasePattern:
 
     def __init__(self, morph: Morphology):
         require_servo_model_c(morph, "the pattern generator")
+        self.morph = morph
         self.joints = morph.actuated_joints
         names = observation_names(self.joints, spatial=True)
         self.roll, self.roll_rate = names.index("root_roll"), names.index("root_roll_rate")
@@ -91,7 +120,16 @@ class PhasePattern:
         return constant_fields(CONSTANTS)
 
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> PatternParams:
-        return PatternParams(constant_values(CONSTANTS, genes))
+        n = len(genes["shank_length"])
+        balance = [
+            stance_balance(
+                dataclasses.replace(self.morph, shank_length=float(s), hip_width=float(w))
+            )
+            for s, w in zip(
+                np.broadcast_to(genes["shank_length"], n), np.broadcast_to(genes["hip_width"], n), strict=True
+            )
+        ]
+        return PatternParams(np.hstack([constant_values(CONSTANTS, genes), np.array(balance)]))
 
     def init_state(self, params: PatternParams, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
         """(n, 3): the phase (0: the sway begins toward the left leg), each foot's time in the air."""
@@ -125,7 +163,7 @@ class PhasePattern:
                 "hip_roll": hip_roll,
                 "hip_pitch": hip,
                 "knee": knee,
-                "ankle_pitch": knee - hip + p["ankle_offset"],
+                "ankle_pitch": p["balance_knee"] * knee - p["balance_hip"] * hip + p["ankle_offset"],
                 "ankle_roll": -hip_roll + p["ankle_roll_gain"] * s * obs[:, self.roll],
                 "hip_yaw": np.zeros(obs.shape[0]),
             }
@@ -143,4 +181,5 @@ class PhasePattern:
         }
 
     def from_json(self, data: dict[str, Any]) -> PatternParams:
-        return PatternParams(constants_from_json(CONSTANTS, data))
+        balance = np.array([stance_balance(self.morph)])
+        return PatternParams(np.hstack([constants_from_json(CONSTANTS, data), balance]))

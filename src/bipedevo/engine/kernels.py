@@ -418,7 +418,9 @@ _NO_OSCILLATOR_3D = (_empty(2), _INDEX, _INDEX)
     _PITCH_RATE_GAIN,
     _ANKLE_ROLL_GAIN,
     _RESET_PHASE,
-) = range(len(NAMES))
+    _BALANCE_KNEE,
+    _BALANCE_HIP,
+) = range(len(NAMES) + 2)
 _TWO_PI = 2 * math.pi
 
 
@@ -463,7 +465,7 @@ def pattern_act(
             elif role == 2:
                 torque[j] = knee
             elif role == 3:
-                torque[j] = knee - hip + p[_ANKLE_OFFSET]
+                torque[j] = p[_BALANCE_KNEE] * knee - p[_BALANCE_HIP] * hip + p[_ANKLE_OFFSET]
             elif role == 4:
                 torque[j] = -hip_roll + p[_ANKLE_ROLL_GAIN] * s * obs[columns[0]]
             else:
