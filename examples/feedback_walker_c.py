@@ -17,10 +17,8 @@ from __future__ import annotations
 
 import dataclasses
 
-import numpy as np
-
 from bipedevo.config import io
-from bipedevo.controllers.pattern import NAMES, PatternParams, PhasePattern
+from bipedevo.controllers.pattern import PhasePattern
 from bipedevo.simulation.morphology import Morphology, compile_model
 from bipedevo.simulation.numpy_loop import rollout_models
 from bipedevo.simulation.results import InitialState, RolloutResult
@@ -52,7 +50,7 @@ def walk(timestep_divisor: int = 1, trace: bool = False) -> RolloutResult:
     sim = dataclasses.replace(CONFIG.sim, timestep=CONFIG.sim.timestep / timestep_divisor)
     morph = Morphology.from_config(CONFIG.body, CONFIG.body.dimensions.leg_length * 0.5)
     controller = PhasePattern(morph)
-    params = PatternParams(np.array([[CONSTANTS[name] for name in NAMES]]))
+    params = controller.from_json(CONSTANTS)  # the constants and this body's stance balance
     return rollout_models(
         [compile_model(morph, sim)],
         InitialState.standing(1, len(morph.actuated_joints)),

@@ -1,7 +1,8 @@
 """Find the reference walker of model C: CMA-ES over the pattern generator's constants.
 
-Run: python studies/tools/model_c_walker.py [generations] [seed]. Prints the best constants found
-(examples/feedback_walker_c.py holds the ones it found, fixed) and each generation's best.
+Run: python studies/tools/model_c_walker.py [generations] [seed] [walk] (the reference walker:
+80 0 1). Prints the best constants found (examples/feedback_walker_c.py holds the ones it found,
+fixed) and each generation's best.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import cma
 import numpy as np
 
 from bipedevo.config import io
+from bipedevo.controllers.base import stance_balance
 from bipedevo.controllers.pattern import CONSTANTS, NAMES, PatternParams, PhasePattern
 from bipedevo.simulation.morphology import Morphology, compile_model
 from bipedevo.simulation.numpy_loop import rollout_models
@@ -30,7 +32,7 @@ def episodes(values: np.ndarray, timestep_divisor: int = 1):
     controller = PhasePattern(morph)
     n = values.shape[0]
     models = [compile_model(morph, sim)] * n
-    params = PatternParams(values)
+    params = PatternParams(np.hstack([values, np.tile(stance_balance(morph), (n, 1))]))
     init = InitialState.standing(n, len(morph.actuated_joints))
     result = rollout_models(
         models,

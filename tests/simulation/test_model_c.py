@@ -213,17 +213,60 @@ def test_model_c_runs_end_to_end_and_its_gym_episode_is_its_replay(tmp_path: Pat
     assert gait["lateral_sway_m"] >= 0.0 and "lateral_drift_m" in gait
 
 
+def _random_genes(
+    constants: dict[str, tuple[float, float, str]], rng: np.random.Generator, n: int
+) -> dict[str, np.ndarray]:
+    """n robots' genes: every constant drawn in its range, the body genes in theirs."""
+    genes = {name: rng.uniform(lo, hi, n) for name, (lo, hi, _) in constants.items()}
+    return {**genes, "shank_length": rng.uniform(0.03, 0.25, n), "hip_width": rng.uniform(0.06, 0.12, n)}
+
+
+def _stand(shank: float, hip: float, knee: float, balance: tuple[float, float] | None) -> Status:
+    """Model C held by the pattern generator in one posture (no rhythm, no feedback) for 5 s:
+    its ankles by the stance balance, or (balance given) by that (b_knee, b_hip)."""
+    from bipedevo.controllers.pattern import CONSTANTS, PhasePattern
+
+    morph = _c(shank, servo=SERVO)
+    controller = PhasePattern(morph)
+    still = {name: 0.0 for name in CONSTANTS} | {"hip_offset": hip, "knee_offset": knee}
+    params = controller.from_json(still)
+    if balance is not None:
+        params.values[0, -2:] = balance
+    sim = SimConfig()
+    result = numpy_loop.rollout_models(
+        [compile_model(morph, sim)],
+        InitialState.standing(1, len(morph.actuated_joints)),
+        lambda obs, state: controller.act(params, obs, state, sim.control_dt),
+        controller.init_state(params),
+        sim,
+        threads=1,
+    )
+    return Status(result.status[0])
+
+
+@pytest.mark.parametrize(("shank", "hip", "knee"), [(0.05, 0.3, 0.0), (0.14, -0.25, 0.6), (0.22, 0.2, 0.5)])
+def test_the_stance_balance_makes_a_crouch_or_a_lean_stand(shank: float, hip: float, knee: float) -> None:
+    """The ankle that holds the centre of mass over the plates (controllers.base.stance_balance)
+    keeps a posture far from straight legs standing, where keeping the plates level under an
+    upright upper body (b_knee = b_hip = 1) tips the robot over."""
+    from bipedevo.controllers.base import stance_balance
+
+    b_knee, b_hip = stance_balance(_c(shank, servo=SERVO))
+    assert 0.3 < b_knee < 0.9 and 0.2 < b_hip < 0.35  # the statics of this body, by hand
+    assert _stand(shank, hip, knee, None) == Status.TIME_LIMIT
+    assert _stand(shank, hip, knee, (1.0, 1.0)) != Status.TIME_LIMIT
+
+
 def test_the_pattern_generator_is_mirror_symmetric() -> None:
     """The same state with the legs exchanged (and the roll, sideways quantities negated) gives
     the same targets on the other leg, once the phase is shifted by half a period."""
     from bipedevo.controllers import mirror_maps
-    from bipedevo.controllers.pattern import CONSTANTS, NAMES, PatternParams, PhasePattern
+    from bipedevo.controllers.pattern import CONSTANTS, PhasePattern
 
     morph = _c(servo=SERVO)
     controller = PhasePattern(morph)
     rng = np.random.default_rng(1)
-    lo, hi = np.array([CONSTANTS[n][0] for n in NAMES]), np.array([CONSTANTS[n][1] for n in NAMES])
-    params = PatternParams(rng.uniform(lo, hi, (16, len(NAMES))))
+    params = controller.params(_random_genes(CONSTANTS, rng, 16), np.full(16, 2.0))
     obs = rng.normal(0.0, 0.3, (16, 2 * 12 + 14))
     obs[:, 12:14] = 0.0  # no foot loaded: no reset
     perm, sign, tau_perm, tau_sign = mirror_maps(morph)
@@ -241,13 +284,12 @@ def test_the_3d_oscillator_is_mirror_symmetric() -> None:
     """The legs exchanged in the observation and in the neurons (the left leg's pairs for the
     right's, the lateral pair's two neurons swapped) give the same targets on the other leg."""
     from bipedevo.controllers import mirror_maps
-    from bipedevo.controllers.oscillator3d import CONSTANTS, NAMES, NEURONS, Oscillator3d, Oscillator3dParams
+    from bipedevo.controllers.oscillator3d import CONSTANTS, NEURONS, Oscillator3d
 
     morph = _c(servo=SERVO)
     controller = Oscillator3d(morph)
     rng = np.random.default_rng(2)
-    lo, hi = np.array([CONSTANTS[n][0] for n in NAMES]), np.array([CONSTANTS[n][1] for n in NAMES])
-    params = Oscillator3dParams(rng.uniform(lo, hi, (16, len(NAMES))))
+    params = controller.params(_random_genes(CONSTANTS, rng, 16), np.full(16, 2.0))
     obs = rng.normal(0.0, 0.3, (16, 2 * 12 + 14))
     obs[:, 12:14] = rng.uniform(0.0, 1.0, (16, 2))
     state = rng.normal(0.0, 0.5, (16, 2 * NEURONS))

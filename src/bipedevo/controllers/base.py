@@ -9,6 +9,7 @@ rows of its batch.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, Protocol, TypeVar
 
 import numpy as np
@@ -116,6 +117,40 @@ def constants_to_json(constants: Constants, row: np.ndarray) -> dict[str, float]
 def constants_from_json(constants: Constants, data: dict[str, Any]) -> np.ndarray:
     """(1, constants) from constants_to_json's table."""
     return np.array([[float(data[name]) for name in constants]])
+
+
+def stance_balance(morph: Morphology) -> tuple[float, float]:
+    """(b_knee, b_hip): the ankle pitch b_knee q_knee - b_hip q_hip that puts the robot's centre
+    of mass over its ankles when both legs stand with hip pitch q_hip and knee q_knee on flat
+    plates, to first order in the angles. An ankle pitch a leans the shank forward by a, the thigh
+    by a - q_knee, the upper body by a - q_knee + q_hip; the masses are the body's own (links,
+    servos at their joints, the pelvis at the hips, the upper body's centre half its length above
+    them; the plates sit under the ankles and add nothing)."""
+    shank, thigh = morph.shank_length, morph.thigh_length
+    m_shank, m_thigh = morph.link_density * shank, morph.link_density * thigh
+    servo = morph.servo_mass
+    top = morph.upper_body_mass + morph.link_density * morph.hip_width  # at the hips
+    arm = morph.upper_body_mass * morph.upper_body_length / 2  # the upper body's moment per rad
+    # the centre of mass's x, times the mass: lean * a + knee * q_knee + hip * q_hip
+    lean = (
+        2
+        * (m_shank * shank / 2 + servo * shank + m_thigh * (shank + thigh / 2) + 3 * servo * morph.leg_length)
+        + top * morph.leg_length
+        + arm
+    )
+    knee = -(2 * (m_thigh * thigh / 2 + 3 * servo * thigh) + top * thigh + arm)
+    return -knee / lean, arm / lean
+
+
+def balance_columns(morph: Morphology, genes: dict[str, np.ndarray]) -> np.ndarray:
+    """(n, 2): each robot's stance_balance, its body morph with the genes' shank and hip width."""
+    shank, hips = np.broadcast_arrays(genes["shank_length"], genes["hip_width"])
+    return np.array(
+        [
+            stance_balance(dataclasses.replace(morph, shank_length=float(s), hip_width=float(w)))
+            for s, w in zip(np.ravel(shank), np.ravel(hips), strict=True)
+        ]
+    ).reshape(-1, 2)
 
 
 def require_servo_model_c(morph: Morphology, what: str) -> None:

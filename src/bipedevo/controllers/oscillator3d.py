@@ -22,10 +22,11 @@ both legs so that exchanging the legs maps the network onto itself:
 Feedback (to a pair's flexor, its negative to the extensor): the upper body's roll to the
 lateral pair (g_roll), its pitch to both hips (g_pitch), each foot's load minus the other's to
 its own hip (g_load). Outputs are servo targets in each leg's own convention (s = +1 left, -1
-right; L = y_12 - y_13 the lateral output):
+right; L = y_12 - y_13 the lateral output; b_knee, b_hip the robot's stance balance, as the
+pattern generator's: every posture stands):
 
     hip pitch = h0 + A_hip (y_f - y_e)_hip,   knee = k0 + A_knee (y_f - y_e)_knee
-    ankle pitch = knee - hip pitch + a0 + A_ankle (y_f - y_e)_ankle
+    ankle pitch = b_knee knee - b_hip hip pitch + a0 + A_ankle (y_f - y_e)_ankle
     hip roll = -s A_roll L,   ankle roll = -hip roll + g_ankle s roll,   hip yaw = 0
 
 The neurons' state is integrated by classical RK4 over each control period with the feedback
@@ -41,11 +42,13 @@ import numba
 import numpy as np
 
 from bipedevo.controllers.base import (
+    balance_columns,
     constant_fields,
     constant_values,
     constants_from_json,
     constants_to_json,
     require_servo_model_c,
+    stance_balance,
 )
 from bipedevo.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
@@ -72,7 +75,7 @@ CONSTANTS: dict[str, tuple[float, float, str]] = {
     "hip_amplitude": (0.0, 0.6, "hip pitch per unit of output, rad"),
     "knee_offset": (0.0, 0.8, "the knees' bend, rad"),
     "knee_amplitude": (-0.8, 0.8, "knee per unit of output, rad"),
-    "ankle_offset": (-0.3, 0.3, "ankle pitch beyond level, rad"),
+    "ankle_offset": (-0.1, 0.1, "ankle pitch beyond the balanced stance, rad"),
     "ankle_amplitude": (-0.4, 0.4, "ankle pitch per unit of output, rad"),
     "roll_amplitude": (0.0, 0.3, "hip roll per unit of lateral output, rad"),
     "initial_hip": (-1.0, 1.0, "the left hip flexor's u at t = 0 (the others' 0)"),
@@ -83,7 +86,8 @@ NAMES = tuple(CONSTANTS)
     TAU_U, TAU_V, BETA, U0, LATERAL_TAU, W_PAIR, W_LATERAL, C_HIPS, C_HIP_KNEE, C_KNEE_ANKLE,
     C_LATERAL_HIP, G_ROLL, G_PITCH, G_LOAD, G_ANKLE, HIP_OFFSET, HIP_AMPLITUDE, KNEE_OFFSET,
     KNEE_AMPLITUDE, ANKLE_OFFSET, ANKLE_AMPLITUDE, ROLL_AMPLITUDE, INITIAL_HIP, INITIAL_LATERAL,
-) = range(len(NAMES))  # fmt: skip
+    BALANCE_KNEE, BALANCE_HIP,  # after the constants: the robot's stance balance
+) = range(len(NAMES) + 2)  # fmt: skip
 NEURONS = 14
 ROLES = {"hip_pitch": 0, "knee": 1, "ankle_pitch": 2, "hip_roll": 3, "ankle_roll": 4, "hip_yaw": 5}
 
@@ -188,7 +192,12 @@ def step(
         elif role == 1:
             targets[j] = knee
         elif role == 2:
-            targets[j] = knee - hip + p[ANKLE_OFFSET] + p[ANKLE_AMPLITUDE] * _output(z, first + 2)
+            targets[j] = (
+                p[BALANCE_KNEE] * knee
+                - p[BALANCE_HIP] * hip
+                + p[ANKLE_OFFSET]
+                + p[ANKLE_AMPLITUDE] * _output(z, first + 2)
+            )
         elif role == 3:
             targets[j] = hip_roll
         elif role == 4:
@@ -214,7 +223,7 @@ def step_rows(
 
 @dataclass(frozen=True)
 class Oscillator3dParams:
-    values: np.ndarray  # (n, constants) in NAMES order
+    values: np.ndarray  # (n, constants + 2): the constants in NAMES order, then the stance balance
 
     def take(self, rows: np.ndarray) -> Oscillator3dParams:
         return Oscillator3dParams(self.values[rows])
@@ -227,6 +236,7 @@ class Oscillator3d:
 
     def __init__(self, morph: Morphology):
         require_servo_model_c(morph, "the 3-D oscillator")
+        self.morph = morph
         self.joints = morph.actuated_joints
         names = observation_names(self.joints, spatial=True)
         self.roles = np.array([ROLES[j.split("_", 1)[1]] for j in self.joints], np.int64)
@@ -239,7 +249,9 @@ class Oscillator3d:
         return constant_fields(CONSTANTS)
 
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> Oscillator3dParams:
-        return Oscillator3dParams(constant_values(CONSTANTS, genes))
+        return Oscillator3dParams(
+            np.hstack([constant_values(CONSTANTS, genes), balance_columns(self.morph, genes)])
+        )
 
     def init_state(
         self, params: Oscillator3dParams, genes: dict[str, np.ndarray] | None = None
@@ -269,7 +281,8 @@ class Oscillator3d:
         }
 
     def from_json(self, data: dict[str, Any]) -> Oscillator3dParams:
-        return Oscillator3dParams(constants_from_json(CONSTANTS, data))
+        balance = np.array([stance_balance(self.morph)])
+        return Oscillator3dParams(np.hstack([constants_from_json(CONSTANTS, data), balance]))
 
 
 __all__ = ["CONSTANTS", "NAMES", "Oscillator3d", "Oscillator3dParams"]

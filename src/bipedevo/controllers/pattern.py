@@ -16,16 +16,15 @@ that one rule serves both legs and the controller is mirror-symmetric:
 where b_knee and b_hip make the ankle the one that holds the body's centre of mass over the
 ankle when both legs take that hip pitch and knee (stance_balance: the standing robot's statics,
 linearised, from its own link lengths and masses), so that every posture the genes can name
-stands, and a0 leans the body from there. s = +1 for the left leg and -1 for the right (a roll to the right is one away from the
-left leg), roll, pitch and their rates are the upper body's. A leg swings while sin(phi_leg) > 0:
-the sway has by then carried the weight onto the other leg. At a touchdown of a foot after a
-swing, the phase is reset to that foot's landing phase (phase resetting, Aoi & Tsuchiya), so that
-the rhythm follows the body rather than the clock.
+stands, and a0 leans the body from there. s = +1 for the left leg and -1 for the right (a roll
+to the right is one away from the left leg), roll, pitch and their rates are the upper body's.
+A leg swings while sin(phi_leg) > 0: the sway has by then carried the weight onto the other
+leg. At a touchdown of a foot after a swing, the phase is reset to that foot's landing phase
+(phase resetting, Aoi & Tsuchiya), so that the rhythm follows the body rather than the clock.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -33,11 +32,13 @@ from typing import Any
 import numpy as np
 
 from bipedevo.controllers.base import (
+    balance_columns,
     constant_fields,
     constant_values,
     constants_from_json,
     constants_to_json,
     require_servo_model_c,
+    stance_balance,
 )
 from bipedevo.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
@@ -66,28 +67,6 @@ NAMES = tuple(CONSTANTS)
 COLUMNS = (*NAMES, "balance_knee", "balance_hip")
 _COLUMN = {name: k for k, name in enumerate(COLUMNS)}
 MIN_SWING = 0.1  # s: a foot must be off this long for its landing to reset the phase
-
-
-def stance_balance(morph: Morphology) -> tuple[float, float]:
-    """(b_knee, b_hip): the ankle pitch b_knee q_knee - b_hip q_hip that puts the robot's centre
-    of mass over its ankles when both legs stand with hip pitch q_hip and knee q_knee on flat
-    plates, to first order in the angles. An ankle pitch a leans the shank forward by a, the thigh
-    by a - q_knee, the upper body by a - q_knee + q_hip; the masses are the body's own (links,
-    servos at their joints, the pelvis at the hips, the upper body's centre half its length above
-    them; the plates sit under the ankles and add nothing)."""
-    shank, thigh = morph.shank_length, morph.thigh_length
-    m_shank, m_thigh = morph.link_density * shank, morph.link_density * thigh
-    servo = morph.servo_mass
-    top = morph.upper_body_mass + morph.link_density * morph.hip_width  # at the hips
-    arm = morph.upper_body_mass * morph.upper_body_length / 2  # the upper body's moment per rad
-    # the centre of mass's x, times the mass: lean * a + knee * q_knee + hip * q_hip
-    lean = (
-        2 * (m_shank * shank / 2 + servo * shank + m_thigh * (shank + thigh / 2) + 3 * servo * morph.leg_length)
-        + top * morph.leg_length
-        + arm
-    )
-    knee = -(2 * (m_thigh * thigh / 2 + 3 * servo * thigh) + top * thigh + arm)
-    return -knee / lean, arm / lean
 
 
 @dataclass(frozen=True)
@@ -120,16 +99,9 @@ class PhasePattern:
         return constant_fields(CONSTANTS)
 
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> PatternParams:
-        n = len(genes["shank_length"])
-        balance = [
-            stance_balance(
-                dataclasses.replace(self.morph, shank_length=float(s), hip_width=float(w))
-            )
-            for s, w in zip(
-                np.broadcast_to(genes["shank_length"], n), np.broadcast_to(genes["hip_width"], n), strict=True
-            )
-        ]
-        return PatternParams(np.hstack([constant_values(CONSTANTS, genes), np.array(balance)]))
+        return PatternParams(
+            np.hstack([constant_values(CONSTANTS, genes), balance_columns(self.morph, genes)])
+        )
 
     def init_state(self, params: PatternParams, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
         """(n, 3): the phase (0: the sway begins toward the left leg), each foot's time in the air."""

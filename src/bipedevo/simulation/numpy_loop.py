@@ -270,7 +270,9 @@ class EpisodeStepper:
                 contacts[:m, i], foot_x[:m, i], times[:m], support, sim.detection.min_swing_time
             )
             events.append(ev)
-            direction = float(self.com_end[i] - self.com_start[i])  # a robot may walk either way
+            # a planar robot may walk either way; model C's forward is +x, as its f_distance's, so
+            # that phase 2's regular steps backwards score below none
+            direction = 1.0 if self.out.free else float(self.com_end[i] - self.com_start[i])
             step_lengths.append(steps.steps(ev, foot_x[:m, i], times[:m], support, signed, direction))
         result_trace = None
         if self.trace:
