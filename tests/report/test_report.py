@@ -149,3 +149,16 @@ def test_the_page_opens_on_the_result_and_the_paper_s_claims(finished: Path) -> 
     assert re.search(r"direction\s+(forward|backwards)", text)
     assert "The paper's claims" in text and "5. link length and performance" in text
     assert f"Evaluations: {summary['evaluations']}." in page and "so far" not in page
+
+
+def test_model_c_walks_by_its_own_rule_forward_and_on_its_heading() -> None:
+    from bipedevo.report.html import walks
+
+    whole = {"status": "time_limit", "n_steps": 14, "distance": 0.6}
+    assert walks(whole, (0.6, 0.19))
+    assert not walks(whole, (0.6, -0.21))  # drifted off its heading
+    assert not walks(whole, (0.45, 0.0))  # not far enough forward
+    assert not walks({**whole, "n_steps": 7}, (2.0, 0.0))
+    assert not walks({**whole, "status": "fell"}, (2.0, 0.0))
+    assert not walks(whole)  # the planar rule: 1 m of f_distance
+    assert walks({**whole, "distance": 1.0})

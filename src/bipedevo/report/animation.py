@@ -35,7 +35,8 @@ def gif(robot: Robot, path: Path, fps: int = 25) -> Path:
             x = WIDTH / 2 + (m - cx) * scale
             draw.line([x, ground_y, x, ground_y + 6], fill=(120, 120, 110))
             if abs(m * 2 - round(m * 2)) < 1e-6:  # each half metre written under its tick
-                draw.text((x - 10, ground_y + 10), f"{m:g} m", fill=(80, 80, 70))
+                mark = round(m * 2) / 2 + 0.0  # + 0.0: the 0 mark, an arange's -2e-16, reads "0"
+                draw.text((x - 10, ground_y + 10), f"{mark:g} m", fill=(80, 80, 70))
         p = pts[k]
         draw.line([px(p[0]), px(p[1]), px(p[2])], fill=(50, 90, 200), width=5)
         draw.line([px(p[2]), px(p[3]), px(p[4])], fill=(210, 100, 60), width=5)

@@ -4,6 +4,7 @@ robot's robustness under the perturbation suite."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +19,23 @@ from matplotlib.figure import Figure
 from bipedevo.report.data import Robot, RunData
 
 DPI = 110
+
+
+def _legend_under(fig: Figure, axes: Sequence[Axes], ncol: int = 4) -> None:
+    """One legend for the axes given, under the figure: inside the axes it covers the data."""
+    seen: dict[str, Any] = {}
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            seen.setdefault(label, handle)
+    fig.legend(
+        list(seen.values()),
+        list(seen),
+        fontsize=7,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        ncol=min(ncol, len(seen)),
+        frameon=False,
+    )
 
 
 def _save(fig: Figure, path: Path) -> Path:
@@ -99,7 +117,7 @@ def gait(robot: Robot, path: Path, frames: int = 14) -> Path:
         f"{robot.label}: {r['n_steps']} steps, {r['distance']:.3f} m in {r['sim_time']:.2f} s "
         f"(shank {r['shank_length']:.3f} m); solid = left leg, colour = time"
     )
-    ax.legend(fontsize=7, loc="upper left")
+    _legend_under(fig, [ax])
     return _save(fig, path)
 
 
@@ -115,7 +133,7 @@ def joints(robot: Robot, path: Path) -> Path:
     for j, name in enumerate(model_joints):
         ax.plot(t, np.degrees(tr.qpos[0, :steps, qadr[j]]), label=name)
     ax.set_ylabel("angle (deg)")
-    ax.legend(fontsize=7, ncol=len(model_joints))
+    _legend_under(fig, [ax], ncol=6)
     ax.grid(alpha=0.3)
     ax.set_title(f"{robot.label}: joint angles")
     contact = tr.foot_contact[0, :steps]
@@ -179,7 +197,7 @@ def morphology(run: RunData, path: Path) -> Path:
         ax.set_xlabel(f"shank (lower limb) length (m); thigh = {leg} m − shank")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+    _legend_under(fig, list(axes))
     axes[0].set_title("link length and walking distance")
     axes[1].set_title("link length and energy efficiency (phase 2)")
     return _save(fig, path)
@@ -193,11 +211,11 @@ def progress(run: RunData, path: Path) -> Path:
     fig, axes = plt.subplots(1, panels, figsize=(4.2 * panels, 3.6), squeeze=False)
     ax = axes[0, 0]
     x = [r["generation"] for r in g1]
-    ax.plot(x, [r["best_distance"] for r in g1], label="best")
-    ax.plot(x, [r["mean_distance"] for r in g1], label="mean")
+    # colours of their own: one legend under the figure names phase 2's lines too
+    ax.plot(x, [r["best_distance"] for r in g1], color="tab:purple", label="best $f_{distance}$")
+    ax.plot(x, [r["mean_distance"] for r in g1], color="tab:gray", label="mean $f_{distance}$")
     ax.set_title("phase 1: $f_{distance}$")
     ax.set_xlabel("generation")
-    ax.legend(fontsize=7)
     if g2:
         x2 = [r["generation"] for r in g2]
         ax = axes[0, 1]
@@ -207,13 +225,13 @@ def progress(run: RunData, path: Path) -> Path:
             ax.plot(x2, [r[f"mean_{key}"] for r in g2], "--", color=line.get_color(), label=f"mean {label}")
         ax.set_title("phase 2: each objective's best and mean")
         ax.set_xlabel("generation")
-        ax.legend(fontsize=7)
         ax = axes[0, 2]
         ax.plot(x2, [r["hypervolume"] for r in g2], color="tab:green")
         ax.set_title("phase 2: hypervolume, reference (0, 0)")
         ax.set_xlabel("generation")
     for a in axes[0]:
         a.grid(alpha=0.3)
+    _legend_under(fig, list(axes[0]), ncol=6)
     return _save(fig, path)
 
 
@@ -231,7 +249,7 @@ def robustness(result: dict[str, Any], path: Path) -> Path:
     ax.axvline(result["score"], color="k", lw=1, ls="--", label=f"score {result['score']:.2f} (median)")
     n = result["nominal"]
     ax.set_title(f"robustness: nominal {n['distance']:.2f} m, {n['steps']} steps", fontsize=9)
-    ax.legend(fontsize=7, loc="lower right")
+    _legend_under(fig, [ax])
     ax.grid(alpha=0.3, axis="x")
     return _save(fig, path)
 

@@ -24,16 +24,19 @@ img { max-width: 100%; border: 1px solid #ddd; } pre { background: #f7f7f3; padd
 .card { border: 2px solid #486; border-radius: 6px; padding: 0.6em 1em; margin: 1em 0; }
 .card.no { border-color: #a55; } .card h2 { margin-top: 0.2em; border: none; }
 """
-# a robot walks here as docs/results.md says: the whole episode, >= 8 alternating steps, >= 1 m
+# a robot walks here as docs/results.md says: the whole episode, >= 8 alternating steps, >= 1 m;
+# model C (its section there): >= 0.5 m forward, its drift sideways under 0.2 m
 WALKS_STEPS, WALKS_DISTANCE = 8, 1.0
+WALKS_FORWARD_C, WALKS_DRIFT_C = 0.5, 0.2
 
 
-def walks(record: dict[str, Any]) -> bool:
-    return (
-        record.get("status") == "time_limit"
-        and (record.get("n_steps") or 0) >= WALKS_STEPS
-        and (record.get("distance") or 0.0) >= WALKS_DISTANCE
-    )
+def walks(record: dict[str, Any], drift: tuple[float, float] | None = None) -> bool:
+    """The planar rule on a summary record; for model C, drift = (forward, sideways) metres of
+    its replay."""
+    whole = record.get("status") == "time_limit" and (record.get("n_steps") or 0) >= WALKS_STEPS
+    if drift is not None:
+        return whole and drift[0] >= WALKS_FORWARD_C and abs(drift[1]) < WALKS_DRIFT_C
+    return whole and (record.get("distance") or 0.0) >= WALKS_DISTANCE
 
 
 def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
@@ -43,11 +46,14 @@ def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
     pref, best = s.get("preferred"), s.get("phase1_best")
     if not pref:
         return '<div class="card no"><h2>No preferred robot yet</h2><p>Phase 2 has not finished.</p></div>'
-    ok = walks(pref)
-    direction = "–"
+    direction, drift = "–", None
     if run.robot is not None and run.robot.label.startswith("preferred"):
-        moved = float(run.robot.result.com_end[0] - run.robot.result.com_start[0])
+        result = run.robot.result
+        moved = float(result.com_end[0] - result.com_start[0])
         direction = "forward" if moved >= 0 else "backwards"
+        if result.lateral is not None:  # model C: how far it went, and how far off its heading
+            drift = (moved, float(result.lateral[0]))
+    ok = walks(pref, drift)
     seconds = pref.get("sim_time") or 0.0
     speed = pref["distance"] / seconds if seconds else None
     rob = (s.get("robustness") or {}).get("score")
@@ -57,6 +63,7 @@ def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
         ("distance", f"{pref['distance']:.2f} m in {seconds:.2f} s ({html.escape(str(pref.get('status')))})"),
         ("speed", "–" if speed is None else f"{speed:.2f} m/s"),
         ("direction", direction),
+        *([("forward, sideways", f"{drift[0]:+.2f} m, {drift[1]:+.3f} m")] if drift else []),
         ("f_efficiency", _num(pref.get("efficiency"), 2)),
         ("f_movability", _num(pref.get("movability"), 2)),
         ("shank", f"{pref['shank_length']:.3f} m"),
@@ -74,7 +81,11 @@ def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
         f"<tr><td>{html.escape(a)}</td><td>{html.escape(b)}</td><td>{html.escape(c)}</td></tr>"
         for a, b, c in claims
     )
-    rule = f"≥ {WALKS_STEPS} alternating steps, the whole episode, ≥ {WALKS_DISTANCE:g} m"
+    rule = f"≥ {WALKS_STEPS} alternating steps, the whole episode, " + (
+        f"≥ {WALKS_FORWARD_C:g} m forward, under {WALKS_DRIFT_C:g} m sideways"
+        if drift
+        else f"≥ {WALKS_DISTANCE:g} m"
+    )
     return (
         f'<div class="card{"" if ok else " no"}"><h2>The preferred robot {verdict}</h2>'
         f"<p>({rule})</p><table>{rows}</table></div>"
