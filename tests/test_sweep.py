@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -116,6 +117,15 @@ def test_the_report_of_a_sweep_shows_the_seeds_side_by_side(swept, tmp_path: Pat
     assert (tmp_path / "rep" / "fronts.png").stat().st_size > 5_000
     for seed in result["seeds"]:
         assert f'href="seed-{seed}/report.html"' in page  # each seed linked to its own report
+        assert f'<a href="seed-{seed}/gait.png"><img' in page  # each figure to its full-size file
+    # whether each seed walks, as its own report's card says
+    said = {
+        seed: "The preferred robot walks" in (tmp_path / "rep" / f"seed-{seed}" / "report.html").read_text()
+        for seed in result["seeds"]
+    }
+    cells = re.findall(r"<tr><td class=\"n\">(\d+)</td>(?:<td[^>]*>[^<]*</td>){7}<td>(yes|no)</td>", page)
+    assert {int(seed): walks == "yes" for seed, walks in cells} == said
+    assert f"walks (each seed's report's rule): {sum(said.values())} of {len(said)}" in page
 
 
 def test_a_robust_sweep_is_each_seeds_own_run_bit_for_bit_in_a_batch_a_seed(tmp_path: Path) -> None:

@@ -162,3 +162,23 @@ def test_model_c_walks_by_its_own_rule_forward_and_on_its_heading() -> None:
     assert not walks({**whole, "status": "fell"}, (2.0, 0.0))
     assert not walks(whole)  # the planar rule: 1 m of f_distance
     assert walks({**whole, "distance": 1.0})
+
+
+def test_model_c_s_joint_angles_are_read_past_its_free_base_and_its_play_joints() -> None:
+    import mujoco
+
+    from bipedevo.config import io
+    from bipedevo.report.data import joint_columns
+    from bipedevo.simulation.morphology import Morphology, compile_model
+
+    cfg = io.load(overrides={"body": {"model": "C", "actuator": "servo", "servo": {"backlash": 0.02}}})
+    morph = Morphology.from_config(cfg.body, 0.14)
+    model = compile_model(morph, cfg.sim)
+    named = [
+        model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)]
+        for j in morph.actuated_joints
+    ]
+    columns = joint_columns(morph, cfg)
+    assert list(columns) == named
+    # past the free base's 7 entries, a play joint after each servo (the legs' chains from the hips)
+    assert sorted(columns)[:3] == [7, 9, 11] and columns[0] == 7 + 2 * 5

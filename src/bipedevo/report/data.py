@@ -15,6 +15,7 @@ from bipedevo.config import Config
 from bipedevo.evaluation.evaluators import simulate
 from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.simulation.morphology import FOOT_GEOMS, Morphology, compile_model
+from bipedevo.simulation.readout import actuated_joint_ids
 from bipedevo.simulation.results import RolloutResult
 from bipedevo.store import RunStore
 
@@ -30,6 +31,9 @@ class Robot:
     points: np.ndarray  # (steps, k, 2): x, z of the stick figure's points per control step
     point_names: list[str]
     result_dt: float = 0.005  # control period: one stick-figure frame per control step
+    # each actuated joint's column of the trace's qpos: after model C's 7 free-base entries, and
+    # apart where backlash adds a play joint (None: the planar models' 3 base entries, then each)
+    joint_columns: tuple[int, ...] | None = None
 
 
 @dataclass
@@ -136,4 +140,11 @@ def _robot(
     assert result.trace is not None
     steps = round(float(result.end_time[0]) / config.sim.control_dt)
     points, names = stick_points(morph, config, result.trace.qpos[0, :steps])
-    return Robot(label, row, morph, result, points, names, config.sim.control_dt)
+    columns = joint_columns(morph, config)
+    return Robot(label, row, morph, result, points, names, config.sim.control_dt, columns)
+
+
+def joint_columns(morph: Morphology, config: Config) -> tuple[int, ...]:
+    """Each actuated joint's column in a trace's qpos, in actuator order."""
+    model = compile_model(morph, config.sim)
+    return tuple(int(model.jnt_qposadr[j]) for j in actuated_joint_ids(model))

@@ -128,10 +128,11 @@ def joints(robot: Robot, path: Path) -> Path:
     steps = len(robot.points)
     t = tr.time[:steps]
     model_joints = robot.result.joints
-    qadr = np.arange(3, 3 + len(model_joints))
+    qadr = robot.joint_columns or tuple(range(3, 3 + len(model_joints)))
     fig, (ax, cx) = plt.subplots(2, 1, figsize=(8, 4.5), sharex=True, gridspec_kw={"height_ratios": [4, 1]})
+    colours = plt.get_cmap("tab20" if len(model_joints) > 10 else "tab10")  # model C's 12 apart
     for j, name in enumerate(model_joints):
-        ax.plot(t, np.degrees(tr.qpos[0, :steps, qadr[j]]), label=name)
+        ax.plot(t, np.degrees(tr.qpos[0, :steps, qadr[j]]), label=name, color=colours(j))
     ax.set_ylabel("angle (deg)")
     _legend_under(fig, [ax], ncol=6)
     ax.grid(alpha=0.3)

@@ -39,13 +39,10 @@ def walks(record: dict[str, Any], drift: tuple[float, float] | None = None) -> b
     return whole and (record.get("distance") or 0.0) >= WALKS_DISTANCE
 
 
-def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
-    """The card the page opens with: does the preferred robot walk, how far, how fast, which way;
-    its objectives, shank and robustness score; phase 1's best beside it; the paper's claims."""
-    s = run.summary or {}
-    pref, best = s.get("preferred"), s.get("phase1_best")
-    if not pref:
-        return '<div class="card no"><h2>No preferred robot yet</h2><p>Phase 2 has not finished.</p></div>'
+def verdict(run: RunData) -> tuple[bool, str, tuple[float, float] | None]:
+    """Whether the run's preferred robot walks (walks()), which way it went, and for model C its
+    (forward, sideways) metres, from its replay."""
+    pref = (run.summary or {}).get("preferred")
     direction, drift = "–", None
     if run.robot is not None and run.robot.label.startswith("preferred"):
         result = run.robot.result
@@ -53,11 +50,21 @@ def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
         direction = "forward" if moved >= 0 else "backwards"
         if result.lateral is not None:  # model C: how far it went, and how far off its heading
             drift = (moved, float(result.lateral[0]))
-    ok = walks(pref, drift)
+    return (pref is not None and walks(pref, drift)), direction, drift
+
+
+def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
+    """The card the page opens with: does the preferred robot walk, how far, how fast, which way;
+    its objectives, shank and robustness score; phase 1's best beside it; the paper's claims."""
+    s = run.summary or {}
+    pref, best = s.get("preferred"), s.get("phase1_best")
+    if not pref:
+        return '<div class="card no"><h2>No preferred robot yet</h2><p>Phase 2 has not finished.</p></div>'
+    ok, direction, drift = verdict(run)
     seconds = pref.get("sim_time") or 0.0
     speed = pref["distance"] / seconds if seconds else None
     rob = (s.get("robustness") or {}).get("score")
-    verdict = "walks" if ok else "does not walk"
+    said = "walks" if ok else "does not walk"
     figures = [
         ("steps", _num(pref.get("n_steps"))),
         ("distance", f"{pref['distance']:.2f} m in {seconds:.2f} s ({html.escape(str(pref.get('status')))})"),
@@ -87,7 +94,7 @@ def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
         else f"≥ {WALKS_DISTANCE:g} m"
     )
     return (
-        f'<div class="card{"" if ok else " no"}"><h2>The preferred robot {verdict}</h2>'
+        f'<div class="card{"" if ok else " no"}"><h2>The preferred robot {said}</h2>'
         f"<p>({rule})</p><table>{rows}</table></div>"
         "<h2>The paper's claims</h2><table><tr><th>claim</th><th>the paper</th><th>this run</th></tr>"
         f"{table}</table>"
