@@ -4,11 +4,15 @@ Not a preset: the phase pattern generator (bipedevo.controllers.pattern, the str
 Endo et al.'s later pattern generators and Aoi & Tsuchiya's phase oscillators) with constants
 found once by CMA-ES (studies/tools/model_c_walker.py, seed 0, 80 generations of 32) on the
 default model C with servo joints, then fixed. The tests use it to prove that the default model
-C can walk, so that a change that makes the body unwalkable fails CI (issue 63).
+C can walk, so that a change that makes the body unwalkable fails CI (issue 63). When the ankle
+rule became the stance balance (docs/controllers.md) its one changed constant, the ankle lean,
+was refitted by a scan: 0.01-0.04 rad walk, every copy with its constants perturbed by 0.002
+walking too; 0.03 is the middle. (CMA-ES run anew under the stance balance finds a faster 2.3 Hz
+gait, 3.1 m in 10 s, that half of such perturbed copies do not keep: not a reference.)
 
-The gait it found rocks the body from side to side at 2 Hz (a 0.10 rad hip roll), folds the
-swing knee by 0.2 rad and leans the feet 0.09 rad toes down: short shuffling steps of about 5 cm,
-two a period, 0.18 m/s, the upper body held by roll feedback on the hips and ankles.
+The gait rocks the body from side to side at 2 Hz (a 0.10 rad hip roll), folds the swing knee by
+0.2 rad and leans the body 0.03 rad forward of its balanced stance: short shuffling steps of
+about 4 cm, two a period, 0.14 m/s, the upper body held by roll feedback on the hips and ankles.
 
 Run it: python examples/feedback_walker_c.py
 """
@@ -32,7 +36,7 @@ CONSTANTS = {
     "knee_offset": 0.0007,
     "knee_amplitude": 0.2004,
     "knee_phase": -0.3773,
-    "ankle_offset": -0.0905,
+    "ankle_offset": 0.03,
     "roll_gain": -0.5418,
     "roll_rate_gain": 0.0085,
     "pitch_gain": -0.0096,

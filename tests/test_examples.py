@@ -46,12 +46,12 @@ def test_reference_walker_walks_the_default_model_c() -> None:
         result = namespace["walk"](divisor, trace=True)
         steps = result.step_lengths[0]
         assert result.reason[0] == "episode time limit"  # on its feet for the whole 10 s
-        assert len(steps) >= 10  # alternating steps (measured: 35 at both steps)
-        assert result.com_end[0] - result.com_start[0] > 0.5  # m forward (measured: 1.83, 1.82)
-        assert abs(result.lateral[0]) < 0.2  # m sideways (measured: 0.03, 0.14)
+        assert len(steps) >= 10  # alternating steps (measured: 36 and 34)
+        assert result.com_end[0] - result.com_start[0] > 0.5  # m forward (measured: 1.38, 1.39)
+        assert abs(result.lateral[0]) < 0.2  # m sideways (measured: 0.02, 0.03)
         assert result.distance[0] > 0.5
         torque = np.abs(result.trace.torque[0])
-        assert torque.max() <= 2.0  # within the servos' stall torque (measured: 1.21 N·m at most)
+        assert torque.max() <= 2.0  # within the servos' stall torque (measured: 1.23 N·m at most)
 
 
 def test_the_api_tour_runs_and_its_figures_agree_with_the_run(tmp_path: Path) -> None:

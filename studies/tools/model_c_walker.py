@@ -100,7 +100,7 @@ def main() -> None:
             flush=True,
         )
     print("best", best[0])
-    print({n: round(float(v), 4) for n, v in zip(NAMES, best[1], strict=True)})
+    print({n: round(float(v), 6) for n, v in zip(NAMES, best[1], strict=True)})
 
 
 if __name__ == "__main__":
