@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from bipedevo.config import io
+from bipedevo.config import SimConfig, io
 from bipedevo.controllers.pattern import PhasePattern
 from bipedevo.simulation.morphology import Morphology, compile_model
 from bipedevo.simulation.numpy_loop import rollout_models
@@ -53,8 +53,15 @@ def walk(timestep_divisor: int = 1, trace: bool = False) -> RolloutResult:
     body gene's range), at the config's timestep divided by timestep_divisor."""
     sim = dataclasses.replace(CONFIG.sim, timestep=CONFIG.sim.timestep / timestep_divisor)
     morph = Morphology.from_config(CONFIG.body, CONFIG.body.dimensions.leg_length * 0.5)
+    return episode(morph, CONSTANTS, sim, trace)
+
+
+def episode(
+    morph: Morphology, constants: dict[str, float], sim: SimConfig, trace: bool = False
+) -> RolloutResult:
+    """One episode of the pattern generator with these constants on this body, from standing."""
     controller = PhasePattern(morph)
-    params = controller.from_json(CONSTANTS)  # the constants and this body's stance balance
+    params = controller.from_json(constants)  # the constants and this body's stance balance
     return rollout_models(
         [compile_model(morph, sim)],
         InitialState.standing(1, len(morph.actuated_joints)),

@@ -13,9 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bipedevo.simulation.morphology import Morphology, compile_model
-from bipedevo.simulation.numpy_loop import rollout_models
-from bipedevo.simulation.results import InitialState
+from bipedevo.simulation.morphology import Morphology
 
 WALKER = runpy.run_path(str(Path(__file__).parents[2] / "examples" / "feedback_walker_c.py"))
 GENES = {
@@ -25,19 +23,8 @@ GENES = {
 }
 
 
-def episode(morph: Morphology) -> str:
-    config, controller_type = WALKER["CONFIG"], WALKER["PhasePattern"]
-    controller = controller_type(morph)
-    params = controller.from_json(WALKER["CONSTANTS"])  # this body's own stance balance
-    sim = config.sim
-    r = rollout_models(
-        [compile_model(morph, sim)],
-        InitialState.standing(1, len(morph.actuated_joints)),
-        lambda obs, state: controller.act(params, obs, state, sim.control_dt),
-        controller.init_state(params),
-        sim,
-        threads=1,
-    )
+def cells(morph: Morphology) -> str:
+    r = WALKER["episode"](morph, WALKER["CONSTANTS"], WALKER["CONFIG"].sim)
     cells = f"{len(r.step_lengths[0])}, {r.com_end[0] - r.com_start[0]:.2f}, {r.lateral[0]:+.2f}"
     if r.reason[0] == "episode time limit":
         return cells
@@ -50,9 +37,9 @@ def main() -> None:
     print("| gene | low end | | middle | | high end |")
     print("| --- | --- | --- | --- | --- | --- |")
     for label, (field, values) in GENES.items():
-        cells = [episode(dataclasses.replace(middle, **{field: float(v)})) for v in values]
+        row = [cells(dataclasses.replace(middle, **{field: float(v)})) for v in values]
         ends = " / ".join(f"{v:g}" for v in values)
-        print(f"| {label} {ends} m | " + " | ".join(cells) + " |")
+        print(f"| {label} {ends} m | " + " | ".join(row) + " |")
 
 
 if __name__ == "__main__":

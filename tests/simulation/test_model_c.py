@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import runpy
 from pathlib import Path
 
 import mujoco
@@ -224,23 +225,17 @@ def _random_genes(
 def _stand(shank: float, hip: float, knee: float, balance: tuple[float, float] | None) -> Status:
     """Model C held by the pattern generator in one posture (no rhythm, no feedback) for 5 s:
     its ankles by the stance balance, or (balance given) by that (b_knee, b_hip)."""
-    from bipedevo.controllers.pattern import CONSTANTS, PhasePattern
+    from bipedevo.controllers import pattern
 
-    morph = _c(shank, servo=SERVO)
-    controller = PhasePattern(morph)
-    still = {name: 0.0 for name in CONSTANTS} | {"hip_offset": hip, "knee_offset": knee}
-    params = controller.from_json(still)
-    if balance is not None:
-        params.values[0, -2:] = balance
-    sim = SimConfig()
-    result = numpy_loop.rollout_models(
-        [compile_model(morph, sim)],
-        InitialState.standing(1, len(morph.actuated_joints)),
-        lambda obs, state: controller.act(params, obs, state, sim.control_dt),
-        controller.init_state(params),
-        sim,
-        threads=1,
-    )
+    still = {name: 0.0 for name in pattern.CONSTANTS} | {"hip_offset": hip, "knee_offset": knee}
+    original = pattern.stance_balance
+    if balance is not None:  # the controller's own rule, replaced for this robot
+        pattern.stance_balance = lambda morph: balance  # type: ignore[assignment]
+    try:
+        walker = runpy.run_path(str(Path(__file__).parents[2] / "examples" / "feedback_walker_c.py"))
+        result = walker["episode"](_c(shank, servo=SERVO), still, SimConfig())
+    finally:
+        pattern.stance_balance = original
     return Status(result.status[0])
 
 
