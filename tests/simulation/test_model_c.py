@@ -222,34 +222,29 @@ def _random_genes(
     return {**genes, "shank_length": rng.uniform(0.03, 0.25, n), "hip_width": rng.uniform(0.06, 0.12, n)}
 
 
-def _stand(shank: float, hip: float, knee: float, balance: tuple[float, float] | None) -> Status:
-    """Model C held by the pattern generator in one posture (no rhythm, no feedback) for 5 s:
-    its ankles by the stance balance, or (balance given) by that (b_knee, b_hip)."""
-    from bipedevo.controllers import pattern
+def _stand(shank: float, hip: float, knee: float) -> Status:
+    """Model C held by the pattern generator in one posture (no rhythm, no feedback) for 5 s."""
+    from bipedevo.controllers.pattern import CONSTANTS
 
-    still = {name: 0.0 for name in pattern.CONSTANTS} | {"hip_offset": hip, "knee_offset": knee}
-    original = pattern.stance_balance
-    if balance is not None:  # the controller's own rule, replaced for this robot
-        pattern.stance_balance = lambda morph: balance  # type: ignore[assignment]
-    try:
-        walker = runpy.run_path(str(Path(__file__).parents[2] / "examples" / "feedback_walker_c.py"))
-        result = walker["episode"](_c(shank, servo=SERVO), still, SimConfig())
-    finally:
-        pattern.stance_balance = original
-    return Status(result.status[0])
+    still = {name: 0.0 for name in CONSTANTS} | {"hip_offset": hip, "knee_offset": knee}
+    walker = runpy.run_path(str(Path(__file__).parents[2] / "examples" / "feedback_walker_c.py"))
+    return Status(walker["episode"](_c(shank, servo=SERVO), still, SimConfig()).status[0])
 
 
 @pytest.mark.parametrize(("shank", "hip", "knee"), [(0.05, 0.3, 0.0), (0.14, -0.25, 0.6), (0.22, 0.2, 0.5)])
-def test_the_stance_balance_makes_a_crouch_or_a_lean_stand(shank: float, hip: float, knee: float) -> None:
+def test_the_stance_balance_makes_a_crouch_or_a_lean_stand(
+    shank: float, hip: float, knee: float, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """The ankle that holds the centre of mass over the plates (controllers.base.stance_balance)
     keeps a posture far from straight legs standing, where keeping the plates level under an
     upright upper body (b_knee = b_hip = 1) tips the robot over."""
-    from bipedevo.controllers.base import stance_balance
+    from bipedevo.controllers import base
 
-    b_knee, b_hip = stance_balance(_c(shank, servo=SERVO))
+    b_knee, b_hip = base.stance_balance(_c(shank, servo=SERVO))
     assert 0.3 < b_knee < 0.9 and 0.2 < b_hip < 0.35  # the statics of this body, by hand
-    assert _stand(shank, hip, knee, None) == Status.TIME_LIMIT
-    assert _stand(shank, hip, knee, (1.0, 1.0)) != Status.TIME_LIMIT
+    assert _stand(shank, hip, knee) == Status.TIME_LIMIT
+    monkeypatch.setattr(base, "stance_balance", lambda morph: (1.0, 1.0))  # level plates
+    assert _stand(shank, hip, knee) != Status.TIME_LIMIT
 
 
 def test_the_pattern_generator_is_mirror_symmetric() -> None:

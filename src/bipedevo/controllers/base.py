@@ -142,15 +142,23 @@ def stance_balance(morph: Morphology) -> tuple[float, float]:
     return -knee / lean, arm / lean
 
 
-def balance_columns(morph: Morphology, genes: dict[str, np.ndarray]) -> np.ndarray:
-    """(n, 2): each robot's stance_balance, its body morph with the genes' shank and hip width."""
+def balanced_values(constants: Constants, morph: Morphology, genes: dict[str, np.ndarray]) -> np.ndarray:
+    """(n, constants + 2): the decoded constants, then each robot's stance_balance (its body the
+    controller's morph with the genes' shank and hip width), the columns a model-C kernel reads."""
     shank, hips = np.broadcast_arrays(genes["shank_length"], genes["hip_width"])
-    return np.array(
+    balance = np.array(
         [
             stance_balance(dataclasses.replace(morph, shank_length=float(s), hip_width=float(w)))
             for s, w in zip(np.ravel(shank), np.ravel(hips), strict=True)
         ]
     ).reshape(-1, 2)
+    return np.hstack([constant_values(constants, genes), balance])
+
+
+def balanced_from_json(constants: Constants, morph: Morphology, data: dict[str, Any]) -> np.ndarray:
+    """(1, constants + 2): constants_to_json's table, then the stance balance of morph, the
+    exported robot's own body (controller.json does not store it)."""
+    return np.hstack([constants_from_json(constants, data), np.array([stance_balance(morph)])])
 
 
 def require_servo_model_c(morph: Morphology, what: str) -> None:

@@ -42,13 +42,11 @@ import numba
 import numpy as np
 
 from bipedevo.controllers.base import (
-    balance_columns,
+    balanced_from_json,
+    balanced_values,
     constant_fields,
-    constant_values,
-    constants_from_json,
     constants_to_json,
     require_servo_model_c,
-    stance_balance,
 )
 from bipedevo.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
@@ -249,9 +247,7 @@ class Oscillator3d:
         return constant_fields(CONSTANTS)
 
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> Oscillator3dParams:
-        return Oscillator3dParams(
-            np.hstack([constant_values(CONSTANTS, genes), balance_columns(self.morph, genes)])
-        )
+        return Oscillator3dParams(balanced_values(CONSTANTS, self.morph, genes))
 
     def init_state(
         self, params: Oscillator3dParams, genes: dict[str, np.ndarray] | None = None
@@ -281,8 +277,7 @@ class Oscillator3d:
         }
 
     def from_json(self, data: dict[str, Any]) -> Oscillator3dParams:
-        balance = np.array([stance_balance(self.morph)])
-        return Oscillator3dParams(np.hstack([constants_from_json(CONSTANTS, data), balance]))
+        return Oscillator3dParams(balanced_from_json(CONSTANTS, self.morph, data))
 
 
 __all__ = ["CONSTANTS", "NAMES", "Oscillator3d", "Oscillator3dParams"]

@@ -32,13 +32,11 @@ from typing import Any
 import numpy as np
 
 from bipedevo.controllers.base import (
-    balance_columns,
+    balanced_from_json,
+    balanced_values,
     constant_fields,
-    constant_values,
-    constants_from_json,
     constants_to_json,
     require_servo_model_c,
-    stance_balance,
 )
 from bipedevo.genome import GenomeField
 from bipedevo.simulation.morphology import Morphology
@@ -99,9 +97,7 @@ class PhasePattern:
         return constant_fields(CONSTANTS)
 
     def params(self, genes: dict[str, np.ndarray], torque_limit: np.ndarray) -> PatternParams:
-        return PatternParams(
-            np.hstack([constant_values(CONSTANTS, genes), balance_columns(self.morph, genes)])
-        )
+        return PatternParams(balanced_values(CONSTANTS, self.morph, genes))
 
     def init_state(self, params: PatternParams, genes: dict[str, np.ndarray] | None = None) -> np.ndarray:
         """(n, 3): the phase (0: the sway begins toward the left leg), each foot's time in the air."""
@@ -153,5 +149,4 @@ class PhasePattern:
         }
 
     def from_json(self, data: dict[str, Any]) -> PatternParams:
-        balance = np.array([stance_balance(self.morph)])
-        return PatternParams(np.hstack([constants_from_json(CONSTANTS, data), balance]))
+        return PatternParams(balanced_from_json(CONSTANTS, self.morph, data))
