@@ -43,7 +43,7 @@ def test_every_figure_is_written_and_not_blank(finished: Path) -> None:
 def test_the_animation_has_a_frame_every_40_ms(tmp_path: Path) -> None:
     from bipedevo.config import SimConfig
     from bipedevo.report import animation
-    from bipedevo.report.data import Robot, stick_points
+    from bipedevo.report.data import Robot, joint_columns, stick_points
     from bipedevo.simulation.morphology import Morphology
     from bipedevo.simulation.numpy_loop import rollout
     from bipedevo.simulation.results import InitialState
@@ -60,7 +60,9 @@ def test_the_animation_has_a_frame_every_40_ms(tmp_path: Path) -> None:
     )
     assert result.end_time[0] == 2.0  # it stands the whole episode
     points, names = stick_points(morph, cfg, result.trace.qpos[0])
-    robot = Robot("standing", {}, morph, result, points, names, SimConfig().control_dt)
+    robot = Robot(
+        "standing", {}, morph, result, points, names, joint_columns(morph, cfg), SimConfig().control_dt
+    )
     gif = Image.open(animation.gif(robot, tmp_path / "g.gif"))
     assert gif.n_frames == 50  # 2 s at 25 frames per second
     gif.seek(25)

@@ -30,10 +30,10 @@ class Robot:
     result: RolloutResult
     points: np.ndarray  # (steps, k, 2): x, z of the stick figure's points per control step
     point_names: list[str]
+    # each actuated joint's column of the trace's qpos (joint_columns): after the base's entries
+    # (3 planar, model C's 7 free), and apart where backlash adds a play joint
+    joint_columns: tuple[int, ...]
     result_dt: float = 0.005  # control period: one stick-figure frame per control step
-    # each actuated joint's column of the trace's qpos: after model C's 7 free-base entries, and
-    # apart where backlash adds a play joint (None: the planar models' 3 base entries, then each)
-    joint_columns: tuple[int, ...] | None = None
 
 
 @dataclass
@@ -140,8 +140,9 @@ def _robot(
     assert result.trace is not None
     steps = round(float(result.end_time[0]) / config.sim.control_dt)
     points, names = stick_points(morph, config, result.trace.qpos[0, :steps])
-    columns = joint_columns(morph, config)
-    return Robot(label, row, morph, result, points, names, config.sim.control_dt, columns)
+    return Robot(
+        label, row, morph, result, points, names, joint_columns(morph, config), config.sim.control_dt
+    )
 
 
 def joint_columns(morph: Morphology, config: Config) -> tuple[int, ...]:

@@ -128,7 +128,7 @@ def joints(robot: Robot, path: Path) -> Path:
     steps = len(robot.points)
     t = tr.time[:steps]
     model_joints = robot.result.joints
-    qadr = robot.joint_columns or tuple(range(3, 3 + len(model_joints)))
+    qadr = robot.joint_columns
     fig, (ax, cx) = plt.subplots(2, 1, figsize=(8, 4.5), sharex=True, gridspec_kw={"height_ratios": [4, 1]})
     colours = plt.get_cmap("tab20" if len(model_joints) > 10 else "tab10")  # model C's 12 apart
     for j, name in enumerate(model_joints):
