@@ -6,7 +6,7 @@ import os
 from pathlib import Path
 
 from bipedevo.report import animation, figures
-from bipedevo.report.data import load
+from bipedevo.report.data import RunData, load
 from bipedevo.report.html import page
 
 
@@ -17,12 +17,14 @@ def write_report(
     out: str | Path | None = None,
     video: bool = False,
     robustness: bool = True,
+    run: RunData | None = None,
 ) -> Path:
     """Figures and report.html into out (default DIR/report/); the robot shown is the preferred
     solution unless individual ('PHASE:GENERATION:IDX') names another; video adds an MP4 drawn
     by MuJoCo's renderer (interop/render.py); robustness adds the perturbation suite's figure
-    (bipedevo.assess.robustness: 18-20 re-simulations of the robot's episode)."""
-    run = load(directory, individual)
+    (bipedevo.assess.robustness: 18-20 re-simulations of the robot's episode). run: the
+    directory's data already loaded (load(directory, individual)), not read and replayed again."""
+    run = run if run is not None else load(directory, individual)
     out = Path(out) if out is not None else Path(directory) / "report"
     out.mkdir(parents=True, exist_ok=True)
     images: dict[str, Path | None] = {}

@@ -118,9 +118,9 @@ def write_sweep_report(directory: str | Path, out: str | Path | None = None, vid
     result = summarize_sweep(directory)
     out = Path(out) if out is not None else Path(directory) / "report"
     folders = {s: out / f"seed-{s}" for s in result["seeds"]}
-    for s, folder in folders.items():
-        write_report(seed_dir(directory, s), gif=False, out=folder, video=video)
     runs = {s: data.load(seed_dir(directory, s)) for s in result["seeds"]}
+    for s, folder in folders.items():  # each seed read and its robot replayed once, for both pages
+        write_report(seed_dir(directory, s), gif=False, out=folder, video=video, run=runs[s])
     figures.sweep_fronts(runs, out / "fronts.png")
     figures.sweep_bars(result["table"], out / "per_seed.png")
     path = out / "index.html"
