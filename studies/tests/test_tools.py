@@ -8,7 +8,8 @@ floor step at every place),
 front_robustness.py (the suite over a run's final front) and front_push_grid.py (a front under the
 full push at every time of a grid and the floor step at every place, in one batch),
 foot_drag.py (a front's foot drag beside the floor step at every place) and choice_rules.py (four
-validated choices from one validation of the final population)."""
+validated choices from one validation of the final population), timestep_table.py (issue 59's
+integrator table from a sweep's suites)."""
 
 from __future__ import annotations
 
@@ -540,3 +541,26 @@ def test_the_touch_threshold_at_zero_is_the_robot_s_own_suite_and_a_network_is_r
     assert row["evolved"]["score"] == own["score"] and len(row["threshold 0.05"]["noise_kept"]) == 2
     with pytest.raises(SystemExit, match="touch threshold belongs to the oscillator"):
         script.with_threshold(load_robot(EXAMPLE_WALKER), 0.05)
+
+
+def test_the_timestep_table_reads_a_suite_s_halves_under_its_three_rules(
+    absolute_run: Path, tmp_path: Path
+) -> None:
+    from bipedevo.assess.robustness import assess
+    from bipedevo.interop.robot import from_run
+
+    script = _script("timestep_table")
+    result = assess(from_run(absolute_run))
+    (tmp_path / "robustness-0.json").write_text(json.dumps(result), "utf-8")
+    halves = {p["name"]: p for p in result["perturbations"]}
+    fell = json.loads(json.dumps(result))
+    for p in fell["perturbations"]:  # seed 10 keeps its distance and loses one step in ten at 1/4
+        p.update(distance_kept=0.95, steps_kept=0.9 if p["name"] == "timestep 1/4" else 1.0)
+    (tmp_path / "robustness-10.json").write_text(json.dumps(fell), "utf-8")
+    rows = script.rows(tmp_path)
+    assert [r[0] for r in rows] == ["0", "10"]  # seeds in number order, not text order
+    own = [halves["timestep 1/2"], halves["timestep 1/4"]]
+    assert rows[0][1].startswith(f"{result['nominal']['steps']}, {result['nominal']['distance']:.2f} m")
+    assert rows[0][2].startswith(f"{own[0]['distance_kept']:.2f}, {own[0]['steps_kept']:.2f}")
+    assert rows[0][4] == ("yes" if min(p["distance_kept"] for p in own) >= 0.9 else "no")
+    assert rows[1][4:] == ["yes", "yes", "no"]
