@@ -188,9 +188,15 @@ def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
             f"shank {best['shank_length']:.3f} m ({_ending(best)})"
         )
     if pref:
+        rob = summary.get("robustness") or {}
+        # a plan of several episodes selects on their combination: the robot's own episode first
+        own = rob.get("nominal_distance", pref["distance"])
+        combined = (
+            "" if own == pref["distance"] else f" (f_distance {pref['distance']:.3f} m over its episodes)"
+        )
         lines.append(
             f"preferred: f_efficiency {pref['efficiency']:.3f}, f_movability {pref['movability']:.4f}, "
-            f"{pref['n_steps']} steps, distance {pref['distance']:.3f} m, shank {pref['shank_length']:.3f} m "
+            f"{pref['n_steps']} steps, distance {own:.3f} m{combined}, shank {pref['shank_length']:.3f} m "
             f"({_ending(pref)})"
         )
         checked = summary.get("validation")

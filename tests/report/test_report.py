@@ -153,6 +153,30 @@ def test_the_page_opens_on_the_result_and_the_paper_s_claims(finished: Path) -> 
     assert f"Evaluations: {summary['evaluations']}." in page and "so far" not in page
 
 
+def test_a_run_of_several_episodes_shows_its_robot_s_own_episode_and_its_combined_objective(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    from bipedevo.cli import _print_outcome
+
+    out = tmp_path / "r"
+    cfg = tiny(seed=1, sim={"episode_seconds": 2.0}, robustness={"plan": "drawn-v1", "episodes": 1})
+    run(cfg, out)
+    write_report(out)
+    summary = json.loads((out / "summary.json").read_text())
+    pref, own = summary["preferred"], summary["robustness"]["nominal_distance"]
+    assert f"{own:.2f}" != f"{pref['distance']:.2f}"  # the mean over two episodes is not the first's
+    page = (out / "report" / "report.html").read_text()
+    text = re.sub(r"<[^>]+>", " ", page[page.index('<div class="card') : page.index("Pareto front")])
+    text = " ".join(text.split())
+    assert f"distance {own:.2f} m in {pref['sim_time']:.2f} s" in text  # what the video shows
+    assert f"f_distance (over its 2 episodes) {pref['distance']:.2f} m" in text
+    _print_outcome(out, summary, quiet=False)
+    said = capsys.readouterr().out
+    assert f"distance {own:.3f} m (f_distance {pref['distance']:.3f} m over its episodes)" in said
+
+
 def test_model_c_walks_by_its_own_rule_forward_and_on_its_heading() -> None:
     from bipedevo.report.html import walks
 

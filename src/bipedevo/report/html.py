@@ -8,9 +8,11 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo import config as config_mod
+from bipedevo.evaluation import plan
 from bipedevo.evaluation.phenotype import Blueprint
 from bipedevo.evolution.validation import KEPT, WALKED
 from bipedevo.report.data import RunData
+from bipedevo.simulation import objectives
 from bipedevo.store import individual_id
 
 STYLE = """
@@ -39,18 +41,30 @@ def walks(record: dict[str, Any], drift: tuple[float, float] | None = None) -> b
     return whole and (record.get("distance") or 0.0) >= WALKS_DISTANCE
 
 
+def episode_distance(run: RunData) -> float | None:
+    """The preferred robot's distance in its own episode, from its replay (None without one).
+    Under a plan of several episodes the run's f_distance combines them (the worst, the mean),
+    so the two differ; the episode is what the video shows and what the walking rule reads."""
+    if run.robot is None or not run.robot.label.startswith("preferred"):
+        return None
+    return float(objectives.evaluate(run.robot.result)["distance"][0])
+
+
 def verdict(run: RunData) -> tuple[bool, str, tuple[float, float] | None]:
-    """Whether the run's preferred robot walks (walks()), which way it went, and for model C its
-    (forward, sideways) metres, from its replay."""
+    """Whether the run's preferred robot walks (walks(), on its own episode), which way it went,
+    and for model C its (forward, sideways) metres, from its replay."""
     pref = (run.summary or {}).get("preferred")
     direction, drift = "–", None
-    if run.robot is not None and run.robot.label.startswith("preferred"):
+    own = episode_distance(run)
+    if run.robot is not None and own is not None:
         result = run.robot.result
         moved = float(result.com_end[0] - result.com_start[0])
         direction = "forward" if moved >= 0 else "backwards"
         if result.lateral is not None:  # model C: how far it went, and how far off its heading
             drift = (moved, float(result.lateral[0]))
-    return (pref is not None and walks(pref, drift)), direction, drift
+    if pref is None:
+        return False, direction, drift
+    return walks({**pref, "distance": pref["distance"] if own is None else own}, drift), direction, drift
 
 
 def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
@@ -62,12 +76,21 @@ def _headline(run: RunData, claims: list[tuple[str, str, str]]) -> str:
         return '<div class="card no"><h2>No preferred robot yet</h2><p>Phase 2 has not finished.</p></div>'
     ok, direction, drift = verdict(run)
     seconds = pref.get("sim_time") or 0.0
-    speed = pref["distance"] / seconds if seconds else None
+    own = episode_distance(run)
+    distance = pref["distance"] if own is None else own
+    speed = distance / seconds if seconds else None
     rob = (s.get("robustness") or {}).get("score")
     said = "walks" if ok else "does not walk"
+    episodes = plan.final(run.config).perturbed_episodes + 1
+    combined = (
+        [(f"f_distance (over its {episodes} episodes)", _num(pref["distance"], 2) + " m")]
+        if episodes > 1
+        else []
+    )
     figures = [
         ("steps", _num(pref.get("n_steps"))),
-        ("distance", f"{pref['distance']:.2f} m in {seconds:.2f} s ({html.escape(str(pref.get('status')))})"),
+        ("distance", f"{distance:.2f} m in {seconds:.2f} s ({html.escape(str(pref.get('status')))})"),
+        *combined,
         ("speed", "–" if speed is None else f"{speed:.2f} m/s"),
         ("direction", direction),
         *([("forward, sideways", f"{drift[0]:+.2f} m, {drift[1]:+.3f} m")] if drift else []),
