@@ -139,6 +139,12 @@ def test_a_robust_sweep_is_each_seeds_own_run_bit_for_bit_in_a_batch_a_seed(tmp_
     # each seed perturbs its episodes its own way: every generation one batch a seed
     generations = cfg.phase1.generations + cfg.phase2.generations
     assert result["lockstep"]["batches"] == 2 * generations
+    # the table's episode distance is each robot's own episode, its distance the combined objective
+    for row in result["table"]:
+        summary = json.loads((seed_dir(tmp_path / "s", row["seed"]) / "summary.json").read_text())
+        assert row["episode_distance"] == summary["robustness"]["nominal_distance"]
+        assert row["distance"] == summary["preferred"]["distance"]
+    assert any(r["episode_distance"] != r["distance"] for r in result["table"])
 
 
 def test_ctrl_c_ends_a_sweep_with_130_and_no_crash_and_it_resumes(tmp_path: Path) -> None:

@@ -132,8 +132,10 @@ def _print_sweep(result: dict[str, Any]) -> None:
                 f"{row['phase1_best_time']:.2f} s); phase-1 walkers {row['phase1_walkers']}"
             )
             continue
+        own = row.get("episode_distance", row["distance"])
+        combined = "" if own == row["distance"] else f" (f_distance {row['distance']:.3f} m)"
         print(
-            f"  seed {row['seed']}: preferred {row['n_steps']} steps, {row['distance']:.3f} m, "
+            f"  seed {row['seed']}: preferred {row['n_steps']} steps, {own:.3f} m{combined}, "
             f"f_eff {row['efficiency']:.3f}, f_mov {row['movability']:.3f}, "
             f"shank {row['shank_length']:.3f} m "
             f"({row['status']}); phase-1 walkers {row['phase1_walkers']}"

@@ -51,7 +51,7 @@ def sweep_page(
             for v in (
                 r["seed"],
                 r["n_steps"],
-                r["distance"],
+                r.get("episode_distance", r["distance"]),  # its own episode, as on its card
                 r["efficiency"],
                 r["movability"],
                 r["shank_length"],
