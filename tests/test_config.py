@@ -246,3 +246,25 @@ def test_the_keys_version_4_gained_are_left_out_of_run_ids_at_todays_defaults() 
         for name in path:
             value = value[name]
         assert value == neutral, path
+
+
+def test_an_older_file_s_schedule_lies_over_a_preset_s_plan() -> None:
+    # a version-3 file states [robustness]'s schedule key by key; laid over a preset that names a
+    # plan (as the planar presets may), the file's keys are the schedule and the plan gives way
+    older = {
+        "version": 3,
+        "seed": 2,
+        "robustness": {"episodes": 2, "push": 0.2},  # version 3: drawn episodes, a range beside
+    }
+    alone = config.from_dict(Config, {**config.preset_dict("quick"), **older})
+    with_plan = {**config.preset_dict("quick"), **older}
+    with_plan["robustness"] = {**older["robustness"], "plan": "timestep-v1"}
+    assert config.from_dict(Config, with_plan) == alone
+    assert (alone.robustness.plan, alone.robustness.ranges.push) == ("drawn-v1", 0.2)
+    # a table in version 4's shape keeps its plan, whatever version it states
+    shaped = {
+        **config.preset_dict("quick"),
+        "version": 3,
+        "robustness": {"plan": "timestep-v1", "episodes": 1},
+    }
+    assert config.from_dict(Config, shaped).robustness.plan == "timestep-v1"

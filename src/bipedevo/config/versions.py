@@ -202,6 +202,7 @@ MECHANISMS: dict[str, dict[str, Any]] = {
 # fixes; an older config maps onto the plan whose keys it holds exactly, and any other schedule
 # (a research variant of studies/LOG.md) is refused naming the last commit that ran it
 PLAN_IN = 4
+PLAN_KEYS = {"plan", "episodes", "ranges"}  # version 4's [robustness]
 PLAN_COMMIT = "6ca9f8b"
 RANGE_KEYS = (
     "mass",
@@ -383,6 +384,10 @@ def upgrade(data: Mapping[str, Any], absent: int = 1) -> dict[str, Any]:
     if version >= PLAN_IN:
         _refuse_old_shape(table)
     rb = table.get("robustness")
+    if version < PLAN_IN and isinstance(rb, dict) and "plan" in rb and set(rb) - PLAN_KEYS:
+        # an older file that states its schedule key by key, laid over a preset that names a
+        # plan: the file's keys lie over the preset's, and in its version they are the schedule
+        del rb["plan"]
     # a table in version 4's shape (a config of an older version written by this bipedevo)
     planned = not isinstance(rb, dict) or "plan" in rb or "ranges" in rb
     if version >= PLAN_IN and isinstance(rb, dict):
