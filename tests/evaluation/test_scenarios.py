@@ -127,8 +127,12 @@ def test_bad_robustness_settings_are_refused() -> None:
         _config(plan="curriculum")
     with pytest.raises(ConfigError, match=r"unknown config key 'robustness\.episode'"):
         _config(episode=1)
-    with pytest.raises(ConfigError, match=r'"curriculum-v1" evolves on staircases and pushes'):
-        _config(plan="curriculum-v1")
+    with pytest.raises(
+        ConfigError, match=r"pushes: it needs robustness\.ranges\.floor_step above 0 \(it is 0\.0\)$"
+    ):
+        _config(plan="curriculum-v1")  # the push's range is above 0: only the floor step is named
+    with pytest.raises(ConfigError, match=r"floor_step above 0 \(it is 0\.0\) and robustness\.ranges\.push"):
+        _config(plan="curriculum-v1", ranges={"push": 0.0})
     # a version-4 file with version 3's keys is told where they went
     with pytest.raises(
         ConfigError, match=r"robustness\.push is robustness\.ranges\.push since config version 4"

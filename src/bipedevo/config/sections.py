@@ -463,11 +463,11 @@ class RobustnessConfig:
 
     def _check(self) -> None:
         r = self.ranges
-        if self.plan == "curriculum-v1" and (r.floor_step <= 0 or r.push <= 0):
+        missing = {k: getattr(r, k) for k in ("floor_step", "push") if getattr(r, k) <= 0}
+        if self.plan == "curriculum-v1" and missing:
             raise ConfigError(
                 'robustness.plan = "curriculum-v1" evolves on staircases and pushes: it needs '
-                f"robustness.ranges.floor_step above 0 (it is {r.floor_step}) and "
-                f"robustness.ranges.push above 0 (it is {r.push})"
+                + " and ".join(f"robustness.ranges.{k} above 0 (it is {v})" for k, v in missing.items())
             )
 
 
