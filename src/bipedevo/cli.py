@@ -120,6 +120,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _print_sweep(result: dict[str, Any]) -> None:
+    from bipedevo.assess.run_summary import with_objective
+
     print(f"sweep {result['sweep']}: seeds {', '.join(map(str, result['seeds']))}")
     for row in result["table"]:
         if row["phase1_best_steps"] is None:
@@ -132,10 +134,9 @@ def _print_sweep(result: dict[str, Any]) -> None:
                 f"{row['phase1_best_time']:.2f} s); phase-1 walkers {row['phase1_walkers']}"
             )
             continue
-        own = row.get("episode_distance", row["distance"])
-        combined = "" if own == row["distance"] else f" (f_distance {row['distance']:.3f} m)"
+        distance = with_objective(row.get("episode_distance", row["distance"]), row["distance"])
         print(
-            f"  seed {row['seed']}: preferred {row['n_steps']} steps, {own:.3f} m{combined}, "
+            f"  seed {row['seed']}: preferred {row['n_steps']} steps, {distance}, "
             f"f_eff {row['efficiency']:.3f}, f_mov {row['movability']:.3f}, "
             f"shank {row['shank_length']:.3f} m "
             f"({row['status']}); phase-1 walkers {row['phase1_walkers']}"
@@ -190,15 +191,14 @@ def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
             f"shank {best['shank_length']:.3f} m ({_ending(best)})"
         )
     if pref:
-        rob = summary.get("robustness") or {}
+        from bipedevo.assess.run_summary import episode_distance, with_objective
+
         # a plan of several episodes selects on their combination: the robot's own episode first
-        own = rob.get("nominal_distance", pref["distance"])
-        combined = (
-            "" if own == pref["distance"] else f" (f_distance {pref['distance']:.3f} m over its episodes)"
-        )
+        own = episode_distance(summary)
+        distance = with_objective(pref["distance"] if own is None else own, pref["distance"])
         lines.append(
             f"preferred: f_efficiency {pref['efficiency']:.3f}, f_movability {pref['movability']:.4f}, "
-            f"{pref['n_steps']} steps, distance {own:.3f} m{combined}, shank {pref['shank_length']:.3f} m "
+            f"{pref['n_steps']} steps, distance {distance}, shank {pref['shank_length']:.3f} m "
             f"({_ending(pref)})"
         )
         checked = summary.get("validation")

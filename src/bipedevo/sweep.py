@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo import config as config_mod
-from bipedevo.assess.run_summary import walks_whole
+from bipedevo.assess.run_summary import episode_distance, walks_whole
 from bipedevo.config import Config, ConfigError
 from bipedevo.evaluation.lockstep import Lockstep
 from bipedevo.evaluation.phenotype import Blueprint
@@ -187,14 +187,13 @@ def summarize_sweep(
     for s in seeds:
         run = summarize_run(seed_dir(directory, s))
         pref = run.get("preferred") or {}
-        own = (run.get("robustness") or {}).get("nominal_distance", pref.get("distance"))
         rows.append(
             {
                 "seed": s,
                 **{k: pref.get(k) for k in AGGREGATED},
                 "status": pref.get("status"),
                 # the robot's own episode: under a plan of several, `distance` is their combination
-                "episode_distance": own,
+                "episode_distance": episode_distance(run),
                 "phase1_walkers": run.get("phase1_walkers"),
                 "phase1_best_steps": (run.get("phase1_best") or {}).get("n_steps"),
                 "phase1_best_distance": (run.get("phase1_best") or {}).get("distance"),

@@ -39,6 +39,21 @@ def walks_whole(n_steps: int | None, status: str | None) -> bool:
     return status == "time_limit" and (n_steps or 0) >= WALKED_STEPS
 
 
+def episode_distance(summary: dict[str, Any]) -> float | None:
+    """The preferred robot's distance in its own (nominal) episode, from a summary.json or a
+    summarize_run: the robustness suite's record of that episode where the run has one, else the
+    record's (the same under the nominal plan). Under a plan of several episodes the record's
+    `distance` is their combined f_distance, what the GA selected on."""
+    pref = summary.get("preferred") or {}
+    return (summary.get("robustness") or {}).get("nominal_distance", pref.get("distance"))
+
+
+def with_objective(own: float, combined: float) -> str:
+    """'2.630 m', or '2.630 m (f_distance 2.517 m over its episodes)' where a plan of several
+    episodes made the robot's own distance and its combined f_distance differ."""
+    return f"{own:.3f} m" + ("" if own == combined else f" (f_distance {combined:.3f} m over its episodes)")
+
+
 def finished_run(run_dir: Path) -> tuple[Config, dict[str, Any]]:
     """run_dir's config and summary.json, read only, for a run whose phase 2 has finished (what
     the scripts over a final front read first); a StoreError naming the run otherwise."""
