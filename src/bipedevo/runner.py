@@ -39,13 +39,16 @@ def drive(
             evo = Evolution(config, evaluator, store, progress)
             state: EvolutionState = evo.resume() if resume else evo.start()
             finished_before = state.done
+            if not finished_before:  # a finished run resumes as a no-op: its figures stay as they are
+                # counted as the session starts, so a session that is killed is counted too
+                sessions = _sessions_before(store, resume) + 1
+                _write_timing(config, store, state.evaluations, resume, sessions)
             state = evo.run_to_end(state)
     finally:
         evaluator.close()
     summary = store.read_summary() or {}
-    if not finished_before:  # a finished run resumes as a no-op: its figures stay as they are
-        timing = _timing(store, state.evaluations, resume)
-        store.write_timing({**timing, "episode_loop": loop_in_use(config), "engine": engine_versions()})
+    if not finished_before:
+        _write_timing(config, store, state.evaluations, resume, sessions)
     if summary.get("preferred") and "robustness" not in summary:
         summary["robustness"] = preferred_robustness(store, summary["preferred"])
         store.write_summary(summary)
@@ -87,20 +90,30 @@ def loop_in_use(config: Config) -> str:
     return "compiled" if problem is None else f"python ({problem})"
 
 
-def _timing(store: RunStore, evaluations: int, resumed: bool) -> dict[str, Any]:
-    """True figures over every session of the run: the generations' own wall times add up the
-    work of sessions that were killed too."""
+def _sessions_before(store: RunStore, resumed: bool) -> int:
+    """Sessions this run has had: timing.json's count, or, for a run whose earlier sessions wrote
+    none (killed under a version that wrote it only at the end), at least the one that started it."""
+    counted = store.read_timing().get("sessions")
+    return int(counted) if isinstance(counted, int) else (1 if resumed else 0)
+
+
+def _write_timing(config: Config, store: RunStore, evaluations: int, resumed: bool, sessions: int) -> None:
+    """timing.json: true figures over every session of the run. The generations' own wall times add
+    up the work of sessions that were killed too."""
     seconds = sum(
         float(r["wall_seconds"] or 0.0) for r in store.query("SELECT wall_seconds FROM generations")
     )
-    sessions = int(store.read_timing().get("sessions", 1 if resumed else 0)) + 1
-    return {
-        "wall_seconds": seconds,
-        "evaluations": evaluations,
-        "evaluations_per_second": evaluations / seconds if seconds > 0 else None,
-        "sessions": sessions,
-        "resumed": resumed,
-    }
+    store.write_timing(
+        {
+            "wall_seconds": seconds,
+            "evaluations": evaluations,
+            "evaluations_per_second": evaluations / seconds if seconds > 0 else None,
+            "sessions": sessions,
+            "resumed": resumed,
+            "episode_loop": loop_in_use(config),
+            "engine": engine_versions(),
+        }
+    )
 
 
 # bytes a run holds per robot and chromosome bit, at its largest: the population and its

@@ -18,7 +18,9 @@ import pytest
 
 from bipedevo import config
 from bipedevo.cli import main
+from bipedevo.evolution.two_phase import GenerationReport
 from bipedevo.interop.export import export
+from bipedevo.progress import Progress
 from bipedevo.runner import resume, run
 from bipedevo.store import RunStore, StoreError, engine_versions
 from tests.helpers import tiny
@@ -151,6 +153,33 @@ def test_timing_adds_up_every_session(copy: Path) -> None:
     assert timing["evaluations"] == evaluations
     assert timing["evaluations_per_second"] == pytest.approx(evaluations / seconds)
     assert timing["episode_loop"] == "compiled"  # the presets' loop, and it ran
+
+
+class _KilledAfter(Progress):
+    """A session killed (here: interrupted) after its first `generations` generations."""
+
+    def __init__(self, generations: int):
+        super().__init__("quiet")
+        self.left = generations
+
+    def __call__(self, r: GenerationReport) -> None:
+        self.left -= 1
+        if self.left < 0:
+            raise KeyboardInterrupt
+
+
+def test_a_killed_session_is_counted(tmp_path: Path) -> None:
+    out = tmp_path / "killed"
+    with pytest.raises(KeyboardInterrupt):
+        run(tiny(), out, progress=_KilledAfter(2))
+    assert json.loads((out / "timing.json").read_text())["sessions"] == 1
+    with pytest.raises(KeyboardInterrupt):
+        resume(out, progress=_KilledAfter(1))
+    resume(out)
+    timing = json.loads((out / "timing.json").read_text())
+    assert timing["sessions"] == 3  # the two killed ones and the one that finished
+    seconds = sqlite3.connect(out / "run.sqlite").execute("SELECT SUM(wall_seconds) FROM generations")
+    assert timing["wall_seconds"] == pytest.approx(seconds.fetchone()[0])
 
 
 def test_the_loop_in_use_names_a_fallback(monkeypatch: pytest.MonkeyPatch) -> None:
