@@ -38,17 +38,17 @@ def drive(
         with progress:
             evo = Evolution(config, evaluator, store, progress)
             state: EvolutionState = evo.resume() if resume else evo.start()
-            finished_before = state.done
-            if not finished_before:  # a finished run resumes as a no-op: its figures stay as they are
-                # counted as the session starts, so a session that is killed is counted too
-                sessions = _sessions_before(store, resume) + 1
-                _write_timing(config, store, state.evaluations, resume, sessions)
+            # a finished run resumes as a no-op: its figures stay as they are. Otherwise the
+            # session is counted as it starts, so a session that is killed is counted too
+            session = None if state.done else _session(config, store, resume)
+            if session is not None:
+                _write_timing(store, state.evaluations, session)
             state = evo.run_to_end(state)
     finally:
         evaluator.close()
     summary = store.read_summary() or {}
-    if not finished_before:
-        _write_timing(config, store, state.evaluations, resume, sessions)
+    if session is not None:
+        _write_timing(store, state.evaluations, session)
     if summary.get("preferred") and "robustness" not in summary:
         summary["robustness"] = preferred_robustness(store, summary["preferred"])
         store.write_summary(summary)
@@ -90,14 +90,21 @@ def loop_in_use(config: Config) -> str:
     return "compiled" if problem is None else f"python ({problem})"
 
 
-def _sessions_before(store: RunStore, resumed: bool) -> int:
-    """Sessions this run has had: timing.json's count, or, for a run whose earlier sessions wrote
-    none (killed under a version that wrote it only at the end), at least the one that started it."""
+def _session(config: Config, store: RunStore, resumed: bool) -> dict[str, Any]:
+    """What timing.json says of this session: the sessions so far, this one included (for a run
+    whose earlier sessions wrote none, killed under a version that wrote it only at the end, at
+    least the one that started it), the loop it runs and the engine it runs on."""
     counted = store.read_timing().get("sessions")
-    return int(counted) if isinstance(counted, int) else (1 if resumed else 0)
+    before = counted if isinstance(counted, int) else (1 if resumed else 0)
+    return {
+        "sessions": before + 1,
+        "resumed": resumed,
+        "episode_loop": loop_in_use(config),
+        "engine": engine_versions(),
+    }
 
 
-def _write_timing(config: Config, store: RunStore, evaluations: int, resumed: bool, sessions: int) -> None:
+def _write_timing(store: RunStore, evaluations: int, session: dict[str, Any]) -> None:
     """timing.json: true figures over every session of the run. The generations' own wall times add
     up the work of sessions that were killed too."""
     seconds = sum(
@@ -108,10 +115,7 @@ def _write_timing(config: Config, store: RunStore, evaluations: int, resumed: bo
             "wall_seconds": seconds,
             "evaluations": evaluations,
             "evaluations_per_second": evaluations / seconds if seconds > 0 else None,
-            "sessions": sessions,
-            "resumed": resumed,
-            "episode_loop": loop_in_use(config),
-            "engine": engine_versions(),
+            **session,
         }
     )
 
