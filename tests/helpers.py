@@ -16,6 +16,9 @@ def tiny(**overrides: Any) -> Config:
         "sim": {"episode_seconds": 1.0},
         "phase1": {"population": 12, "generations": 4, "elites": 2},
         "phase2": {"population": 12, "generations": 3, "seeds_from_phase1": 4},
+        # the paper's one episode: these runs test the machinery; the preset's own plan is the
+        # golden runs' to hold (tests/golden), and plans have tests of their own
+        "robustness": {"plan": "nominal"},
     }
     return config.load(preset="quick", overrides=config.merge(base, overrides))
 

@@ -30,7 +30,9 @@ def _example() -> tuple[dict, str, str]:
 
 
 def _config(seed: int = 0, preset: str = "quick", **robustness) -> config_mod.Config:
-    return config_mod.load(preset=preset, overrides={**SHORT, "seed": seed, "robustness": robustness})
+    """The preset under the plan named (the paper's one episode where none is)."""
+    plan_of = {"plan": "nominal", **robustness}
+    return config_mod.load(preset=preset, overrides={**SHORT, "seed": seed, "robustness": plan_of})
 
 
 def _ep(**fields) -> plan.Episodes:
@@ -109,14 +111,19 @@ def test_a_sweep_evaluates_each_seed_under_its_own_scenarios() -> None:
 
 
 def test_the_nominal_plan_leaves_the_run_id_and_another_changes_it() -> None:
-    plain = config_mod.load(preset="quick")
-    off = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 3, "ranges": {"push": 0.2}}})
+    nominal = {"plan": "nominal"}
+    plain = config_mod.load(preset="quick", overrides={"robustness": nominal})
+    off = config_mod.load(
+        preset="quick", overrides={"robustness": {**nominal, "episodes": 3, "ranges": {"push": 0.2}}}
+    )
     on = config_mod.load(preset="quick", overrides={"robustness": {"plan": "drawn-v1", "episodes": 2}})
     assert run_id(plain) == run_id(off) != run_id(on)
     # the validated choice draws its fresh episodes from the ranges: then they count
-    validated = {"choice": {"rule": "validated"}}
+    validated = {"choice": {"rule": "validated"}, "robustness": nominal}
     a = config_mod.load(preset="quick", overrides=validated)
-    b = config_mod.load(preset="quick", overrides={**validated, "robustness": {"ranges": {"push": 0.2}}})
+    b = config_mod.load(
+        preset="quick", overrides={**validated, "robustness": {**nominal, "ranges": {"push": 0.2}}}
+    )
     assert run_id(a) != run_id(b)
 
 

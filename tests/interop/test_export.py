@@ -168,3 +168,25 @@ def test_a_robot_xml_that_is_not_its_controller_json_s_is_refused_or_named(
     capsys.readouterr()
     assert main(["replay", str(folder)]) == 1
     assert "the replay is not the episode the export recorded (distance:" in capsys.readouterr().err
+
+
+def test_a_robot_evolved_at_two_timesteps_replays_its_nominal_episode(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # the planar presets' plan: the run's rows hold the worse of the run's step and half of it,
+    # the replay the run's step alone, and that is no difference to report
+    out = tmp_path / "run"
+    summary = run(tiny(sim={"episode_seconds": 2.0}, robustness={"plan": "timestep-v1"}), out)
+    folder = export(out, tmp_path / "pref")
+    pref = summary["preferred"]
+    got = replay(folder)
+    assert "differs_from_expected" not in got
+    assert (got["status"], got["n_steps"], got["sim_time"]) == (
+        pref["status"],
+        pref["n_steps"],
+        pref["sim_time"],
+    )
+    assert got["distance"] >= pref["distance"]  # the worst of the two is no more than either
+    capsys.readouterr()
+    assert main(["replay", str(folder)]) == 0
+    assert "not the episode the export recorded" not in capsys.readouterr().err

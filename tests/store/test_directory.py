@@ -194,7 +194,10 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     from bipedevo.store.directory import run_id
 
     neutral = {path[1]: value for path, value in V1_LATER_KEYS.items() if path[0] == "sim"}
-    cfg = config_mod.load(preset="quick", overrides={"version": 1, "sim": neutral})
+    # a version-1 file had no plan: the preset's later one is taken off
+    cfg = config_mod.load(
+        preset="quick", overrides={"version": 1, "sim": neutral, "robustness": {"plan": "nominal"}}
+    )
     content = versions.shaped_as(config_mod.to_dict(cfg), 1)  # as version 1 wrote it
     for key in ("version", "evaluator", "robustness"):  # robustness: came later, off
         content.pop(key)
@@ -206,7 +209,10 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     assert "touch_threshold" not in content["controller"]["oscillator"]  # two tables deep too
     older = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
     assert run_id(cfg) == older
-    moved = config_mod.load(preset="quick", overrides={"version": 1, "sim": {"planted_start": True}})
+    moved = config_mod.load(
+        preset="quick",
+        overrides={"version": 1, "sim": {"planted_start": True}, "robustness": {"plan": "nominal"}},
+    )
     assert run_id(moved) != older
     assert run_id(config_mod.load(preset="quick", overrides={"version": 2, "sim": neutral})) != older
     touch = {"controller": {"oscillator": {"touch_threshold": 0.05}}}
