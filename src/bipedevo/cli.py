@@ -132,8 +132,10 @@ def _print_sweep(result: dict[str, Any]) -> None:
                 f"{row['phase1_best_time']:.2f} s); phase-1 walkers {row['phase1_walkers']}"
             )
             continue
+        own = row.get("episode_distance", row["distance"])
+        combined = "" if own == row["distance"] else f" (f_distance {row['distance']:.3f} m)"
         print(
-            f"  seed {row['seed']}: preferred {row['n_steps']} steps, {row['distance']:.3f} m, "
+            f"  seed {row['seed']}: preferred {row['n_steps']} steps, {own:.3f} m{combined}, "
             f"f_eff {row['efficiency']:.3f}, f_mov {row['movability']:.3f}, "
             f"shank {row['shank_length']:.3f} m "
             f"({row['status']}); phase-1 walkers {row['phase1_walkers']}"
@@ -188,9 +190,15 @@ def _print_outcome(out: Path, summary: dict[str, Any], quiet: bool) -> None:
             f"shank {best['shank_length']:.3f} m ({_ending(best)})"
         )
     if pref:
+        rob = summary.get("robustness") or {}
+        # a plan of several episodes selects on their combination: the robot's own episode first
+        own = rob.get("nominal_distance", pref["distance"])
+        combined = (
+            "" if own == pref["distance"] else f" (f_distance {pref['distance']:.3f} m over its episodes)"
+        )
         lines.append(
             f"preferred: f_efficiency {pref['efficiency']:.3f}, f_movability {pref['movability']:.4f}, "
-            f"{pref['n_steps']} steps, distance {pref['distance']:.3f} m, shank {pref['shank_length']:.3f} m "
+            f"{pref['n_steps']} steps, distance {own:.3f} m{combined}, shank {pref['shank_length']:.3f} m "
             f"({_ending(pref)})"
         )
         checked = summary.get("validation")
