@@ -77,3 +77,26 @@ def test_signed_steps_give_a_split_stance_no_regularity_and_a_walker_all_of_it()
     walker_absolute, walker_distance = _movability(WALKER_TOWARD_MINUS_X, "absolute")
     walker_signed, _ = _movability(WALKER_TOWARD_MINUS_X, None)
     assert walker_distance > 6.0 and walker_signed == walker_absolute == pytest.approx(5.764, abs=0.01)
+
+
+# the planar presets' seed-0 run ids just before they took the two-timestep plan (a6ef9ee): one
+# key gives back the runs they made, whose first generations main's golden digests held
+BEFORE_THE_PLAN = {
+    "quick": "250770a5fe56",
+    "quick-oscillator": "64c958052930",
+    "paper-nn": "8eb71812abb2",
+    "paper-oscillator": "4fbc436d9acc",
+}
+
+
+@pytest.mark.parametrize("name", list(BEFORE_THE_PLAN))
+def test_the_planar_presets_select_on_two_timesteps_and_their_earlier_runs_are_one_key_away(
+    name: str,
+) -> None:
+    from bipedevo.config.versions import run_id
+
+    preset = config.load(preset=name)
+    assert preset.robustness.plan == "timestep-v1"
+    earlier = config.load(preset=name, overrides={"robustness": {"plan": "nominal"}})
+    assert run_id(config.to_dict(earlier)) == BEFORE_THE_PLAN[name]
+    assert run_id(config.to_dict(preset)) != BEFORE_THE_PLAN[name]
