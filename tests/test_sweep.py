@@ -84,6 +84,7 @@ def test_a_killed_sweep_resumes_to_the_runs_nobody_disturbed(tmp_path: Path) -> 
         "phase1.generations=30",
         "phase2.generations=0",
         "sim.episode_seconds=1.0",
+        'robustness.plan="nominal"',  # the machinery's test: the paper's one episode
     ]
     args = ["--preset", "quick", *(a for s in sets for a in ("--set", s))]
     out = tmp_path / "s"
@@ -163,6 +164,7 @@ def test_ctrl_c_ends_a_sweep_with_130_and_no_crash_and_it_resumes(tmp_path: Path
         "phase1.generations=100",
         "phase2.generations=0",
         "sim.episode_seconds=1.0",
+        'robustness.plan="nominal"',  # the machinery's test: the paper's one episode
     ]
     args = ["--preset", "quick", *(a for s in sets for a in ("--set", s)), "--set", 'sim.loop="python"']
     for trial in range(2):

@@ -145,6 +145,8 @@ def test_kill_a_real_run_and_resume_it_to_the_uninterrupted_result(tmp_path: Pat
         "phase2.generations=4",
         "--set",
         "sim.episode_seconds=2.0",
+        "--set",
+        'robustness.plan="nominal"',  # the machinery's test: the paper's one episode
         "--seed",
         "3",
     ]

@@ -29,6 +29,8 @@ ARGS = [
     "phase2.generations=0",
     "--set",
     "sim.episode_seconds=2.0",
+    "--set",
+    'robustness.plan="nominal"',  # the machinery's test: the paper's one episode
 ]
 
 
