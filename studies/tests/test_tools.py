@@ -9,7 +9,8 @@ front_robustness.py (the suite over a run's final front) and front_push_grid.py 
 full push at every time of a grid and the floor step at every place, in one batch),
 foot_drag.py (a front's foot drag beside the floor step at every place) and choice_rules.py (four
 validated choices from one validation of the final population), timestep_table.py (issue 59's
-integrator table from a sweep's suites)."""
+integrator table from a sweep's suites) and headline_table.py (docs/results.md's headline table from
+a sweep's summaries and suites)."""
 
 from __future__ import annotations
 
@@ -564,3 +565,34 @@ def test_the_timestep_table_reads_a_suite_s_halves_under_its_three_rules(
     assert rows[0][2].startswith(f"{own[0]['distance_kept']:.2f}, {own[0]['steps_kept']:.2f}")
     assert rows[0][4] == ("yes" if min(p["distance_kept"] for p in own) >= 0.9 else "no")
     assert rows[1][4:] == ["yes", "yes", "no"]
+
+
+def test_the_headline_table_reads_a_sweep_s_summaries_and_suites(absolute_run: Path, tmp_path: Path) -> None:
+    from bipedevo.assess.robustness import assess
+    from bipedevo.interop.robot import from_run
+
+    script = _script("headline_table")
+    suite = assess(from_run(absolute_run))
+    summary = json.loads((absolute_run / "summary.json").read_text("utf-8"))
+    for seed, steps_kept in ((0, None), (3, 0.95), (12, 0.85)):
+        (tmp_path / f"seed-{seed}").mkdir()
+        s, r = json.loads(json.dumps(summary)), json.loads(json.dumps(suite))
+        if steps_kept is not None:  # a walker of 20 steps and 2.4 m over the whole 4 s, made up
+            s["robustness"]["nominal_distance"] = 2.4
+            r["nominal"].update(steps=20, distance=2.4, status="time_limit")
+            for p in r["perturbations"]:
+                p.update(distance_kept=0.97, steps_kept=steps_kept)
+        (tmp_path / f"seed-{seed}" / "summary.json").write_text(json.dumps(s), "utf-8")
+        (tmp_path / f"robustness-{seed}.json").write_text(json.dumps(r), "utf-8")
+    rows = [script.row(tmp_path, seed) for seed in script._seeds(tmp_path)]
+    assert [r["seed"] for r in rows] == [0, 3, 12]  # in number order
+    pref = summary["preferred"]
+    assert rows[0]["efficiency"] == pref["efficiency"] and rows[0]["shank"] == pref["shank_length"]
+    assert rows[0]["distance"] == summary["robustness"]["nominal_distance"]  # its own episode's
+    assert rows[0]["robustness"] == suite["score"]
+    assert rows[0]["walks"] is (suite["nominal"]["steps"] >= 8 and suite["nominal"]["distance"] >= 1)
+    assert rows[1]["speed"] == pytest.approx(2.4 / pref["sim_time"])
+    assert [(r["walks"], r["keeps"]) for r in rows[1:]] == [(True, True), (True, False)]
+    (tmp_path / "robustness-12.json").write_text("{", "utf-8")
+    with pytest.raises(SystemExit, match=r"robustness-12\.json: not JSON"):
+        script.row(tmp_path, 12)
