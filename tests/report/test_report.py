@@ -9,6 +9,8 @@ import pytest
 from PIL import Image
 
 from bipedevo.report import write_report
+from bipedevo.report.data import load
+from bipedevo.report.figures import gait_title
 from bipedevo.runner import run
 from tests.helpers import tiny
 
@@ -172,6 +174,8 @@ def test_a_run_of_several_episodes_shows_its_robot_s_own_episode_and_its_combine
     text = " ".join(text.split())
     assert f"distance {own:.2f} m in {pref['sim_time']:.2f} s" in text  # what the video shows
     assert f"f_distance (over its 2 episodes) {pref['distance']:.2f} m" in text
+    robot = load(out).robot
+    assert robot is not None and f"{own:.3f} m in" in gait_title(robot)  # the strip's, likewise
     _print_outcome(out, summary, quiet=False)
     said = capsys.readouterr().out
     assert f"distance {own:.3f} m (f_distance {pref['distance']:.3f} m over its episodes)" in said

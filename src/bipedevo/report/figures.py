@@ -89,6 +89,17 @@ def _draw_stick(ax: Axes, pts: np.ndarray, color: object, lw: float = 1.6, alpha
         ax.plot(pts[[2, 5], 0], pts[[2, 5], 1], "-", color=color, lw=lw + 1, alpha=alpha)
 
 
+def gait_title(robot: Robot) -> str:
+    """The strip's title, from the episode drawn: under a plan of several episodes the record's
+    distance is their combined f_distance, not this episode's."""
+    res = robot.result
+    return (
+        f"{robot.label}: {len(res.step_lengths[0])} steps, {float(res.distance[0]):.3f} m in "
+        f"{float(res.end_time[0]):.2f} s (shank {robot.row['shank_length']:.3f} m); "
+        "solid = left leg, colour = time"
+    )
+
+
 def gait(robot: Robot, path: Path, frames: int = 14) -> Path:
     """A stick-figure strip of the walk: postures at even time intervals, where they were."""
     fig, ax = plt.subplots(figsize=(10, 3.2))
@@ -112,11 +123,7 @@ def gait(robot: Robot, path: Path, frames: int = 14) -> Path:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("z (m)")
-    r = robot.row
-    ax.set_title(
-        f"{robot.label}: {r['n_steps']} steps, {r['distance']:.3f} m in {r['sim_time']:.2f} s "
-        f"(shank {r['shank_length']:.3f} m); solid = left leg, colour = time"
-    )
+    ax.set_title(gait_title(robot))
     _legend_under(fig, [ax])
     return _save(fig, path)
 
