@@ -102,9 +102,14 @@ def gait_title(robot: Robot) -> str:
 
 def gait(robot: Robot, path: Path, frames: int = 14) -> Path:
     """A stick-figure strip of the walk: postures at even time intervals, where they were."""
-    fig, ax = plt.subplots(figsize=(10, 3.2))
     pts = robot.points
     picks = np.unique(np.linspace(0, len(pts) - 1, frames).round().astype(int))
+    # the axes are drawn to scale: a figure of the strip's own proportions, or a long walk's
+    # strip floats in a tall figure with its legend far below it
+    drawn = pts[picks]
+    span_x = max(float(np.ptp(drawn[..., 0])), 0.05)
+    span_z = max(float(drawn[..., 1].max()), 0.0) - min(float(drawn[..., 1].min()), 0.0)
+    fig, ax = plt.subplots(figsize=(10, 1.2 + float(np.clip(9.0 * span_z / span_x, 0.6, 6.0))))
     cmap = plt.get_cmap("viridis")
     for j, k in enumerate(picks):
         _draw_stick(ax, pts[k], cmap(j / max(1, len(picks) - 1)))
