@@ -56,3 +56,9 @@ def robust(flat: dict[str, Any]) -> dict[str, Any]:
     if episodes:
         robustness.update(plan="curriculum-v1" if factors == "one" else "drawn-v1", episodes=episodes)
     return {"robustness": robustness, "choice": choice}
+
+
+# the walker that shipped as `example` until the planar presets selected on two timesteps: the
+# quick preset's seed-0 robot of config version 1 (MuJoCo's soft floor), kept for the figures
+# measured on it outside the project and in studies/LOG.md (it falls at 1/4 of the timestep)
+SOFT_FLOOR_WALKER = Path(__file__).resolve().parent / "data" / "soft-floor-walker"

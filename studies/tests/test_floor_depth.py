@@ -1,9 +1,10 @@
 """How deep feet go into the floor (studies/tools/landing.py): the hard floor's drop test and the
-shipped walker's deepest landing, the figures docs/paper.md ("The floor") gives."""
+soft-floor walker's deepest landing, the figures docs/paper.md ("The floor") gives."""
 
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 from typing import Literal
 
 import pytest
@@ -19,6 +20,8 @@ HARD = SimConfig(
 SOFT = SimConfig(
     episode_seconds=1.0, physics=Physics(contact_timeconst=0.02), detection=Detection(touch_margin=0.0)
 )
+
+SOFT_FLOOR_WALKER = Path(__file__).resolve().parents[2] / "tests" / "data" / "soft-floor-walker"
 
 
 def _drop(model_name: Literal["A", "B"], sim: SimConfig, height: float) -> float:
@@ -42,8 +45,9 @@ def test_the_hard_floor_is_the_same_floor_at_a_finer_timestep(divisor: int) -> N
 
 
 def test_the_shipped_walker_sinks_1_9_mm_into_the_soft_floor_seen_at_every_physics_step() -> None:
-    # the issue's measurement, from the robot's own episode: 1.9 mm at its first landing
-    robot = load_robot("example")
+    # the issue's measurement, from the robot's own episode: 1.9 mm at its first landing (the
+    # walker that shipped then, kept in tests/data)
+    robot = load_robot(SOFT_FLOOR_WALKER)
     depth = episode_depth(robot)
     assert depth["deepest_landing_m"] == pytest.approx(0.0019, abs=0.00005)
     assert depth["steps"] == 23

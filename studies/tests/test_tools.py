@@ -37,6 +37,8 @@ from bipedevo.runner import run
 from bipedevo.store import RunStore, StoreError
 
 ROOT = Path(__file__).resolve().parents[2]
+# the walker that shipped as `example` before the presets selected on two timesteps (tests/helpers.py)
+SOFT_FLOOR_WALKER = ROOT / "tests" / "data" / "soft-floor-walker"
 TOOLS = ROOT / "studies" / "tools"
 SMALL = {
     "phase1": {"population": 12, "generations": 4, "elites": 2},
@@ -190,13 +192,13 @@ def test_phase2_again_says_what_is_missing_instead_of_a_traceback(tmp_path: Path
 
 
 def test_touch_check_runs_the_episode_with_each_check_at_three_timesteps() -> None:
-    command = [sys.executable, str(TOOLS / "touch_check.py"), "example", "--json"]
+    command = [sys.executable, str(TOOLS / "touch_check.py"), str(SOFT_FLOOR_WALKER), "--json"]
     done = subprocess.run(command, capture_output=True, text=True, check=True)
     (robot,) = json.loads(done.stdout)
     rows = {(r["touch_check"], r["timestep_divisor"]): r for r in robot["episodes"]}
     assert len(rows) == 6
     for check in ("control_step", "physics_step"):
-        # the shipped walker (soft floor): its whole walk at 1 ms and 0.5 ms, and at 0.25 ms the
+        # the soft-floor walker that shipped before: its whole walk at 1 ms and 0.5 ms, and at 0.25 ms the
         # shank that touches at its first landing, whichever check sees it
         assert rows[check, 1]["steps"] == rows[check, 2]["steps"] == 23
         assert rows[check, 4]["status"] == "fell" and rows[check, 4]["end_time_s"] == pytest.approx(0.075)
@@ -351,9 +353,9 @@ def test_choice_rules_make_the_choices_a_run_and_validated_preferred_make(tmp_pa
 
 
 def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> None:
-    # the shipped walker (23 steps, 2.04 m) under the curriculum's phase 2: two one-factor
+    # the soft-floor walker (23 steps, 2.04 m) under the curriculum's phase 2: two one-factor
     # episodes and six pushes it "evolved on", six fresh one-factor episodes
-    robot = load_robot(EXAMPLE_WALKER)
+    robot = load_robot(SOFT_FLOOR_WALKER)
     rb = config.RobustnessConfig(
         plan="curriculum-v1", episodes=2, ranges=config.PerturbationRanges(floor_step=0.005, push=0.07)
     )
@@ -485,9 +487,9 @@ def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Pa
     from bipedevo.interop.robot import from_run
 
     script = _script("foot_drag")
-    robot = load_robot(EXAMPLE_WALKER)
+    robot = load_robot(SOFT_FLOOR_WALKER)  # the walker of studies/LOG.md's "Feet that drag"
     drag, nominal = script.drag_of(robot)
-    assert drag == pytest.approx(0.447, abs=0.005)  # tests/assess/test_gait_metrics.py's walker
+    assert drag == pytest.approx(0.447, abs=0.005)
     # one place of the offset grid is the middle of 0.1-0.5 m: the suite's own 0.3 m
     suite = {p["name"]: p["distance_kept"] for p in assess(robot)["perturbations"]}
     assert script.places_kept(robot, nominal, 1) == int(suite["a 5 mm step in the floor"] >= 0.5)

@@ -1,4 +1,5 @@
-"""The perturbation suite on the shipped walker, against figures measured outside the project."""
+"""The perturbation suite, on the walker measured outside the project (the soft-floor walker that
+shipped until the presets selected on two timesteps) and on the shipped one."""
 
 from __future__ import annotations
 
@@ -9,11 +10,12 @@ import pytest
 from bipedevo.assess.robustness import Perturbation, assess, run_perturbed, suite
 from bipedevo.cli import main
 from bipedevo.interop.robot import EXAMPLE_WALKER, load_robot
+from tests.helpers import SOFT_FLOOR_WALKER
 
 
 @pytest.fixture(scope="module")
 def result():
-    return assess(load_robot(EXAMPLE_WALKER))
+    return assess(load_robot(SOFT_FLOOR_WALKER))
 
 
 def _row(result, name):
@@ -42,6 +44,16 @@ def test_the_walker_as_measured_independently(result):
     )
     kept = sorted(r["distance_kept"] for r in result["perturbations"])
     assert result["score"] == pytest.approx((kept[8] + kept[9]) / 2) and result["worst"] == kept[0]
+
+
+def test_the_shipped_walker_keeps_its_walk_at_a_half_and_a_quarter_of_the_timestep():
+    # selected on two steps (robustness.plan = "timestep-v1"), where the soft-floor walker above
+    # falls at a quarter: issue 59's target, every step kept
+    shipped = assess(load_robot(EXAMPLE_WALKER))
+    assert shipped["nominal"]["steps"] == 24 and shipped["nominal"]["status"] == "time_limit"
+    for name in ("timestep 1/2", "timestep 1/4"):
+        row = _row(shipped, name)
+        assert row["status"] == "time_limit" and row["distance_kept"] >= 0.98 and row["steps_kept"] == 1.0
 
 
 def test_no_perturbation_is_the_run_itself():

@@ -114,7 +114,7 @@ def test_the_shipped_walker_walks_alike():
     np.testing.assert_allclose(compiled.distance, reference.distance, rtol=1e-9)
     np.testing.assert_allclose(compiled.abs_work, reference.abs_work, rtol=1e-9)
     whole = robot.rollout(sim=dataclasses.replace(robot.sim, loop="compiled"), trace=True)
-    assert len(whole.step_lengths[0]) == len(robot.rollout().step_lengths[0]) == 23
+    assert len(whole.step_lengths[0]) == len(robot.rollout().step_lengths[0]) == 24
     assert whole.end_time[0] == 5.0
 
 

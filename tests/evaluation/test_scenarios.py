@@ -160,7 +160,7 @@ def test_a_drawn_floor_step_is_drawn_after_the_rest_and_in_its_range() -> None:
 
 
 def test_a_floor_step_in_the_way_changes_the_walk_and_a_flat_scenario_does_not() -> None:
-    # the shipped walker (23 steps, 2.04 m) under one scenario that changes only the floor
+    # the shipped walker (24 steps, 2.45 m) under one scenario that changes only the floor
     robot = EvolvedRobot.from_document(*_example())
     flat = _ep(
         episodes=1, mass=0.0, friction=0.0, torque_limit=0.0, push=0.0, noise=0.0, delay=0,
@@ -324,7 +324,7 @@ def test_a_staircase_puts_one_rise_in_each_part_and_one_rise_draws_what_it_drew(
 
 
 def test_a_staircase_episode_lowers_a_walker_s_distance_by_its_share() -> None:
-    # the shipped walker (2.04 m) on a two-rise staircase: it climbs it, a little less far
+    # the shipped walker (2.45 m) on a two-rise staircase: it climbs it, a little less far
     robot = EvolvedRobot.from_document(*_example())
     cfg = robot.config
     bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
@@ -334,7 +334,7 @@ def test_a_staircase_episode_lowers_a_walker_s_distance_by_its_share() -> None:
     )
     nominal, (stairs,) = scenarios.episodes(cfg, stairs_only, bits, 1)
     _, combined = scenarios.simulate(cfg, stairs_only, bits, 1)
-    assert nominal.distance[0] == pytest.approx(2.040, abs=1e-3)
+    assert nominal.distance[0] == pytest.approx(2.447, abs=1e-3)
     assert 0.5 * nominal.distance[0] < stairs.distance[0] < nominal.distance[0]
     assert combined["distance"][0] == pytest.approx((nominal.distance[0] + stairs.distance[0]) / 2)
 

@@ -187,6 +187,14 @@ def test_a_robot_evolved_at_two_timesteps_replays_its_nominal_episode(
         pref["sim_time"],
     )
     assert got["distance"] >= pref["distance"]  # the worst of the two is no more than either
+    doc = json.loads((folder / "controller.json").read_text())
+    assert doc["expected"]["distance"] == pref["distance"]  # the run's record, combined
+    assert doc["expected"]["episode"]["distance"] == got["distance"]  # the robot's own episode
+    assert doc["expected"]["episode"]["distance"] == summary["robustness"]["nominal_distance"]
     capsys.readouterr()
     assert main(["replay", str(folder)]) == 0
     assert "not the episode the export recorded" not in capsys.readouterr().err
+    # its own episode's distance is checked: another one is reported
+    doc["expected"]["episode"]["distance"] += 0.01
+    (folder / "controller.json").write_text(json.dumps(doc))
+    assert any(d.startswith("distance:") for d in replay(folder)["differs_from_expected"])

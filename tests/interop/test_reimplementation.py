@@ -349,17 +349,20 @@ def numpy_loop_replay(folder: Path) -> dict:
 
 
 def test_the_docs_replay_the_shipped_walker_step_for_step() -> None:
-    """A real gait (23 alternating steps in 5 s): every step's length must agree to the last bit."""
+    """A real gait (24 alternating steps in 5 s): every step's length must agree to the last bit,
+    in the compiled loop's arithmetic its run used and in the NumPy loop's."""
     from bipedevo.interop.robot import EXAMPLE_WALKER
 
-    ours, theirs = replay_from_the_docs(EXAMPLE_WALKER), replay(EXAMPLE_WALKER)
-    assert theirs["n_steps"] == 23 and theirs["status"] == "time_limit"
-    assert ours["step_lengths"] == theirs["step_lengths"]
-    assert (
-        ours["distance"]
-        == theirs["distance"]
-        == json.loads((EXAMPLE_WALKER / "controller.json").read_text())["expected"]["distance"]
-    )
+    expected = json.loads((EXAMPLE_WALKER / "controller.json").read_text())["expected"]
+    run_s = replay(EXAMPLE_WALKER)  # bipedevo's replay, on the run's own (compiled) loop
+    assert run_s["n_steps"] == 24 and run_s["status"] == "time_limit"
+    assert run_s["step_lengths"] == json.loads(expected["step_lengths"])  # the run's episode
+    scalar = replay_from_the_docs(EXAMPLE_WALKER, scalar=True)
+    assert scalar["step_lengths"] == run_s["step_lengths"]
+    assert scalar["distance"] == run_s["distance"] == expected["episode"]["distance"]
+    ours, theirs = replay_from_the_docs(EXAMPLE_WALKER), numpy_loop_replay(EXAMPLE_WALKER)
+    assert ours["step_lengths"] == theirs["step_lengths"] and ours["distance"] == theirs["distance"]
+    assert theirs["n_steps"] == 24
 
 
 def test_the_docs_replay_the_shipped_oscillator_walker_step_for_step() -> None:

@@ -79,7 +79,7 @@ def test_a_walker_lands_each_foot_ahead_so_its_signed_steps_are_its_absolute_one
     robot = load_robot("example")
     absolute = robot.rollout().step_lengths[0]
     signed = robot.rollout(sim=replace(robot.sim, step_length="signed")).step_lengths[0]
-    assert len(absolute) == 23
+    assert len(absolute) == 24
     np.testing.assert_array_equal(signed, absolute)
     # version 1's default leaves every earlier run's id as it was; the other value is another experiment
     v2 = tiny()

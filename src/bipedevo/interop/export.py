@@ -36,6 +36,11 @@ def export(run_dir: str | Path, out: str | Path, individual: str | None = None) 
     store.close()
     morph = body.from_table(doc["body"])
     robot = EvolvedRobot.from_document(doc, to_mjcf(morph, config.sim), "export")
+    if config.robustness.plan != "nominal":
+        # the row's objectives combine the plan's episodes; beside them the robot's own episode's,
+        # what a replay gives and checks its distance against
+        own = _quantities(robot.rollout(), config.sim)
+        doc["expected"]["episode"] = {k: own[k] for k in ("distance", "efficiency", "movability")}
     qpos, qvel = robot.initial_pose()
     folder = Path(out)
     try:
@@ -71,9 +76,14 @@ def replay(folder: str | Path, trace: bool = False) -> dict[str, Any]:
     robot = from_export(folder)
     result = robot.rollout(trace=trace)
     out = _quantities(result, robot.sim)
-    # the run's rows hold the objectives combined over its perturbed episodes, where it had any
-    nominal = robot.config.robustness.plan == "nominal"
-    differ = differences(robot.doc.get("expected"), out, distance=nominal)
+    # the run's rows hold the objectives combined over its perturbed episodes, where it had any;
+    # an export of such a run states its own episode's beside them (export())
+    expected = robot.doc.get("expected")
+    episode = (expected or {}).get("episode")
+    if expected and episode:
+        expected = {**expected, "distance": episode["distance"]}
+    nominal = robot.config.robustness.plan == "nominal" or bool(episode)
+    differ = differences(expected, out, distance=nominal)
     if differ:
         out["differs_from_expected"] = differ
     if trace:

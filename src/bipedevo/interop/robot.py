@@ -37,7 +37,7 @@ CONTROLLER_FILE, ROBOT_FILE = "controller.json", "robot.xml"
 # (model B, the oscillator, today's preset; 38 steps, 5.35 m in 5 s)
 EXAMPLE = "example"
 EXAMPLE_DATA = Path(__file__).resolve().parents[1] / "examples_data"
-EXAMPLE_WALKER = EXAMPLE_DATA / "quick-seed0-walker"
+EXAMPLE_WALKER = EXAMPLE_DATA / "quick-seed1-walker"
 EXAMPLE_WALKER_B = EXAMPLE_DATA / "quick-oscillator-seed0-walker"
 EXAMPLES = {EXAMPLE: EXAMPLE_WALKER, "example-b": EXAMPLE_WALKER_B}
 
