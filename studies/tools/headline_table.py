@@ -6,9 +6,9 @@ best, the preferred robot's own episode and objectives, its robustness score, wh
 
 SWEEP_DIR is a `bipedevo sweep --out` folder: seed-S/summary.json for each seed, and beside them
 robustness-S.json, each written by `bipedevo robustness SWEEP_DIR/seed-S --json`. A robot
-**walks** (docs/results.md) with at least 8 alternating steps, the whole episode and at least
-1 m; it **keeps its walk** when at 1/2 and 1/4 of the step it keeps at least 90 % of its distance
-and of its steps (issue 59's target as docs/robustness.md reads it).
+**walks** (docs/results.md, report.html.walks) with at least 8 alternating steps, the whole
+episode and at least 1 m; it **keeps its walk** when at 1/2 and 1/4 of the step it keeps at least
+90 % of its distance and of its steps (issue 59's target as docs/robustness.md reads it).
 """
 
 from __future__ import annotations
@@ -19,9 +19,10 @@ from pathlib import Path
 from typing import Any
 
 from bipedevo.assess.run_summary import episode_distance
+from bipedevo.report.html import walks as walks_rule
+from timestep_table import HALVES
 
-WALK_STEPS, WALK_DISTANCE, KEPT = 8, 1.0, 0.9
-HALVES = ("timestep 1/2", "timestep 1/4")
+KEPT = 0.9
 HEAD = (
     "seed",
     "phase-1 best: steps, f_distance",
@@ -67,10 +68,8 @@ def row(folder: Path, seed: int) -> dict[str, Any]:
     by_name = {p["name"]: p for p in suite["perturbations"]}
     halves = [by_name[name] for name in HALVES]
     own = episode_distance(summary)
-    walks = (
-        nominal["status"] == "time_limit"
-        and nominal["steps"] >= WALK_STEPS
-        and nominal["distance"] >= WALK_DISTANCE
+    walks = walks_rule(
+        {"status": nominal["status"], "n_steps": nominal["steps"], "distance": nominal["distance"]}
     )
     keeps = walks and all(p["distance_kept"] >= KEPT and p["steps_kept"] >= KEPT for p in halves)
     return {
