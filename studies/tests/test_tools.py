@@ -9,8 +9,9 @@ front_robustness.py (the suite over a run's final front) and front_push_grid.py 
 full push at every time of a grid and the floor step at every place, in one batch),
 foot_drag.py (a front's foot drag beside the floor step at every place) and choice_rules.py (four
 validated choices from one validation of the final population), timestep_table.py (issue 59's
-integrator table from a sweep's suites) and headline_table.py (docs/results.md's headline table from
-a sweep's summaries and suites)."""
+integrator table from a sweep's suites), headline_table.py (docs/results.md's headline table from
+a sweep's summaries and suites) and shank_fronts.py (a front's shanks against f_movability and the
+timestep)."""
 
 from __future__ import annotations
 
@@ -598,3 +599,59 @@ def test_the_headline_table_reads_a_sweep_s_summaries_and_suites(absolute_run: P
     (tmp_path / "robustness-12.json").write_text("{", "utf-8")
     with pytest.raises(SystemExit, match=r"robustness-12\.json: not JSON"):
         script.row(tmp_path, 12)
+
+
+def test_shank_fronts_read_a_front_s_walkers_and_rerun_them_at_the_halves(
+    absolute_run: Path, tmp_path: Path
+) -> None:
+    import shutil
+
+    from bipedevo.assess.robustness import assess
+    from bipedevo.interop.robot import from_run
+    from bipedevo.simulation.kept import fraction_kept
+    from bipedevo.store import individual_id
+
+    script = _script("shank_fronts")
+    copy = tmp_path / "run"
+    shutil.copytree(absolute_run, copy)
+    summary = json.loads((copy / "summary.json").read_text("utf-8"))
+    walker = {"status": "time_limit", "n_steps": 20, "distance": 2.0}
+    summary["front"] = [  # three walkers, the shorter the more regular, and one that falls
+        {**walker, "shank_length": 0.05, "movability": 3.0},
+        {**walker, "shank_length": 0.10, "movability": 2.5, "n_steps": 18},
+        {**walker, "shank_length": 0.20, "movability": 1.0, "n_steps": 12},
+        {**walker, "shank_length": 0.30, "movability": 9.0, "status": "fell"},
+    ]
+    (copy / "summary.json").write_text(json.dumps(summary), "utf-8")
+    row = script.front_row(copy)
+    assert (row["front"], row["walkers"]) == (4, 3)
+    assert row["quartiles"][0] == 0.05 and row["quartiles"][2] == 0.10 and row["quartiles"][4] == 0.20
+    assert row["preferred"] == summary["preferred"]["shank_length"]
+    assert row["rho_movability"] == pytest.approx(np.corrcoef([0.05, 0.1, 0.2], [3.0, 2.5, 1.0])[0, 1])
+    assert row["rho_movability"] < -0.9 and row["rho_steps"] < -0.9
+
+    nominal = {"status": "time_limit", "n_steps": 20, "distance": 2.0}
+    assert script.keeps(nominal, {**nominal, "n_steps": 18, "distance": 1.8})
+    assert not script.keeps(nominal, {**nominal, "n_steps": 17})  # a step too few
+    assert not script.keeps(nominal, {**nominal, "status": "airborne"})
+    bands = script.band_rows(
+        [
+            {"shank": 0.05, "walks": True, "keeps": True},
+            {"shank": 0.059, "walks": True, "keeps": False},
+            {"shank": 0.06, "walks": False, "keeps": False},  # not a walker: in no band
+            {"shank": 0.30, "walks": True, "keeps": True},
+        ]
+    )
+    assert [(b["walkers"], b["keep"]) for b in bands] == [(2, 1), (0, 0), (0, 0), (1, 1)]
+
+    members = script.timestep_members(absolute_run)  # the run's own front, rerun
+    front = json.loads((absolute_run / "summary.json").read_text("utf-8"))["front"]
+    assert [m["shank"] for m in members] == [f["shank_length"] for f in front]
+    robot = from_run(absolute_run, individual_id(front[0]))
+    suite = assess(robot)
+    quarter = next(p for p in suite["perturbations"] if p["name"] == "timestep 1/4")
+    first = script._episode(robot, 4)  # the suite's own episode at a quarter of the step
+    assert first["status"] == quarter["status"]
+    assert fraction_kept(first["distance"], suite["nominal"]["distance"]) == quarter["distance_kept"]
+    assert fraction_kept(first["n_steps"], suite["nominal"]["steps"]) == quarter["steps_kept"]
+    assert members[0]["walks"] is script.walks(script._episode(robot, 1))
