@@ -608,7 +608,6 @@ def test_shank_fronts_read_a_front_s_walkers_and_rerun_them_at_the_halves(
 
     from bipedevo.assess.robustness import assess
     from bipedevo.interop.robot import from_run
-    from bipedevo.simulation.kept import fraction_kept
     from bipedevo.store import individual_id
 
     script = _script("shank_fronts")
@@ -631,9 +630,14 @@ def test_shank_fronts_read_a_front_s_walkers_and_rerun_them_at_the_halves(
     assert row["rho_movability"] < -0.9 and row["rho_steps"] < -0.9
 
     nominal = {"status": "time_limit", "n_steps": 20, "distance": 2.0}
-    assert script.keeps(nominal, {**nominal, "n_steps": 18, "distance": 1.8})
-    assert not script.keeps(nominal, {**nominal, "n_steps": 17})  # a step too few
-    assert not script.keeps(nominal, {**nominal, "status": "airborne"})
+    assert script.kept(nominal, {**nominal, "n_steps": 18, "distance": 1.8}) == {
+        "distance_kept": pytest.approx(0.9),
+        "steps_kept": pytest.approx(0.9),
+    }
+    assert script.kept(nominal, {**nominal, "distance": 2.5})["distance_kept"] == 1.0  # capped
+    assert script.keeps_walk(nominal, [{**nominal, "n_steps": 18, "distance": 1.8}])
+    assert not script.keeps_walk(nominal, [{**nominal, "n_steps": 17}])  # a step too few
+    assert not script.keeps_walk(nominal, [{**nominal, "status": "airborne"}])
     bands = script.band_rows(
         [
             {"shank": 0.05, "walks": True, "keeps": True},
@@ -652,6 +656,7 @@ def test_shank_fronts_read_a_front_s_walkers_and_rerun_them_at_the_halves(
     quarter = next(p for p in suite["perturbations"] if p["name"] == "timestep 1/4")
     first = script._episode(robot, 4)  # the suite's own episode at a quarter of the step
     assert first["status"] == quarter["status"]
-    assert fraction_kept(first["distance"], suite["nominal"]["distance"]) == quarter["distance_kept"]
-    assert fraction_kept(first["n_steps"], suite["nominal"]["steps"]) == quarter["steps_kept"]
-    assert members[0]["walks"] is script.walks(script._episode(robot, 1))
+    own = script._episode(robot, 1)
+    assert own["distance"] == suite["nominal"]["distance"] and own["n_steps"] == suite["nominal"]["steps"]
+    assert script.kept(own, first) == {k: quarter[k] for k in ("distance_kept", "steps_kept")}
+    assert members[0]["walks"] is script.walks(own)

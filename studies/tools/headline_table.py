@@ -20,9 +20,8 @@ from typing import Any
 
 from bipedevo.assess.run_summary import episode_distance
 from bipedevo.report.html import walks as walks_rule
-from timestep_table import HALVES
+from timestep_table import HALVES, keeps
 
-KEPT = 0.9
 HEAD = (
     "seed",
     "phase-1 best: steps, f_distance",
@@ -71,7 +70,6 @@ def row(folder: Path, seed: int) -> dict[str, Any]:
     walks = walks_rule(
         {"status": nominal["status"], "n_steps": nominal["steps"], "distance": nominal["distance"]}
     )
-    keeps = walks and all(p["distance_kept"] >= KEPT and p["steps_kept"] >= KEPT for p in halves)
     return {
         "seed": seed,
         "phase1_best": (best.get("n_steps"), best.get("distance"), best.get("status")),
@@ -86,7 +84,7 @@ def row(folder: Path, seed: int) -> dict[str, Any]:
         "steps_kept": [p["steps_kept"] for p in halves],
         "halves_status": [p["status"] for p in halves],
         "walks": walks,
-        "keeps": keeps,
+        "keeps": walks and keeps(halves),
     }
 
 

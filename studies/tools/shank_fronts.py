@@ -9,8 +9,8 @@ combined objectives): how many, their shanks' quartiles, the preferred robot's s
 Pearson correlation of the shank with f_movability and with the number of steps. With --timestep,
 every front member's own episode is run again at 1, 1/2 and 1/4 of the physics timestep, and the
 walkers of all the runs are counted by shank band: how many keep their walk at 1/2 and 1/4 (walk
-there, keep >= 90 % of the distance and of the steps). studies/LOG.md, "Where the preferred
-shanks come from", comes from here. Nothing in the run directory changes.
+there, and keep >= 90 % of the distance and of the steps: timestep_table's rule). studies/LOG.md,
+"Where the preferred shanks come from", comes from here. Nothing in the run directory changes.
 """
 
 from __future__ import annotations
@@ -26,11 +26,12 @@ from bipedevo.assess.robustness import Perturbation, run_perturbed
 from bipedevo.assess.run_summary import finished_run
 from bipedevo.interop.robot import from_run
 from bipedevo.report.html import walks
+from bipedevo.simulation.kept import fraction_kept
 from bipedevo.simulation.status import Status
 from bipedevo.store import StoreError, individual_id
+from timestep_table import keeps
 
 BANDS: tuple[tuple[float, float | None], ...] = ((0.0, 0.06), (0.06, 0.09), (0.09, 0.15), (0.15, None))  # m
-KEEP = 0.9  # the share of the distance and of the steps a walker keeps (issue 59's target)
 
 
 def _rho(a: list[float], b: list[float]) -> float | None:
@@ -65,13 +66,17 @@ def _episode(robot: Any, divisor: int) -> dict[str, Any]:
     }
 
 
-def keeps(nominal: dict[str, Any], other: dict[str, Any]) -> bool:
-    """other keeps nominal's walk: walks too, with >= KEEP of its distance and of its steps."""
-    return (
-        walks(other)
-        and other["distance"] >= KEEP * nominal["distance"]
-        and other["n_steps"] >= KEEP * nominal["n_steps"]
-    )
+def kept(nominal: dict[str, Any], other: dict[str, Any]) -> dict[str, float]:
+    """What other keeps of nominal's distance and steps, as a suite row gives them."""
+    return {
+        "distance_kept": fraction_kept(other["distance"], nominal["distance"]),
+        "steps_kept": fraction_kept(other["n_steps"], nominal["n_steps"]),
+    }
+
+
+def keeps_walk(nominal: dict[str, Any], others: list[dict[str, Any]]) -> bool:
+    """Each of others keeps nominal's walk: walks too, and keeps what timestep_table's rule asks."""
+    return all(walks(o) for o in others) and keeps([kept(nominal, o) for o in others])
 
 
 def timestep_members(run_dir: Path) -> list[dict[str, Any]]:
@@ -79,12 +84,13 @@ def timestep_members(run_dir: Path) -> list[dict[str, Any]]:
     out = []
     for member in finished_run(run_dir)[1]["front"]:
         robot = from_run(run_dir, individual_id(member))
-        nominal, half, quarter = (_episode(robot, d) for d in (1, 2, 4))
+        nominal, *halves = (_episode(robot, d) for d in (1, 2, 4))
+        walker = walks(nominal)
         out.append(
             {
                 "shank": float(member["shank_length"]),
-                "walks": walks(nominal),
-                "keeps": walks(nominal) and keeps(nominal, half) and keeps(nominal, quarter),
+                "walks": walker,
+                "keeps": walker and keeps_walk(nominal, halves),
             }
         )
     return out

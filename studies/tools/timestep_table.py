@@ -16,6 +16,13 @@ from pathlib import Path
 from typing import Any
 
 HALVES = ("timestep 1/2", "timestep 1/4")
+KEPT = 0.9  # issue 59's target: the share of the distance and of the steps kept at each
+
+
+def keeps(kept: list[dict[str, Any]]) -> bool:
+    """The walk is kept at each of these episodes: >= KEPT of the distance and of the steps (each a
+    suite row, or any dict of `distance_kept` and `steps_kept`)."""
+    return all(p["distance_kept"] >= KEPT and p["steps_kept"] >= KEPT for p in kept)
 
 
 def _cell(p: dict[str, Any]) -> str:
@@ -30,8 +37,8 @@ def rows(folder: Path) -> list[list[str]]:
         nominal = data["nominal"]
         by_name = {p["name"]: p for p in data["perturbations"]}
         kept = [by_name[name] for name in HALVES]
-        distance = all(p["distance_kept"] >= 0.9 for p in kept)
-        steps = distance and all(p["steps_kept"] >= 0.9 for p in kept)
+        distance = all(p["distance_kept"] >= KEPT for p in kept)
+        steps = keeps(kept)
         every = distance and all(p["steps_kept"] >= 1.0 for p in kept)
         out.append(
             [
