@@ -16,6 +16,9 @@ def tiny(**overrides: Any) -> Config:
         "sim": {"episode_seconds": 1.0},
         "phase1": {"population": 12, "generations": 4, "elites": 2},
         "phase2": {"population": 12, "generations": 3, "seeds_from_phase1": 4},
+        # the paper's one episode: these runs test the machinery; the preset's own plan is the
+        # golden runs' to hold (tests/golden), and plans have tests of their own
+        "robustness": {"plan": "nominal"},
     }
     return config.load(preset="quick", overrides=config.merge(base, overrides))
 
@@ -53,3 +56,9 @@ def robust(flat: dict[str, Any]) -> dict[str, Any]:
     if episodes:
         robustness.update(plan="curriculum-v1" if factors == "one" else "drawn-v1", episodes=episodes)
     return {"robustness": robustness, "choice": choice}
+
+
+# the walker that shipped as `example` until the planar presets selected on two timesteps: the
+# quick preset's seed-0 robot of config version 1 (MuJoCo's soft floor), kept for the figures
+# measured on it outside the project and in studies/LOG.md (it falls at 1/4 of the timestep)
+SOFT_FLOOR_WALKER = Path(__file__).resolve().parent / "data" / "soft-floor-walker"

@@ -9,7 +9,9 @@ front_robustness.py (the suite over a run's final front) and front_push_grid.py 
 full push at every time of a grid and the floor step at every place, in one batch),
 foot_drag.py (a front's foot drag beside the floor step at every place) and choice_rules.py (four
 validated choices from one validation of the final population), timestep_table.py (issue 59's
-integrator table from a sweep's suites)."""
+integrator table from a sweep's suites), headline_table.py (docs/results.md's headline table from
+a sweep's summaries and suites) and shank_fronts.py (a front's shanks against f_movability and the
+timestep)."""
 
 from __future__ import annotations
 
@@ -36,6 +38,8 @@ from bipedevo.runner import run
 from bipedevo.store import RunStore, StoreError
 
 ROOT = Path(__file__).resolve().parents[2]
+# the walker that shipped as `example` before the presets selected on two timesteps (tests/helpers.py)
+SOFT_FLOOR_WALKER = ROOT / "tests" / "data" / "soft-floor-walker"
 TOOLS = ROOT / "studies" / "tools"
 SMALL = {
     "phase1": {"population": 12, "generations": 4, "elites": 2},
@@ -189,13 +193,13 @@ def test_phase2_again_says_what_is_missing_instead_of_a_traceback(tmp_path: Path
 
 
 def test_touch_check_runs_the_episode_with_each_check_at_three_timesteps() -> None:
-    command = [sys.executable, str(TOOLS / "touch_check.py"), "example", "--json"]
+    command = [sys.executable, str(TOOLS / "touch_check.py"), str(SOFT_FLOOR_WALKER), "--json"]
     done = subprocess.run(command, capture_output=True, text=True, check=True)
     (robot,) = json.loads(done.stdout)
     rows = {(r["touch_check"], r["timestep_divisor"]): r for r in robot["episodes"]}
     assert len(rows) == 6
     for check in ("control_step", "physics_step"):
-        # the shipped walker (soft floor): its whole walk at 1 ms and 0.5 ms, and at 0.25 ms the
+        # the soft-floor walker that shipped before: its whole walk at 1 ms and 0.5 ms, and at 0.25 ms the
         # shank that touches at its first landing, whichever check sees it
         assert rows[check, 1]["steps"] == rows[check, 2]["steps"] == 23
         assert rows[check, 4]["status"] == "fell" and rows[check, 4]["end_time_s"] == pytest.approx(0.075)
@@ -350,9 +354,9 @@ def test_choice_rules_make_the_choices_a_run_and_validated_preferred_make(tmp_pa
 
 
 def test_walk_rates_split_the_validation_count_into_evolved_on_and_fresh() -> None:
-    # the shipped walker (23 steps, 2.04 m) under the curriculum's phase 2: two one-factor
+    # the soft-floor walker (23 steps, 2.04 m) under the curriculum's phase 2: two one-factor
     # episodes and six pushes it "evolved on", six fresh one-factor episodes
-    robot = load_robot(EXAMPLE_WALKER)
+    robot = load_robot(SOFT_FLOOR_WALKER)
     rb = config.RobustnessConfig(
         plan="curriculum-v1", episodes=2, ranges=config.PerturbationRanges(floor_step=0.005, push=0.07)
     )
@@ -484,9 +488,9 @@ def test_foot_drag_at_the_suites_place_is_the_suites_floor_step_row(tmp_path: Pa
     from bipedevo.interop.robot import from_run
 
     script = _script("foot_drag")
-    robot = load_robot(EXAMPLE_WALKER)
+    robot = load_robot(SOFT_FLOOR_WALKER)  # the walker of studies/LOG.md's "Feet that drag"
     drag, nominal = script.drag_of(robot)
-    assert drag == pytest.approx(0.447, abs=0.005)  # tests/assess/test_gait_metrics.py's walker
+    assert drag == pytest.approx(0.447, abs=0.005)
     # one place of the offset grid is the middle of 0.1-0.5 m: the suite's own 0.3 m
     suite = {p["name"]: p["distance_kept"] for p in assess(robot)["perturbations"]}
     assert script.places_kept(robot, nominal, 1) == int(suite["a 5 mm step in the floor"] >= 0.5)
@@ -564,3 +568,95 @@ def test_the_timestep_table_reads_a_suite_s_halves_under_its_three_rules(
     assert rows[0][2].startswith(f"{own[0]['distance_kept']:.2f}, {own[0]['steps_kept']:.2f}")
     assert rows[0][4] == ("yes" if min(p["distance_kept"] for p in own) >= 0.9 else "no")
     assert rows[1][4:] == ["yes", "yes", "no"]
+
+
+def test_the_headline_table_reads_a_sweep_s_summaries_and_suites(absolute_run: Path, tmp_path: Path) -> None:
+    from bipedevo.assess.robustness import assess
+    from bipedevo.interop.robot import from_run
+
+    script = _script("headline_table")
+    suite = assess(from_run(absolute_run))
+    summary = json.loads((absolute_run / "summary.json").read_text("utf-8"))
+    for seed, steps_kept in ((0, None), (3, 0.95), (12, 0.85)):
+        (tmp_path / f"seed-{seed}").mkdir()
+        s, r = json.loads(json.dumps(summary)), json.loads(json.dumps(suite))
+        if steps_kept is not None:  # a walker of 20 steps and 2.4 m over the whole 4 s, made up
+            s["robustness"]["nominal_distance"] = 2.4
+            r["nominal"].update(steps=20, distance=2.4, status="time_limit")
+            for p in r["perturbations"]:
+                p.update(distance_kept=0.97, steps_kept=steps_kept)
+        (tmp_path / f"seed-{seed}" / "summary.json").write_text(json.dumps(s), "utf-8")
+        (tmp_path / f"robustness-{seed}.json").write_text(json.dumps(r), "utf-8")
+    rows = [script.row(tmp_path, seed) for seed in script._seeds(tmp_path)]
+    assert [r["seed"] for r in rows] == [0, 3, 12]  # in number order
+    pref = summary["preferred"]
+    assert rows[0]["efficiency"] == pref["efficiency"] and rows[0]["shank"] == pref["shank_length"]
+    assert rows[0]["distance"] == summary["robustness"]["nominal_distance"]  # its own episode's
+    assert rows[0]["robustness"] == suite["score"]
+    assert rows[0]["walks"] is (suite["nominal"]["steps"] >= 8 and suite["nominal"]["distance"] >= 1)
+    assert rows[1]["speed"] == pytest.approx(2.4 / pref["sim_time"])
+    assert [(r["walks"], r["keeps"]) for r in rows[1:]] == [(True, True), (True, False)]
+    (tmp_path / "robustness-12.json").write_text("{", "utf-8")
+    with pytest.raises(SystemExit, match=r"robustness-12\.json: not JSON"):
+        script.row(tmp_path, 12)
+
+
+def test_shank_fronts_read_a_front_s_walkers_and_rerun_them_at_the_halves(
+    absolute_run: Path, tmp_path: Path
+) -> None:
+    import shutil
+
+    from bipedevo.assess.robustness import assess
+    from bipedevo.interop.robot import from_run
+    from bipedevo.store import individual_id
+
+    script = _script("shank_fronts")
+    copy = tmp_path / "run"
+    shutil.copytree(absolute_run, copy)
+    summary = json.loads((copy / "summary.json").read_text("utf-8"))
+    walker = {"status": "time_limit", "n_steps": 20, "distance": 2.0}
+    summary["front"] = [  # three walkers, the shorter the more regular, and one that falls
+        {**walker, "shank_length": 0.05, "movability": 3.0},
+        {**walker, "shank_length": 0.10, "movability": 2.5, "n_steps": 18},
+        {**walker, "shank_length": 0.20, "movability": 1.0, "n_steps": 12},
+        {**walker, "shank_length": 0.30, "movability": 9.0, "status": "fell"},
+    ]
+    (copy / "summary.json").write_text(json.dumps(summary), "utf-8")
+    row = script.front_row(copy)
+    assert (row["front"], row["walkers"]) == (4, 3)
+    assert row["quartiles"][0] == 0.05 and row["quartiles"][2] == 0.10 and row["quartiles"][4] == 0.20
+    assert row["preferred"] == summary["preferred"]["shank_length"]
+    assert row["rho_movability"] == pytest.approx(np.corrcoef([0.05, 0.1, 0.2], [3.0, 2.5, 1.0])[0, 1])
+    assert row["rho_movability"] < -0.9 and row["rho_steps"] < -0.9
+
+    nominal = {"status": "time_limit", "n_steps": 20, "distance": 2.0}
+    assert script.kept(nominal, {**nominal, "n_steps": 18, "distance": 1.8}) == {
+        "distance_kept": pytest.approx(0.9),
+        "steps_kept": pytest.approx(0.9),
+    }
+    assert script.kept(nominal, {**nominal, "distance": 2.5})["distance_kept"] == 1.0  # capped
+    assert script.keeps_walk(nominal, [{**nominal, "n_steps": 18, "distance": 1.8}])
+    assert not script.keeps_walk(nominal, [{**nominal, "n_steps": 17}])  # a step too few
+    assert not script.keeps_walk(nominal, [{**nominal, "status": "airborne"}])
+    bands = script.band_rows(
+        [
+            {"shank": 0.05, "walks": True, "keeps": True},
+            {"shank": 0.059, "walks": True, "keeps": False},
+            {"shank": 0.06, "walks": False, "keeps": False},  # not a walker: in no band
+            {"shank": 0.30, "walks": True, "keeps": True},
+        ]
+    )
+    assert [(b["walkers"], b["keep"]) for b in bands] == [(2, 1), (0, 0), (0, 0), (1, 1)]
+
+    members = script.timestep_members(absolute_run)  # the run's own front, rerun
+    front = json.loads((absolute_run / "summary.json").read_text("utf-8"))["front"]
+    assert [m["shank"] for m in members] == [f["shank_length"] for f in front]
+    robot = from_run(absolute_run, individual_id(front[0]))
+    suite = assess(robot)
+    quarter = next(p for p in suite["perturbations"] if p["name"] == "timestep 1/4")
+    first = script._episode(robot, 4)  # the suite's own episode at a quarter of the step
+    assert first["status"] == quarter["status"]
+    own = script._episode(robot, 1)
+    assert own["distance"] == suite["nominal"]["distance"] and own["n_steps"] == suite["nominal"]["steps"]
+    assert script.kept(own, first) == {k: quarter[k] for k in ("distance_kept", "steps_kept")}
+    assert members[0]["walks"] is script.walks(own)

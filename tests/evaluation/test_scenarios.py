@@ -30,7 +30,9 @@ def _example() -> tuple[dict, str, str]:
 
 
 def _config(seed: int = 0, preset: str = "quick", **robustness) -> config_mod.Config:
-    return config_mod.load(preset=preset, overrides={**SHORT, "seed": seed, "robustness": robustness})
+    """The preset under the plan named (the paper's one episode where none is)."""
+    plan_of = {"plan": "nominal", **robustness}
+    return config_mod.load(preset=preset, overrides={**SHORT, "seed": seed, "robustness": plan_of})
 
 
 def _ep(**fields) -> plan.Episodes:
@@ -109,14 +111,19 @@ def test_a_sweep_evaluates_each_seed_under_its_own_scenarios() -> None:
 
 
 def test_the_nominal_plan_leaves_the_run_id_and_another_changes_it() -> None:
-    plain = config_mod.load(preset="quick")
-    off = config_mod.load(preset="quick", overrides={"robustness": {"episodes": 3, "ranges": {"push": 0.2}}})
+    nominal = {"plan": "nominal"}
+    plain = config_mod.load(preset="quick", overrides={"robustness": nominal})
+    off = config_mod.load(
+        preset="quick", overrides={"robustness": {**nominal, "episodes": 3, "ranges": {"push": 0.2}}}
+    )
     on = config_mod.load(preset="quick", overrides={"robustness": {"plan": "drawn-v1", "episodes": 2}})
     assert run_id(plain) == run_id(off) != run_id(on)
     # the validated choice draws its fresh episodes from the ranges: then they count
-    validated = {"choice": {"rule": "validated"}}
+    validated = {"choice": {"rule": "validated"}, "robustness": nominal}
     a = config_mod.load(preset="quick", overrides=validated)
-    b = config_mod.load(preset="quick", overrides={**validated, "robustness": {"ranges": {"push": 0.2}}})
+    b = config_mod.load(
+        preset="quick", overrides={**validated, "robustness": {**nominal, "ranges": {"push": 0.2}}}
+    )
     assert run_id(a) != run_id(b)
 
 
@@ -153,7 +160,7 @@ def test_a_drawn_floor_step_is_drawn_after_the_rest_and_in_its_range() -> None:
 
 
 def test_a_floor_step_in_the_way_changes_the_walk_and_a_flat_scenario_does_not() -> None:
-    # the shipped walker (23 steps, 2.04 m) under one scenario that changes only the floor
+    # the shipped walker (24 steps, 2.45 m) under one scenario that changes only the floor
     robot = EvolvedRobot.from_document(*_example())
     flat = _ep(
         episodes=1, mass=0.0, friction=0.0, torque_limit=0.0, push=0.0, noise=0.0, delay=0,
@@ -317,7 +324,7 @@ def test_a_staircase_puts_one_rise_in_each_part_and_one_rise_draws_what_it_drew(
 
 
 def test_a_staircase_episode_lowers_a_walker_s_distance_by_its_share() -> None:
-    # the shipped walker (2.04 m) on a two-rise staircase: it climbs it, a little less far
+    # the shipped walker (2.45 m) on a two-rise staircase: it climbs it, a little less far
     robot = EvolvedRobot.from_document(*_example())
     cfg = robot.config
     bits = genome.from_hex(robot.doc["genome"], Blueprint(cfg).layout.total_bits)[None, :]
@@ -327,7 +334,7 @@ def test_a_staircase_episode_lowers_a_walker_s_distance_by_its_share() -> None:
     )
     nominal, (stairs,) = scenarios.episodes(cfg, stairs_only, bits, 1)
     _, combined = scenarios.simulate(cfg, stairs_only, bits, 1)
-    assert nominal.distance[0] == pytest.approx(2.040, abs=1e-3)
+    assert nominal.distance[0] == pytest.approx(2.447, abs=1e-3)
     assert 0.5 * nominal.distance[0] < stairs.distance[0] < nominal.distance[0]
     assert combined["distance"][0] == pytest.approx((nominal.distance[0] + stairs.distance[0]) / 2)
 

@@ -145,6 +145,8 @@ def test_kill_a_real_run_and_resume_it_to_the_uninterrupted_result(tmp_path: Pat
         "phase2.generations=4",
         "--set",
         "sim.episode_seconds=2.0",
+        "--set",
+        'robustness.plan="nominal"',  # the machinery's test: the paper's one episode
         "--seed",
         "3",
     ]
@@ -194,7 +196,10 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     from bipedevo.store.directory import run_id
 
     neutral = {path[1]: value for path, value in V1_LATER_KEYS.items() if path[0] == "sim"}
-    cfg = config_mod.load(preset="quick", overrides={"version": 1, "sim": neutral})
+    # a version-1 file had no plan: the preset's later one is taken off
+    cfg = config_mod.load(
+        preset="quick", overrides={"version": 1, "sim": neutral, "robustness": {"plan": "nominal"}}
+    )
     content = versions.shaped_as(config_mod.to_dict(cfg), 1)  # as version 1 wrote it
     for key in ("version", "evaluator", "robustness"):  # robustness: came later, off
         content.pop(key)
@@ -206,7 +211,10 @@ def test_keys_added_later_leave_older_run_ids_unchanged():
     assert "touch_threshold" not in content["controller"]["oscillator"]  # two tables deep too
     older = hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:12]
     assert run_id(cfg) == older
-    moved = config_mod.load(preset="quick", overrides={"version": 1, "sim": {"planted_start": True}})
+    moved = config_mod.load(
+        preset="quick",
+        overrides={"version": 1, "sim": {"planted_start": True}, "robustness": {"plan": "nominal"}},
+    )
     assert run_id(moved) != older
     assert run_id(config_mod.load(preset="quick", overrides={"version": 2, "sim": neutral})) != older
     touch = {"controller": {"oscillator": {"touch_threshold": 0.05}}}
