@@ -20,7 +20,7 @@ from typing import Any
 
 from bipedevo.assess.run_summary import episode_distance
 from bipedevo.report.html import walks as walks_rule
-from timestep_table import HALVES, keeps
+from timestep_table import halves, keeps
 
 HEAD = (
     "seed",
@@ -64,8 +64,7 @@ def row(folder: Path, seed: int) -> dict[str, Any]:
     if not pref:
         raise SystemExit(f"{folder}/seed-{seed}: no preferred robot (phase 2 has not finished)")
     nominal = suite["nominal"]
-    by_name = {p["name"]: p for p in suite["perturbations"]}
-    halves = [by_name[name] for name in HALVES]
+    kept = halves(suite)
     own = episode_distance(summary)
     walks = walks_rule(
         {"status": nominal["status"], "n_steps": nominal["steps"], "distance": nominal["distance"]}
@@ -80,11 +79,11 @@ def row(folder: Path, seed: int) -> dict[str, Any]:
         "movability": pref["movability"],
         "shank": pref["shank_length"],
         "robustness": suite["score"],
-        "distance_kept": [p["distance_kept"] for p in halves],
-        "steps_kept": [p["steps_kept"] for p in halves],
-        "halves_status": [p["status"] for p in halves],
+        "distance_kept": [p["distance_kept"] for p in kept],
+        "steps_kept": [p["steps_kept"] for p in kept],
+        "halves_status": [p["status"] for p in kept],
         "walks": walks,
-        "keeps": walks and keeps(halves),
+        "keeps": walks and keeps(kept),
     }
 
 

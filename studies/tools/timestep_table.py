@@ -19,6 +19,13 @@ HALVES = ("timestep 1/2", "timestep 1/4")
 KEPT = 0.9  # issue 59's target: the share of the distance and of the steps kept at each
 
 
+def halves(suite: dict[str, Any]) -> list[dict[str, Any]]:
+    """A `bipedevo robustness --json` document's rows at 1/2 and 1/4 of the timestep, in HALVES'
+    order."""
+    by_name = {p["name"]: p for p in suite["perturbations"]}
+    return [by_name[name] for name in HALVES]
+
+
 def keeps(kept: list[dict[str, Any]]) -> bool:
     """The walk is kept at each of these episodes: >= KEPT of the distance and of the steps (each a
     suite row, or any dict of `distance_kept` and `steps_kept`)."""
@@ -35,8 +42,7 @@ def rows(folder: Path) -> list[list[str]]:
     for path in sorted(folder.glob("robustness-*.json"), key=lambda p: int(p.stem.split("-")[1])):
         data = json.loads(path.read_text("utf-8"))
         nominal = data["nominal"]
-        by_name = {p["name"]: p for p in data["perturbations"]}
-        kept = [by_name[name] for name in HALVES]
+        kept = halves(data)
         distance = all(p["distance_kept"] >= KEPT for p in kept)
         steps = keeps(kept)
         every = distance and all(p["steps_kept"] >= 1.0 for p in kept)
