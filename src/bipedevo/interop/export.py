@@ -78,9 +78,9 @@ def replay(folder: str | Path, trace: bool = False) -> dict[str, Any]:
     out = _quantities(result, robot.sim)
     # the run's rows hold the objectives combined over its perturbed episodes, where it had any;
     # an export of such a run states its own episode's beside them (export())
-    expected = robot.doc.get("expected")
-    episode = (expected or {}).get("episode")
-    if expected and episode:
+    expected = robot.doc.get("expected") or {}
+    episode = expected.get("episode")
+    if episode:
         expected = {**expected, "distance": episode["distance"]}
     nominal = robot.config.robustness.plan == "nominal" or bool(episode)
     differ = differences(expected, out, distance=nominal)
